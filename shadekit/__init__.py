@@ -1,0 +1,35 @@
+"""shadekit: the Phong illumination model and flat, Gouraud and Phong shading on PyVista/VTK meshes.
+
+>>> import shadekit as sk
+>>> sk.Material(specular=0.5).specular
+0.5
+"""
+
+from .camera import Camera
+from .colors import colormap_table, direct_rgb, map_scalars
+from .errors import MeshError, RenderError, ShadekitError, ValidationError
+from .lights import (
+    AmbientLight,
+    AreaLight,
+    DirectionalLight,
+    Headlight,
+    Light,
+    PointLight,
+    SpotLight,
+    light_from_vtk,
+)
+from .material import Material, PointMaterial
+from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_normals
+from .reflection import MODELS, Illumination, PackedLights, illuminate, illuminate_reference, pack_lights
+from .scene import MeshActor, Scene
+from .surface import Surface
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "AmbientLight", "AreaLight", "Camera", "DirectionalLight", "GeometryWarning", "Headlight",
+    "Illumination", "Light", "MODELS", "Material", "MeshActor", "MeshError", "PackedLights",
+    "PointLight", "PointMaterial", "RenderError", "Scene", "ShadekitError", "SpotLight", "Surface",
+    "ValidationError", "WEIGHTINGS", "cell_normals", "colormap_table", "direct_rgb", "illuminate",
+    "illuminate_reference", "light_from_vtk", "map_scalars", "pack_lights", "point_normals",
+]

@@ -1,0 +1,192 @@
+"""Surface materials: the reflection coefficients of the Phong model.
+
+The names follow VTK's ``vtkProperty`` and PyVista's ``add_mesh`` keywords; the
+lecture's symbols map onto them as
+
+=================  =====================  ===============================
+lecture            shadekit / VTK         meaning
+=================  =====================  ===============================
+k_a                ``ambient``            fraction of ambient light reflected
+k_d                ``diffuse``            fraction of diffuse light reflected
+k_s                ``specular``           fraction of specular light reflected
+alpha              ``specular_power``     shininess exponent
+(surface colour)   ``color``              diffuse colour (and ambient colour by default)
+=================  =====================  ===============================
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from . import _validate as v
+from .errors import ValidationError
+
+Coefficient = float | tuple[float, float, float]
+
+
+class PointMaterial(NamedTuple):
+    """Material values per surface point, as the reflection model consumes them.
+
+    Each colour array is ``(N, 3)`` or ``(1, 3)`` (one value for all points) and
+    already holds coefficient x colour, so that ``I_a = ambient * L_a`` and so on.
+
+    Attributes
+    ----------
+    ambient : numpy.ndarray
+        ``k_a * ambient_color`` per point.
+    diffuse : numpy.ndarray
+        ``k_d * color`` per point.
+    specular : numpy.ndarray
+        ``k_s * specular_color`` per point.
+    specular_power : numpy.ndarray
+        Shininess ``alpha`` per point, shape ``(N,)`` or ``(1,)``.
+    """
+
+    ambient: np.ndarray
+    diffuse: np.ndarray
+    specular: np.ndarray
+    specular_power: np.ndarray
+
+
+@dataclass(frozen=True)
+class Material:
+    """The reflective properties of a surface, as VTK's ``vtkProperty``.
+
+    Parameters
+    ----------
+    color : RGB triple or colour name
+        Base (diffuse) colour, linear RGB in [0, 1].
+    ambient, diffuse, specular : float or RGB triple
+        The lecture's k_a, k_d and k_s, each >= 0. An RGB triple gives each
+        channel its own coefficient ("different coefficients for RGB components").
+    specular_color : RGB triple or colour name
+        Colour of the highlight.
+    specular_power : float
+        The shininess exponent alpha, > 0.
+    ambient_color : RGB triple, colour name or None
+        Colour of the ambient reflection; ``None`` means ``color``, as in VTK.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> m = sk.Material(color="tomato", ambient=0.1, specular=0.5, specular_power=20)
+    >>> m.specular_power
+    20.0
+    >>> sk.Material.from_vtk(m.to_vtk()) == m
+    True
+    """
+
+    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    ambient: Coefficient = 0.0
+    diffuse: Coefficient = 1.0
+    specular: Coefficient = 0.0
+    specular_color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    specular_power: float = 1.0
+    ambient_color: tuple[float, float, float] | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(self, "color", v.rgb("Material color", self.color))
+        set_(self, "specular_color", v.rgb("Material specular_color", self.specular_color))
+        if self.ambient_color is not None:
+            set_(self, "ambient_color", v.rgb("Material ambient_color", self.ambient_color))
+        for name in ("ambient", "diffuse", "specular"):
+            set_(self, name, v.coefficient(f"Material {name}", getattr(self, name)))
+        set_(self, "specular_power", v.positive("Material specular_power", self.specular_power))
+
+    @property
+    def effective_ambient_color(self) -> tuple[float, float, float]:
+        """The ambient colour in use: ``ambient_color``, or ``color`` when that is ``None``."""
+        return self.color if self.ambient_color is None else self.ambient_color
+
+    def per_point(self, n_points: int = 1, colors: np.ndarray | None = None) -> PointMaterial:
+        """Expand to the per-point arrays of :class:`PointMaterial`.
+
+        Parameters
+        ----------
+        n_points : int
+            Number of points (only used when ``colors`` is given).
+        colors : numpy.ndarray, optional
+            ``(N, 3)`` per-point base colours (from scalars or an RGB array). As in
+            VTK's default scalar material mode, they replace both the diffuse and
+            the ambient colour.
+
+        Examples
+        --------
+        >>> import shadekit as sk
+        >>> sk.Material(color=(1, 0, 0), diffuse=0.5).per_point().diffuse
+        array([[0.5, 0. , 0. ]])
+        """
+        ka = np.asarray(self.ambient, dtype=np.float64)
+        kd = np.asarray(self.diffuse, dtype=np.float64)
+        ks = np.asarray(self.specular, dtype=np.float64)
+        if colors is None:
+            ambient = (ka * np.asarray(self.effective_ambient_color))[None, :]
+            diffuse = (kd * np.asarray(self.color))[None, :]
+        else:
+            colors = v.finite_array("per-point colors", colors, (n_points, 3))
+            if np.any(colors < 0) or np.any(colors > 1):
+                raise ValidationError("per-point colors must be RGB values in [0, 1]")
+            ambient = ka * colors
+            diffuse = kd * colors
+        specular = (ks * np.asarray(self.specular_color))[None, :]
+        power = np.array([self.specular_power])
+        return PointMaterial(ambient, diffuse, specular, power)
+
+    @classmethod
+    def from_vtk(cls, prop: Any) -> "Material":
+        """Read a ``vtkProperty`` (or ``pyvista.Property``) into a Material.
+
+        Examples
+        --------
+        >>> import vtk, shadekit as sk
+        >>> prop = vtk.vtkProperty()
+        >>> prop.SetSpecular(0.4)
+        >>> sk.Material.from_vtk(prop).specular
+        0.4
+        """
+        color = tuple(prop.GetDiffuseColor())
+        ambient_color = tuple(prop.GetAmbientColor())
+        return cls(
+            color=color,
+            ambient=prop.GetAmbient(),
+            diffuse=prop.GetDiffuse(),
+            specular=prop.GetSpecular(),
+            specular_color=tuple(prop.GetSpecularColor()),
+            specular_power=prop.GetSpecularPower(),
+            ambient_color=None if ambient_color == color else ambient_color,
+        )
+
+    def to_vtk(self) -> Any:
+        """A new ``vtkProperty`` with this material.
+
+        VTK's coefficients are scalars; an RGB coefficient is folded into the
+        matching colour (VTK coefficient = largest channel, colour scaled by
+        coefficient / largest), which gives VTK's shader the same products.
+        """
+        import vtk
+
+        prop = vtk.vtkProperty()
+        for coeff, colour, set_coeff, set_colour in (
+            (self.ambient, self.effective_ambient_color, prop.SetAmbient, prop.SetAmbientColor),
+            (self.diffuse, self.color, prop.SetDiffuse, prop.SetDiffuseColor),
+            (self.specular, self.specular_color, prop.SetSpecular, prop.SetSpecularColor),
+        ):
+            scalar, rgb = _fold(coeff, colour)
+            set_coeff(scalar)
+            set_colour(*rgb)
+        prop.SetSpecularPower(self.specular_power)
+        return prop
+
+
+def _fold(coeff: Coefficient, colour: tuple[float, float, float]) -> tuple[float, tuple[float, ...]]:
+    """Fold an RGB coefficient into its colour: ``k * c == scalar * rgb`` per channel."""
+    if isinstance(coeff, float):
+        return coeff, colour
+    scalar = max(coeff)
+    if scalar == 0:
+        return 0.0, colour
+    return scalar, tuple(float(k / scalar * c) for k, c in zip(coeff, colour))
