@@ -22,6 +22,7 @@ from .material import Material, PointMaterial
 from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_normals
 from .reflection import MODELS, Illumination, PackedLights, illuminate, illuminate_reference, pack_lights
 from .scene import MeshActor, Scene
+from .shading import cell_illumination, point_illumination, shade_cells, shade_points
 from .surface import Surface
 
 __version__ = "0.1.0"
@@ -32,4 +33,5 @@ __all__ = [
     "PointLight", "PointMaterial", "RenderError", "Scene", "ShadekitError", "SpotLight", "Surface",
     "ValidationError", "WEIGHTINGS", "cell_normals", "colormap_table", "direct_rgb", "illuminate",
     "illuminate_reference", "light_from_vtk", "map_scalars", "pack_lights", "point_normals",
+    "cell_illumination", "point_illumination", "shade_cells", "shade_points",
 ]
