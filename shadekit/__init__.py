@@ -5,6 +5,15 @@
 0.5
 """
 
+import os as _os
+
+if "NUMBA_THREADING_LAYER" not in _os.environ and "NUMBA_THREADING_LAYER_PRIORITY" not in _os.environ:
+    import numba as _numba
+
+    # pymeshlab bundles a TBB too old for numba, which then warns on every parallel start;
+    # prefer OpenMP (deterministic results do not depend on the layer: each pixel/point is independent).
+    _numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
+
 from .camera import Camera
 from .colors import colormap_table, direct_rgb, map_scalars
 from .errors import MeshError, RenderError, ShadekitError, ValidationError
