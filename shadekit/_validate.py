@@ -17,12 +17,11 @@ def finite_array(name: str, value: Any, shape: tuple[int | None, ...] | None = N
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ValidationError(f"{name} must be numeric, got {value!r}") from None
+        raise ValidationError(f"{name} must be numeric, got {_short(value)}") from None
     if shape is not None:
         ok = arr.ndim == len(shape) and all(s is None or s == a for s, a in zip(shape, arr.shape))
         if not ok:
-            want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
-            raise ValidationError(f"{name} must have shape {want}, got shape {arr.shape}")
+            raise ValidationError(f"{name} must have shape {_shape_text(shape)}, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise ValidationError(f"{name} must be finite (no NaN or inf), got {_short(value)}")
     return arr
@@ -35,35 +34,46 @@ def vector3(name: str, value: Any) -> tuple[float, float, float]:
 
 
 def unit_vector3(name: str, value: Any) -> tuple[float, float, float]:
-    """A finite, non-zero 3-vector, normalised to unit length."""
+    """A finite 3-vector of length > 1e-12, normalised to unit length."""
     arr = finite_array(name, value, (3,))
     length = float(np.linalg.norm(arr))
     if not length > 1e-12:
-        raise ValidationError(f"{name} must be a non-zero 3-vector, got {_short(value)}")
+        raise ValidationError(f"{name} must be a non-zero 3-vector (length > 1e-12), got {_short(value)}")
     arr = arr / length
     return (float(arr[0]), float(arr[1]), float(arr[2]))
 
 
 def rgb(name: str, value: Any) -> tuple[float, float, float]:
-    """A colour: an RGB triple of floats in [0, 1], or anything ``pyvista.Color`` accepts."""
+    """A colour: an RGB triple of floats in [0, 1], a colour name or hex string, or a ``pyvista.Color``.
+
+    >>> rgb("color", "red"), rgb("color", (0, 0.5, 1))
+    ((1.0, 0.0, 0.0), (0.0, 0.5, 1.0))
+    """
+    what = f"{name} must be an RGB triple of floats in [0, 1] or a colour name or hex string PyVista knows"
     if isinstance(value, str) or (hasattr(value, "float_rgb") and not isinstance(value, (tuple, list, np.ndarray))):
         import pyvista
 
         try:
             value = pyvista.Color(value).float_rgb
         except ValueError:
-            raise ValidationError(
-                f"{name} must be an RGB triple in [0, 1] or a colour name PyVista knows, got {value!r}"
-            ) from None
-    arr = finite_array(name, value, (3,))
+            raise ValidationError(f"{what}, got {value!r}") from None
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{what}, got {_short(value)}") from None
+    if arr.shape != (3,) or not np.all(np.isfinite(arr)) or isinstance(value, bool):
+        raise ValidationError(f"{what}, got {_short(value)}")
     if np.any(arr < 0) or np.any(arr > 1):
-        raise ValidationError(f"{name} must be an RGB triple with values in [0, 1], got {_short(value)}")
+        hint = " (divide 0-255 values by 255)" if np.all(arr >= 0) and np.any(arr > 1) else ""
+        raise ValidationError(f"{name} must be an RGB triple with values in [0, 1]{hint}, got {_short(value)}")
     return (float(arr[0]), float(arr[1]), float(arr[2]))
 
 
 def coefficient(name: str, value: Any) -> float | tuple[float, float, float]:
     """A reflection coefficient: a scalar or an RGB triple, finite and >= 0."""
     what = f"{name} must be a finite value >= 0 (a scalar or an RGB triple), got {_short(value)}"
+    if _is_bool(value):
+        raise ValidationError(what)
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
@@ -78,9 +88,9 @@ def coefficient(name: str, value: Any) -> float | tuple[float, float, float]:
 def positive(name: str, value: Any) -> float:
     """A finite scalar > 0."""
     try:
-        v = float(value)
+        v = _scalar(value)
     except (TypeError, ValueError):
-        raise ValidationError(f"{name} must be a finite number > 0, got {value!r}") from None
+        raise ValidationError(f"{name} must be a finite number > 0, got {_short(value)}") from None
     if not (np.isfinite(v) and v > 0):
         raise ValidationError(f"{name} must be a finite number > 0, got {value!r}")
     return v
@@ -89,19 +99,36 @@ def positive(name: str, value: Any) -> float:
 def non_negative(name: str, value: Any) -> float:
     """A finite scalar >= 0."""
     try:
-        v = float(value)
+        v = _scalar(value)
     except (TypeError, ValueError):
-        raise ValidationError(f"{name} must be a finite number >= 0, got {value!r}") from None
+        raise ValidationError(f"{name} must be a finite number >= 0, got {_short(value)}") from None
     if not (np.isfinite(v) and v >= 0):
         raise ValidationError(f"{name} must be a finite number >= 0, got {value!r}")
     return v
 
 
-def choice(name: str, value: Any, options: tuple[str, ...]) -> str:
-    """One of a fixed set of strings."""
-    if value not in options:
+def choice(name: str, value: Any, options: Any) -> str:
+    """One of a fixed set of strings (``options``: any iterable of them, a dict's keys included)."""
+    if not isinstance(value, str) or value not in options:
         raise ValidationError(f"{name} must be one of {', '.join(map(repr, options))}; got {value!r}")
     return value
+
+
+def _scalar(value: Any) -> float:
+    """``float(value)`` for a real number; TypeError for booleans, strings, sequences and None."""
+    if _is_bool(value) or isinstance(value, str) or np.ndim(value) != 0:
+        raise TypeError(value)
+    return float(value)
+
+
+def _is_bool(value: Any) -> bool:
+    return isinstance(value, (bool, np.bool_))
+
+
+def _shape_text(shape: tuple[int | None, ...]) -> str:
+    """``(3,)``, ``(N, 3)``: a shape as numpy prints it, ``N`` for any length."""
+    dims = ["N" if s is None else str(s) for s in shape]
+    return "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"
 
 
 def _short(value: Any) -> str:

@@ -12,6 +12,11 @@ k_s                ``specular``           fraction of specular light reflected
 alpha              ``specular_power``     shininess exponent
 (surface colour)   ``color``              diffuse colour (and ambient colour by default)
 =================  =====================  ===============================
+
+VTK's ``vtkProperty`` holds the same values with two limits: it clamps ``ambient``,
+``diffuse`` and ``specular`` to [0, 1] and ``specular_power`` to [0, 128]. A Material
+beyond them is valid in shadekit, but :meth:`Material.to_vtk` refuses it rather than
+let VTK clamp it silently.
 """
 
 from __future__ import annotations
@@ -67,7 +72,15 @@ class Material:
     specular_power : float
         The shininess exponent alpha, > 0.
     ambient_color : RGB triple, colour name or None
-        Colour of the ambient reflection; ``None`` means ``color``, as in VTK.
+        Colour of the ambient reflection; ``None`` means ``color``, as in VTK. A value
+        equal to ``color`` is stored as ``None`` (the same material).
+
+    Notes
+    -----
+    VTK's ``vtkProperty.SetColor`` (which PyVista's ``add_mesh(color=...)`` calls) sets
+    the ambient, diffuse *and specular* colour. shadekit's ``specular_color`` is white
+    unless given, the default of a fresh ``vtkProperty``; :meth:`from_vtk` reads
+    whatever specular colour the property holds.
 
     Examples
     --------
@@ -92,7 +105,8 @@ class Material:
         set_(self, "color", v.rgb("Material color", self.color))
         set_(self, "specular_color", v.rgb("Material specular_color", self.specular_color))
         if self.ambient_color is not None:
-            set_(self, "ambient_color", v.rgb("Material ambient_color", self.ambient_color))
+            ambient_color = v.rgb("Material ambient_color", self.ambient_color)
+            set_(self, "ambient_color", None if ambient_color == self.color else ambient_color)
         for name in ("ambient", "diffuse", "specular"):
             set_(self, name, v.coefficient(f"Material {name}", getattr(self, name)))
         set_(self, "specular_power", v.positive("Material specular_power", self.specular_power))
@@ -129,7 +143,10 @@ class Material:
         else:
             colors = v.finite_array("per-point colors", colors, (n_points, 3))
             if np.any(colors < 0) or np.any(colors > 1):
-                raise ValidationError("per-point colors must be RGB values in [0, 1]")
+                raise ValidationError(
+                    f"per-point colors must be RGB values in [0, 1], got values in "
+                    f"[{colors.min():g}, {colors.max():g}]"
+                )
             ambient = ka * colors
             diffuse = kd * colors
         specular = (ks * np.asarray(self.specular_color))[None, :]
@@ -138,7 +155,18 @@ class Material:
 
     @classmethod
     def from_vtk(cls, prop: Any) -> "Material":
-        """Read a ``vtkProperty`` (or ``pyvista.Property``) into a Material.
+        """Read a ``vtkProperty`` (or ``pyvista.Property``, e.g. ``actor.prop``) into a Material.
+
+        The property's ambient, diffuse and specular colours and coefficients and its
+        specular power are read as they are; its interpolation, opacity and edge
+        settings are not part of a Material.
+
+        Raises
+        ------
+        ValidationError
+            For something that is not a ``vtkProperty``, a physically based (PBR)
+            property, or values a Material does not accept (a specular power of 0,
+            colours outside [0, 1]).
 
         Examples
         --------
@@ -148,45 +176,73 @@ class Material:
         >>> sk.Material.from_vtk(prop).specular
         0.4
         """
-        color = tuple(prop.GetDiffuseColor())
-        ambient_color = tuple(prop.GetAmbientColor())
+        import vtk
+
+        if not isinstance(prop, vtk.vtkProperty):
+            raise ValidationError(f"Material.from_vtk needs a vtkProperty or pyvista.Property, got {type(prop).__name__}")
+        if prop.GetInterpolation() == vtk.VTK_PBR:
+            raise ValidationError(
+                "Material.from_vtk reads Phong-model properties; this vtkProperty uses PBR interpolation"
+            )
         return cls(
-            color=color,
+            color=prop.GetDiffuseColor(),
             ambient=prop.GetAmbient(),
             diffuse=prop.GetDiffuse(),
             specular=prop.GetSpecular(),
-            specular_color=tuple(prop.GetSpecularColor()),
+            specular_color=prop.GetSpecularColor(),
             specular_power=prop.GetSpecularPower(),
-            ambient_color=None if ambient_color == color else ambient_color,
+            ambient_color=prop.GetAmbientColor(),
         )
 
     def to_vtk(self) -> Any:
         """A new ``vtkProperty`` with this material.
 
-        VTK's coefficients are scalars; an RGB coefficient is folded into the
-        matching colour (VTK coefficient = largest channel, colour scaled by
-        coefficient / largest), which gives VTK's shader the same products.
+        With scalar coefficients ``Material.from_vtk(m.to_vtk()) == m`` exactly. VTK's
+        coefficients are scalars, so an RGB coefficient ``k`` is folded into its colour
+        ``c``: VTK gets the coefficient 1 and the colour ``k * c`` (each channel <= 1),
+        the very product its shader and :meth:`per_point` use. Reading that property
+        back gives a Material with coefficient 1 and colour ``k * c``: a different
+        Material with the same :meth:`per_point` values (a scalar-coloured mesh, whose
+        colours replace the property's, loses the per-channel coefficient in VTK).
+
+        Raises
+        ------
+        ValidationError
+            When a coefficient exceeds 1 or ``specular_power`` exceeds 128, which
+            ``vtkProperty`` would clamp.
+
+        Examples
+        --------
+        >>> import shadekit as sk
+        >>> prop = sk.Material(color=(1, 0.5, 0), diffuse=(0.5, 1, 1)).to_vtk()
+        >>> prop.GetDiffuse(), prop.GetDiffuseColor()
+        (1.0, (0.5, 0.5, 0.0))
         """
         import vtk
 
+        for name in ("ambient", "diffuse", "specular"):
+            if np.max(getattr(self, name)) > 1:
+                raise ValidationError(
+                    f"Material {name}={getattr(self, name)!r} cannot go to VTK: vtkProperty clamps coefficients to [0, 1]"
+                )
+        if self.specular_power > VTK_MAX_SPECULAR_POWER:
+            raise ValidationError(
+                f"Material specular_power={self.specular_power!r} cannot go to VTK: "
+                f"vtkProperty clamps it to [0, {VTK_MAX_SPECULAR_POWER:g}]"
+            )
         prop = vtk.vtkProperty()
         for coeff, colour, set_coeff, set_colour in (
             (self.ambient, self.effective_ambient_color, prop.SetAmbient, prop.SetAmbientColor),
             (self.diffuse, self.color, prop.SetDiffuse, prop.SetDiffuseColor),
             (self.specular, self.specular_color, prop.SetSpecular, prop.SetSpecularColor),
         ):
-            scalar, rgb = _fold(coeff, colour)
-            set_coeff(scalar)
-            set_colour(*rgb)
+            if isinstance(coeff, tuple):  # fold: VTK coefficient 1, colour k * c
+                coeff, colour = 1.0, tuple(k * c for k, c in zip(coeff, colour))
+            set_coeff(coeff)
+            set_colour(*colour)
         prop.SetSpecularPower(self.specular_power)
         return prop
 
 
-def _fold(coeff: Coefficient, colour: tuple[float, float, float]) -> tuple[float, tuple[float, ...]]:
-    """Fold an RGB coefficient into its colour: ``k * c == scalar * rgb`` per channel."""
-    if isinstance(coeff, float):
-        return coeff, colour
-    scalar = max(coeff)
-    if scalar == 0:
-        return 0.0, colour
-    return scalar, tuple(float(k / scalar * c) for k, c in zip(coeff, colour))
+#: The largest ``specular_power`` a ``vtkProperty`` holds (it clamps to [0, 128]).
+VTK_MAX_SPECULAR_POWER = 128.0
