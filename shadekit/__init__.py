@@ -16,6 +16,15 @@ if "NUMBA_THREADING_LAYER" not in _os.environ and "NUMBA_THREADING_LAYER_PRIORIT
 
 from .camera import Camera
 from .colors import colormap_table, direct_rgb, map_scalars
+from .compare import (
+    DifferenceMetrics,
+    coverage_agreement,
+    difference_map,
+    difference_metrics,
+    id_agreement,
+    silhouette_mask,
+    to_levels,
+)
 from .errors import MeshError, RenderError, ShadekitError, ValidationError
 from .lights import (
     AmbientLight,
@@ -27,6 +36,7 @@ from .lights import (
     SpotLight,
     light_from_vtk,
 )
+from .io import DATA_DIR, DEFAULT_SCENE, default_scene, read_mesh, read_scene, scene_from_dict
 from .material import Material, PointMaterial
 from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_normals
 from .reflection import MODELS, Illumination, PackedLights, illuminate, illuminate_reference, pack_lights
@@ -37,6 +47,9 @@ from .surface import Surface
 __version__ = "0.1.0"
 
 __all__ = [
+    "DATA_DIR", "DEFAULT_SCENE", "DifferenceMetrics", "coverage_agreement", "default_scene", "difference_map",
+    "difference_metrics", "id_agreement", "read_mesh", "read_scene", "scene_from_dict", "silhouette_mask",
+    "to_levels",
     "AmbientLight", "AreaLight", "Camera", "DirectionalLight", "GeometryWarning", "Headlight",
     "Illumination", "Light", "MODELS", "Material", "MeshActor", "MeshError", "PackedLights",
     "PointLight", "PointMaterial", "RenderError", "Scene", "ShadekitError", "SpotLight", "Surface",
