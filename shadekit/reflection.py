@@ -10,8 +10,10 @@
 ``"vtk"``
     VTK's OpenGL2 polydata shader: ``sf = sign(df) * max(1e-5, r.v)^alpha``, so a lit point
     whose reflected ray points away from the eye still gets ``1e-5^alpha``; and when the
-    only light is a :class:`~shadekit.Headlight`, VTK's shortcut ``df = max(0, n_z)``,
-    ``sf = df^alpha`` with ``n_z`` the normal's component towards the viewer.
+    only light is a :class:`~shadekit.Headlight`, VTK's shortcut ``df = max(1e-6, n_z)``,
+    ``sf = df^alpha`` with ``n_z`` the normal's component towards the viewer; ``v`` points
+    to the camera position even in parallel projection (pass a Camera); and with no
+    light at all VTK draws unlit, ``I = I_a + k_d * color``.
 
 Light attenuation ``1 / (c + l d + q d^2)`` and spot cones (``cos^exponent`` inside,
 0 outside) belong to the lights and apply in every model.
@@ -37,6 +39,8 @@ MODELS = ("phong", "blinn-phong", "vtk")
 _MODEL_CODE = {"phong": 0, "blinn-phong": 1, "vtk": 2}
 #: VTK's floor on ``r.v`` before the specular power (``max(1e-5, dot(r, v))``).
 VTK_SPECULAR_FLOOR = 1e-5
+#: VTK's floor on ``n_z`` in its single-headlight shortcut (``max(0.000001, normal.z)``).
+VTK_HEADLIGHT_FLOOR = 1e-6
 _NO_CONE = -2.0
 
 
@@ -96,7 +100,7 @@ def pack_lights(lights: Sequence[Light] | Light, camera: Camera | None = None) -
     lights = validate_lights(lights)
     ambient = np.zeros(3)
     rows: list[tuple] = []
-    active = [lt for lt in lights if not isinstance(lt, AmbientLight) and lt.intensity > 0]
+    active = [lt for lt in lights if not isinstance(lt, AmbientLight)]  # VTK counts zero-intensity lights too
     headlight_only = len(active) == 1 and isinstance(active[0], Headlight)
     for light in lights:
         if isinstance(light, AmbientLight):
@@ -132,7 +136,8 @@ def _inputs(points, normals, eye, lights, material, model, parallel):
     model = v.choice("model", model, MODELS)
     camera = eye if isinstance(eye, Camera) else None
     if camera is not None:
-        parallel = camera.parallel_projection
+        # VTK's shader takes v = normalize(-vertexVC), towards the camera position, in parallel projection too
+        parallel = camera.parallel_projection and model != "vtk"
         eye_vec = np.asarray(camera.direction_of_projection if parallel else camera.position)
     else:
         eye_vec = np.asarray(
@@ -277,7 +282,7 @@ def illuminate_reference(
             to_light = np.broadcast_to(-packed.direction[k], p.shape)
             att = np.ones((n, 1))
         if model == "vtk" and packed.headlight_only:
-            df = np.maximum(0.0, np.sum(nrm * -packed.direction[k], axis=1, keepdims=True))
+            df = np.maximum(VTK_HEADLIGHT_FLOOR, np.sum(nrm * -packed.direction[k], axis=1, keepdims=True))
             sf = df**power
         else:
             ndotl = np.sum(nrm * to_light, axis=1, keepdims=True)
@@ -294,6 +299,8 @@ def illuminate_reference(
         light = packed.radiance[k] * att
         dif += mat.diffuse * df * light
         spe += mat.specular * sf * light
+    if model == "vtk" and packed.positional.shape[0] == 0:
+        dif += mat.diffuse  # VTK draws unlit without lights: ambient + diffuse colour
     return _finish(amb, dif, spe, clamp)
 
 
@@ -320,7 +327,7 @@ def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, 
         id_ = i * per_d
         is_ = i * per_s
         power = m_pow[i * per_p]
-        dr = dg = db = 0.0
+        dr = dg = db = 1.0 if model == 2 and n_lights == 0 else 0.0  # VTK draws unlit without lights
         sr = sg = sb = 0.0
         for k in range(n_lights):
             att = 1.0
@@ -339,7 +346,7 @@ def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, 
             else:
                 lx, ly, lz = -ldir[k, 0], -ldir[k, 1], -ldir[k, 2]
             if headlight_only:
-                df = max(0.0, -(nx * ldir[k, 0] + ny * ldir[k, 1] + nz * ldir[k, 2]))
+                df = max(1e-6, -(nx * ldir[k, 0] + ny * ldir[k, 1] + nz * ldir[k, 2]))
                 sf = df**power
             else:
                 ndotl = nx * lx + ny * ly + nz * lz
