@@ -34,12 +34,17 @@ def vector3(name: str, value: Any) -> tuple[float, float, float]:
 
 
 def unit_vector3(name: str, value: Any) -> tuple[float, float, float]:
-    """A finite 3-vector of length > 1e-12, normalised to unit length."""
+    """A finite 3-vector of length > 1e-12, normalised to unit length.
+
+    A vector already of unit length (to within rounding) is kept bit for bit, so that
+    normalising is idempotent and round trips through VTK are exact.
+    """
     arr = finite_array(name, value, (3,))
     length = float(np.linalg.norm(arr))
     if not length > 1e-12:
         raise ValidationError(f"{name} must be a non-zero 3-vector (length > 1e-12), got {_short(value)}")
-    arr = arr / length
+    if abs(length - 1.0) > 4 * np.finfo(np.float64).eps:
+        arr = arr / length
     return (float(arr[0]), float(arr[1]), float(arr[2]))
 
 
@@ -105,6 +110,15 @@ def non_negative(name: str, value: Any) -> float:
     if not (np.isfinite(v) and v >= 0):
         raise ValidationError(f"{name} must be a finite number >= 0, got {value!r}")
     return v
+
+
+def window_size(name: str, value: Any) -> tuple[int, int]:
+    """An image size ``(width, height)``: two integers in 1..16384."""
+    size = tuple(value) if isinstance(value, (tuple, list, np.ndarray)) else ()
+    ok = len(size) == 2 and all(isinstance(s, (int, np.integer)) and not _is_bool(s) and 0 < s <= 16384 for s in size)
+    if not ok:
+        raise ValidationError(f"{name} must be (width, height), two integers in 1..16384, got {_short(value)}")
+    return (int(size[0]), int(size[1]))
 
 
 def choice(name: str, value: Any, options: Any) -> str:

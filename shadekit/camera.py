@@ -15,6 +15,8 @@ from .errors import ValidationError
 CLIPPING_RANGE_EXPANSION = 0.5
 #: VTK's near-plane tolerance for a depth buffer deeper than 16 bits.
 NEAR_CLIPPING_PLANE_TOLERANCE = 0.001
+#: The widest ``view_angle`` a ``vtkCamera`` holds (it clamps larger ones to this).
+MAX_VIEW_ANGLE = 179.0
 
 
 @dataclass(frozen=True)
@@ -28,7 +30,7 @@ class Camera:
     view_up : 3-vector
         Up direction; normalised on entry. Must not be parallel to the view direction.
     view_angle : float
-        Vertical field of view in degrees, in (0, 180).
+        Vertical field of view in degrees, in (0, 179] (``vtkCamera`` clamps wider angles to 179).
     parallel_projection : bool
         Orthographic projection with half-height ``parallel_scale``.
     parallel_scale : float
@@ -72,8 +74,11 @@ class Camera:
                 f"Camera view_up {self.view_up} must not be parallel to the view direction {tuple(d)}"
             )
         angle = v.positive("Camera view_angle", self.view_angle)
-        if angle >= 180:
-            raise ValidationError(f"Camera view_angle must be in (0, 180) degrees, got {self.view_angle!r}")
+        if angle > MAX_VIEW_ANGLE:
+            raise ValidationError(
+                f"Camera view_angle must be in (0, {MAX_VIEW_ANGLE:g}] degrees (vtkCamera clamps wider angles), "
+                f"got {self.view_angle!r}"
+            )
         set_(self, "view_angle", angle)
         set_(self, "parallel_projection", bool(self.parallel_projection))
         set_(self, "parallel_scale", v.positive("Camera parallel_scale", self.parallel_scale))
@@ -117,7 +122,15 @@ class Camera:
             Width / height of the viewport.
         clipping_range : (near, far), optional
             Overrides the camera's own clipping range (required when that is ``None``).
+
+        Examples
+        --------
+        >>> import shadekit as sk
+        >>> m = sk.Camera(position=(0, 0, 5), clipping_range=(1, 10)).projection_matrix(1.0)
+        >>> round(float(m[1, 1]), 4), float(m[3, 2])  # 1 / tan(15 degrees); w = -z
+        (3.7321, -1.0)
         """
+        aspect = v.positive("aspect", aspect)
         near, far = self._range(clipping_range)
         if self.parallel_projection:
             h = self.parallel_scale
@@ -148,37 +161,66 @@ class Camera:
         return np.linalg.inv(self.view_matrix()) @ scale @ shift
 
     def _range(self, clipping_range: tuple[float, float] | None) -> tuple[float, float]:
-        rng = clipping_range if clipping_range is not None else self.clipping_range
-        if rng is None:
-            raise ValidationError("this camera has no clipping_range; give one or use Scene.camera")
-        return float(rng[0]), float(rng[1])
+        if clipping_range is not None:
+            return replace(self, clipping_range=clipping_range).clipping_range  # type: ignore[return-value]
+        if self.clipping_range is None:
+            raise ValidationError(
+                "this Camera has no clipping_range: pass one, call reset_clipping_range(bounds), or use Scene.camera"
+            )
+        return self.clipping_range
 
     # -- framing, as vtkRenderer ---------------------------------------------------
     def reset_clipping_range(self, bounds: Any) -> "Camera":
         """A copy whose clipping range just contains ``bounds``, as VTK's ``ResetCameraClippingRange``.
+
+        The steps are VTK's (``vtkRenderer::ResetCameraClippingRange``): the nearest and
+        farthest box corner along the view direction; a gap of at least
+        ``0.2 tan(view_angle / 2) far`` (``0.1 parallel_scale`` for parallel projection)
+        so flat boxes keep some depth; nothing behind the camera; the range widened by
+        ``ClippingRangeExpansion`` (0.5); and near at least
+        ``NearClippingPlaneTolerance`` (0.001, VTK's value for a depth buffer of more
+        than 16 bits) times far.
+
+        Parameters
+        ----------
+        bounds : (xmin, xmax, ymin, ymax, zmin, zmax)
+            The box to contain.
 
         Examples
         --------
         >>> import shadekit as sk
         >>> cam = sk.Camera(position=(0, 0, 10)).reset_clipping_range((-1, 1, -1, 1, -1, 1))
         >>> [round(x, 3) for x in cam.clipping_range]
-        [7.91, 12.11]
+        [7.91, 12.655]
         """
         b = v.finite_array("bounds", bounds, (6,))
-        vn = -np.asarray(self.direction_of_projection)
-        a = -vn
-        d = -float(a @ np.asarray(self.position))
-        corners = np.array([[x, y, z] for x in b[0:2] for y in b[2:4] for z in b[4:6]])
-        dist = corners @ a + d
-        lo = min(float(dist.min()), float(a @ b[[0, 2, 4]] + d))
-        hi = max(1e-18, float(dist.max()))
-        lo = max(lo, 0.0)
-        lo = 0.99 * lo - (hi - lo) * CLIPPING_RANGE_EXPANSION
-        hi = 1.01 * hi + (hi - lo) * CLIPPING_RANGE_EXPANSION
-        if lo >= hi:
-            lo = 0.01 * hi
-        lo = max(lo, NEAR_CLIPPING_PLANE_TOLERANCE * hi)
-        return replace(self, clipping_range=(lo, hi))
+        if np.any(b[0::2] > b[1::2]):
+            raise ValidationError(f"bounds must be (xmin, xmax, ymin, ymax, zmin, zmax) with min <= max, got {b.tolist()}")
+        a = self.direction_of_projection  # -(view plane normal)
+        pos = self.position
+        d = -(a[0] * pos[0] + a[1] * pos[1] + a[2] * pos[2])
+        near = a[0] * b[0] + a[1] * b[2] + a[2] * b[4] + d
+        far = 1e-18
+        for z in b[4:6]:
+            for y in b[2:4]:
+                for x in b[0:2]:
+                    dist = a[0] * x + a[1] * y + a[2] * z + d
+                    near, far = min(near, dist), max(far, dist)
+        if self.parallel_projection:
+            min_gap = 0.1 * self.parallel_scale
+        else:
+            min_gap = 0.2 * math.tan(math.radians(self.view_angle) / 2.0) * far
+        if far - near < min_gap:
+            min_gap = min_gap - far + near
+            far += min_gap / 2.0
+            near -= min_gap / 2.0
+        near = max(near, 0.0)
+        near = 0.99 * near - (far - near) * CLIPPING_RANGE_EXPANSION
+        far = 1.01 * far + (far - near) * CLIPPING_RANGE_EXPANSION  # VTK uses the new near here
+        if near >= far:
+            near = 0.01 * far
+        near = max(near, NEAR_CLIPPING_PLANE_TOLERANCE * far)
+        return replace(self, clipping_range=(float(near), float(far)))
 
     @classmethod
     def framing(
@@ -193,7 +235,26 @@ class Camera:
         """A camera that frames ``bounds`` as ``vtkRenderer.ResetCamera`` (and ``Plotter.reset_camera``) does.
 
         The default direction looks along (-1, -1, -1) with z up: PyVista's default
-        isometric view.
+        isometric view. The camera looks at the centre of the box from the distance at
+        which the box's bounding sphere fills the view angle (the horizontal one for a
+        portrait window); ``parallel_scale`` is the sphere's radius (divided by the
+        aspect for a portrait window); the clipping range is
+        :meth:`reset_clipping_range`'s.
+
+        Parameters
+        ----------
+        bounds : (xmin, xmax, ymin, ymax, zmin, zmax)
+            The box to frame.
+        window_size : (width, height)
+            Pixels; only the aspect matters.
+        direction : 3-vector
+            Direction of projection, from the camera towards the box.
+        view_up : 3-vector
+            Up; replaced by ``(-up_z, up_x, up_y)`` when parallel to ``direction``, as VTK does.
+        view_angle : float
+            Vertical view angle in degrees.
+        parallel_projection : bool
+            Whether the camera projects in parallel.
 
         Examples
         --------
@@ -203,13 +264,14 @@ class Camera:
         ((0.0, 0.0, 0.0), 6.6921)
         """
         b = v.finite_array("bounds", bounds, (6,))
+        width, height = v.window_size("window_size", window_size)
         dop = np.asarray(v.unit_vector3("direction", direction))
         up = np.asarray(v.unit_vector3("view_up", view_up))
         center = (b[0::2] + b[1::2]) / 2
         radius = float(np.sum((b[1::2] - b[0::2]) ** 2))
         radius = math.sqrt(radius if radius > 0 else 1.0) * 0.5
         angle = math.radians(view_angle)
-        aspect = window_size[0] / window_size[1]
+        aspect = width / height
         scale = radius
         if aspect < 1.0:
             angle = 2.0 * math.atan(math.tan(angle * 0.5) * aspect)
@@ -238,8 +300,22 @@ class Camera:
         >>> sk.Camera.from_vtk(vtk.vtkCamera()).position
         (0.0, 0.0, 1.0)
         """
-        if cam.GetUseHorizontalViewAngle():
-            raise ValidationError("cameras with UseHorizontalViewAngle on are not supported; turn it off")
+        import vtk
+
+        if not isinstance(cam, vtk.vtkCamera):
+            raise ValidationError(f"Camera.from_vtk needs a vtkCamera or pyvista.Camera, got {type(cam).__name__}")
+        unsupported = {
+            "UseHorizontalViewAngle on": cam.GetUseHorizontalViewAngle(),
+            "UseOffAxisProjection on": cam.GetUseOffAxisProjection(),
+            f"WindowCenter {cam.GetWindowCenter()}": tuple(cam.GetWindowCenter()) != (0.0, 0.0),
+            f"ViewShear {cam.GetViewShear()}": tuple(cam.GetViewShear()) != (0.0, 0.0, 1.0),
+            "a ModelTransformMatrix": not cam.GetModelTransformMatrix().IsIdentity(),
+        }
+        found = [what for what, on in unsupported.items() if on]
+        if found:
+            raise ValidationError(
+                f"Camera.from_vtk reads plain vtkCameras; this one has {', '.join(found)}, which shadekit does not model"
+            )
         return cls(
             position=cam.GetPosition(),
             focal_point=cam.GetFocalPoint(),
