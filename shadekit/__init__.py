@@ -43,6 +43,7 @@ from .reflection import MODELS, Illumination, PackedLights, illuminate, illumina
 from .scene import MeshActor, Scene
 from .shading import cell_illumination, point_illumination, shade_cells, shade_points
 from .surface import Surface
+from .vtk_bridge import SHADINGS, VTKGBuffer, VTKPipeline, gl_info, render_vtk, render_vtk_colors, vtk_gbuffer
 
 __version__ = "0.1.0"
 
@@ -56,4 +57,5 @@ __all__ = [
     "ValidationError", "WEIGHTINGS", "cell_normals", "colormap_table", "direct_rgb", "illuminate",
     "illuminate_reference", "light_from_vtk", "map_scalars", "pack_lights", "point_normals",
     "cell_illumination", "point_illumination", "shade_cells", "shade_points",
+    "SHADINGS", "VTKGBuffer", "VTKPipeline", "gl_info", "render_vtk", "render_vtk_colors", "vtk_gbuffer",
 ]

@@ -1,0 +1,587 @@
+"""VTK's side of the cross-check: the same scene rendered by VTK's own OpenGL, offscreen.
+
+This is the only module of shadekit that renders with VTK. One pipeline
+(:class:`VTKPipeline`: a ``vtkRenderWindow`` with ``SetOffScreenRendering(1)``, a
+``vtkRenderer``, one ``vtkPolyDataMapper`` and ``vtkActor`` per mesh) is built per call
+and reused by every pass:
+
+* the lit render (:func:`render_vtk`), VTK's own lighting of the scene;
+* unlit renders of given colours (:func:`render_vtk_colors`, and the cell-id pass);
+* ``vtkValuePass`` renders of point-data arrays (positions, normals, colours), one
+  float component per pass, for :func:`vtk_gbuffer`.
+
+Both sides light the same surface: the point normals of
+:meth:`MeshActor.surface() <shadekit.MeshActor.surface>` (pymeshlab's, or the mesh's own)
+are handed to VTK as point ``Normals``, the cell normals as cell ``Normals`` for flat
+shading, and the colours of :meth:`MeshActor.colors() <shadekit.MeshActor.colors>` as
+8-bit RGB scalars that VTK uses directly. VTK's ambient term ignores lights, so the
+scene's ambient radiance ``L_a`` (its :class:`~shadekit.AmbientLight` s) is folded into
+each property's ambient colour, and ``model="vtk"`` reproduces
+``k_a * ambient_color * L_a``. Multisampling and FXAA are off and no light is created
+automatically, so every pixel comes from exactly one fragment of the scene.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+import pyvista as pv
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkVersion
+from vtkmodules.vtkRenderingCore import (
+    vtkActor,
+    vtkPolyDataMapper,
+    vtkProperty,
+    vtkRenderer,
+    vtkRenderWindow,
+    vtkWindowToImageFilter,
+)
+from vtkmodules.vtkRenderingOpenGL2 import vtkCameraPass, vtkRenderPassCollection, vtkSequencePass, vtkValuePass
+
+from . import _validate as v
+from .errors import RenderError, ValidationError
+from .lights import AmbientLight, AreaLight, SpotLight
+from .material import Material, PointMaterial
+from .scene import MeshActor, Scene
+
+SHADINGS = ("flat", "gouraud", "phong")
+#: VTK clamps ``vtkProperty.SetSpecularPower`` and ``vtkLight.SetExponent`` to this.
+VTK_MAX_POWER = 128.0
+#: Cell ids are packed into 24-bit RGB (0 is the background).
+MAX_CELLS = 2**24 - 1
+
+_POINT, _CELL = "point", "cell"
+_POSITION, _NORMAL, _COLOR, _RGB = "sk_position", "sk_normal", "sk_color", "sk_rgb"
+_VALUE_PASS_POINT_DATA = 3  # VTK_SCALAR_MODE_USE_POINT_FIELD_DATA
+
+
+def _start_window(size: tuple[int, int]) -> vtkRenderWindow:
+    """An initialised offscreen render window, or a :class:`RenderError` saying why not."""
+    window = vtkRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetMultiSamples(0)
+    window.SetSize(*size)
+    window.Initialize()
+    if not window.GetInitialized():
+        raise RenderError(
+            f"VTK could not start an offscreen OpenGL context ({window.GetClassName()}); VTK needs OpenGL 3.2 or "
+            "later through EGL, OSMesa or X. On a machine without a display install Mesa's EGL (libegl1) or "
+            "OSMesa (libosmesa6), or use a VTK wheel built for it."
+        )
+    return window
+
+
+def gl_info() -> dict[str, str]:
+    """Which OpenGL VTK renders with here: backend, window class, vendor, renderer, version.
+
+    Raises
+    ------
+    RenderError
+        When no offscreen OpenGL context can start.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> info = sk.gl_info()
+    >>> sorted(info)
+    ['backend', 'renderer', 'vendor', 'version', 'vtk_version', 'window']
+    """
+    window = _start_window((1, 1))
+    window.AddRenderer(vtkRenderer())
+    window.Render()
+    report = window.ReportCapabilities()
+    found = dict(re.findall(r"OpenGL (vendor|renderer|version) string:\s*([^\n]*)", report))
+    info = {
+        "backend": window.GetRenderingBackend(),
+        "window": window.GetClassName(),
+        "vendor": found.get("vendor", "").strip(),
+        "renderer": found.get("renderer", "").strip(),
+        "version": found.get("version", "").strip(),
+        "vtk_version": vtkVersion.GetVTKVersion(),
+    }
+    window.Finalize()
+    return info
+
+
+def _ambient_radiance(scene: Scene) -> np.ndarray:
+    """The scene's summed ambient radiance ``L_a`` (RGB)."""
+    total = np.zeros(3)
+    for light in scene.lights:
+        if isinstance(light, AmbientLight):
+            total += light.radiance
+    return total
+
+
+def _vtk_lights(scene: Scene) -> list[Any]:
+    """The scene's lights as ``vtkLight`` s: area lights as their samples, ambient lights left out."""
+    out = []
+    for light in scene.lights:
+        if isinstance(light, AmbientLight):
+            continue
+        if isinstance(light, SpotLight) and light.exponent > VTK_MAX_POWER:
+            raise RenderError(f"VTK clamps a spot light's exponent to {VTK_MAX_POWER:g}; got {light.exponent!r}")
+        out.extend(lt.to_vtk() for lt in (light.sample() if isinstance(light, AreaLight) else [light]))
+    return out
+
+
+def _rgb3(value: Any) -> np.ndarray:
+    return np.broadcast_to(np.asarray(value, dtype=np.float64), (3,))
+
+
+def _vtk_property(material: Material, ambient_radiance: np.ndarray, scalar_colors: bool) -> vtkProperty:
+    """``material.to_vtk()`` with ``L_a`` folded into the ambient term, exactly as VTK's shader will use it.
+
+    VTK's shader computes ``coefficient * colour`` per term and clamps coefficients to
+    [0, 1], so the products are handed over with the coefficient <= 1 and the rest in
+    the (unclamped) colour. With scalar colours VTK replaces the ambient and diffuse
+    colours by the scalars, so only grey coefficients and a grey ``L_a`` can be
+    represented there.
+    """
+    if material.specular_power > VTK_MAX_POWER:
+        raise RenderError(
+            f"VTK clamps specular_power to {VTK_MAX_POWER:g}; got {material.specular_power!r}, which VTK cannot render"
+        )
+    prop = material.to_vtk()
+    terms = (
+        ("ambient", material.ambient, material.effective_ambient_color, ambient_radiance,
+         prop.SetAmbient, prop.SetAmbientColor),
+        ("diffuse", material.diffuse, material.color, np.ones(3), prop.SetDiffuse, prop.SetDiffuseColor),
+        ("specular", material.specular, material.specular_color, np.ones(3), prop.SetSpecular, prop.SetSpecularColor),
+    )
+    for name, coeff, colour, scale, set_coeff, set_colour in terms:
+        k = _rgb3(coeff) * scale
+        if scalar_colors and name != "specular":
+            if np.ptp(k) > 0:
+                raise RenderError(
+                    f"with scalar colours VTK replaces the {name} colour, so it cannot apply a per-RGB {name} "
+                    f"coefficient{' or a coloured ambient light' if name == 'ambient' else ''} (got {tuple(k)})"
+                )
+            if k[0] > 1:
+                raise RenderError(f"VTK clamps the {name} coefficient to 1; with scalar colours it cannot show {k[0]!r}")
+            set_coeff(float(k[0]))
+            continue
+        product = k * _rgb3(colour)
+        scalar = min(1.0, float(k.max()))
+        set_coeff(scalar)
+        if scalar > 0:
+            set_colour(*(product / scalar))
+    return prop
+
+
+def _to_uint8(name: str, rgb: np.ndarray) -> np.ndarray:
+    rgb = v.finite_array(name, rgb, (None, 3))
+    if rgb.size and (rgb.min() < 0 or rgb.max() > 1):
+        raise ValidationError(f"{name} must be RGB values in [0, 1]")
+    return np.rint(rgb * 255.0).astype(np.uint8)
+
+
+class _VTKActor:
+    """One mesh of the scene in VTK: its polydata (with shadekit's normals), mapper, actor and properties."""
+
+    def __init__(self, actor: MeshActor, shading: str, ambient_radiance: np.ndarray) -> None:
+        surf = actor.surface()
+        data = pv.PolyData()
+        data.points = surf.points
+        data.SetPolys(actor.mesh.GetPolys())
+        data.point_data[_POSITION] = surf.points
+        data.point_data[_NORMAL] = surf.point_normals
+        if shading == "flat":
+            data.cell_data["Normals"] = surf.cell_normals
+            data.GetCellData().SetActiveNormals("Normals")
+        else:
+            data.point_data["Normals"] = surf.point_normals
+            data.GetPointData().SetActiveNormals("Normals")
+        colors = actor.colors()
+        self.color_association = None if colors is None else colors[0]
+        self.cell_colors = None
+        if colors is not None:
+            rgb = _to_uint8("scalar colours", colors[1])
+            (data.point_data if colors[0] == _POINT else data.cell_data)[_RGB] = rgb
+            if colors[0] == _POINT:
+                data.point_data[_COLOR] = rgb / 255.0
+            self.cell_colors = rgb / 255.0 if colors[0] == _CELL else None
+        self.data = data
+        self.surface = surf
+        self.material = actor.material
+        self.mapper = vtkPolyDataMapper()
+        self.mapper.SetInputData(data)
+        self.actor = vtkActor()
+        self.actor.SetMapper(self.mapper)
+        self.lit = _vtk_property(actor.material, ambient_radiance, colors is not None)
+        getattr(self.lit, {"flat": "SetInterpolationToFlat", "gouraud": "SetInterpolationToGouraud",
+                           "phong": "SetInterpolationToPhong"}[shading])()
+        self.unlit = vtkProperty()
+        self.unlit.LightingOff()
+        self.unlit.SetAmbient(0.0)
+        self.unlit.SetDiffuse(1.0)
+
+    def show_colors(self, association: str | None, name: str | None, lit: bool) -> None:
+        """Colour by the uint8 RGB array ``name`` of ``association`` data (or not at all), lit or unlit."""
+        self.actor.SetProperty(self.lit if lit else self.unlit)
+        if association is None:
+            self.mapper.ScalarVisibilityOff()
+            return
+        self.mapper.ScalarVisibilityOn()
+        self.mapper.SetColorModeToDirectScalars()
+        if association == _POINT:
+            self.mapper.SetScalarModeToUsePointFieldData()
+        else:
+            self.mapper.SetScalarModeToUseCellFieldData()
+        self.mapper.SelectColorArray(name)
+        self.mapper.Modified()
+
+
+@dataclass(frozen=True, eq=False)
+class VTKGBuffer:
+    """VTK's own per-pixel surface: what its shader lit at each pixel.
+
+    Arrays are ``(H, W, ...)``, row 0 at the top; off the surface (``mask`` false)
+    positions and normals are 0 and ids are -1.
+
+    Attributes
+    ----------
+    mask : (H, W) bool
+        Pixels covered by a surface.
+    actor_id, cell_id : (H, W) int
+        Which mesh of the scene and which of its cells (polygons) each pixel shows.
+    position : (H, W, 3) float64
+        World position (VTK's interpolated point coordinates, float32 precision).
+    normal : (H, W, 3) float64
+        The unit normal VTK's shader lights the pixel with: the interpolated point normal
+        (Gouraud, Phong) or the cell normal (flat), flipped on back faces as VTK's
+        two-sided lighting does.
+    front_facing : (H, W) bool
+        Whether the pixel's polygon faces the camera (its vertex order is
+        counter-clockwise on screen, as OpenGL's ``gl_FrontFacing``).
+    material : PointMaterial
+        The material of each covered pixel, in ``mask`` order (``position[mask]``), with
+        the colours VTK used (scalar colours quantised to 8 bits, interpolated per
+        pixel for point colours).
+    shading : str
+        The shading the normals are for.
+    """
+
+    mask: np.ndarray
+    actor_id: np.ndarray
+    cell_id: np.ndarray
+    position: np.ndarray
+    normal: np.ndarray
+    front_facing: np.ndarray
+    material: PointMaterial
+    shading: str
+
+
+def _front_facing(scene: Scene, normals: np.ndarray, positions: np.ndarray) -> np.ndarray:
+    """Whether geometric cell normals face the camera at the given positions."""
+    cam = scene.camera
+    if cam.parallel_projection:
+        toward_eye = -np.asarray(cam.direction_of_projection)
+    else:
+        toward_eye = np.asarray(cam.position) - positions
+    return np.einsum("ij,ij->i", normals, np.broadcast_to(toward_eye, positions.shape)) >= 0
+
+
+def _pixel_material(actors: Sequence[_VTKActor], actor_id: np.ndarray, cell_id: np.ndarray,
+                    point_color: np.ndarray | None) -> PointMaterial:
+    """Per covered pixel: each actor's material with the colour VTK used there."""
+    n = actor_id.size
+    parts = [np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty(n)]
+    for k, a in enumerate(actors):
+        here = actor_id == k
+        colors = None
+        if a.color_association == _POINT:
+            colors = point_color[here]
+        elif a.color_association == _CELL:
+            colors = a.cell_colors[cell_id[here]]
+        mat = a.material.per_point(int(here.sum()), colors)
+        for part, values in zip(parts, mat):
+            part[here] = values
+    return PointMaterial(*parts)
+
+
+def _scatter(mask: np.ndarray, values: np.ndarray, width: int | None) -> np.ndarray:
+    out = np.zeros(mask.shape + (() if width is None else (width,)), dtype=values.dtype)
+    out[mask] = values
+    return out
+
+
+class VTKPipeline:
+    """A scene built once in VTK, rendered by several passes (lit, unlit colours, value passes).
+
+    Parameters
+    ----------
+    scene : Scene
+        What to render.
+    shading : {"flat", "gouraud", "phong"}
+        VTK's interpolation for the lit pass. VTK 9.7 lights every fragment in all three:
+        flat uses the cell normal, Gouraud and Phong the interpolated point normal.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Sphere(), lights=sk.Headlight(), window_size=(64, 48))
+    >>> with sk.VTKPipeline(scene) as vtk_scene:
+    ...     vtk_scene.lit().shape
+    (48, 64, 3)
+    """
+
+    def __init__(self, scene: Scene, shading: str = "phong") -> None:
+        if not isinstance(scene, Scene):
+            raise ValidationError(f"expected a shadekit Scene, got {type(scene).__name__}")
+        self.shading = v.choice("shading", shading, SHADINGS)
+        self.scene = scene
+        n_cells = sum(a.mesh.n_cells for a in scene.actors)
+        if n_cells > MAX_CELLS:
+            raise RenderError(f"the scene has {n_cells} cells; the id pass packs at most {MAX_CELLS} into RGB")
+        ambient = _ambient_radiance(scene)
+        lights = _vtk_lights(scene)
+        self.actors = [_VTKActor(a, self.shading, ambient) for a in scene.actors]
+        self.window = _start_window(scene.window_size)
+        self.renderer = vtkRenderer()
+        self.renderer.AutomaticLightCreationOff()
+        self.renderer.SetUseFXAA(False)
+        self.renderer.SetActiveCamera(scene.camera.to_vtk())
+        for light in lights:
+            self.renderer.AddLight(light)
+        for a in self.actors:
+            self.renderer.AddActor(a.actor)
+        self.window.AddRenderer(self.renderer)
+
+    def __enter__(self) -> "VTKPipeline":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Release the OpenGL context."""
+        self.window.Finalize()
+
+    # -- passes ----------------------------------------------------------------------
+    def _grab(self) -> np.ndarray:
+        grab = vtkWindowToImageFilter()
+        grab.SetInput(self.window)
+        grab.SetInputBufferTypeToRGB()
+        grab.ReadFrontBufferOff()
+        grab.ShouldRerenderOff()
+        grab.Update()
+        w, h = self.scene.window_size
+        image = vtk_to_numpy(grab.GetOutput().GetPointData().GetScalars()).reshape(h, w, 3)
+        return np.ascontiguousarray(image[::-1])
+
+    def _render(self, background: Sequence[float]) -> np.ndarray:
+        self.renderer.SetBackground(*background)
+        self.window.Render()
+        return self._grab()
+
+    def lit(self) -> np.ndarray:
+        """VTK's lit render: uint8 ``(H, W, 3)``, row 0 at the top (as ``Plotter.screenshot()``)."""
+        for a in self.actors:
+            a.show_colors(a.color_association, _RGB, lit=True)
+        return self._render(self.scene.background)
+
+    def unlit(self, colors: Sequence[tuple[str, np.ndarray]], background: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+        """Render given uint8 colours with lighting off: VTK interpolates point colours, repeats cell colours.
+
+        Parameters
+        ----------
+        colors : sequence of (association, (N, 3) uint8)
+            One per actor: ``"point"`` or ``"cell"`` and the RGB values.
+        background : RGB
+            Background colour.
+        """
+        if len(colors) != len(self.actors):
+            raise ValidationError(f"expected colours for {len(self.actors)} meshes, got {len(colors)}")
+        for a, (assoc, rgb) in zip(self.actors, colors):
+            target = a.data.point_data if assoc == _POINT else a.data.cell_data
+            target["sk_unlit"] = rgb
+            a.show_colors(assoc, "sk_unlit", lit=False)
+        return self._render(background)
+
+    def values(self, name: str, component: int) -> np.ndarray:
+        """One float component of a point-data array of every actor, per pixel (``vtkValuePass``).
+
+        Returns ``(H, W)`` float32, row 0 at the top, NaN where no surface is.
+        """
+        value_pass = vtkValuePass()
+        value_pass.SetInputArrayToProcess(_VALUE_PASS_POINT_DATA, name)
+        value_pass.SetInputComponentToProcess(component)
+        passes = vtkRenderPassCollection()
+        passes.AddItem(value_pass)
+        sequence = vtkSequencePass()
+        sequence.SetPasses(passes)
+        camera_pass = vtkCameraPass()
+        camera_pass.SetDelegatePass(sequence)
+        for a in self.actors:
+            a.show_colors(None, None, lit=False)
+        self.renderer.SetPass(camera_pass)
+        try:
+            self.window.Render()
+            values = vtk_to_numpy(value_pass.GetFloatImageDataArray(self.renderer)).copy()
+        finally:
+            self.renderer.SetPass(None)
+        w, h = self.scene.window_size
+        if values.size != w * h:
+            raise RenderError(f"VTK's value pass returned {values.size} values for a {w}x{h} window")
+        return values.reshape(h, w)[::-1]
+
+    def point_values(self, name: str) -> np.ndarray:
+        """All three components of a point-data array per pixel: ``(H, W, 3)`` float64, NaN off the surface."""
+        return np.stack([self.values(name, c) for c in range(3)], axis=-1).astype(np.float64)
+
+    def cell_ids(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(actor_id, cell_id)`` per pixel, ``(H, W)`` int each, -1 off the surface (exact, 24-bit RGB ids)."""
+        colors = []
+        offset = 1
+        for a in self.actors:
+            ids = offset + np.arange(a.data.n_cells, dtype=np.int64)
+            colors.append((_CELL, np.stack([ids & 255, (ids >> 8) & 255, (ids >> 16) & 255], axis=1).astype(np.uint8)))
+            offset += a.data.n_cells
+        image = self.unlit(colors).astype(np.int64)
+        flat = image[..., 0] | (image[..., 1] << 8) | (image[..., 2] << 16)
+        starts = np.cumsum([1] + [a.data.n_cells for a in self.actors])
+        actor_id = np.searchsorted(starts, flat, side="right") - 1
+        actor_id[flat == 0] = -1
+        cell_id = np.where(flat == 0, -1, flat - starts[np.maximum(actor_id, 0)])
+        return actor_id.astype(np.int32), cell_id
+
+    def gbuffer(self) -> "VTKGBuffer":
+        """VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass and 6 or 9 value passes."""
+        actor_id, cell_id = self.cell_ids()
+        mask = actor_id >= 0
+        position = self.point_values(_POSITION)
+        disagree = int(np.count_nonzero(np.isnan(position[..., 0]) == mask))
+        if disagree:
+            raise RenderError(f"VTK's value pass and id pass disagree on whether {disagree} pixels are covered")
+        a_ids, c_ids, pos = actor_id[mask], cell_id[mask], position[mask]
+        cell_n = np.empty_like(pos)
+        for k, a in enumerate(self.actors):
+            here = a_ids == k
+            cell_n[here] = a.surface.cell_normals[c_ids[here]]
+        if self.shading == "flat":
+            nrm = cell_n
+        else:
+            nrm = self.point_values(_NORMAL)[mask]
+            length = np.linalg.norm(nrm, axis=1, keepdims=True)
+            nrm = np.divide(nrm, length, out=np.zeros_like(nrm), where=length > 0)
+        front = _front_facing(self.scene, cell_n, pos)
+        nrm = np.where(front[:, None], nrm, -nrm)
+        point_color = None
+        if any(a.color_association == _POINT for a in self.actors):
+            for a in self.actors:  # the value pass reads the array on every actor
+                if _COLOR not in a.data.point_data:
+                    a.data.point_data[_COLOR] = np.zeros((a.data.n_points, 3))
+            point_color = self.point_values(_COLOR)[mask]
+        return VTKGBuffer(
+            mask=mask,
+            actor_id=actor_id,
+            cell_id=cell_id,
+            position=_scatter(mask, pos, 3),
+            normal=_scatter(mask, nrm, 3),
+            front_facing=_scatter(mask, front, None),
+            material=_pixel_material(self.actors, a_ids, c_ids, point_color),
+            shading=self.shading,
+        )
+
+
+def vtk_gbuffer(scene: Scene, shading: str = "phong") -> VTKGBuffer:
+    """VTK's per-pixel positions, normals, cell ids and coverage for ``scene``.
+
+    Positions and normals come from ``vtkValuePass`` renders of point-data arrays (one
+    float component per pass), ids from an unlit render of ids packed into 8-bit RGB
+    cell colours, which VTK returns exactly. Evaluating ``sk.illuminate(...,
+    model="vtk")`` on them isolates the lighting formula from rasterization. To get the
+    lit render from the same VTK pipeline, use :meth:`VTKPipeline.gbuffer` and
+    :meth:`VTKPipeline.lit`.
+
+    Parameters
+    ----------
+    scene : Scene
+        What to render.
+    shading : {"flat", "gouraud", "phong"}
+        Which normals VTK lights with: the cell normal (flat) or the interpolated point
+        normal (Gouraud and Phong, which VTK 9.7 both lights per fragment).
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Sphere(), lights=sk.DirectionalLight((0, 0, -1)), window_size=(64, 48))
+    >>> gb = sk.vtk_gbuffer(scene)
+    >>> out = sk.illuminate(gb.position[gb.mask], gb.normal[gb.mask], scene.camera, scene.lights,
+    ...                     gb.material, model="vtk")
+    >>> out.total.shape == (int(gb.mask.sum()), 3)
+    True
+    """
+    with VTKPipeline(scene, shading) as pipe:
+        return pipe.gbuffer()
+
+
+def render_vtk(scene: Scene, shading: str = "phong") -> np.ndarray:
+    """Render ``scene`` with VTK's own lighting, offscreen.
+
+    Parameters
+    ----------
+    scene : Scene
+        Meshes, lights, camera, window size and background.
+    shading : {"flat", "gouraud", "phong"}
+        VTK's interpolation. VTK 9.7 lights every fragment: its "Gouraud" equals its
+        Phong (not the lecture's Gouraud; see :func:`render_vtk_colors` for that).
+
+    Returns
+    -------
+    numpy.ndarray
+        uint8 ``(H, W, 3)``, row 0 at the top, as ``pyvista.Plotter.screenshot()``.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Sphere(), lights=sk.Headlight(), window_size=(64, 48))
+    >>> image = sk.render_vtk(scene, shading="flat")
+    >>> image.shape, image.dtype
+    ((48, 64, 3), dtype('uint8'))
+    """
+    with VTKPipeline(scene, shading) as pipe:
+        return pipe.lit()
+
+
+def render_vtk_colors(scene: Scene, point_colors: Sequence[Any]) -> np.ndarray:
+    """Render given per-vertex colours with lighting off, so that VTK interpolates them.
+
+    This is the lecture's Gouraud shading done by VTK's rasterizer: hand it the
+    per-vertex intensities (e.g. ``sk.point_illumination(actor, scene).total``).
+
+    Parameters
+    ----------
+    scene : Scene
+        Meshes, camera, window size and background (lights and materials are unused).
+    point_colors : sequence of (N_points, 3) arrays
+        One per mesh, RGB in [0, 1]; VTK receives them as 8-bit colours (``rint(255 c)``).
+
+    Returns
+    -------
+    numpy.ndarray
+        uint8 ``(H, W, 3)``, row 0 at the top.
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv, shadekit as sk
+    >>> sphere = pv.Sphere()
+    >>> scene = sk.Scene(sphere, window_size=(64, 48))
+    >>> image = sk.render_vtk_colors(scene, [np.full((sphere.n_points, 3), 0.5)])
+    >>> image[24, 32].tolist()
+    [128, 128, 128]
+    """
+    if len(point_colors) != len(scene.actors):
+        raise ValidationError(f"point_colors needs one array per mesh ({len(scene.actors)}), got {len(point_colors)}")
+    colors = [
+        (_POINT, _to_uint8(f"point_colors[{k}]", np.asarray(c)))
+        for k, c in enumerate(point_colors)
+    ]
+    for k, ((_, rgb), actor) in enumerate(zip(colors, scene.actors)):
+        if rgb.shape[0] != actor.mesh.n_points:
+            raise ValidationError(f"point_colors[{k}] must have {actor.mesh.n_points} rows (one per point), got {rgb.shape[0]}")
+    with VTKPipeline(scene, "gouraud") as pipe:
+        return pipe.unlit(colors, scene.background)
