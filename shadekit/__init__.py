@@ -38,7 +38,7 @@ from .lights import (
 )
 from .io import DATA_DIR, DEFAULT_SCENE, default_scene, read_mesh, read_scene, scene_from_dict
 from .material import Material, PointMaterial
-from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_normals
+from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_cloud_normals, point_normals, split_sharp_edges
 from .reflection import MODELS, Illumination, PackedLights, illuminate, illuminate_reference, pack_lights
 from .scene import MeshActor, Scene
 from .shading import cell_illumination, point_illumination, shade_cells, shade_points
@@ -56,6 +56,7 @@ __all__ = [
     "PointLight", "PointMaterial", "RenderError", "Scene", "ShadekitError", "SpotLight", "Surface",
     "ValidationError", "WEIGHTINGS", "cell_normals", "colormap_table", "direct_rgb", "illuminate",
     "illuminate_reference", "light_from_vtk", "map_scalars", "pack_lights", "point_normals",
+    "point_cloud_normals", "split_sharp_edges",
     "cell_illumination", "point_illumination", "shade_cells", "shade_points",
     "SHADINGS", "VTKGBuffer", "VTKPipeline", "gl_info", "render_vtk", "render_vtk_colors", "vtk_gbuffer",
 ]
