@@ -9,6 +9,11 @@ Positions and directions are world coordinates, except for lights with
 looking at the origin, up (0, 1, 0), one unit = the camera distance) and follow the
 camera, as a ``vtkLight`` of type CameraLight does. :class:`Headlight` always shines
 from the camera along its view direction.
+
+``light.to_vtk()`` gives the ``vtkLight`` and :meth:`Light.from_vtk` reads one back.
+VTK has no ambient or area light: an :class:`AmbientLight` has no ``vtkLight`` (VTK's
+ambient term is the property's ``ambient * ambient_color`` alone), and an
+:class:`AreaLight` goes to VTK as its point-light samples.
 """
 
 from __future__ import annotations
@@ -23,19 +28,39 @@ from .camera import Camera
 from .errors import ValidationError
 
 _FRAMES = ("world", "camera")
+#: The largest spot ``exponent`` a ``vtkLight`` holds (it clamps to [0, 128]).
+VTK_MAX_EXPONENT = 128.0
 
 
 class Light:
     """Base class of every shadekit light; :meth:`from_vtk` reads any ``vtkLight``."""
 
     @staticmethod
-    def from_vtk(vtk_light: Any, camera: Camera | None = None) -> "Light":
+    def from_vtk(vtk_light: Any, camera: Any = None) -> "Light":
         """Read a ``vtkLight`` or ``pyvista.Light``; see :func:`light_from_vtk`.
 
-        With ``camera``, camera lights and headlights come back placed in the world.
+        Parameters
+        ----------
+        vtk_light : vtkLight or pyvista.Light
+            Any light type: scene light, camera light or headlight.
+        camera : Camera, vtkCamera or pyvista.Camera, optional
+            With a camera, camera lights and headlights come back placed in the world
+            (as VTK places them when it renders with that camera); without, they stay
+            in their camera frame.
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> head = pv.Light(light_type="headlight")
+        >>> sk.Light.from_vtk(head, sk.Camera(position=(0, 0, 5))).direction
+        (0.0, 0.0, -1.0)
         """
         light = light_from_vtk(vtk_light)
-        return light if camera is None else light.in_world(camera)
+        if camera is None:
+            return light
+        if not isinstance(camera, Camera):
+            camera = Camera.from_vtk(camera)
+        return light.in_world(camera)
 
 
 def _base(light: Any) -> None:
@@ -47,7 +72,7 @@ def _attenuation(name: str, value: Any) -> tuple[float, float, float]:
     att = v.vector3(f"{name} attenuation", value)
     if min(att) < 0 or max(att) == 0:
         raise ValidationError(
-            f"{name} attenuation must be (constant, linear, quadratic) >= 0, not all zero; got {value!r}"
+            f"{name} attenuation must be (constant, linear, quadratic), each >= 0 and not all zero; got {value!r}"
         )
     return att
 
@@ -88,6 +113,17 @@ class AmbientLight(Light):
     def in_world(self, camera: Camera | None = None) -> "AmbientLight":
         """Ambient light has no position: itself."""
         return self
+
+    def to_vtk(self) -> Any:
+        """Refused: VTK has no ambient light.
+
+        VTK's OpenGL2 shader's ambient term is the property's ``ambient * ambient_color``
+        alone; a light's or the renderer's ambient colour does not enter it.
+        """
+        raise ValidationError(
+            "an AmbientLight has no vtkLight: VTK's ambient term is the property's ambient x ambient_color "
+            "alone (see the 'vtk' reflection model)"
+        )
 
 
 @dataclass(frozen=True)
@@ -277,7 +313,17 @@ class SpotLight(Light):
         return replace(self, position=tuple(pos), focal_point=tuple(fp), frame="world")
 
     def to_vtk(self) -> Any:
-        """A positional ``vtkLight`` with this cone."""
+        """A positional ``vtkLight`` with this cone.
+
+        Raises
+        ------
+        ValidationError
+            When ``exponent`` exceeds 128, which ``vtkLight`` would clamp.
+        """
+        if self.exponent > VTK_MAX_EXPONENT:
+            raise ValidationError(
+                f"SpotLight exponent={self.exponent!r} cannot go to VTK: vtkLight clamps it to [0, {VTK_MAX_EXPONENT:g}]"
+            )
         light = _vtk_light(self, self.position, self.focal_point, positional=True)
         light.SetConeAngle(self.cone_angle)
         light.SetExponent(self.exponent)
@@ -291,8 +337,20 @@ class AreaLight(Light):
 
     The rectangle is ``center + s * edge1 + t * edge2`` for ``s, t`` in [-1/2, 1/2]. It
     is evaluated as a deterministic stratified grid of point lights (one at the centre
-    of each of ``samples[0] x samples[1]`` cells) whose intensities sum to
-    ``intensity``; :meth:`sample` returns them, so VTK can be given the same lights.
+    of each of ``samples[0] x samples[1]`` equal cells, ``samples[0]`` along ``edge1``)
+    whose intensities sum to ``intensity``; :meth:`sample` returns them, so VTK can be
+    given the same lights (``[p.to_vtk() for p in area.sample()]``). Like any point
+    light, each sample shines to both sides of the rectangle. Area lights are always
+    in world coordinates.
+
+    Parameters
+    ----------
+    center, edge1, edge2 : 3-vectors
+        Centre and the two (non-parallel) edges of the rectangle.
+    samples : (int, int)
+        Grid of samples along ``edge1`` and ``edge2``, each >= 1.
+    attenuation, color, intensity
+        As for :class:`PointLight`; ``intensity`` is the total of all samples.
 
     Examples
     --------
@@ -321,9 +379,9 @@ class AreaLight(Light):
             raise ValidationError(
                 f"AreaLight edge1 {self.edge1} and edge2 {self.edge2} must span a rectangle (non-parallel, non-zero)"
             )
-        s = tuple(self.samples)
-        if len(s) != 2 or not all(isinstance(n, (int, np.integer)) and n >= 1 for n in s):
-            raise ValidationError(f"AreaLight samples must be two integers >= 1, got {self.samples!r}")
+        s = tuple(self.samples) if isinstance(self.samples, (tuple, list, np.ndarray)) else ()
+        if len(s) != 2 or not all(isinstance(n, (int, np.integer)) and not isinstance(n, bool) and n >= 1 for n in s):
+            raise ValidationError(f"AreaLight samples must be two integers >= 1, such as (4, 4); got {self.samples!r}")
         object.__setattr__(self, "samples", (int(s[0]), int(s[1])))
         object.__setattr__(self, "attenuation", _attenuation("AreaLight", self.attenuation))
 
@@ -331,8 +389,14 @@ class AreaLight(Light):
         """Area lights are always in world coordinates: itself."""
         return self
 
+    def to_vtk(self) -> Any:
+        """Refused: VTK has no area light; give VTK ``[p.to_vtk() for p in self.sample()]``."""
+        raise ValidationError(
+            "an AreaLight has no single vtkLight: give VTK its samples, [p.to_vtk() for p in light.sample()]"
+        )
+
     def sample(self) -> list[PointLight]:
-        """The stratified point lights that stand for this area light."""
+        """The stratified point lights that stand for this area light, ``edge2`` varying fastest."""
         nu, nv = self.samples
         each = self.intensity / (nu * nv)
         c, e1, e2 = (np.asarray(x) for x in (self.center, self.edge1, self.edge2))
@@ -369,8 +433,17 @@ def light_from_vtk(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight
     Headlights become :class:`Headlight`; camera lights keep ``frame="camera"`` (their
     VTK coordinates), so they follow whatever camera the scene has. A positional light
     with a cone angle below 90 degrees is a :class:`SpotLight`, otherwise a
-    :class:`PointLight`; a non-positional light is a :class:`DirectionalLight`.
-    The light's colour is its diffuse colour, the one VTK's shader uses.
+    :class:`PointLight` (VTK ignores the cone from 90 degrees on); a non-positional
+    light is a :class:`DirectionalLight` travelling from its position to its focal
+    point. The light's colour is its diffuse colour, the one VTK's shader uses. A scene
+    light with a ``TransformMatrix`` is read at its transformed position and focal point,
+    where VTK renders it.
+
+    Raises
+    ------
+    ValidationError
+        For something that is not a ``vtkLight``, a light that is switched off (VTK
+        ignores it: leave it out), or values a shadekit light refuses.
 
     Examples
     --------
@@ -378,12 +451,21 @@ def light_from_vtk(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight
     >>> sk.light_from_vtk(pv.Light(position=(0, 0, 1), light_type="headlight"))
     Headlight(color=(1.0, 1.0, 1.0), intensity=1.0)
     """
-    color = tuple(float(c) for c in vtk_light.GetDiffuseColor())
+    import vtk
+
+    if not isinstance(vtk_light, vtk.vtkLight):
+        raise ValidationError(f"expected a vtkLight or pyvista.Light, got {type(vtk_light).__name__}")
+    if not vtk_light.GetSwitch():
+        raise ValidationError("this vtkLight is switched off, so VTK does not use it: leave it out")
+    color = vtk_light.GetDiffuseColor()
     intensity = vtk_light.GetIntensity()
     if vtk_light.LightTypeIsHeadlight():
         return Headlight(color, intensity)
     frame = "camera" if vtk_light.LightTypeIsCameraLight() else "world"
-    pos, fp = tuple(vtk_light.GetPosition()), tuple(vtk_light.GetFocalPoint())
+    if frame == "world" and vtk_light.GetTransformMatrix() is not None:
+        pos, fp = vtk_light.GetTransformedPosition(), vtk_light.GetTransformedFocalPoint()
+    else:  # a camera light's matrix is the camera's, which in_world applies
+        pos, fp = vtk_light.GetPosition(), vtk_light.GetFocalPoint()
     if not vtk_light.GetPositional():
         return DirectionalLight(np.subtract(fp, pos), color, intensity, frame)
     att = tuple(vtk_light.GetAttenuationValues())
