@@ -147,8 +147,12 @@ def difference_metrics(image_a: Any, image_b: Any, mask: Any = None) -> Differen
     a, b = to_levels(image_a, "image_a"), to_levels(image_b, "image_b")
     if a.shape != b.shape:
         raise ValidationError(f"the images must have the same shape, got {a.shape} and {b.shape}")
-    m = _mask(mask, a.shape[:2])
-    diff = np.abs(a[m] - b[m])  # (n, 3)
+    return _metrics(a, b, _mask(mask, a.shape[:2]))
+
+
+def _metrics(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> DifferenceMetrics:
+    """:class:`DifferenceMetrics` of two images already in levels, over a boolean mask."""
+    diff = np.abs(a[mask] - b[mask])  # (n, 3)
     n = int(diff.shape[0])
     if n == 0:
         return DifferenceMetrics(0.0, 0.0, 1.0, 0)
@@ -230,3 +234,470 @@ def id_agreement(ids_a: Any, ids_b: Any, covered: Any = None) -> float:
     both = (a >= 0) & (b >= 0) if covered is None else _mask(covered, a.shape, "covered")
     n = int(both.sum())
     return 1.0 if n == 0 else float(np.mean(a[both] == b[both]))
+
+
+# -- one measurement -------------------------------------------------------------------
+
+_OPS = {"<=": lambda value, limit: value <= limit, ">=": lambda value, limit: value >= limit}
+
+
+@dataclass(frozen=True)
+class Bar:
+    """A pass/fail threshold on one metric of a measurement.
+
+    A bar over no pixel fails: nothing compared proves nothing.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> bar = sk.Bar("max_abs", "<=", 1.0, value=0.5, pixels=100)
+    >>> bar.passed, str(bar)
+    (True, 'max_abs <= 1')
+    """
+
+    metric: str
+    op: str
+    limit: float
+    value: float
+    pixels: int
+
+    @property
+    def passed(self) -> bool:
+        """Whether ``value op limit`` holds over at least one pixel."""
+        return self.pixels > 0 and _OPS[self.op](self.value, self.limit)
+
+    def __str__(self) -> str:
+        return f"{self.metric} {self.op} {self.limit:g}"
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: the bar, its measured value and whether it passed."""
+        return {"metric": self.metric, "op": self.op, "limit": self.limit, "value": self.value,
+                "pixels": self.pixels, "passed": self.passed}
+
+
+def _frozen(arr: np.ndarray) -> np.ndarray:
+    arr = np.array(arr, copy=True)
+    arr.flags.writeable = False
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Measurement:
+    """One comparison of a shadekit image with a VTK image, with its masks and bars.
+
+    Every pixel falls in exactly one of: ``background`` (neither side covers it),
+    ``coverage_mismatch`` (one side only), ``id_mismatch`` (both cover it with a
+    different mesh or cell) and ``compared``; ``pixel_counts`` says how many of each,
+    and ``silhouette`` gives the metrics of the compared pixels on an outline apart.
+
+    Attributes
+    ----------
+    shading, check : str
+        Which shading and which check (``"gbuffer"``, ``"raster"``, ``"textbook"``,
+        ``"lit_gouraud"``).
+    description : str
+        What was compared with what.
+    metrics, silhouette : DifferenceMetrics
+        Over all compared pixels, and over the compared pixels on the silhouette.
+    coverage_agreement, id_agreement : float or None
+        Fraction of all pixels where both agree on background vs surface, and of the
+        pixels both cover where the (mesh, cell) ids agree; ``None`` where shadekit
+        evaluated VTK's own pixels (``gbuffer``).
+    bars : tuple of Bar
+        The thresholds this check must meet (empty: informative only).
+    vtk_image, shadekit_image : (H, W, 3) arrays
+        The two images (uint8, and floats in [0, 1]).
+    compared, silhouette_mask, coverage_mismatch, id_mismatch : (H, W) bool
+        The pixel masks.
+    """
+
+    shading: str
+    check: str
+    description: str
+    metrics: DifferenceMetrics
+    silhouette: DifferenceMetrics
+    coverage_agreement: float | None
+    id_agreement: float | None
+    bars: tuple[Bar, ...]
+    vtk_image: np.ndarray
+    shadekit_image: np.ndarray
+    compared: np.ndarray
+    silhouette_mask: np.ndarray
+    coverage_mismatch: np.ndarray
+    id_mismatch: np.ndarray
+
+    @property
+    def passed(self) -> bool:
+        """Whether every bar of this check passed (true for a check without bars)."""
+        return all(bar.passed for bar in self.bars)
+
+    @property
+    def pixel_counts(self) -> dict[str, int]:
+        """How many pixels are compared (and of those, on the silhouette), mismatched, or background."""
+        total = self.compared.size
+        cov, ids, cmp_ = (int(m.sum()) for m in (self.coverage_mismatch, self.id_mismatch, self.compared))
+        return {
+            "total": total,
+            "compared": cmp_,
+            "silhouette": int((self.compared & self.silhouette_mask).sum()),
+            "coverage_mismatch": cov,
+            "id_mismatch": ids,
+            "background": total - cov - ids - cmp_,
+        }
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready metrics, masks' pixel counts and bars (no images)."""
+        out: dict[str, Any] = {"shading": self.shading, "check": self.check, "description": self.description}
+        out.update(self.metrics.to_dict())
+        out["silhouette"] = self.silhouette.to_dict()
+        out["coverage_agreement"] = self.coverage_agreement
+        out["id_agreement"] = self.id_agreement
+        out["pixel_counts"] = self.pixel_counts
+        out["bars"] = [bar.to_dict() for bar in self.bars]
+        out["passed"] = self.passed
+        return out
+
+
+def measure(
+    shading: str,
+    check: str,
+    description: str,
+    vtk_image: Any,
+    shadekit_image: Any,
+    vtk_ids: tuple[Any, Any],
+    shadekit_ids: tuple[Any, Any] | None = None,
+    bars: tuple[tuple[str, str, float], ...] = (),
+) -> Measurement:
+    """Compare a shadekit image with a VTK image, pixel by pixel, and apply ``bars``.
+
+    Parameters
+    ----------
+    shading, check, description : str
+        Labels of the measurement.
+    vtk_image, shadekit_image : (H, W, 3) arrays
+        uint8 or float in [0, 1] (see :func:`to_levels`).
+    vtk_ids : (actor_id, cell_id)
+        VTK's mesh and cell per pixel, ``(H, W)`` ints, negative off the surface.
+    shadekit_ids : (actor_id, cell_id), optional
+        shadekit's own; ``None`` when shadekit evaluated VTK's pixels (every VTK pixel
+        is then compared).
+    bars : tuple of (metric, op, limit)
+        ``metric`` is a :class:`DifferenceMetrics` field, ``"coverage_agreement"`` or
+        ``"id_agreement"``; ``op`` is ``"<="`` or ``">="``.
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> ids = (np.zeros((2, 2), int), np.arange(4).reshape(2, 2))
+    >>> vtk = np.full((2, 2, 3), 100, np.uint8)
+    >>> m = sk.measure("flat", "gbuffer", "demo", vtk, np.full((2, 2, 3), 100.4 / 255), ids,
+    ...                bars=(("max_abs", "<=", 1.0),))
+    >>> m.passed, m.metrics.pixels, round(m.metrics.max_abs, 3)
+    (True, 4, 0.4)
+    """
+    ref, cand = to_levels(vtk_image, "vtk_image"), to_levels(shadekit_image, "shadekit_image")
+    if ref.shape != cand.shape:
+        raise ValidationError(f"the images must have the same shape, got {ref.shape} and {cand.shape}")
+    shape = ref.shape[:2]
+    v_actor, v_cell = (np.asarray(x) for x in vtk_ids)
+    if v_actor.shape != shape or v_cell.shape != shape:
+        raise ValidationError(f"vtk_ids must be two (H, W) = {shape} arrays, got {v_actor.shape} and {v_cell.shape}")
+    v_cov = v_actor >= 0
+    if shadekit_ids is None:
+        coverage_mismatch = np.zeros(shape, dtype=bool)
+        id_mismatch = np.zeros(shape, dtype=bool)
+        compared = v_cov
+        silhouette = silhouette_mask(np.where(v_cov, v_actor, -1))
+        cov_agree = id_agree = None
+    else:
+        s_actor, s_cell = (np.asarray(x) for x in shadekit_ids)
+        if s_actor.shape != shape or s_cell.shape != shape:
+            raise ValidationError(f"shadekit_ids must be two (H, W) = {shape} arrays")
+        s_cov = s_actor >= 0
+        coverage_mismatch = v_cov != s_cov
+        both = v_cov & s_cov
+        id_mismatch = both & ((v_actor != s_actor) | (v_cell != s_cell))
+        compared = both & ~id_mismatch
+        silhouette = silhouette_mask(np.where(v_cov, v_actor, -1), np.where(s_cov, s_actor, -1))
+        cov_agree = coverage_agreement(v_cov, s_cov)
+        id_agree = 1.0 if not both.any() else float(1.0 - id_mismatch.sum() / both.sum())
+    metrics = _metrics(ref, cand, compared)
+    values = dict(metrics.to_dict(), coverage_agreement=cov_agree, id_agreement=id_agree)
+    made = []
+    for metric, op, limit in bars:
+        if metric not in values or values[metric] is None or op not in _OPS:
+            raise ValidationError(f"cannot apply bar {metric} {op} {limit} to a {check!r} measurement")
+        pixels = metrics.pixels if metric in DifferenceMetrics.__dataclass_fields__ else compared.size
+        made.append(Bar(metric, op, float(limit), float(values[metric]), int(pixels)))
+    return Measurement(
+        shading=shading, check=check, description=description,
+        metrics=metrics, silhouette=_metrics(ref, cand, compared & silhouette),
+        coverage_agreement=cov_agree, id_agreement=id_agree, bars=tuple(made),
+        vtk_image=_frozen(np.asarray(vtk_image)), shadekit_image=_frozen(np.asarray(shadekit_image)),
+        compared=_frozen(compared), silhouette_mask=_frozen(silhouette),
+        coverage_mismatch=_frozen(coverage_mismatch), id_mismatch=_frozen(id_mismatch),
+    )
+
+
+# -- pictures ---------------------------------------------------------------------------
+
+#: Colours of the pixel categories in the mask image.
+MASK_COLORS = {
+    "background": (0, 0, 0),
+    "compared": (90, 90, 90),
+    "silhouette (compared)": (255, 255, 255),
+    "id mismatch": (255, 170, 0),
+    "coverage mismatch": (230, 30, 30),
+}
+_HEAT_CMAP = "inferno"
+
+
+def mask_image(measurement: Measurement) -> np.ndarray:
+    """The pixel categories of a measurement as a uint8 RGB image (colours of :data:`MASK_COLORS`)."""
+    m = measurement
+    out = np.zeros(m.compared.shape + (3,), dtype=np.uint8)
+    for name, where in (
+        ("compared", m.compared),
+        ("silhouette (compared)", m.compared & m.silhouette_mask),
+        ("id mismatch", m.id_mismatch),
+        ("coverage mismatch", m.coverage_mismatch),
+    ):
+        out[where] = MASK_COLORS[name]
+    return out
+
+
+def _figure(width_px: float, height_px: float) -> Any:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width_px / 100, height_px / 100), dpi=100, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _png(fig: Any) -> bytes:
+    import io
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=100)
+    return buffer.getvalue()
+
+
+def _heat(ax: Any, m: Measurement, fig: Any) -> None:
+    import matplotlib
+
+    diff = np.abs(to_levels(m.vtk_image) - to_levels(m.shadekit_image)).max(axis=2)
+    shown = np.ma.masked_array(diff, mask=~m.compared)
+    cmap = matplotlib.colormaps[_HEAT_CMAP].with_extremes(bad=(0.35, 0.45, 0.55))
+    vmax = max(2.0, float(np.ceil(m.metrics.max_abs)))
+    im = ax.imshow(shown, cmap=cmap, vmin=0.0, vmax=vmax, interpolation="nearest")
+    bar = fig.colorbar(im, ax=ax, shrink=0.9)
+    bar.set_label("|VTK - shadekit| (8-bit levels, max of R, G, B)", fontsize=7)
+    bar.ax.tick_params(labelsize=7)
+    ax.set_axis_off()
+
+
+def _title(m: Measurement) -> str:
+    d = m.metrics
+    return (f"{m.shading} / {m.check}: max_abs {d.max_abs:.2f}, mean_abs {d.mean_abs:.3f}, "
+            f"within_1 {d.within_1:.4f} over {d.pixels} compared pixels")
+
+
+def heatmap_png(measurement: Measurement) -> bytes:
+    """PNG bytes: the absolute difference of the compared pixels as a heat map with a colour bar.
+
+    Pixels not compared (background, coverage or id mismatch) are drawn slate grey.
+    """
+    m = measurement
+    h, w = m.compared.shape
+    fig = _figure(w + 160, h + 50)
+    _heat(fig.add_subplot(), m, fig)
+    fig.suptitle(_title(m), fontsize=8)
+    return _png(fig)
+
+
+def mask_png(measurement: Measurement) -> bytes:
+    """PNG bytes: the silhouette mask with every pixel category, and a legend with their counts."""
+    from matplotlib.patches import Patch
+
+    m = measurement
+    h, w = m.compared.shape
+    fig = _figure(w + 230, h + 50)
+    ax = fig.add_subplot()
+    ax.imshow(mask_image(m), interpolation="nearest")
+    ax.set_axis_off()
+    counts = m.pixel_counts
+    n_of = {"background": counts["background"], "compared": counts["compared"] - counts["silhouette"],
+            "silhouette (compared)": counts["silhouette"], "id mismatch": counts["id_mismatch"],
+            "coverage mismatch": counts["coverage_mismatch"]}
+    handles = [Patch(facecolor=np.array(c) / 255, edgecolor="0.5", label=f"{name}: {n_of[name]}")
+               for name, c in MASK_COLORS.items()]
+    fig.legend(handles=handles, loc="outside right center", fontsize=7, frameon=False)
+    fig.suptitle(f"{m.shading} / {m.check}: pixels by category", fontsize=8)
+    return _png(fig)
+
+
+def side_by_side_png(measurement: Measurement) -> bytes:
+    """PNG bytes: VTK's image, shadekit's image and their difference, side by side."""
+    m = measurement
+    h, w = m.compared.shape
+    fig = _figure(3 * w + 150, h + 70)
+    axes = fig.subplots(1, 3)
+    for ax, title, image in zip(axes, ("VTK", "shadekit"), (m.vtk_image, m.shadekit_image)):
+        ax.imshow(image, interpolation="nearest")
+        ax.set_title(title, fontsize=8)
+        ax.set_axis_off()
+    _heat(axes[2], m, fig)
+    axes[2].set_title("|difference| on compared pixels", fontsize=8)
+    fig.suptitle(f"{_title(m)}\n{m.description}", fontsize=8)
+    return _png(fig)
+
+
+def write_atomic(path: Any, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
+
+    A reader never sees a half-written file, and a failure leaves no temporary file behind.
+    """
+    import os
+    import secrets
+    from pathlib import Path
+
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp")
+    try:
+        with open(tmp, "xb") as handle:
+            handle.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+# -- the report -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class CrossCheckReport:
+    """The result of :func:`shadekit.crosscheck`: every measurement, its bars and the images.
+
+    Attributes
+    ----------
+    measurements : tuple of Measurement
+        In the order shading by shading, check by check.
+    scene : dict
+        A JSON-ready summary of the scene (meshes, lights, camera, window size).
+    gl : dict
+        The OpenGL that rendered VTK's side (:func:`shadekit.gl_info`).
+    seconds : dict
+        Wall time of the VTK renders, of shadekit's renders and of the whole cross-check.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> report = sk.crosscheck(sk.default_scene(window_size=(80, 60)), shadings=("phong",))
+    >>> report["phong", "gbuffer"].metrics.max_abs <= 1, report.passed
+    (True, True)
+    """
+
+    measurements: tuple[Measurement, ...]
+    scene: dict
+    gl: dict
+    seconds: dict
+
+    @property
+    def passed(self) -> bool:
+        """Whether every bar of every measurement passed."""
+        return all(m.passed for m in self.measurements)
+
+    @property
+    def shadings(self) -> tuple[str, ...]:
+        """The shadings checked, in order."""
+        return tuple(dict.fromkeys(m.shading for m in self.measurements))
+
+    def __getitem__(self, key: tuple[str, str]) -> Measurement:
+        for m in self.measurements:
+            if (m.shading, m.check) == tuple(key):
+                return m
+        have = ", ".join(f"({m.shading!r}, {m.check!r})" for m in self.measurements)
+        raise KeyError(f"no measurement {key!r}; the report has {have}")
+
+    def failures(self) -> list[str]:
+        """One line per failed bar: ``"flat raster: within_1 >= 0.999 (got 0.9912 over 31520 px)"``."""
+        out = []
+        for m in self.measurements:
+            for bar in m.bars:
+                if not bar.passed:
+                    got = "no pixel compared" if bar.pixels == 0 else f"got {bar.value:.6g} over {bar.pixels} px"
+                    out.append(f"{m.shading} {m.check}: {bar} ({got})")
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """Everything but the images, as plain JSON types."""
+        from . import __version__
+
+        shadings: dict[str, dict[str, Any]] = {}
+        for m in self.measurements:
+            shadings.setdefault(m.shading, {})[m.check] = m.to_dict()
+        return {
+            "passed": self.passed,
+            "failures": self.failures(),
+            "shadekit_version": __version__,
+            "gl": dict(self.gl),
+            "scene": self.scene,
+            "shadings": shadings,
+            "seconds": dict(self.seconds),
+        }
+
+    def table(self) -> str:
+        """The metrics as a plain-text table, one row per measurement."""
+        head = ("shading", "check", "max_abs", "mean_abs", "within_1", "pixels", "silh.px", "coverage", "ids", "bars")
+        rows = [head]
+        for m in self.measurements:
+            d = m.metrics
+            bars = ", ".join(f"{b} {'ok' if b.passed else 'FAIL'}" for b in m.bars) or "(no bar)"
+            opt = lambda x: "-" if x is None else f"{x:.4f}"  # noqa: E731
+            rows.append((m.shading, m.check, f"{d.max_abs:.2f}", f"{d.mean_abs:.3f}", f"{d.within_1:.4f}",
+                         str(d.pixels), str(m.silhouette.pixels), opt(m.coverage_agreement),
+                         opt(m.id_agreement), bars))
+        widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
+        right = {2, 3, 4, 5, 6, 7, 8}
+        lines = ["  ".join(c.rjust(w) if i in right else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths))).rstrip()
+                 for r in rows]
+        lines.insert(1, "  ".join("-" * w for w in widths))
+        return "\n".join(lines)
+
+    def save(self, folder: Any) -> dict[str, str]:
+        """Write ``report.json`` and, per measurement, a heat map, a mask and a side-by-side PNG.
+
+        Every file is written atomically (a temporary file, then a rename), and
+        ``report.json`` last, listing the images. Returns ``{name: path}`` of the files.
+
+        Examples
+        --------
+        >>> import tempfile, shadekit as sk
+        >>> report = sk.crosscheck(sk.default_scene(window_size=(80, 60)), shadings=("flat",))
+        >>> files = report.save(tempfile.mkdtemp())
+        >>> sorted(files)[:3]
+        ['flat-gbuffer-heatmap', 'flat-gbuffer-mask', 'flat-gbuffer-side-by-side']
+        """
+        import json
+        from pathlib import Path
+
+        folder = Path(folder)
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise ValidationError(f"cannot create the output folder {str(folder)!r}: {err}") from None
+        files: dict[str, str] = {}
+        for m in self.measurements:
+            for kind, make in (("heatmap", heatmap_png), ("mask", mask_png), ("side-by-side", side_by_side_png)):
+                name = f"{m.shading}-{m.check}-{kind}"
+                path = folder / f"{name}.png"
+                write_atomic(path, make(m))
+                files[name] = str(path)
+        data = self.to_dict()
+        data["images"] = {name: Path(p).name for name, p in files.items()}
+        data["mask_colors"] = {name: list(c) for name, c in MASK_COLORS.items()}
+        write_atomic(folder / "report.json", (json.dumps(data, indent=2) + "\n").encode())
+        files["report"] = str(folder / "report.json")
+        return files

@@ -1,0 +1,117 @@
+"""The ``shadekit`` command line.
+
+``shadekit compare [SCENE_FILE] [--shading ...] [--json] [--out DIR]`` cross-checks a
+scene (the built-in default scene without a file) against VTK's own lighting, prints
+the metrics, writes the images and ``report.json`` to ``DIR``, and exits with
+
+* 0 when every bar passed,
+* 1 when a bar failed,
+* 2 on a bad scene file, bad arguments, or when VTK's offscreen rendering cannot start.
+
+Examples
+--------
+>>> from shadekit.cli import main
+>>> main(["compare", "no-such-scene.toml"])  # prints the error on stderr
+2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Sequence
+
+SHADINGS = ("flat", "gouraud", "phong")
+DEFAULT_OUT = "shadekit-out"
+
+
+def _parser() -> argparse.ArgumentParser:
+    from . import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="shadekit",
+        description="Phong illumination and flat/Gouraud/Phong shading, cross-checked against VTK's own lighting.",
+    )
+    parser.add_argument("--version", action="version", version=f"shadekit {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    compare = commands.add_parser(
+        "compare",
+        help="render a scene with VTK and with shadekit and measure how far they agree",
+        description=(
+            "Render a scene with VTK offscreen and with shadekit, print the metrics per shading and check "
+            "(gbuffer, raster, textbook), write the images and report.json, and exit 1 when a bar fails."
+        ),
+    )
+    compare.add_argument("scene", nargs="?", metavar="SCENE_FILE",
+                         help="a TOML scene file (default: the built-in bunny scene)")
+    compare.add_argument("--shading", nargs="+", choices=SHADINGS, default=list(SHADINGS), metavar="SHADING",
+                         help=f"shadings to check, any of {', '.join(SHADINGS)} (default: all three)")
+    compare.add_argument("--json", action="store_true", help="print the report as JSON instead of a table")
+    compare.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
+                         help=f"folder for the images and report.json (default: ./{DEFAULT_OUT})")
+    return parser
+
+
+def _quiet_vtk() -> None:
+    """Keep VTK's log (such as the harmless warning when it falls back from X to EGL) off the terminal."""
+    from vtkmodules.vtkCommonCore import vtkLogger
+
+    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_ERROR)
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from .compare import crosscheck
+    from .io import DEFAULT_SCENE, read_scene
+
+    path = Path(args.scene) if args.scene else DEFAULT_SCENE
+    scene = read_scene(path)
+    _quiet_vtk()
+    report = crosscheck(scene, shadings=tuple(dict.fromkeys(args.shading)))
+    files = report.save(args.out)
+    if args.json:
+        print(json.dumps(report.to_dict(), indent=2))
+        return 0 if report.passed else 1
+    gl = report.gl
+    source = "built-in scene" if not args.scene else str(path)
+    meshes = ", ".join(f"{m['cells']} cells" for m in report.scene["meshes"])
+    print(f"shadekit vs VTK {gl.get('vtk_version', '?')} ({gl.get('window', '?')}, {gl.get('renderer', '?')})")
+    print(f"scene: {source}: {len(report.scene['meshes'])} mesh(es) ({meshes}), "
+          f"{len(report.scene['lights'])} light(s), {report.scene['window_size'][0]}x{report.scene['window_size'][1]}")
+    print()
+    print(report.table())
+    print()
+    print(f"images and report.json: {Path(args.out)} ({len(files)} files)")
+    failures = report.failures()
+    n_bars = sum(len(m.bars) for m in report.measurements)
+    if failures:
+        print(f"FAIL: {len(failures)} of {n_bars} bars failed")
+        for line in failures:
+            print(f"  {line}")
+        return 1
+    print(f"PASS: all {n_bars} bars passed")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``shadekit`` command; returns the exit status (see the module docstring)."""
+    from .errors import ShadekitError
+
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return _compare(args)
+    except ShadekitError as err:
+        print(f"shadekit: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:  # e.g. --out is not writable
+        print(f"shadekit: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
