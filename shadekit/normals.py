@@ -375,7 +375,7 @@ def split_sharp_edges(mesh: Any, feature_angle: float = 30.0) -> pv.PolyData:
     >>> box.n_points, sk.split_sharp_edges(box, 30).n_points
     (8, 24)
     """
-    import vtk
+    from vtkmodules.vtkFiltersCore import vtkPolyDataNormals
 
     from .surface import polygons
 
@@ -385,7 +385,7 @@ def split_sharp_edges(mesh: Any, feature_angle: float = 30.0) -> pv.PolyData:
     surface = polygons(mesh).copy(deep=False)
     own_normals = surface.point_data.get("Normals")
     surface.point_data["vtkOriginalPointIds"] = np.arange(surface.n_points, dtype=pv.ID_TYPE)
-    split = vtk.vtkPolyDataNormals()
+    split = vtkPolyDataNormals()
     split.SetInputData(surface)
     split.SetFeatureAngle(angle)
     split.SplittingOn()
