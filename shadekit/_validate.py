@@ -17,13 +17,13 @@ def finite_array(name: str, value: Any, shape: tuple[int | None, ...] | None = N
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ValidationError(f"{name} must be numeric, got {_short(value)}") from None
+        raise ValidationError(f"{name} must be numeric, got {short(value)}") from None
     if shape is not None:
         ok = arr.ndim == len(shape) and all(s is None or s == a for s, a in zip(shape, arr.shape))
         if not ok:
             raise ValidationError(f"{name} must have shape {_shape_text(shape)}, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValidationError(f"{name} must be finite (no NaN or inf), got {_short(value)}")
+        raise ValidationError(f"{name} must be finite (no NaN or inf), got {short(value)}")
     return arr
 
 
@@ -42,7 +42,7 @@ def unit_vector3(name: str, value: Any) -> tuple[float, float, float]:
     arr = finite_array(name, value, (3,))
     length = float(np.linalg.norm(arr))
     if not length > 1e-12:
-        raise ValidationError(f"{name} must be a non-zero 3-vector (length > 1e-12), got {_short(value)}")
+        raise ValidationError(f"{name} must be a non-zero 3-vector (length > 1e-12), got {short(value)}")
     if abs(length - 1.0) > 4 * np.finfo(np.float64).eps:
         arr = arr / length
     return (float(arr[0]), float(arr[1]), float(arr[2]))
@@ -65,18 +65,18 @@ def rgb(name: str, value: Any) -> tuple[float, float, float]:
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ValidationError(f"{what}, got {_short(value)}") from None
+        raise ValidationError(f"{what}, got {short(value)}") from None
     if arr.shape != (3,) or not np.all(np.isfinite(arr)) or isinstance(value, bool):
-        raise ValidationError(f"{what}, got {_short(value)}")
+        raise ValidationError(f"{what}, got {short(value)}")
     if np.any(arr < 0) or np.any(arr > 1):
         hint = " (divide 0-255 values by 255)" if np.all(arr >= 0) and np.any(arr > 1) else ""
-        raise ValidationError(f"{name} must be an RGB triple with values in [0, 1]{hint}, got {_short(value)}")
+        raise ValidationError(f"{name} must be an RGB triple with values in [0, 1]{hint}, got {short(value)}")
     return (float(arr[0]), float(arr[1]), float(arr[2]))
 
 
 def coefficient(name: str, value: Any) -> float | tuple[float, float, float]:
     """A reflection coefficient: a scalar or an RGB triple, finite and >= 0."""
-    what = f"{name} must be a finite value >= 0 (a scalar or an RGB triple), got {_short(value)}"
+    what = f"{name} must be a finite value >= 0 (a scalar or an RGB triple), got {short(value)}"
     if _is_bool(value):
         raise ValidationError(what)
     try:
@@ -95,7 +95,7 @@ def positive(name: str, value: Any) -> float:
     try:
         v = _scalar(value)
     except (TypeError, ValueError):
-        raise ValidationError(f"{name} must be a finite number > 0, got {_short(value)}") from None
+        raise ValidationError(f"{name} must be a finite number > 0, got {short(value)}") from None
     if not (np.isfinite(v) and v > 0):
         raise ValidationError(f"{name} must be a finite number > 0, got {value!r}")
     return v
@@ -106,7 +106,7 @@ def non_negative(name: str, value: Any) -> float:
     try:
         v = _scalar(value)
     except (TypeError, ValueError):
-        raise ValidationError(f"{name} must be a finite number >= 0, got {_short(value)}") from None
+        raise ValidationError(f"{name} must be a finite number >= 0, got {short(value)}") from None
     if not (np.isfinite(v) and v >= 0):
         raise ValidationError(f"{name} must be a finite number >= 0, got {value!r}")
     return v
@@ -117,7 +117,7 @@ def window_size(name: str, value: Any) -> tuple[int, int]:
     size = tuple(value) if isinstance(value, (tuple, list, np.ndarray)) else ()
     ok = len(size) == 2 and all(isinstance(s, (int, np.integer)) and not _is_bool(s) and 0 < s <= 16384 for s in size)
     if not ok:
-        raise ValidationError(f"{name} must be (width, height), two integers in 1..16384, got {_short(value)}")
+        raise ValidationError(f"{name} must be (width, height), two integers in 1..16384, got {short(value)}")
     return (int(size[0]), int(size[1]))
 
 
@@ -145,6 +145,6 @@ def _shape_text(shape: tuple[int | None, ...]) -> str:
     return "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"
 
 
-def _short(value: Any) -> str:
+def short(value: Any) -> str:
     text = repr(value.tolist() if isinstance(value, np.ndarray) else value)
     return text if len(text) < 80 else text[:77] + "..."
