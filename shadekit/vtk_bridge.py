@@ -401,11 +401,8 @@ class VTKPipeline:
             a.show_colors(assoc, "sk_unlit", lit=False)
         return self._render(background)
 
-    def values(self, name: str, component: int) -> np.ndarray:
-        """One float component of a point-data array of every actor, per pixel (``vtkValuePass``).
-
-        Returns ``(H, W)`` float32, row 0 at the top, NaN where no surface is.
-        """
+    def _value_pass(self, name: str, component: int) -> np.ndarray:
+        """One ``vtkValuePass`` render of one component of a point-data array: ``(H, W)`` float32, NaN off it."""
         value_pass = vtkValuePass()
         value_pass.SetInputArrayToProcess(_VALUE_PASS_POINT_DATA, name)
         value_pass.SetInputComponentToProcess(component)
@@ -415,8 +412,6 @@ class VTKPipeline:
         sequence.SetPasses(passes)
         camera_pass = vtkCameraPass()
         camera_pass.SetDelegatePass(sequence)
-        for a in self.actors:
-            a.show_colors(None, None, lit=False)
         self.renderer.SetPass(camera_pass)
         try:
             self.window.Render()
@@ -428,9 +423,32 @@ class VTKPipeline:
             raise RenderError(f"VTK's value pass returned {values.size} values for a {w}x{h} window")
         return values.reshape(h, w)[::-1]
 
-    def point_values(self, name: str) -> np.ndarray:
-        """All three components of a point-data array per pixel: ``(H, W, 3)`` float64, NaN off the surface."""
-        return np.stack([self.values(name, c) for c in range(3)], axis=-1).astype(np.float64)
+    def point_values(self, name: str, actor_id: np.ndarray) -> np.ndarray:
+        """A 3-component point-data array per pixel: ``(H, W, 3)`` float64, NaN where ``actor_id`` is -1.
+
+        VTK 9.7.2's value pass uploads its one buffer for the first mapper of a render
+        and reuses it for the others (the upload is skipped when the next input is
+        older), so each actor is rendered alone and kept where ``actor_id`` (from
+        :meth:`cell_ids`) says it is the visible one.
+        """
+        out = np.full(actor_id.shape + (3,), np.nan)
+        for k, a in enumerate(self.actors):
+            here = actor_id == k
+            if not here.any():
+                continue
+            for other in self.actors:
+                other.actor.SetVisibility(other is a)
+                other.show_colors(None, None, lit=False)
+            try:
+                for c in range(3):
+                    out[here, c] = self._value_pass(name, c)[here]
+            finally:
+                for other in self.actors:
+                    other.actor.SetVisibility(True)
+        missing = int(np.count_nonzero(np.isnan(out[..., 0]) != (actor_id < 0)))
+        if missing:
+            raise RenderError(f"VTK's value pass and id pass disagree on whether {missing} pixels are covered")
+        return out
 
     def cell_ids(self) -> tuple[np.ndarray, np.ndarray]:
         """``(actor_id, cell_id)`` per pixel, ``(H, W)`` int each, -1 off the surface (exact, 24-bit RGB ids)."""
@@ -449,13 +467,10 @@ class VTKPipeline:
         return actor_id.astype(np.int32), cell_id
 
     def gbuffer(self) -> "VTKGBuffer":
-        """VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass and 6 or 9 value passes."""
+        """VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass and 3 value passes per array and mesh."""
         actor_id, cell_id = self.cell_ids()
         mask = actor_id >= 0
-        position = self.point_values(_POSITION)
-        disagree = int(np.count_nonzero(np.isnan(position[..., 0]) == mask))
-        if disagree:
-            raise RenderError(f"VTK's value pass and id pass disagree on whether {disagree} pixels are covered")
+        position = self.point_values(_POSITION, actor_id)
         a_ids, c_ids, pos = actor_id[mask], cell_id[mask], position[mask]
         cell_n = np.empty_like(pos)
         for k, a in enumerate(self.actors):
@@ -464,17 +479,15 @@ class VTKPipeline:
         if self.shading == "flat":
             nrm = cell_n
         else:
-            nrm = self.point_values(_NORMAL)[mask]
+            nrm = self.point_values(_NORMAL, actor_id)[mask]
             length = np.linalg.norm(nrm, axis=1, keepdims=True)
             nrm = np.divide(nrm, length, out=np.zeros_like(nrm), where=length > 0)
         front = _front_facing(self.scene, cell_n, pos)
         nrm = np.where(front[:, None], nrm, -nrm)
         point_color = None
-        if any(a.color_association == _POINT for a in self.actors):
-            for a in self.actors:  # the value pass reads the array on every actor
-                if _COLOR not in a.data.point_data:
-                    a.data.point_data[_COLOR] = np.zeros((a.data.n_points, 3))
-            point_color = self.point_values(_COLOR)[mask]
+        point_colored = np.array([a.color_association == _POINT for a in self.actors] + [False])
+        if point_colored.any():
+            point_color = self.point_values(_COLOR, np.where(point_colored[actor_id], actor_id, -1))[mask]
         return VTKGBuffer(
             mask=mask,
             actor_id=actor_id,
