@@ -1,0 +1,220 @@
+"""Vertex processing as OpenGL on Mesa's llvmpipe: clip coordinates, viewport, subpixel snapping, clipping.
+
+The stages follow the fixed part of the OpenGL pipeline that VTK draws through:
+
+1. **Clip coordinates** ``c = MCDC @ (x, y, z, 1)``, with VTK's ``MCDCMatrix``
+   (projection x view, computed in double and handed to the shader as float32) and the
+   shader's float32 arithmetic, so that vertex positions round as VTK's do.
+2. **Outcodes** against the six planes ``-w <= x, y, z <= w``. llvmpipe clips against
+   all six (it has no guard band), so a triangle that crosses any of them is clipped in
+   homogeneous coordinates (:func:`clip_triangles`); one wholly outside one plane is dropped.
+3. **Viewport**: ``x_w = (x / w) * W/2 + W/2`` and ``y_w = (y / w) * H/2 + H/2`` (y up,
+   row 0 at the bottom as ``glReadPixels``), ``z_w = (z / w) / 2 + 1/2``.
+4. **Subpixel snapping**: llvmpipe moves the pixel centres to integers (subtracts 0.5)
+   and rounds positions to a fixed-point grid of ``1 / 2**FIXED_ORDER`` pixel
+   (``lp_setup_tri.c``: ``subpixel_snap``, round to nearest even). Coverage is decided
+   on that grid with exact integer edge functions (see :mod:`shadekit.raster.scan`).
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+#: Subpixel bits of llvmpipe's fixed-point positions (``FIXED_ORDER`` in ``lp_rast.h``).
+FIXED_ORDER = 8
+FIXED_ONE = 1 << FIXED_ORDER
+# Snapped coordinates are clamped here; only vertices of clipped or dropped
+# triangles can be that far out, and they never reach the edge functions.
+_FIXED_LIMIT = float(1 << 30)
+
+# outcode bits: x < -w, x > w, y < -w, y > w, z < -w (near), z > w (far)
+_PLANES = np.array(
+    [[1.0, 0.0, 0.0, 1.0], [-1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0],
+     [0.0, -1.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0], [0.0, 0.0, -1.0, 1.0]]
+)
+
+
+def clip_matrix(camera, aspect: float) -> np.ndarray:
+    """VTK's world-to-clip matrix ``projection @ view`` (float64) for a window of this aspect.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> from shadekit.raster.clip import clip_matrix
+    >>> cam = sk.Camera(position=(0, 0, 5), clipping_range=(1, 10))
+    >>> clip_matrix(cam, 1.0) @ [0, 0, 0, 1]
+    array([0.        , 0.        , 3.88888889, 5.        ])
+    """
+    return camera.projection_matrix(aspect) @ camera.view_matrix()
+
+
+@numba.njit(cache=True, inline="always")
+def _viewport(cx, cy, cz, cw, width, height, out_win, i):  # pragma: no cover - compiled
+    """Window coordinates in float32 arithmetic, as llvmpipe's draw module computes them."""
+    f32 = np.float32
+    inv_w = f32(1.0) / cw
+    xn = cx * inv_w
+    yn = cy * inv_w
+    # llvmpipe's viewport is a multiply-add (fused when the CPU has FMA): the float32 product
+    # is exact in float64, so one float64 add and a float32 rounding reproduce it.
+    out_win[i, 0] = f32(np.float64(xn) * (0.5 * width) + 0.5 * width)
+    out_win[i, 1] = f32(np.float64(yn) * (0.5 * height) + 0.5 * height)
+    out_win[i, 2] = f32(np.float64(cz * inv_w) * 0.5 + 0.5)
+
+
+@numba.njit(cache=True, inline="always")
+def snap(window_coordinate):  # pragma: no cover - compiled
+    """llvmpipe's ``subpixel_snap(x - 0.5)``: pixel centres to integers, round to 1/256 (ties to even)."""
+    fixed = (np.float64(window_coordinate) - 0.5) * FIXED_ONE
+    return np.int64(np.rint(min(max(fixed, -_FIXED_LIMIT), _FIXED_LIMIT)))
+
+
+@numba.njit(cache=True, inline="always")
+def _outcode(cx, cy, cz, cw):  # pragma: no cover - compiled
+    code = 0
+    if cx < -cw:
+        code |= 1
+    if cx > cw:
+        code |= 2
+    if cy < -cw:
+        code |= 4
+    if cy > cw:
+        code |= 8
+    if cz < -cw:
+        code |= 16
+    if cz > cw:
+        code |= 32
+    return code
+
+
+@numba.njit(parallel=True, cache=True, nogil=True)
+def project_points(points, m64, m32, width, height, out_clip, out_win, out_code):  # pragma: no cover
+    """Clip coordinates (float64 for interpolation, float32 as the shader for position) and window."""
+    f32 = np.float32
+    for i in numba.prange(points.shape[0]):
+        x, y, z = points[i, 0], points[i, 1], points[i, 2]
+        for r in range(4):
+            out_clip[i, r] = m64[r, 0] * x + m64[r, 1] * y + m64[r, 2] * z + m64[r, 3]
+        xs, ys, zs = f32(x), f32(y), f32(z)
+        c0 = m32[0, 0] * xs + m32[0, 1] * ys + m32[0, 2] * zs + m32[0, 3]
+        c1 = m32[1, 0] * xs + m32[1, 1] * ys + m32[1, 2] * zs + m32[1, 3]
+        c2 = m32[2, 0] * xs + m32[2, 1] * ys + m32[2, 2] * zs + m32[2, 3]
+        c3 = m32[3, 0] * xs + m32[3, 1] * ys + m32[3, 2] * zs + m32[3, 3]
+        out_code[i] = _outcode(c0, c1, c2, c3)
+        if out_code[i] == 0:
+            _viewport(c0, c1, c2, c3, width, height, out_win, i)
+        else:
+            out_win[i, 0] = out_win[i, 1] = out_win[i, 2] = 0.0
+
+
+@numba.njit(cache=True, nogil=True)
+def clip_triangles(candidates, triangles, clip, planes, width, height):  # pragma: no cover - compiled
+    """Clip triangles against the view volume in homogeneous coordinates (Sutherland-Hodgman).
+
+    Parameters
+    ----------
+    candidates : (K,) int64
+        Triangles that cross at least one plane.
+    triangles : (T, 3) int64
+        Point indices.
+    clip : (P, 4) float64
+        Clip coordinates of the points.
+    planes : (6, 4) float64
+        The planes ``dot(plane, c) >= 0``.
+
+    Returns
+    -------
+    source : (S,) int64
+        The triangle each output triangle came from.
+    sub_triangles : (S, 3) int32
+        Indices into the new vertex arrays.
+    sub_clip : (V, 4) float64, sub_win : (V, 3) float32
+        Clip and window coordinates of the new vertices.
+    """
+    f32 = np.float32
+    n_max = 9  # a triangle clipped by 6 planes has at most 9 vertices
+    poly = np.empty((n_max + 1, 4))
+    nxt = np.empty((n_max + 1, 4))
+    k_cand = candidates.shape[0]
+    src = np.empty(k_cand * (n_max - 2), np.int64)
+    sub = np.empty((k_cand * (n_max - 2), 3), np.int32)
+    verts = np.empty((k_cand * n_max, 4))
+    n_sub = 0
+    n_vert = 0
+    for k in range(k_cand):
+        t = candidates[k]
+        n = 3
+        for j in range(3):
+            for r in range(4):
+                poly[j, r] = clip[triangles[t, j], r]
+        for p in range(planes.shape[0]):
+            m = 0
+            for j in range(n):
+                a = poly[j]
+                b = poly[(j + 1) % n]
+                da = planes[p, 0] * a[0] + planes[p, 1] * a[1] + planes[p, 2] * a[2] + planes[p, 3] * a[3]
+                db = planes[p, 0] * b[0] + planes[p, 1] * b[1] + planes[p, 2] * b[2] + planes[p, 3] * b[3]
+                if da >= 0.0:
+                    for r in range(4):
+                        nxt[m, r] = a[r]
+                    m += 1
+                if (da >= 0.0) != (db >= 0.0):
+                    # interpolate from the inside vertex, so a shared edge clips to the same point
+                    if da >= 0.0:
+                        s = da / (da - db)
+                        for r in range(4):
+                            nxt[m, r] = a[r] + s * (b[r] - a[r])
+                    else:
+                        s = db / (db - da)
+                        for r in range(4):
+                            nxt[m, r] = b[r] + s * (a[r] - b[r])
+                    m += 1
+            n = m
+            for j in range(n):
+                for r in range(4):
+                    poly[j, r] = nxt[j, r]
+            if n < 3:
+                break
+        if n < 3:
+            continue
+        for j in range(n):
+            for r in range(4):
+                verts[n_vert + j, r] = poly[j, r]
+        for j in range(1, n - 1):  # a fan from the first vertex, as Mesa's draw module emits it
+            src[n_sub] = t
+            sub[n_sub, 0] = n_vert
+            sub[n_sub, 1] = n_vert + j
+            sub[n_sub, 2] = n_vert + j + 1
+            n_sub += 1
+        n_vert += n
+    sub_clip = verts[:n_vert].copy()
+    sub_win = np.empty((n_vert, 3), np.float32)
+    for i in range(n_vert):
+        _viewport(f32(sub_clip[i, 0]), f32(sub_clip[i, 1]), f32(sub_clip[i, 2]), f32(sub_clip[i, 3]),
+                  width, height, sub_win, i)
+    return src[:n_sub].copy(), sub[:n_sub].copy(), sub_clip, sub_win
+
+
+class Projected:
+    """Camera-dependent vertex data of one mesh for one frame.
+
+    Attributes
+    ----------
+    clip : (P, 4) float64
+        Clip coordinates (for perspective-correct interpolation).
+    window : (P, 3) float32
+        Window coordinates ``x_w, y_w`` (pixels, y up) and depth ``z_w`` in [0, 1]
+        (zero for points outside the view volume); :func:`snap` puts them on llvmpipe's grid.
+    outcode : (P,) uint8
+        Bits of the clip planes each point is outside.
+    """
+
+    __slots__ = ("clip", "window", "outcode")
+
+    def __init__(self, points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> None:
+        n = points.shape[0]
+        self.clip = np.empty((n, 4))
+        self.window = np.empty((n, 3), np.float32)
+        self.outcode = np.empty(n, np.uint8)
+        project_points(points, matrix, matrix.astype(np.float32), width, height, self.clip, self.window, self.outcode)

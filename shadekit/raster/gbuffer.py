@@ -1,0 +1,302 @@
+"""The G-buffer: what the rasterizer hands to shading, per pixel (and per covered pixel).
+
+:func:`rasterize` runs visibility only (which triangle of which mesh is nearest at each
+pixel centre); the attributes of the covered pixels (barycentric weights, position,
+normal) are then resolved once per pixel, so shading costs one evaluation per pixel
+whatever the depth complexity ("deferred" shading).
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any, NamedTuple
+
+import numba
+import numpy as np
+
+from ..errors import MeshError, ValidationError
+from ..scene import Scene
+from ..surface import Surface
+from .clip import _PLANES, Projected, clip_matrix, clip_triangles
+from .scan import BAND_ROWS, bin_triangles, raster_bands, resolve_fragments, setup_triangles
+
+
+class Fragments(NamedTuple):
+    """The covered pixels of a :class:`GBuffer`, in row-major order (row 0 at the top).
+
+    Attributes
+    ----------
+    index : (N,) int64
+        Flat pixel index ``row * width + column``.
+    actor : (N,) int16
+        Index of the mesh in ``scene.actors``.
+    triangle : (N,) int64
+        Triangle of that mesh's :class:`~shadekit.Surface` (``surface.triangles``).
+    cell : (N,) int64
+        The mesh's cell (polygon) the triangle belongs to.
+    barycentric : (N, 3) float64
+        Perspective-correct weights of the triangle's three points (in
+        ``surface.triangles`` order), summing to 1.
+    position : (N, 3) float64
+        Interpolated world position.
+    normal : (N, 3) float64
+        Interpolated point normal, renormalized (not flipped for back faces).
+    front_facing : (N,) bool
+        Counter-clockwise on screen, OpenGL's front face.
+    depth : (N,) float64
+        Window depth in [0, 1] at the pixel centre (what OpenGL's depth buffer holds,
+        before its rounding to 24 or 32 bits).
+    """
+
+    index: np.ndarray
+    actor: np.ndarray
+    triangle: np.ndarray
+    cell: np.ndarray
+    barycentric: np.ndarray
+    position: np.ndarray
+    normal: np.ndarray
+    front_facing: np.ndarray
+    depth: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class GBuffer:
+    """Per-pixel visibility and surface attributes of a scene, as OpenGL would rasterize it.
+
+    Images are ``(H, W)`` or ``(H, W, 3)``, row 0 at the top (as
+    ``pyvista.Plotter.screenshot``). Background pixels hold -1 ids, depth 1 and zero
+    vectors.
+
+    Attributes
+    ----------
+    window_size : (width, height)
+        Image size in pixels.
+    fragments : Fragments
+        The covered pixels as flat arrays (what shading consumes).
+    surfaces : tuple of Surface
+        The surface of each mesh, which ``triangle`` and ``cell`` index.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> gb = sk.rasterize(sk.Scene(pv.Sphere(), window_size=(64, 48)))
+    >>> gb.triangle.shape, bool(gb.mask[24, 32]), int(gb.triangle[0, 0])
+    ((48, 64), True, -1)
+    """
+
+    window_size: tuple[int, int]
+    fragments: Fragments
+    surfaces: tuple[Surface, ...]
+
+    def _image(self, values: np.ndarray, fill: Any, dtype: Any) -> np.ndarray:
+        w, h = self.window_size
+        shape = (h * w,) + values.shape[1:]
+        out = np.full(shape, fill, dtype=dtype)
+        out[self.fragments.index] = values
+        return out.reshape((h, w) + values.shape[1:])
+
+    @cached_property
+    def mask(self) -> np.ndarray:
+        """(H, W) bool: pixels a triangle covers."""
+        return self._image(np.ones(self.fragments.index.shape[0], bool), False, bool)
+
+    @cached_property
+    def actor(self) -> np.ndarray:
+        """(H, W) int16: mesh index, -1 on the background."""
+        return self._image(self.fragments.actor, -1, np.int16)
+
+    @cached_property
+    def triangle(self) -> np.ndarray:
+        """(H, W) int64: triangle id within its mesh's surface, -1 on the background."""
+        return self._image(self.fragments.triangle, -1, np.int64)
+
+    @cached_property
+    def cell(self) -> np.ndarray:
+        """(H, W) int64: cell (polygon) id within its mesh, -1 on the background."""
+        return self._image(self.fragments.cell, -1, np.int64)
+
+    @cached_property
+    def depth(self) -> np.ndarray:
+        """(H, W) float64: window depth in [0, 1], 1 on the background (the cleared depth buffer)."""
+        return self._image(self.fragments.depth, 1.0, np.float64)
+
+    @cached_property
+    def front_facing(self) -> np.ndarray:
+        """(H, W) bool: the visible triangle is a front face (false on the background)."""
+        return self._image(self.fragments.front_facing, False, bool)
+
+    @cached_property
+    def barycentric(self) -> np.ndarray:
+        """(H, W, 3) float64: perspective-correct barycentric weights, zero on the background."""
+        return self._image(self.fragments.barycentric, 0.0, np.float64)
+
+    @cached_property
+    def position(self) -> np.ndarray:
+        """(H, W, 3) float64: interpolated world position, zero on the background."""
+        return self._image(self.fragments.position, 0.0, np.float64)
+
+    @cached_property
+    def normal(self) -> np.ndarray:
+        """(H, W, 3) float64: interpolated unit normal, zero on the background."""
+        return self._image(self.fragments.normal, 0.0, np.float64)
+
+    @property
+    def coverage(self) -> float:
+        """Fraction of pixels covered."""
+        w, h = self.window_size
+        return self.fragments.index.shape[0] / (w * h)
+
+
+def _check_scene(scene: Any) -> Scene:
+    if not isinstance(scene, Scene):
+        raise ValidationError(f"expected a shadekit Scene, got {type(scene).__name__}")
+    return scene
+
+
+def _triangles32(surf: Surface) -> np.ndarray:
+    """The surface's triangles as int32 (half the memory traffic), cached with the surface."""
+    packed = _PACKED.get(surf)
+    if packed is None:
+        if surf.triangles.shape[0] >= 2**30 or surf.points.shape[0] >= 2**31:
+            raise MeshError(f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
+                            f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points")
+        packed = _PACKED[surf] = np.ascontiguousarray(surf.triangles, dtype=np.int32)
+    return packed
+
+
+# Surface -> int32 triangles; a Surface is replaced (and its entry dropped) when its mesh changes.
+_PACKED: "weakref.WeakKeyDictionary[Surface, np.ndarray]" = weakref.WeakKeyDictionary()
+
+
+class _Frame:
+    """Depth, fragment-code and actor buffers of one frame (flat, row 0 at the top).
+
+    The code of a pixel is ``2 * triangle + back`` (-1 on the background).
+    """
+
+    def __init__(self, width: int, height: int, count_mode: bool) -> None:
+        n = width * height
+        self.width, self.height = width, height
+        self.depth = np.ones(0 if count_mode else n, np.float32)
+        self.code = np.full(0 if count_mode else n, -1, np.int32)
+        self.actor = np.full(0 if count_mode else n, -1, np.int16)
+        self.counts = np.zeros((2, n if count_mode else 0), np.int32)
+
+    def draw(self, triangles, window, outcode, source, actor: int) -> np.ndarray:
+        """Set up, bin and rasterize one list of triangles; returns their setup states."""
+        n_bands = math.ceil(self.height / BAND_ROWS)
+        band0 = np.empty(triangles.shape[0], np.int32)
+        band1 = np.empty(triangles.shape[0], np.int32)
+        state = setup_triangles(triangles, window, outcode, self.width, self.height, BAND_ROWS, band0, band1)
+        offsets, items = bin_triangles(state, band0, band1, n_bands)
+        with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
+            raster_bands(triangles, window, offsets, items, source, self.width, self.height, BAND_ROWS, actor,
+                         self.depth, self.code, self.actor, self.counts)
+        return state
+
+
+_NO_SOURCE = np.zeros(0, np.int64)
+
+
+def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tuple[_Frame, list]:
+    """Rasterize every mesh of the scene, in order, into one frame."""
+    matrix = clip_matrix(scene.camera, width / height)
+    frame = _Frame(width, height, count_mode)
+    drawn = []
+    for a, actor in enumerate(scene.actors):
+        surf = actor.surface()
+        triangles = _triangles32(surf)
+        proj = Projected(surf.points, matrix, width, height)
+        state = frame.draw(triangles, proj.window, proj.outcode, _NO_SOURCE, a)
+        crossing = np.flatnonzero(state == 2)
+        if crossing.size:
+            source, sub, _, sub_window = clip_triangles(crossing, triangles, proj.clip, _PLANES, width, height)
+            if source.size:
+                frame.draw(sub, sub_window, np.zeros(sub_window.shape[0], np.uint8), source, a)
+        drawn.append((surf, triangles, proj))
+    return frame, drawn
+
+
+def _size(scene: Scene, window_size: Any) -> tuple[int, int]:
+    if window_size is None:
+        return scene.window_size
+    size = tuple(window_size) if isinstance(window_size, (tuple, list, np.ndarray)) else ()
+    if len(size) != 2 or not all(isinstance(s, (int, np.integer)) and 0 < s <= 65536 for s in size):
+        raise ValidationError(f"window_size must be (width, height), integers in 1..65536, got {window_size!r}")
+    return int(size[0]), int(size[1])
+
+
+def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GBuffer:
+    """Rasterize a scene into a :class:`GBuffer`, as OpenGL (Mesa's llvmpipe) would.
+
+    Parameters
+    ----------
+    scene : Scene
+        Meshes and camera (lights and materials play no part in visibility).
+    window_size : (width, height), optional
+        Render at another size than ``scene.window_size`` (the camera is unchanged;
+        the aspect follows the size, as when a VTK window is resized).
+
+    Returns
+    -------
+    GBuffer
+        Per-pixel actor, triangle and cell ids, barycentric weights, depth, position,
+        normal, facing and coverage.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> gb = sk.rasterize(sk.Scene(pv.Cube(), window_size=(80, 60)))
+    >>> sorted(set(gb.cell[gb.mask].tolist()))
+    [0, 1, 2, 3, 4, 5]
+    """
+    scene = _check_scene(scene)
+    width, height = _size(scene, window_size)
+    frame, drawn = _draw_scene(scene, width, height, count_mode=False)
+    pixels = np.flatnonzero(frame.code >= 0)
+    code = frame.code[pixels]
+    triangle = code >> 1
+    front = (code & 1) == 0
+    actor = frame.actor[pixels]
+    if len(drawn) == 1:
+        parts = [(drawn[0], slice(None))]
+    else:
+        parts = [(d, np.flatnonzero(actor == a)) for a, d in enumerate(drawn)]
+    n = pixels.size
+    cell = np.empty(n, np.int64)
+    bary, position, normal, depth = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty(n)
+    for (surf, triangles, proj), sel in parts:
+        out = [np.empty((pixels[sel].size, 3)) for _ in range(3)] + [np.empty(pixels[sel].size)]
+        resolve_fragments(pixels[sel], triangle[sel], triangles, proj.clip, surf.points, surf.point_normals,
+                          surf.cell_normals, surf.triangle_cells, width, height, *out)
+        bary[sel], position[sel], normal[sel], depth[sel] = out
+        cell[sel] = surf.triangle_cells[triangle[sel]]
+    fragments = Fragments(pixels, actor, triangle, cell, bary, position, normal, front, depth)
+    return GBuffer((width, height), fragments, tuple(d[0] for d in drawn))
+
+
+def coverage_count(scene: Scene, *, window_size: tuple[int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """How many front and back faces cover each pixel centre, with the depth test off.
+
+    A test of the fill rule: seen from outside, a closed convex surface covers every
+    pixel inside its silhouette with exactly one front and one back face.
+
+    Returns
+    -------
+    front, back : (H, W) int32
+        Counts per pixel, row 0 at the top.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> front, back = sk.coverage_count(sk.Scene(pv.Cube(), window_size=(64, 48)))
+    >>> int(front.max()), int(back.max())
+    (1, 1)
+    """
+    scene = _check_scene(scene)
+    width, height = _size(scene, window_size)
+    frame, _ = _draw_scene(scene, width, height, count_mode=True)
+    return frame.counts[0].reshape(height, width), frame.counts[1].reshape(height, width)

@@ -1,0 +1,248 @@
+"""Images of a scene: flat, Gouraud or Phong shading over the G-buffer.
+
+Visibility comes first (:func:`~shadekit.rasterize`), shading after, once per visible
+pixel:
+
+``"flat"``
+    One intensity per polygon: the reflection model at the polygon's centroid with its
+    cell normal (:func:`~shadekit.cell_illumination`). With ``model="vtk"`` the face
+    normal stays constant but the model is evaluated at every pixel's own position,
+    as VTK lights flat polygons per fragment.
+``"gouraud"``
+    The vertex intensities of :func:`~shadekit.point_illumination`, clamped as vertex
+    colours are, and interpolated perspective-correctly over each triangle, as OpenGL
+    interpolates vertex colours.
+``"phong"``
+    Positions and normals interpolated per pixel, the normal renormalized, and the
+    reflection model evaluated at every pixel.
+
+Back faces (clockwise on screen) are lit with the normal flipped, as VTK's two-sided
+lighting does. The total is clamped to [0, 1] as the framebuffer clamps it; the image's
+``overflow`` counts the pixel channel values above 1 before clamping.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numba
+import numpy as np
+
+from .. import _validate as v
+from ..errors import ValidationError
+from ..reflection import MODELS, PackedLights, illuminate, pack_lights
+from ..scene import MeshActor, Scene
+from ..shading import _cell_colors, _point_colors, cell_illumination, point_illumination
+from .gbuffer import Fragments, GBuffer, _check_scene, rasterize
+
+SHADINGS = ("flat", "gouraud", "phong")
+#: Largest supersampling factor (n x n samples per pixel).
+MAX_SUPERSAMPLE = 8
+
+
+class RenderedImage(np.ndarray):
+    """An ``(H, W, 3)`` float image in [0, 1] with what made it.
+
+    It is a plain numpy array (row 0 at the top, as ``Plotter.screenshot``) with a few
+    attributes; arithmetic on it gives ordinary arrays.
+
+    Attributes
+    ----------
+    overflow : int
+        How many pixel channel values exceeded 1 before clamping ("beware of overflows").
+        With supersampling, counted over the samples.
+    gbuffer : GBuffer
+        The visibility and attributes the image was shaded from (at the sample resolution).
+    shading, model : str
+        The shading algorithm and reflection model used.
+    """
+
+    overflow: int
+    gbuffer: GBuffer | None
+    shading: str | None
+    model: str | None
+
+    def __new__(cls, image: np.ndarray, overflow: int, gbuffer: GBuffer, shading: str, model: str) -> "RenderedImage":
+        obj = np.asarray(image).view(cls)
+        obj.overflow, obj.gbuffer, obj.shading, obj.model = int(overflow), gbuffer, shading, model
+        return obj
+
+    def __array_finalize__(self, obj: Any) -> None:
+        for name in ("overflow", "gbuffer", "shading", "model"):
+            setattr(self, name, getattr(obj, name, None))
+
+    def __array_wrap__(self, array: np.ndarray, context: Any = None, return_scalar: bool = False) -> Any:
+        array = np.asarray(array)  # results of arithmetic are data, not this render
+        return array[()] if return_scalar else array
+
+    def __reduce__(self) -> Any:
+        return (np.array, (np.asarray(self),))
+
+
+@numba.njit(parallel=True, cache=True, nogil=True)
+def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cover - compiled
+    """``out[f] = sum_i barycentric[f, i] * values[triangles[tri_ids[f], i]]`` per fragment."""
+    for f in numba.prange(tri_ids.shape[0]):
+        t = tri_ids[f]
+        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        b0, b1, b2 = barycentric[f, 0], barycentric[f, 1], barycentric[f, 2]
+        for c in range(values.shape[1]):
+            out[f, c] = b0 * values[i0, c] + b1 * values[i1, c] + b2 * values[i2, c]
+
+
+def _interpolate(frag: Fragments, triangles: np.ndarray, values: np.ndarray) -> np.ndarray:
+    out = np.empty((frag.triangle.shape[0], values.shape[1]))
+    interpolate(frag.barycentric, frag.triangle, triangles, np.ascontiguousarray(values, dtype=np.float64), out)
+    return out
+
+
+def _subset(frag: Fragments, sel: np.ndarray | None) -> Fragments:
+    return frag if sel is None else Fragments(*(a[sel] for a in frag))
+
+
+def _facing_sign(frag: Fragments) -> np.ndarray:
+    """+1 for front faces, -1 for back faces (two-sided lighting), as a column."""
+    return np.where(frag.front_facing, 1.0, -1.0)[:, None]
+
+
+def _pixel_colors(actor: MeshActor, frag: Fragments) -> np.ndarray | None:
+    """Base colour of each fragment: point colours interpolated, cell colours looked up."""
+    colors = actor.colors()
+    if colors is None:
+        return None
+    assoc, rgb = colors
+    if assoc == "cell":
+        return rgb[frag.cell]
+    return np.clip(_interpolate(frag, actor.surface().triangles, rgb), 0.0, 1.0)
+
+
+def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
+    colors = _pixel_colors(actor, frag)
+    material = actor.material.per_point(frag.index.shape[0], colors)
+    lit = illuminate(frag.position, frag.normal * _facing_sign(frag), scene.camera, lights, material, model,
+                     clamp=False)
+    return lit.total, lit.overflow
+
+
+def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
+    surf = actor.surface()
+    cell_rgb = _cell_colors(actor)
+    normals = surf.cell_normals[frag.cell] * _facing_sign(frag)
+    if model == "vtk":  # VTK: the face normal, but light and view vectors per fragment
+        material = actor.material.per_point(frag.index.shape[0], None if cell_rgb is None else cell_rgb[frag.cell])
+        lit = illuminate(frag.position, normals, scene.camera, lights, material, model, clamp=False)
+        return lit.total, lit.overflow
+    total = cell_illumination(actor, scene, model, clamp=False).total[frag.cell]
+    back = np.flatnonzero(~frag.front_facing)
+    if back.size:  # the same polygons seen from behind, lit with the flipped normal
+        cells, where = np.unique(frag.cell[back], return_inverse=True)
+        material = actor.material.per_point(cells.size, None if cell_rgb is None else cell_rgb[cells])
+        flipped = illuminate(surf.cell_centers[cells], -surf.cell_normals[cells], scene.camera, lights, material,
+                             model, clamp=False)
+        total[back] = flipped.total[where]
+    return total, int(np.count_nonzero(total > 1.0))
+
+
+def _shade_gouraud(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
+    surf = actor.surface()
+    vertex = point_illumination(actor, scene, model, clamp=False).total
+    per_pixel = [(np.flatnonzero(frag.front_facing), vertex)]
+    if not frag.front_facing.all():
+        material = actor.material.per_point(surf.points.shape[0], _point_colors(actor))
+        flipped = illuminate(surf.points, -surf.point_normals, scene.camera, lights, material, model, clamp=False)
+        per_pixel.append((np.flatnonzero(~frag.front_facing), flipped.total))
+    total = np.empty((frag.index.shape[0], 3))
+    overflow = 0
+    for sel, values in per_pixel:
+        part = _subset(frag, sel)
+        # vertex colours are clamped before OpenGL interpolates them; overflow is counted unclamped
+        overflow += int(np.count_nonzero(_interpolate(part, surf.triangles, values) > 1.0))
+        total[sel] = _interpolate(part, surf.triangles, np.clip(values, 0.0, 1.0))
+    return total, overflow
+
+
+_SHADERS = {"flat": _shade_flat, "gouraud": _shade_gouraud, "phong": _shade_phong}
+
+
+def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "phong") -> tuple[np.ndarray, int]:
+    """Shade the covered pixels of a G-buffer.
+
+    Returns
+    -------
+    rgb : (N, 3) float64
+        Unclamped intensity of each fragment, in ``gbuffer.fragments`` order.
+    overflow : int
+        Channel values above 1.
+    """
+    shader = _SHADERS[v.choice("shading", shading, SHADINGS)]
+    model = v.choice("model", model, MODELS)
+    lights = pack_lights(scene.lights, scene.camera)
+    frag = gbuffer.fragments
+    rgb = np.empty((frag.index.shape[0], 3))
+    overflow = 0
+    for a, actor in enumerate(scene.actors):
+        sel = np.flatnonzero(frag.actor == a) if len(scene.actors) > 1 else None
+        part = _subset(frag, sel)
+        if part.index.shape[0] == 0:
+            continue
+        total, over = shader(actor, part, scene, lights, model)
+        overflow += over
+        if sel is None:
+            rgb = total
+        else:
+            rgb[sel] = total
+    return rgb, overflow
+
+
+def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supersample: int = 1) -> RenderedImage:
+    """Render a scene with shadekit's own rasterizer: flat, Gouraud or Phong shading.
+
+    Parameters
+    ----------
+    scene : Scene
+        Meshes, materials, lights, camera, window size and background.
+    shading : {"flat", "gouraud", "phong"}
+        The shading algorithm (see the module docstring).
+    model : {"phong", "blinn-phong", "vtk"}
+        The reflection model (:func:`~shadekit.illuminate`).
+    supersample : int
+        ``n`` renders ``n x n`` samples per pixel and averages them (a box filter), for
+        smooth edges; 1 (the default) samples pixel centres only, as OpenGL without
+        multisampling, so that images compare pixel for pixel with VTK's.
+
+    Returns
+    -------
+    RenderedImage
+        ``(H, W, 3)`` float array in [0, 1], row 0 at the top as
+        ``pyvista.Plotter.screenshot()``, the background where nothing is drawn, with
+        ``overflow`` and ``gbuffer`` attributes.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Sphere(), sk.Material(color="gold", specular=0.5, specular_power=20),
+    ...                  [sk.Headlight()], window_size=(64, 48))
+    >>> image = sk.render(scene, shading="phong")
+    >>> image.shape, image.overflow
+    ((48, 64, 3), 0)
+    >>> image[0, 0].tolist()  # the background
+    [0.0, 0.0, 0.0]
+    """
+    scene = _check_scene(scene)
+    v.choice("shading", shading, SHADINGS)
+    v.choice("model", model, MODELS)
+    if isinstance(supersample, bool) or not isinstance(supersample, (int, np.integer)) or not (
+        1 <= supersample <= MAX_SUPERSAMPLE
+    ):
+        raise ValidationError(f"supersample must be an integer in 1..{MAX_SUPERSAMPLE}, got {supersample!r}")
+    n = int(supersample)
+    width, height = scene.window_size
+    gbuffer = rasterize(scene, window_size=(width * n, height * n))
+    rgb, overflow = shade(gbuffer, scene, shading, model)
+    image = np.empty((height * n * width * n, 3))
+    image[:] = scene.background
+    image[gbuffer.fragments.index] = np.clip(rgb, 0.0, 1.0)
+    image = image.reshape(height * n, width * n, 3)
+    if n > 1:
+        image = image.reshape(height, n, width, n, 3).mean(axis=(1, 3))
+    return RenderedImage(image, overflow, gbuffer, shading, model)

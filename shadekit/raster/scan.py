@@ -1,0 +1,236 @@
+"""Scan conversion of triangles: llvmpipe's fixed-point coverage, OpenGL's depth test, per screen band.
+
+Coverage
+    A pixel is covered when its centre lies inside the triangle on llvmpipe's subpixel
+    grid (see :mod:`shadekit.raster.clip`). For each directed edge ``i -> j`` of the
+    triangle, oriented as llvmpipe's setup orients it (``lp_setup_tri.c``), the edge
+    function ``E = (y_i - y_j)(x_i - X) - (x_i - x_j)(y_i - Y)`` is an exact 64-bit
+    integer; the pixel centre ``(X, Y)`` is inside when ``E > 0`` for all three edges,
+    or ``E >= 0`` on a *left* edge (``y_i < y_j``) or a horizontal edge with
+    ``x_i > x_j``. In OpenGL's window coordinates (y up) that is a bottom-left fill rule:
+    an edge through pixel centres belongs to the triangle on its left or lower side, so
+    two triangles sharing an edge cover each of its pixels exactly once.
+Depth
+    Window depth is interpolated linearly in screen space from the unsnapped vertex
+    positions and tested with ``GL_LEQUAL`` (VTK's depth function) against a buffer
+    cleared to 1. Nothing is culled: back faces are drawn and flagged.
+Order and threads
+    The screen is cut into bands of rows; each band is rasterized by one thread, and
+    sees its triangles in submission order (deterministic binning), so every pixel
+    gets the same result on any number of threads.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from .clip import FIXED_ONE, FIXED_ORDER, snap
+
+#: Rows per screen band (the unit of parallel work).
+BAND_ROWS = 8
+# Triangle states after setup
+_CULLED, _DRAW, _CLIP = 0, 1, 2
+# Fixed chunk count for binning, independent of the thread count (determinism).
+_BIN_CHUNKS = 32
+
+
+@numba.njit(parallel=True, cache=True, nogil=True)
+def setup_triangles(triangles, window, outcode, width, height, band_rows, band0, band1):  # pragma: no cover
+    """Classify triangles (drawn, clipped, culled) and find the bands each drawn one touches.
+
+    Returns the state per triangle (0 culled, 1 drawn, 2 to be clipped); ``band0``
+    and ``band1`` receive the first and last band of drawn triangles.
+    """
+    n = triangles.shape[0]
+    state = np.empty(n, np.int8)
+    for t in numba.prange(n):
+        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        c_or = outcode[i0] | outcode[i1] | outcode[i2]
+        if c_or != 0:
+            state[t] = _CULLED if (outcode[i0] & outcode[i1] & outcode[i2]) != 0 else _CLIP
+            continue
+        x0, y0 = snap(window[i0, 0]), snap(window[i0, 1])
+        x1, y1 = snap(window[i1, 0]), snap(window[i1, 1])
+        x2, y2 = snap(window[i2, 0]), snap(window[i2, 1])
+        state[t] = _CULLED
+        if (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1) == 0:
+            continue  # llvmpipe draws neither orientation of a zero-area triangle
+        # pixel centres (integers on the snapped grid) inside the bounding box
+        px0 = max((min(x0, x1, x2) + FIXED_ONE - 1) >> FIXED_ORDER, 0)
+        px1 = min(max(x0, x1, x2) >> FIXED_ORDER, width - 1)
+        py0 = max((min(y0, y1, y2) + FIXED_ONE - 1) >> FIXED_ORDER, 0)
+        py1 = min(max(y0, y1, y2) >> FIXED_ORDER, height - 1)
+        if px0 <= px1 and py0 <= py1:
+            band0[t] = py0 // band_rows
+            band1[t] = py1 // band_rows
+            state[t] = _DRAW
+    return state
+
+
+@numba.njit(parallel=True, cache=True, nogil=True)
+def bin_triangles(state, band0, band1, n_bands):  # pragma: no cover - compiled
+    """Lists of drawn triangles per band, each in submission order.
+
+    Returns ``(offsets (n_bands + 1,), items)``: band ``b`` holds
+    ``items[offsets[b]:offsets[b + 1]]``. Work is split into a fixed number of
+    chunks, so the result does not depend on the thread count.
+    """
+    n = state.shape[0]
+    n_chunks = _BIN_CHUNKS
+    step = (n + n_chunks - 1) // n_chunks
+    counts = np.zeros((n_chunks, n_bands + 1), np.int64)
+    for c in numba.prange(n_chunks):
+        for t in range(c * step, min(n, (c + 1) * step)):
+            if state[t] == _DRAW:
+                for b in range(band0[t], band1[t] + 1):
+                    counts[c, b] += 1
+    offsets = np.zeros(n_bands + 1, np.int64)
+    starts = np.empty((n_chunks, n_bands), np.int64)
+    total = 0
+    for b in range(n_bands):
+        offsets[b] = total
+        for c in range(n_chunks):
+            starts[c, b] = total
+            total += counts[c, b]
+    offsets[n_bands] = total
+    items = np.empty(total, np.int32)
+    for c in numba.prange(n_chunks):
+        pos = starts[c].copy()
+        for t in range(c * step, min(n, (c + 1) * step)):
+            if state[t] == _DRAW:
+                for b in range(band0[t], band1[t] + 1):
+                    items[pos[b]] = t
+                    pos[b] += 1
+    return offsets, items
+
+
+@numba.njit(parallel=True, cache=True, nogil=True)
+def raster_bands(triangles, window, offsets, items, source, width, height, band_rows, actor,
+                 depth, code, actor_buf, counts):  # pragma: no cover - compiled
+    """Rasterize the binned triangles band by band.
+
+    Each covered pixel centre that passes ``z <= depth`` writes its depth, the code
+    ``2 * id + back`` (``id`` is ``source[t]`` when ``source`` is not empty, else ``t``;
+    ``back`` is 1 for a back face) and the actor index. When ``counts`` is not empty
+    the depth test is off and ``counts[0]`` / ``counts[1]`` count the covering front
+    and back faces instead. Buffers are flat, row 0 at the top of the image.
+    """
+    n_bands = offsets.shape[0] - 1
+    use_source = source.shape[0] > 0
+    count_mode = counts.shape[1] > 0
+    for b in numba.prange(n_bands):
+        row0 = b * band_rows
+        row1 = min(row0 + band_rows, height) - 1
+        for k in range(offsets[b], offsets[b + 1]):
+            t = items[k]
+            tid = source[t] if use_source else t
+            i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+            x0, y0 = snap(window[i0, 0]), snap(window[i0, 1])
+            x1, y1 = snap(window[i1, 0]), snap(window[i1, 1])
+            x2, y2 = snap(window[i2, 0]), snap(window[i2, 1])
+            area = (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1)
+            # llvmpipe's area > 0 is clockwise in OpenGL's y-up window: a back face (front is CCW)
+            back = 1 if area > 0 else 0
+            if back == 0:  # orient as llvmpipe's setup does (swap v0, v1)
+                x0, y0, x1, y1 = x1, y1, x0, y0
+            # edge functions E_i(X, Y) = c_i + dcdy_i * Y - dcdx_i * X, inside when > 0
+            dcdx0, dcdy0 = y0 - y1, x0 - x1
+            dcdx1, dcdy1 = y1 - y2, x1 - x2
+            dcdx2, dcdy2 = y2 - y0, x2 - x0
+            c0 = dcdx0 * x0 - dcdy0 * y0
+            c1 = dcdx1 * x1 - dcdy1 * y1
+            c2 = dcdx2 * x2 - dcdy2 * y2
+            # fill rule: left edges, and horizontal edges running towards -x, are inclusive
+            if dcdx0 < 0 or (dcdx0 == 0 and dcdy0 > 0):
+                c0 += 1
+            if dcdx1 < 0 or (dcdx1 == 0 and dcdy1 > 0):
+                c1 += 1
+            if dcdx2 < 0 or (dcdx2 == 0 and dcdy2 > 0):
+                c2 += 1
+            px0 = max((min(x0, x1, x2) + FIXED_ONE - 1) >> FIXED_ORDER, 0)
+            px1 = min(max(x0, x1, x2) >> FIXED_ORDER, width - 1)
+            py0 = max((min(y0, y1, y2) + FIXED_ONE - 1) >> FIXED_ORDER, row0)
+            py1 = min(max(y0, y1, y2) >> FIXED_ORDER, row1)
+            # depth plane from the unsnapped window positions (pixel centres at +0.5)
+            wx0, wy0, wz0 = np.float64(window[i0, 0]), np.float64(window[i0, 1]), np.float64(window[i0, 2])
+            ex1, ey1, ez1 = window[i1, 0] - wx0, window[i1, 1] - wy0, window[i1, 2] - wz0
+            ex2, ey2, ez2 = window[i2, 0] - wx0, window[i2, 1] - wy0, window[i2, 2] - wz0
+            det = ex1 * ey2 - ex2 * ey1
+            dzdx = dzdy = 0.0
+            if det != 0.0:
+                dzdx = (ez1 * ey2 - ez2 * ey1) / det
+                dzdy = (ex1 * ez2 - ex2 * ez1) / det
+            value = 2 * tid + back
+            for py in range(py0, py1 + 1):
+                ys = py << FIXED_ORDER
+                xs = px0 << FIXED_ORDER
+                e0 = c0 + dcdy0 * ys - dcdx0 * xs
+                e1 = c1 + dcdy1 * ys - dcdx1 * xs
+                e2 = c2 + dcdy2 * ys - dcdx2 * xs
+                row = (height - 1 - py) * width
+                z = wz0 + dzdx * (px0 + 0.5 - wx0) + dzdy * (py + 0.5 - wy0)
+                for px in range(px0, px1 + 1):
+                    if e0 > 0 and e1 > 0 and e2 > 0:
+                        p = row + px
+                        if count_mode:
+                            counts[back, p] += 1
+                        else:
+                            zf = np.float32(min(max(z, 0.0), 1.0))
+                            if zf <= depth[p]:  # GL_LEQUAL
+                                depth[p] = zf
+                                code[p] = value
+                                actor_buf[p] = actor
+                    e0 -= dcdx0 << FIXED_ORDER
+                    e1 -= dcdx1 << FIXED_ORDER
+                    e2 -= dcdx2 << FIXED_ORDER
+                    z += dzdx
+
+
+@numba.njit(parallel=True, cache=True, nogil=True)
+def resolve_fragments(pixels, tri_ids, triangles, clip, points, point_normals, cell_normals, triangle_cells,
+                      width, height, out_bary, out_position, out_normal, out_depth):  # pragma: no cover - compiled
+    """Perspective-correct barycentrics, world position, unit normal and depth at covered pixel centres.
+
+    The weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the
+    triangle's homogeneous clip coordinates, which is exact for clipped triangles
+    too. The normal is the interpolated point normal, renormalized (the cell normal
+    where the point normals cancel); the depth is ``(z / w) / 2 + 1/2`` of the
+    interpolated clip coordinates (OpenGL's window depth).
+    """
+    for f in numba.prange(pixels.shape[0]):
+        p = pixels[f]
+        t = tri_ids[f]
+        row = p // width
+        col = p - row * width
+        xn = (col + 0.5) * 2.0 / width - 1.0
+        yn = (height - row - 0.5) * 2.0 / height - 1.0
+        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        ax, ay, aw = clip[i0, 0], clip[i0, 1], clip[i0, 3]
+        bx, by, bw = clip[i1, 0], clip[i1, 1], clip[i1, 3]
+        cx, cy, cw = clip[i2, 0], clip[i2, 1], clip[i2, 3]
+        # rows of adj([a b c]) dotted with (xn, yn, 1)
+        w0 = (by * cw - bw * cy) * xn + (bw * cx - bx * cw) * yn + (bx * cy - by * cx)
+        w1 = (cy * aw - cw * ay) * xn + (cw * ax - cx * aw) * yn + (cx * ay - cy * ax)
+        w2 = (ay * bw - aw * by) * xn + (aw * bx - ax * bw) * yn + (ax * by - ay * bx)
+        s = w0 + w1 + w2
+        if s != 0.0:
+            w0, w1, w2 = w0 / s, w1 / s, w2 / s
+        else:
+            w0 = w1 = w2 = 1.0 / 3.0
+        out_bary[f, 0], out_bary[f, 1], out_bary[f, 2] = w0, w1, w2
+        zc = w0 * clip[i0, 2] + w1 * clip[i1, 2] + w2 * clip[i2, 2]
+        wc = w0 * aw + w1 * bw + w2 * cw
+        out_depth[f] = min(max(0.5 * zc / wc + 0.5, 0.0), 1.0) if wc != 0.0 else 1.0
+        for r in range(3):
+            out_position[f, r] = w0 * points[i0, r] + w1 * points[i1, r] + w2 * points[i2, r]
+        nx = w0 * point_normals[i0, 0] + w1 * point_normals[i1, 0] + w2 * point_normals[i2, 0]
+        ny = w0 * point_normals[i0, 1] + w1 * point_normals[i1, 1] + w2 * point_normals[i2, 1]
+        nz = w0 * point_normals[i0, 2] + w1 * point_normals[i1, 2] + w2 * point_normals[i2, 2]
+        length = np.sqrt(nx * nx + ny * ny + nz * nz)
+        if length > 1e-12:
+            out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = nx / length, ny / length, nz / length
+        else:
+            c = triangle_cells[t]
+            out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = (
+                cell_normals[c, 0], cell_normals[c, 1], cell_normals[c, 2])
