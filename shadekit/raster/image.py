@@ -1,4 +1,4 @@
-"""Images to 8 bits and to PNG files."""
+"""Images to PNG files."""
 
 from __future__ import annotations
 
@@ -9,34 +9,22 @@ from typing import Any
 
 import numpy as np
 
+from ..colors import rgb_to_uint8
 from ..errors import ValidationError
 
 
-def to_uint8(image: Any) -> np.ndarray:
-    """An ``(H, W, 3|4)`` image as 8-bit levels, as the framebuffer stores it.
-
-    Floats in [0, 1] round to the nearest of 256 levels (OpenGL's conversion to an
-    8-bit normalized colour); uint8 images pass through unchanged.
-
-    Examples
-    --------
-    >>> import numpy as np, shadekit as sk
-    >>> sk.to_uint8(np.array([[[0.0, 0.5, 1.0]]])).tolist()
-    [[[0, 128, 255]]]
-    """
+def _levels(image: Any) -> np.ndarray:
+    """An image as 8-bit levels: uint8 as given, floats in [0, 1] rounded as VTK rounds colours."""
     arr = np.asarray(image)
     if arr.ndim != 3 or arr.shape[2] not in (3, 4) or arr.shape[0] == 0 or arr.shape[1] == 0:
         raise ValidationError(f"an image must have shape (H, W, 3) or (H, W, 4) with H, W > 0, got shape {arr.shape}")
     if arr.dtype == np.uint8:
         return arr
-    if arr.dtype == np.bool_ or not np.issubdtype(arr.dtype, np.floating):
-        raise ValidationError(f"an image must hold floats in [0, 1] or uint8 levels, got dtype {arr.dtype}")
-    if not np.all(np.isfinite(arr)):
-        raise ValidationError("an image must be finite (no NaN or inf)")
-    low, high = float(arr.min()), float(arr.max())
-    if low < 0.0 or high > 1.0:
-        raise ValidationError(f"a float image must hold values in [0, 1], got values in [{low:.6g}, {high:.6g}]")
-    return np.rint(np.asarray(arr, dtype=np.float64) * 255.0).astype(np.uint8)
+    if arr.shape[2] != 3 or arr.dtype == np.bool_ or not np.issubdtype(arr.dtype, np.floating):
+        raise ValidationError(
+            f"an image must be (H, W, 3) floats in [0, 1] or (H, W, 3|4) uint8 levels, got {arr.dtype} {arr.shape}"
+        )
+    return rgb_to_uint8(arr.reshape(-1, 3)).reshape(arr.shape)
 
 
 def save_image(path: str | os.PathLike, image: Any) -> Path:
@@ -46,8 +34,9 @@ def save_image(path: str | os.PathLike, image: Any) -> Path:
     ----------
     path : str or path-like
         Where to write; must end in ``.png`` and its folder must exist.
-    image : (H, W, 3) or (H, W, 4) array
-        Floats in [0, 1] (as :func:`shadekit.render` returns) or uint8 levels.
+    image : (H, W, 3) floats in [0, 1] or (H, W, 3 or 4) uint8
+        As :func:`shadekit.render` or ``Plotter.screenshot`` return it. Floats become
+        8-bit levels as VTK rounds colours (:func:`shadekit.rgb_to_uint8`).
 
     Returns
     -------
@@ -68,7 +57,7 @@ def save_image(path: str | os.PathLike, image: Any) -> Path:
         raise ValidationError(f"save_image writes PNG files; the path must end in .png, got {str(path)!r}")
     if not target.parent.is_dir():
         raise ValidationError(f"the folder of {str(path)!r} does not exist")
-    levels = np.ascontiguousarray(to_uint8(image))
+    levels = np.ascontiguousarray(_levels(image))
     # a new file beside the target (mode 0o666 less the umask, as open() would), then an atomic rename
     tmp = target.parent / f".{target.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
