@@ -478,6 +478,8 @@ def validate_lights(lights: Any) -> tuple[Light, ...]:
     """A tuple of shadekit lights, or a clear error naming what is not one."""
     if isinstance(lights, LIGHT_TYPES):
         lights = (lights,)
+    if isinstance(lights, (str, bytes)):
+        raise ValidationError(f"lights must be a light or a sequence of lights, got {lights!r}")
     try:
         lights = tuple(lights)
     except TypeError:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 import numpy as np
@@ -20,32 +20,48 @@ from .surface import Surface, polygons, surface_of
 NORMAL_SOURCES = ("pymeshlab", "mesh")
 
 
+#: Private name of the colour array carried through ``polygons`` (surface extraction, dropping lines).
+_CARRIED = "_shadekit_rgb"
+
+
 @dataclass(frozen=True, eq=False)
 class MeshActor:
     """One mesh of a scene with its material and colouring, as one ``add_mesh`` call.
 
+    The colours are worked out once, on the mesh as given (so a colormap's range is
+    the whole array's, as PyVista's), then carried to the polygons that are shaded.
+
     Parameters
     ----------
     mesh : pyvista.DataSet or vtkDataSet
-        The surface (a volumetric mesh contributes its outer surface).
+        The surface. A volumetric mesh (UnstructuredGrid, ImageData, ...) contributes
+        its outer surface; lines and vertices are dropped, their cell data with them.
     material : Material
         Reflection coefficients.
     scalars : str or array, optional
         Colour the surface from data, as ``add_mesh(scalars=...)``: the name of a point
-        or cell array, or an array with one value (or one RGB row) per point or cell.
-        The colours replace the material's diffuse and ambient colour.
+        or cell array, or an array with one value (or one row) per point or cell of
+        ``mesh``. The colours replace the material's diffuse and ambient colour.
     cmap : str
         Matplotlib colormap for scalar data.
     clim : (min, max), optional
         Scalar range of the colormap; the data range by default.
-    rgb : bool
-        Use a 3- or 4-component array as colours directly (uint8 or floats in [0, 1]).
+    rgb : bool or None
+        Use a 3- or 4-component array as colours directly (uint8 0-255 or floats in
+        [0, 1]). ``None`` (the default) does so for an array named ``*_rgb`` or
+        ``*_rgba`` (PyVista's rule) or of dtype uint8 (VTK's default colour mode);
+        ``False`` maps any multi-component array by its magnitude, as PyVista does.
     preference : {"point", "cell"}
         Which association to take when a name or array length matches both.
     normals : {"pymeshlab", "mesh"}
         Point normals computed by pymeshlab (default), or the mesh's own ``Normals``.
     weighting : str
         pymeshlab point-normal weighting (see :func:`shadekit.point_normals`).
+
+    Attributes
+    ----------
+    mesh : pyvista.PolyData
+        The polygons that are shaded (the input itself when it is polygons only).
 
     Examples
     --------
@@ -61,60 +77,97 @@ class MeshActor:
     scalars: Any = None
     cmap: str = "viridis"
     clim: Any = None
-    rgb: bool = False
+    rgb: bool | None = None
     preference: str = "point"
     normals: str = "pymeshlab"
     weighting: str = "angle"
+    _colors: tuple[str, np.ndarray] | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "mesh", polygons(self.mesh))
         if not isinstance(self.material, Material):
             raise ValidationError(f"material must be a shadekit Material, got {self.material!r}")
         v.choice("preference", self.preference, ("point", "cell"))
         v.choice("normals", self.normals, NORMAL_SOURCES)
         v.choice("weighting", self.weighting, WEIGHTINGS)
-        self.colors()  # validate the colouring now, not at render time
+        if self.rgb not in (None, True, False):
+            raise ValidationError(f"rgb must be True, False or None, got {self.rgb!r}")
+        if self.scalars is None:
+            object.__setattr__(self, "mesh", polygons(self.mesh))
+            return
+        given = _dataset(self.mesh)
+        assoc, rgb = self._resolve_colors(given)
+        carrier = given.copy(deep=False)
+        (carrier.point_data if assoc == "point" else carrier.cell_data)[_CARRIED] = rgb
+        mesh = polygons(carrier)
+        data = mesh.point_data if assoc == "point" else mesh.cell_data
+        rgb = np.asarray(data.pop(_CARRIED), dtype=np.float64)
+        object.__setattr__(self, "mesh", mesh)
+        object.__setattr__(self, "_colors", (assoc, rgb))
 
     def surface(self) -> Surface:
         """The cached camera-independent arrays of this mesh (see :class:`shadekit.surface.Surface`)."""
         return surface_of(self.mesh, self.weighting, self.normals)
 
     def colors(self) -> tuple[str, np.ndarray] | None:
-        """``(association, (N, 3) RGB in [0, 1])`` from the scalars, or ``None`` without scalars."""
-        if self.scalars is None:
-            return None
-        mesh = self.mesh
-        if isinstance(self.scalars, str):
+        """``(association, (N, 3) RGB in [0, 1])`` per point or cell of :attr:`mesh`, or ``None`` without scalars."""
+        return self._colors
+
+    def _resolve_colors(self, mesh: pv.DataSet) -> tuple[str, np.ndarray]:
+        """Association and RGB colours of the scalars on the mesh as given."""
+        name = self.scalars if isinstance(self.scalars, str) else None
+        if name is not None:
             where = [("point", mesh.point_data), ("cell", mesh.cell_data)]
             if self.preference == "cell":
                 where.reverse()
-            for assoc, data in where:
-                if self.scalars in data:
-                    values = np.asarray(data[self.scalars])
-                    break
-            else:
+            found = [(assoc, data[name]) for assoc, data in where if name in data]
+            if not found:
                 names = sorted(set(mesh.point_data) | set(mesh.cell_data))
-                raise ValidationError(f"scalars {self.scalars!r} is not an array of the mesh; it has {names}")
+                raise ValidationError(f"scalars {name!r} is not a point or cell array of the mesh; it has {names}")
+            assoc, values = found[0][0], np.asarray(found[0][1])
         else:
             values = np.asarray(self.scalars)
             sizes = {"point": mesh.n_points, "cell": mesh.n_cells}
             order = ["point", "cell"] if self.preference == "point" else ["cell", "point"]
-            matches = [a for a in order if values.shape[:1] == (sizes[a],)]
+            matches = [a for a in order if values.ndim in (1, 2) and values.shape[0] == sizes[a]]
             if not matches:
                 raise ValidationError(
-                    f"scalars must have one value per point ({mesh.n_points}) or per cell ({mesh.n_cells}), "
-                    f"got an array of shape {values.shape}"
+                    f"scalars must have one value (or one row) per point ({mesh.n_points}) or per cell "
+                    f"({mesh.n_cells}) of the mesh, got an array of shape {values.shape}"
                 )
             assoc = matches[0]
-        if values.ndim == 2 and (self.rgb or values.dtype == np.uint8):
+        if values.ndim not in (1, 2):
+            raise ValidationError(f"scalars must be one value or one row per {assoc}, got an array of shape {values.shape}")
+        direct = self.rgb
+        if direct is None:
+            named_rgb = name is not None and name.endswith(("_rgb", "_rgba"))
+            direct = values.ndim == 2 and (named_rgb or values.dtype == np.uint8)
+        if direct:
             return assoc, direct_rgb(values)
+        if values.dtype == np.bool_:
+            values = values.astype(np.float64)
         if values.ndim == 2:
-            values = np.linalg.norm(values, axis=1)  # VTK colours vectors by magnitude
+            values = np.linalg.norm(values, axis=1)  # PyVista and VTK colour vectors by magnitude
         return assoc, map_scalars(values, self.cmap, self.clim)
 
 
+def _dataset(mesh: Any) -> pv.DataSet:
+    """A PyVista dataset for ``mesh`` (VTK objects wrapped), or a MeshError."""
+    if isinstance(mesh, pv.DataSet):
+        return mesh
+    try:
+        wrapped = pv.wrap(mesh)
+    except Exception:
+        wrapped = None
+    if not isinstance(wrapped, pv.DataSet):
+        raise MeshError(f"expected a PyVista or VTK mesh, got {type(mesh).__name__}")
+    return wrapped
+
+
 def _actors(mesh: Any, material: Material | None) -> tuple[MeshActor, ...]:
-    items = mesh if isinstance(mesh, (list, tuple)) else [mesh]
+    if isinstance(mesh, pv.MultiBlock):
+        items = [block for block in mesh.recursive_iterator() if block is not None]
+    else:
+        items = list(mesh) if isinstance(mesh, (list, tuple)) else [mesh]
     if not items:
         raise ValidationError("a Scene needs at least one mesh")
     out = []
@@ -131,18 +184,20 @@ class Scene:
 
     Parameters
     ----------
-    mesh : mesh, MeshActor, or a sequence of them
-        One or several meshes; a bare mesh gets ``material``.
+    mesh : mesh, MeshActor, a sequence of them, or a pyvista.MultiBlock
+        One or several meshes (a PyVista plotter with several actors is common); a bare
+        mesh gets ``material``, a :class:`MeshActor` keeps its own.
     material : Material, optional
         Material of the bare meshes (the default Material when ``None``).
     lights : light or sequence of lights
         Any mix of shadekit lights.
     camera : Camera, optional
         ``None`` frames the meshes as ``Plotter.reset_camera()`` does with PyVista's
-        default isometric view. A camera without a clipping range gets one fitted to
-        the meshes, as VTK's ``ResetCameraClippingRange``.
+        default isometric view (see :meth:`Camera.framing`). A camera without a
+        clipping range gets one fitted to the meshes, as VTK's
+        ``ResetCameraClippingRange``.
     window_size : (width, height)
-        Image size in pixels.
+        Image size in pixels, each in 1..16384.
     background : RGB triple or colour name
         Background colour.
 
@@ -156,7 +211,7 @@ class Scene:
     True
     """
 
-    __slots__ = ("_actors", "_lights", "_camera", "_window_size", "_background")
+    __slots__ = ("_actors", "_lights", "_camera", "_camera_given", "_window_size", "_background")
 
     def __init__(
         self,
@@ -169,17 +224,15 @@ class Scene:
     ) -> None:
         if material is not None and not isinstance(material, Material):
             raise ValidationError(f"material must be a shadekit Material, got {material!r}")
-        self._actors = _actors(mesh, material)
-        self._lights = validate_lights(lights)
-        size = tuple(window_size) if isinstance(window_size, (tuple, list, np.ndarray)) else ()
-        if len(size) != 2 or not all(isinstance(s, (int, np.integer)) and 0 < s <= 16384 for s in size):
-            raise ValidationError(f"window_size must be (width, height), integers in 1..16384, got {window_size!r}")
-        self._window_size = (int(size[0]), int(size[1]))
+        if camera is not None and not isinstance(camera, Camera):
+            raise ValidationError(f"camera must be a shadekit Camera or None, got {camera!r}")
+        self._window_size = v.window_size("window_size", window_size)
         self._background = v.rgb("background", background)
+        self._lights = validate_lights(lights)
+        self._actors = _actors(mesh, material)
+        self._camera_given = camera
         if camera is None:
             camera = Camera.framing(self.bounds, self._window_size)
-        elif not isinstance(camera, Camera):
-            raise ValidationError(f"camera must be a shadekit Camera or None, got {camera!r}")
         elif camera.clipping_range is None:
             camera = camera.reset_clipping_range(self.bounds)
         self._camera = camera
@@ -199,10 +252,33 @@ class Scene:
     def bounds(self) -> tuple[float, ...]:
         """(xmin, xmax, ymin, ymax, zmin, zmax) over all meshes."""
         b = np.array([a.mesh.bounds for a in self._actors], dtype=np.float64)
-        return (b[:, 0].min(), b[:, 1].max(), b[:, 2].min(), b[:, 3].max(), b[:, 4].min(), b[:, 5].max())
+        lo, hi = b[:, 0::2].min(axis=0), b[:, 1::2].max(axis=0)
+        return (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]), float(lo[2]), float(hi[2]))
+
+    @classmethod
+    def from_plotter(cls, plotter: Any) -> "Scene":
+        """Read a ``pyvista.Plotter`` into a Scene (see :func:`shadekit.scene_from_plotter`).
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> pl = pv.Plotter(off_screen=True, window_size=(64, 48))
+        >>> _ = pl.add_mesh(pv.Sphere())
+        >>> sk.Scene.from_plotter(pl).window_size
+        (64, 48)
+        >>> pl.close()
+        """
+        from .plotter_import import scene_from_plotter
+
+        return scene_from_plotter(plotter)
 
     def replace(self, **changes: Any) -> "Scene":
-        """A new scene with some of ``mesh``, ``lights``, ``camera``, ``window_size``, ``background`` changed.
+        """A new scene with some of ``mesh``, ``material``, ``lights``, ``camera``, ``window_size``, ``background`` changed.
+
+        The camera is the one this scene was given: when that was ``None`` (framed) or
+        had no clipping range, the new scene frames or clips anew for its own meshes and
+        window, as ``Plotter.reset_camera()`` would. ``material`` applies to bare meshes
+        passed as ``mesh``.
 
         Examples
         --------
@@ -211,19 +287,20 @@ class Scene:
         >>> scene.replace(window_size=(64, 48)).window_size
         (64, 48)
         """
-        allowed = {"mesh", "lights", "camera", "window_size", "background"}
+        allowed = {"mesh", "material", "lights", "camera", "window_size", "background"}
         unknown = set(changes) - allowed
         if unknown:
             raise ValidationError(f"Scene.replace accepts {sorted(allowed)}, got {sorted(unknown)}")
         args = {
             "mesh": self._actors,
+            "material": None,
             "lights": self._lights,
-            "camera": self._camera,
+            "camera": self._camera_given,
             "window_size": self._window_size,
             "background": self._background,
         }
         args.update(changes)
-        return Scene(args["mesh"], None, args["lights"], args["camera"], args["window_size"], args["background"])
+        return Scene(**args)
 
     def __repr__(self) -> str:
         return (

@@ -25,35 +25,41 @@ ARRAY_NAMES = {"total": "shade_rgb", "ambient": "shade_ambient", "diffuse": "sha
 
 
 def _point_colors(actor: MeshActor) -> np.ndarray | None:
-    """Per-point base colours of an actor (cell colours averaged over each point's cells)."""
+    """Per-point base colours of an actor (cell colours averaged over the polygons around each point)."""
     colors = actor.colors()
     if colors is None:
         return None
     assoc, rgb = colors
     if assoc == "point":
         return rgb
-    surf = actor.surface()
-    total = np.zeros((surf.points.shape[0], 3))
-    count = np.zeros(surf.points.shape[0])
-    corners = surf.triangles.ravel()
-    np.add.at(total, corners, np.repeat(rgb[surf.triangle_cells], 3, axis=0))
-    np.add.at(count, corners, 1.0)
-    return np.divide(total, count[:, None], out=np.zeros_like(total), where=count[:, None] > 0)
+    conn, sizes = _polygon_corners(actor)
+    corner_cells = np.repeat(np.arange(sizes.size), sizes)
+    n_points = actor.mesh.n_points
+    total = np.zeros((n_points, 3))
+    np.add.at(total, conn, rgb[corner_cells])
+    count = np.bincount(conn, minlength=n_points).astype(np.float64)[:, None]
+    # a point that no polygon uses has no colour of its own: it keeps black (and gets no light either)
+    return np.divide(total, count, out=np.zeros_like(total), where=count > 0)
 
 
 def _cell_colors(actor: MeshActor) -> np.ndarray | None:
-    """Per-cell base colours of an actor (point colours averaged over each cell's vertices)."""
+    """Per-cell base colours of an actor (point colours averaged over each polygon's vertices)."""
     colors = actor.colors()
     if colors is None:
         return None
     assoc, rgb = colors
     if assoc == "cell":
         return rgb
-    mesh = actor.mesh
-    offsets = np.asarray(mesh.GetPolys().GetOffsetsArray(), dtype=np.int64)
-    conn = np.asarray(mesh.GetPolys().GetConnectivityArray(), dtype=np.int64)
-    sums = np.add.reduceat(rgb[conn], offsets[:-1], axis=0)
-    return sums / np.diff(offsets)[:, None]
+    conn, sizes = _polygon_corners(actor)
+    offsets = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+    return np.add.reduceat(rgb[conn], offsets, axis=0) / sizes[:, None]
+
+
+def _polygon_corners(actor: MeshActor) -> tuple[np.ndarray, np.ndarray]:
+    """The point id of every polygon corner, and the number of corners of each polygon."""
+    polys = actor.mesh.GetPolys()
+    conn = np.asarray(polys.GetConnectivityArray(), dtype=np.int64)
+    return conn, np.diff(np.asarray(polys.GetOffsetsArray(), dtype=np.int64))
 
 
 def cell_illumination(actor: MeshActor, scene: Scene, model: str = "phong", clamp: bool = True) -> Illumination:
