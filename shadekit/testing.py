@@ -1,0 +1,65 @@
+"""Offscreen render tests: assert that VTK lights a scene as shadekit predicts.
+
+Use :func:`assert_lighting_matches_vtk` in any test, or the ``shadekit_crosscheck`` fixture of
+shadekit's pytest plugin (installed with shadekit), which saves the report and its images
+when a bar fails.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Sequence
+
+from .errors import ValidationError
+
+
+def assert_lighting_matches_vtk(
+    scene_or_plotter: Any,
+    shadings: Sequence[str] | str = ("flat", "gouraud", "phong"),
+    save_to: str | Path | None = None,
+) -> Any:
+    """Cross-check a scene or plotter against VTK and fail with a readable message if a bar fails.
+
+    Parameters
+    ----------
+    scene_or_plotter : Scene or pyvista.Plotter
+        What to check (a plotter is read with :meth:`shadekit.Scene.from_plotter`).
+    shadings : str or sequence of str
+        Any of ``"flat"``, ``"gouraud"``, ``"phong"``.
+    save_to : path, optional
+        Folder where the report and its difference images are written when a bar fails.
+
+    Returns
+    -------
+    CrossCheckReport
+        The report, when every bar passed.
+
+    Raises
+    ------
+    AssertionError
+        When a bar fails; the message lists each failed bar and the metrics table.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> from shadekit.testing import assert_lighting_matches_vtk
+    >>> report = assert_lighting_matches_vtk(sk.default_scene(window_size=(80, 60)), shadings="phong")
+    >>> report.passed
+    True
+    """
+    from .compare import crosscheck
+
+    report = crosscheck(scene_or_plotter, shadings=shadings)
+    if report.passed:
+        return report
+    lines = ["shadekit's prediction of VTK's lighting failed:"]
+    lines += [f"  - {failure}" for failure in report.failures()]
+    lines += ["", report.table()]
+    if save_to is not None:
+        try:
+            report.save(save_to)
+        except (OSError, ValidationError) as err:
+            lines.append(f"(could not save the report to {str(save_to)!r}: {err})")
+        else:
+            lines.append(f"report and difference images saved in {save_to}")
+    raise AssertionError("\n".join(lines))
