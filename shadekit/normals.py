@@ -13,7 +13,8 @@ by MeshLab's ``compute_normal_per_vertex`` filter; checked against a plain numpy
     the triangle's area.
 ``"max"`` ("As defined by N. Max", Max 1999)
     ``sin(angle) / (|e1| |e2|)``, where ``e1`` and ``e2`` are the two triangle edges that meet at the
-    vertex (vcglib adds ``(e1 x e2) / (|e1|^2 |e2|^2)``). This weighting is exact on a sphere.
+    vertex (vcglib adds ``(e1 x e2) / (|e1|^2 |e2|^2)``); Max derived it to be exact for a vertex
+    whose neighbours lie on a sphere.
 
 Non-triangle polygons are fanned into triangles ``(v0, vk, vk+1)`` first, so under ``"average"`` a
 quad counts twice at two of its corners. Points used by no face (and points whose faces all have zero
@@ -54,9 +55,9 @@ def _finite_points(points: Any) -> np.ndarray:
     points = np.asarray(points, dtype=np.float64)
     if points.ndim != 2 or points.shape[1] != 3:
         raise MeshError(f"points must be an (N, 3) array, got shape {points.shape}")
-    bad = ~np.isfinite(points).all(axis=1)
-    if bad.any():
-        raise MeshError(f"the mesh has {int(bad.sum())} points with NaN or inf coordinates")
+    if not np.isfinite(points).all():
+        bad = int((~np.isfinite(points).all(axis=1)).sum())
+        raise MeshError(f"the mesh has {bad} points with NaN or inf coordinates")
     return points
 
 
@@ -102,23 +103,24 @@ def cell_normals_from_arrays(
         return np.zeros((0, 3)), np.zeros((0, 3))
     if sizes.min() < 3:
         raise MeshError(f"the mesh has {int(np.sum(sizes < 3))} polygons with fewer than 3 vertices")
-    # Newell's sum relative to v0: only the fan triangles (v0, vk, vk+1), k = 1..n-2, contribute.
+    # Newell's sum taken from v0: only the fan triangles (v0, vk, vk+1), k = 1..n-2, contribute.
     fans = sizes - 2
+    fan_start = np.cumsum(fans) - fans  # index of each polygon's first fan triangle
     fan_cell = np.repeat(np.arange(sizes.size), fans)
-    k = np.arange(fan_cell.size) - np.repeat(np.cumsum(fans) - fans, fans) + 1
-    v0 = points[connectivity[first[fan_cell]]]
-    e1 = points[connectivity[first[fan_cell] + k]] - v0
-    e2 = points[connectivity[first[fan_cell] + k + 1]] - v0
+    start = first[fan_cell]  # where each fan triangle's polygon starts in the connectivity
+    vk = start + 1 + np.arange(fan_cell.size) - fan_start[fan_cell]
+    v0 = points[connectivity[start]]
+    e1 = points[connectivity[vk]] - v0
+    e2 = points[connectivity[vk + 1]] - v0
     newell = np.cross(e1, e2)
-    size2 = np.einsum("ij,ij->i", e1, e1) + np.einsum("ij,ij->i", e2, e2)
+    size2 = np.einsum("ij,ij->i", e1, e1) + np.einsum("ij,ij->i", e2, e2)  # squared size of the polygon
     if fans.max() > 1:
-        fan_first = np.cumsum(fans) - fans
-        newell = np.add.reduceat(newell, fan_first, axis=0)
-        size2 = np.add.reduceat(size2, fan_first)
+        newell = np.add.reduceat(newell, fan_start, axis=0)
+        size2 = np.add.reduceat(size2, fan_start)
     centers = np.add.reduceat(points[connectivity], first, axis=0) / sizes[:, None]
 
     length = np.sqrt(np.einsum("ij,ij->i", newell, newell))
-    flat = ~(length > DEGENERATE_AREA * size2)
+    flat = ~(length > DEGENERATE_AREA * size2)  # NaN-safe
     normals = np.divide(newell, length[:, None], out=np.zeros_like(newell), where=~flat[:, None])
     if flat.any():
         _warn(f"{int(flat.sum())} of {sizes.size} faces are degenerate (zero area) and get a zero normal")
@@ -161,7 +163,7 @@ def point_normals_from_arrays(points: np.ndarray, triangles: np.ndarray, weighti
     """
     v.choice("weighting", weighting, tuple(WEIGHTINGS))
     points = _finite_points(points)
-    triangles = np.asarray(triangles, dtype=np.int32)  # vcglib's face index type: no copy inside pymeshlab
+    triangles = np.asarray(triangles, dtype=np.int32)  # the face index type of pymeshlab.Mesh
     if triangles.ndim != 2 or triangles.shape[1] != 3 or triangles.shape[0] == 0:
         raise MeshError(f"triangles must be a non-empty (T, 3) array of point ids, got shape {triangles.shape}")
     if triangles.min() < 0 or triangles.max() >= points.shape[0]:
@@ -203,8 +205,11 @@ def _unit_or_zero(normals: np.ndarray, used: np.ndarray | None) -> np.ndarray:
     ok = np.isfinite(length) & (length > 0)
     if used is not None:
         ok &= used
-    unit = np.divide(normals, length[:, None], out=np.zeros(normals.shape), where=ok[:, None])
+    unit = np.empty(normals.shape)  # C order (pymeshlab's arrays are Fortran order)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        np.divide(normals, length[:, None], out=unit)
     if not ok.all():
+        unit[~ok] = 0.0
         unused = 0 if used is None else int((~used).sum())
         lost = int((~ok).sum()) - unused
         parts = [f"{unused} points are used by no face"] if unused else []

@@ -272,11 +272,15 @@ def test_validation_errors(sphere):
 @pytest.mark.parametrize("weighting", sorted(sk.WEIGHTINGS))
 def test_split_sharp_edges_keeps_a_box_hard(weighting):
     box = polydata(BOX_POINTS, BOX_QUADS)
+    box.point_data["height"] = BOX_POINTS[:, 2]
+    box.cell_data["face"] = np.arange(6)
     split = sk.split_sharp_edges(box, 30.0)
     assert split.n_points == 24 and split.n_cells == 6  # each corner once per face
     ids = split.point_data["vtkOriginalPointIds"]
     np.testing.assert_array_equal(ids[:8], np.arange(8))
     np.testing.assert_array_equal(split.points, BOX_POINTS[ids])
+    np.testing.assert_array_equal(split.point_data["height"], BOX_POINTS[ids, 2])  # data follows the copies
+    np.testing.assert_array_equal(split.cell_data["face"], np.arange(6))
     # every point normal now equals the normal of the one face that uses the point
     faces = split.irregular_faces
     normals = sk.point_normals(split, weighting)
