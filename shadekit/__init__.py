@@ -44,6 +44,7 @@ from .reflection import MODELS, Illumination, PackedLights, illuminate, illumina
 from .scene import MeshActor, Scene
 from .shading import cell_illumination, point_illumination, shade_cells, shade_points
 from .surface import Surface
+from .plotter_import import scene_from_plotter
 from .vtk_bridge import SHADINGS, VTKGBuffer, VTKPipeline, gl_info, render_vtk, render_vtk_colors, vtk_gbuffer
 
 __version__ = "0.1.0"
@@ -61,4 +62,5 @@ __all__ = [
     "cell_illumination", "point_illumination", "shade_cells", "shade_points", "rgb_to_uint8",
     "Fragments", "GBuffer", "RenderedImage", "coverage_count", "rasterize", "render", "save_image",
     "SHADINGS", "VTKGBuffer", "VTKPipeline", "gl_info", "render_vtk", "render_vtk_colors", "vtk_gbuffer",
+    "scene_from_plotter",
 ]
