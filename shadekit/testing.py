@@ -49,7 +49,22 @@ def assert_lighting_matches_vtk(
     """
     from .compare import crosscheck
 
-    report = crosscheck(scene_or_plotter, shadings=shadings)
+    return assert_report_passed(crosscheck(scene_or_plotter, shadings=shadings), save_to)
+
+
+def assert_report_passed(report: Any, save_to: str | Path | None = None) -> Any:
+    """Return ``report`` if every bar passed; else save it to ``save_to`` and raise AssertionError.
+
+    The message lists each failed bar, the metrics table and where the images went.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> from shadekit.testing import assert_report_passed
+    >>> report = sk.crosscheck(sk.default_scene(window_size=(80, 60)), shadings="flat")
+    >>> assert_report_passed(report) is report
+    True
+    """
     if report.passed:
         return report
     lines = ["shadekit's prediction of VTK's lighting failed:"]
