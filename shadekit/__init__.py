@@ -17,7 +17,12 @@ if "NUMBA_THREADING_LAYER" not in _os.environ and "NUMBA_THREADING_LAYER_PRIORIT
 from .camera import Camera
 from .colors import colormap_table, direct_rgb, map_scalars, rgb_to_uint8
 from .compare import (
+    Bar,
+    CrossCheckReport,
     DifferenceMetrics,
+    Measurement,
+    crosscheck,
+    measure,
     coverage_agreement,
     difference_map,
     difference_metrics,
@@ -52,7 +57,7 @@ __version__ = "0.1.0"
 __all__ = [
     "DATA_DIR", "DEFAULT_SCENE", "DifferenceMetrics", "coverage_agreement", "default_scene", "difference_map",
     "difference_metrics", "id_agreement", "read_mesh", "read_scene", "scene_from_dict", "silhouette_mask",
-    "to_levels",
+    "to_levels", "Bar", "CrossCheckReport", "Measurement", "crosscheck", "measure",
     "AmbientLight", "AreaLight", "Camera", "DirectionalLight", "GeometryWarning", "Headlight",
     "Illumination", "Light", "MODELS", "Material", "MeshActor", "MeshError", "PackedLights",
     "PointLight", "PointMaterial", "RenderError", "Scene", "ShadekitError", "SpotLight", "Surface",

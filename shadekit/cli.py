@@ -23,7 +23,8 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-SHADINGS = ("flat", "gouraud", "phong")
+from .vtk_bridge import SHADINGS
+
 DEFAULT_OUT = "shadekit-out"
 
 

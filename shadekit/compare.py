@@ -27,12 +27,14 @@ DifferenceMetrics(max_abs=3.0, mean_abs=0.25, within_1=0.75, pixels=4)
 
 from __future__ import annotations
 
+import functools
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from .errors import ValidationError
+from .vtk_bridge import SHADINGS
 
 #: 8-bit levels per unit of a float image.
 LEVELS = 255.0
@@ -395,47 +397,69 @@ def measure(
     >>> m.passed, m.metrics.pixels, round(m.metrics.max_abs, 3)
     (True, 4, 0.4)
     """
+    shape = np.asarray(vtk_image).shape[:2]
+    return _measure(shading, check, description, vtk_image, shadekit_image,
+                    _pixel_masks(vtk_ids, shadekit_ids, shape), bars)
+
+
+class _PixelMasks(NamedTuple):
+    """Which pixels a comparison compares, and how the two sides' coverage and ids agree."""
+
+    compared: np.ndarray
+    silhouette: np.ndarray
+    coverage_mismatch: np.ndarray
+    id_mismatch: np.ndarray
+    coverage_agreement: float | None
+    id_agreement: float | None
+
+
+def _ids(name: str, ids: tuple[Any, Any], shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    actor, cell = (np.asarray(x) for x in ids)
+    if actor.shape != shape or cell.shape != shape:
+        raise ValidationError(f"{name} must be two (H, W) = {shape} arrays, got {actor.shape} and {cell.shape}")
+    return actor, cell
+
+
+def _pixel_masks(vtk_ids: tuple[Any, Any], shadekit_ids: tuple[Any, Any] | None, shape: tuple[int, ...]) -> _PixelMasks:
+    """The pixel categories of :class:`Measurement` from both sides' (actor, cell) ids."""
+    v_actor, v_cell = _ids("vtk_ids", vtk_ids, shape)
+    v_cov = v_actor >= 0
+    if shadekit_ids is None:
+        none = np.zeros(shape, dtype=bool)
+        return _PixelMasks(_frozen(v_cov), _frozen(silhouette_mask(np.where(v_cov, v_actor, -1))),
+                           _frozen(none), _frozen(none), None, None)
+    s_actor, s_cell = _ids("shadekit_ids", shadekit_ids, shape)
+    s_cov = s_actor >= 0
+    both = v_cov & s_cov
+    id_mismatch = both & ((v_actor != s_actor) | (v_cell != s_cell))
+    silhouette = silhouette_mask(np.where(v_cov, v_actor, -1), np.where(s_cov, s_actor, -1))
+    id_agree = 1.0 if not both.any() else float(1.0 - id_mismatch.sum() / both.sum())
+    return _PixelMasks(_frozen(both & ~id_mismatch), _frozen(silhouette), _frozen(v_cov != s_cov),
+                       _frozen(id_mismatch), coverage_agreement(v_cov, s_cov), id_agree)
+
+
+def _measure(shading: str, check: str, description: str, vtk_image: Any, shadekit_image: Any,
+             masks: _PixelMasks, bars: tuple[tuple[str, str, float], ...]) -> Measurement:
     ref, cand = to_levels(vtk_image, "vtk_image"), to_levels(shadekit_image, "shadekit_image")
     if ref.shape != cand.shape:
         raise ValidationError(f"the images must have the same shape, got {ref.shape} and {cand.shape}")
-    shape = ref.shape[:2]
-    v_actor, v_cell = (np.asarray(x) for x in vtk_ids)
-    if v_actor.shape != shape or v_cell.shape != shape:
-        raise ValidationError(f"vtk_ids must be two (H, W) = {shape} arrays, got {v_actor.shape} and {v_cell.shape}")
-    v_cov = v_actor >= 0
-    if shadekit_ids is None:
-        coverage_mismatch = np.zeros(shape, dtype=bool)
-        id_mismatch = np.zeros(shape, dtype=bool)
-        compared = v_cov
-        silhouette = silhouette_mask(np.where(v_cov, v_actor, -1))
-        cov_agree = id_agree = None
-    else:
-        s_actor, s_cell = (np.asarray(x) for x in shadekit_ids)
-        if s_actor.shape != shape or s_cell.shape != shape:
-            raise ValidationError(f"shadekit_ids must be two (H, W) = {shape} arrays")
-        s_cov = s_actor >= 0
-        coverage_mismatch = v_cov != s_cov
-        both = v_cov & s_cov
-        id_mismatch = both & ((v_actor != s_actor) | (v_cell != s_cell))
-        compared = both & ~id_mismatch
-        silhouette = silhouette_mask(np.where(v_cov, v_actor, -1), np.where(s_cov, s_actor, -1))
-        cov_agree = coverage_agreement(v_cov, s_cov)
-        id_agree = 1.0 if not both.any() else float(1.0 - id_mismatch.sum() / both.sum())
-    metrics = _metrics(ref, cand, compared)
-    values = dict(metrics.to_dict(), coverage_agreement=cov_agree, id_agreement=id_agree)
+    if masks.compared.shape != ref.shape[:2]:
+        raise ValidationError(f"the ids have shape {masks.compared.shape}, the images {ref.shape[:2]}")
+    metrics = _metrics(ref, cand, masks.compared)
+    values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)
     made = []
     for metric, op, limit in bars:
         if metric not in values or values[metric] is None or op not in _OPS:
             raise ValidationError(f"cannot apply bar {metric} {op} {limit} to a {check!r} measurement")
-        pixels = metrics.pixels if metric in DifferenceMetrics.__dataclass_fields__ else compared.size
+        pixels = metrics.pixels if metric in DifferenceMetrics.__dataclass_fields__ else masks.compared.size
         made.append(Bar(metric, op, float(limit), float(values[metric]), int(pixels)))
     return Measurement(
         shading=shading, check=check, description=description,
-        metrics=metrics, silhouette=_metrics(ref, cand, compared & silhouette),
-        coverage_agreement=cov_agree, id_agreement=id_agree, bars=tuple(made),
+        metrics=metrics, silhouette=_metrics(ref, cand, masks.compared & masks.silhouette),
+        coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement, bars=tuple(made),
         vtk_image=_frozen(np.asarray(vtk_image)), shadekit_image=_frozen(np.asarray(shadekit_image)),
-        compared=_frozen(compared), silhouette_mask=_frozen(silhouette),
-        coverage_mismatch=_frozen(coverage_mismatch), id_mismatch=_frozen(id_mismatch),
+        compared=masks.compared, silhouette_mask=masks.silhouette,
+        coverage_mismatch=masks.coverage_mismatch, id_mismatch=masks.id_mismatch,
     )
 
 
@@ -466,35 +490,25 @@ def mask_image(measurement: Measurement) -> np.ndarray:
     return out
 
 
-def _figure(width_px: float, height_px: float) -> Any:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width_px / 100, height_px / 100), dpi=100, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
+def _diff_levels(m: Measurement) -> tuple[np.ndarray, float]:
+    """Per pixel max-channel difference, and the top of the colour scale (at least 2 levels)."""
+    diff = np.abs(to_levels(m.vtk_image) - to_levels(m.shadekit_image)).max(axis=2)
+    return diff, max(2.0, float(np.ceil(m.metrics.max_abs)))
 
 
-def _png(fig: Any) -> bytes:
-    import io
-
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=100)
-    return buffer.getvalue()
+#: Colour of pixels left out of the heat map (not compared).
+_NOT_COMPARED = (89, 115, 140)
 
 
-def _heat(ax: Any, m: Measurement, fig: Any) -> None:
+def _heat_rgb(m: Measurement) -> np.ndarray:
+    """The heat map as a uint8 RGB image (compared pixels coloured, the others slate grey)."""
     import matplotlib
 
-    diff = np.abs(to_levels(m.vtk_image) - to_levels(m.shadekit_image)).max(axis=2)
-    shown = np.ma.masked_array(diff, mask=~m.compared)
-    cmap = matplotlib.colormaps[_HEAT_CMAP].with_extremes(bad=(0.35, 0.45, 0.55))
-    vmax = max(2.0, float(np.ceil(m.metrics.max_abs)))
-    im = ax.imshow(shown, cmap=cmap, vmin=0.0, vmax=vmax, interpolation="nearest")
-    bar = fig.colorbar(im, ax=ax, shrink=0.9)
-    bar.set_label("|VTK - shadekit| (8-bit levels, max of R, G, B)", fontsize=7)
-    bar.ax.tick_params(labelsize=7)
-    ax.set_axis_off()
+    diff, vmax = _diff_levels(m)
+    rgb = matplotlib.colormaps[_HEAT_CMAP](np.clip(diff / vmax, 0.0, 1.0))[..., :3]
+    out = np.round(rgb * 255).astype(np.uint8)
+    out[~m.compared] = _NOT_COMPARED
+    return out
 
 
 def _title(m: Measurement) -> str:
@@ -503,54 +517,103 @@ def _title(m: Measurement) -> str:
             f"within_1 {d.within_1:.4f} over {d.pixels} compared pixels")
 
 
+def _png_of(image: Any) -> bytes:
+    import io
+
+    buffer = io.BytesIO()
+    image.save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
 def heatmap_png(measurement: Measurement) -> bytes:
-    """PNG bytes: the absolute difference of the compared pixels as a heat map with a colour bar.
+    """PNG bytes: the absolute difference of the compared pixels as a heat map with a colour bar (matplotlib).
 
     Pixels not compared (background, coverage or id mismatch) are drawn slate grey.
     """
+    import io
+
+    import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+    from matplotlib.figure import Figure
+
     m = measurement
     h, w = m.compared.shape
-    fig = _figure(w + 160, h + 50)
-    _heat(fig.add_subplot(), m, fig)
-    fig.suptitle(_title(m), fontsize=8)
-    return _png(fig)
+    _, vmax = _diff_levels(m)
+    W, H = w + 150, h + 40  # pixels at dpi 100: the image at its own size, a colour bar, a title
+    fig = Figure(figsize=(W / 100, H / 100), dpi=100)
+    FigureCanvasAgg(fig)
+    fig.figimage(_heat_rgb(m), xo=10, yo=10, origin="upper")  # pixel for pixel, no resampling
+    cax = fig.add_axes(((w + 25) / W, 10 / H, 12 / W, h / H))
+    scale = ScalarMappable(Normalize(0.0, vmax), matplotlib.colormaps[_HEAT_CMAP])
+    bar = fig.colorbar(scale, cax=cax)
+    bar.set_label("|VTK - shadekit| (8-bit levels,\nmax of R, G, B)", fontsize=7)
+    bar.ax.tick_params(labelsize=7)
+    fig.text(0.5, 1 - 14 / H, _title(m), ha="center", va="center", fontsize=7)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=100)
+    return buffer.getvalue()
+
+
+def _font(size: int = 11) -> Any:
+    from PIL import ImageFont
+
+    return ImageFont.load_default(size=size)
 
 
 def mask_png(measurement: Measurement) -> bytes:
     """PNG bytes: the silhouette mask with every pixel category, and a legend with their counts."""
-    from matplotlib.patches import Patch
+    from PIL import Image, ImageDraw
 
     m = measurement
     h, w = m.compared.shape
-    fig = _figure(w + 230, h + 50)
-    ax = fig.add_subplot()
-    ax.imshow(mask_image(m), interpolation="nearest")
-    ax.set_axis_off()
     counts = m.pixel_counts
     n_of = {"background": counts["background"], "compared": counts["compared"] - counts["silhouette"],
             "silhouette (compared)": counts["silhouette"], "id mismatch": counts["id_mismatch"],
             "coverage mismatch": counts["coverage_mismatch"]}
-    handles = [Patch(facecolor=np.array(c) / 255, edgecolor="0.5", label=f"{name}: {n_of[name]}")
-               for name, c in MASK_COLORS.items()]
-    fig.legend(handles=handles, loc="outside right center", fontsize=7, frameon=False)
-    fig.suptitle(f"{m.shading} / {m.check}: pixels by category", fontsize=8)
-    return _png(fig)
+    canvas = Image.new("RGB", (w + 230, max(h, 20 * len(MASK_COLORS) + 20) + 24), "white")
+    canvas.paste(Image.fromarray(mask_image(m)), (0, 24))
+    draw = ImageDraw.Draw(canvas)
+    font = _font()
+    draw.text((4, 5), f"{m.shading} / {m.check}: pixels by category", fill="black", font=font)
+    for k, (name, colour) in enumerate(MASK_COLORS.items()):
+        y = 34 + 20 * k
+        draw.rectangle((w + 10, y, w + 24, y + 12), fill=colour, outline=(128, 128, 128))
+        draw.text((w + 30, y - 1), f"{name}: {n_of[name]}", fill="black", font=font)
+    return _png_of(canvas)
 
 
 def side_by_side_png(measurement: Measurement) -> bytes:
-    """PNG bytes: VTK's image, shadekit's image and their difference, side by side."""
+    """PNG bytes: VTK's image, shadekit's image and their difference (heat map with its scale), side by side."""
+    from PIL import Image, ImageDraw
+
     m = measurement
     h, w = m.compared.shape
-    fig = _figure(3 * w + 150, h + 70)
-    axes = fig.subplots(1, 3)
-    for ax, title, image in zip(axes, ("VTK", "shadekit"), (m.vtk_image, m.shadekit_image)):
-        ax.imshow(image, interpolation="nearest")
-        ax.set_title(title, fontsize=8)
-        ax.set_axis_off()
-    _heat(axes[2], m, fig)
-    axes[2].set_title("|difference| on compared pixels", fontsize=8)
-    fig.suptitle(f"{_title(m)}\n{m.description}", fontsize=8)
-    return _png(fig)
+    _, vmax = _diff_levels(m)
+    gap, top, bar_w = 6, 40, 60
+    canvas = Image.new("RGB", (3 * w + 2 * gap + bar_w, h + top), "white")
+    draw = ImageDraw.Draw(canvas)
+    font = _font()
+    panels = (("VTK", to_levels(m.vtk_image)), ("shadekit", to_levels(m.shadekit_image)),
+              ("|difference| on compared pixels", None))
+    for k, (label, levels) in enumerate(panels):
+        x = k * (w + gap)
+        image = _heat_rgb(m) if levels is None else np.rint(levels).astype(np.uint8)
+        canvas.paste(Image.fromarray(image), (x, top))
+        draw.text((x + 2, top - 14), label, fill="black", font=font)
+    draw.text((2, 2), _title(m), fill="black", font=font)
+    # the heat map's colour scale
+    import matplotlib
+
+    x0 = 3 * w + 2 * gap + 6
+    ramp = matplotlib.colormaps[_HEAT_CMAP](np.linspace(1, 0, h))[:, :3]
+    column = np.repeat(np.round(ramp * 255).astype(np.uint8)[:, None, :], 10, axis=1)
+    canvas.paste(Image.fromarray(column), (x0, top))
+    draw.text((x0 + 13, top - 2), f"{vmax:g}", fill="black", font=font)
+    draw.text((x0 + 13, top + h - 12), "0", fill="black", font=font)
+    draw.text((x0 + 13, top + h // 2 - 6), "levels", fill="black", font=font)
+    return _png_of(canvas)
 
 
 def write_atomic(path: Any, data: bytes) -> None:
@@ -701,3 +764,280 @@ class CrossCheckReport:
         write_atomic(folder / "report.json", (json.dumps(data, indent=2) + "\n").encode())
         files["report"] = str(folder / "report.json")
         return files
+
+
+# -- the cross-check --------------------------------------------------------------------
+
+#: The bars of the checks (metric, op, limit); "textbook" and "lit_gouraud" have none.
+BARS = {
+    "gbuffer": (("max_abs", "<=", 1.0),),
+    "raster": (("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995)),
+}
+DESCRIPTIONS = {
+    "gbuffer": "shadekit model='vtk' evaluated on VTK's own per-pixel positions, normals and cell ids "
+               "vs VTK's lit render",
+    "raster": "shadekit's rasterizer with model='vtk' vs VTK's lit render",
+    "textbook": "shadekit's rasterizer with model='phong' (the lecture's model) vs VTK's lit render",
+    "gouraud:gbuffer": "shadekit's interpolation, on VTK's pixels, of the 8-bit vertex colours VTK was given "
+                       "vs VTK's unlit render of them",
+    "gouraud:raster": "shadekit's Gouraud shading (model='vtk') vs VTK's unlit render of shadekit's vertex colours",
+    "gouraud:lit_gouraud": "shadekit's Gouraud shading (model='vtk', lit per vertex) vs VTK's lit 'Gouraud' "
+                           "render (VTK lights per fragment)",
+    "gouraud:textbook": "shadekit's Gouraud shading with model='phong' (the lecture's) vs VTK's lit 'Gouraud' render",
+}
+
+
+@functools.lru_cache(maxsize=1)
+def _gl_info() -> dict[str, str]:
+    """:func:`shadekit.gl_info`, asked once per process (it opens a window of its own)."""
+    from .vtk_bridge import gl_info
+
+    return gl_info()
+
+
+def _as_scene(scene_or_plotter: Any) -> Any:
+    from .scene import Scene
+
+    if isinstance(scene_or_plotter, Scene):
+        return scene_or_plotter
+    import pyvista as pv
+
+    if isinstance(scene_or_plotter, pv.Plotter):
+        return Scene.from_plotter(scene_or_plotter)
+    raise ValidationError(
+        f"crosscheck takes a shadekit Scene or a pyvista.Plotter, got {type(scene_or_plotter).__name__}"
+    )
+
+
+def _shadings(shadings: Any) -> tuple[str, ...]:
+    items = (shadings,) if isinstance(shadings, str) else tuple(shadings)
+    if not items:
+        raise ValidationError(f"shadings must name at least one of {', '.join(map(repr, SHADINGS))}")
+    for s in items:
+        if s not in SHADINGS:
+            raise ValidationError(f"each shading must be one of {', '.join(map(repr, SHADINGS))}; got {s!r}")
+    return tuple(dict.fromkeys(items))
+
+
+def _fan_triangle(surf: Any, cells: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The triangle of each polygon ``cells[i]`` that holds ``points[i]``, and its barycentric weights.
+
+    Polygons are fans of ``surf.triangles`` (``surf.triangle_cells`` is sorted); the fan
+    triangle whose smallest weight is largest is the one the point lies in.
+    """
+    first = np.searchsorted(surf.triangle_cells, cells, side="left")
+    count = np.searchsorted(surf.triangle_cells, cells, side="right") - first
+    best_tri = first.copy()
+    best_bary = np.zeros((cells.size, 3))
+    best_score = np.full(cells.size, -np.inf)
+    for k in range(int(count.max(initial=1))):
+        ok = k < count
+        tri = np.where(ok, first + k, first)
+        a, b, c = (surf.points[surf.triangles[tri, i]] for i in range(3))
+        e1, e2, p = b - a, c - a, points - a
+        d11, d12, d22 = (np.einsum("ij,ij->i", x, y) for x, y in ((e1, e1), (e1, e2), (e2, e2)))
+        dp1, dp2 = np.einsum("ij,ij->i", p, e1), np.einsum("ij,ij->i", p, e2)
+        det = d11 * d22 - d12 * d12
+        safe = np.where(det > 0, det, 1.0)
+        w1 = (d22 * dp1 - d12 * dp2) / safe
+        w2 = (d11 * dp2 - d12 * dp1) / safe
+        bary = np.stack([1.0 - w1 - w2, w1, w2], axis=1)
+        score = np.where(ok & (det > 0), bary.min(axis=1), -np.inf)
+        better = score > best_score
+        best_tri[better], best_bary[better], best_score[better] = tri[better], bary[better], score[better]
+    return best_tri, best_bary
+
+
+def _vtk_fragments(vgb: Any, scene: Any) -> Any:
+    """VTK's per-pixel surface as a shadekit :class:`~shadekit.raster.GBuffer`, to shade with shadekit's code.
+
+    Triangle ids and (perspective-correct) barycentric weights are recovered from VTK's
+    interpolated world position within the pixel's polygon; depth is not used by
+    shading and is left at 0.
+    """
+    from .raster import Fragments, GBuffer
+
+    index = np.flatnonzero(vgb.mask.ravel())
+    actor = vgb.actor_id.ravel()[index]
+    cell = vgb.cell_id.ravel()[index].astype(np.int64)
+    position = vgb.position.reshape(-1, 3)[index]
+    front = vgb.front_facing.ravel()[index]
+    normal = vgb.normal.reshape(-1, 3)[index] * np.where(front, 1.0, -1.0)[:, None]  # unflip, as Fragments
+    triangle = np.empty(index.size, dtype=np.int64)
+    bary = np.empty((index.size, 3))
+    surfaces = tuple(a.surface() for a in scene.actors)
+    for k, surf in enumerate(surfaces):
+        here = actor == k
+        triangle[here], bary[here] = _fan_triangle(surf, cell[here], position[here])
+    frags = Fragments(index=index, actor=actor.astype(np.int16), triangle=triangle, cell=cell, barycentric=bary,
+                      position=position, normal=normal, front_facing=front, depth=np.zeros(index.size))
+    return GBuffer(scene.window_size, frags, surfaces)
+
+
+def _image_of(gbuffer: Any, rgb: np.ndarray, background: Any) -> np.ndarray:
+    """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere."""
+    w, h = gbuffer.window_size
+    image = np.empty((h * w, 3))
+    image[:] = background
+    image[gbuffer.fragments.index] = np.clip(rgb, 0.0, 1.0)
+    return image.reshape(h, w, 3)
+
+
+def _vertex_colors(scene: Any, model: str) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Gouraud's per-vertex colours of every mesh, for front faces and (normals flipped) for back faces."""
+    from .reflection import illuminate, pack_lights
+    from .shading import _point_colors, point_illumination
+
+    lights = pack_lights(scene.lights, scene.camera)
+    front, back = [], []
+    for actor in scene.actors:
+        surf = actor.surface()
+        front.append(point_illumination(actor, scene, model).total)
+        material = actor.material.per_point(surf.points.shape[0], _point_colors(actor))
+        back.append(illuminate(surf.points, -surf.point_normals, scene.camera, lights, material, model).total)
+    return front, back
+
+
+def _gouraud_vtk_side(pipe: Any, vgb: Any, scene: Any, colors: tuple[list, list]) -> tuple[np.ndarray, list]:
+    """VTK's unlit render of the 8-bit vertex colours (back faces from the back-face colours)."""
+    quantised = [[np.rint(np.clip(c, 0, 1) * 255.0).astype(np.uint8) for c in side] for side in colors]
+    image = pipe.unlit([("point", q) for q in quantised[0]], scene.background)
+    back = vgb.mask & ~vgb.front_facing
+    if back.any():
+        behind = pipe.unlit([("point", q) for q in quantised[1]], scene.background)
+        image = np.where(back[..., None], behind, image)
+    return image, quantised
+
+
+def _interpolated(gb: Any, quantised: tuple[list, list]) -> np.ndarray:
+    """shadekit's interpolation of the 8-bit vertex colours over the fragments of ``gb`` (facing-aware)."""
+    from .raster.render import interpolate
+
+    frag = gb.fragments
+    out = np.empty((frag.index.size, 3))
+    for k, surf in enumerate(gb.surfaces):
+        for facing, side in ((True, quantised[0][k]), (False, quantised[1][k])):
+            sel = np.flatnonzero((frag.actor == k) & (frag.front_facing == facing))
+            if sel.size:
+                part = np.empty((sel.size, 3))
+                interpolate(frag.barycentric[sel], frag.triangle[sel], surf.triangles, side / 255.0, part)
+                out[sel] = part
+    return out
+
+
+def _scene_summary(scene: Any) -> dict[str, Any]:
+    def plain(x: Any) -> Any:
+        if isinstance(x, (tuple, list)):
+            return [plain(i) for i in x]
+        return x
+
+    lights = [dict({"type": type(lt).__name__}, **{k: plain(val) for k, val in asdict(lt).items()})
+              for lt in scene.lights]
+    meshes = [{"points": int(a.mesh.n_points), "cells": int(a.mesh.n_cells), "scalars": a.scalars is not None,
+               "material": {k: plain(val) for k, val in asdict(a.material).items()}} for a in scene.actors]
+    return {
+        "window_size": list(scene.window_size),
+        "background": list(scene.background),
+        "camera": {k: plain(val) for k, val in asdict(scene.camera).items()},
+        "meshes": meshes,
+        "lights": lights,
+    }
+
+
+def crosscheck(scene_or_plotter: Any, shadings: Any = SHADINGS) -> CrossCheckReport:
+    """Render a scene with VTK offscreen and with shadekit, and measure where and by how much they agree.
+
+    Per shading, three measurements (each with ``max_abs``, ``mean_abs``, ``within_1``
+    and ``pixels``, see :class:`Measurement`):
+
+    ``gbuffer``
+        shadekit's ``model="vtk"`` evaluated on VTK's own per-pixel positions, normals
+        and cell ids, against VTK's lit render: the lighting formula alone. Bar:
+        ``max_abs <= 1`` on every covered pixel.
+    ``raster``
+        shadekit's rasterizer with ``model="vtk"`` against VTK's lit render, with
+        ``coverage_agreement`` and ``id_agreement``; pixels whose (mesh, cell) ids differ
+        are counted, not compared. Bars: ``within_1 >= 0.999`` of the pixels whose ids
+        agree, ``coverage_agreement >= 0.995``.
+    ``textbook``
+        shadekit's ``model="phong"`` (the lecture's model) against VTK: how far VTK
+        departs from the lecture. No bar.
+
+    VTK 9.7 lights its "Gouraud" per fragment (as Phong), so for ``"gouraud"`` the
+    ``gbuffer`` and ``raster`` checks hand VTK shadekit's per-vertex colours (lighting
+    off, 8-bit RGB point scalars, which VTK interpolates) and compare them with
+    shadekit's own interpolation; ``lit_gouraud`` gives true Gouraud against VTK's lit
+    "Gouraud" render (no bar).
+
+    Parameters
+    ----------
+    scene_or_plotter : Scene or pyvista.Plotter
+        A Plotter is read with :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>`.
+    shadings : sequence of {"flat", "gouraud", "phong"}
+        Which shadings to check.
+
+    Returns
+    -------
+    CrossCheckReport
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> report = sk.crosscheck(sk.default_scene(window_size=(80, 60)), shadings=("flat", "phong"))
+    >>> report.passed, [m.check for m in report.measurements][:3]
+    (True, ['gbuffer', 'raster', 'textbook'])
+    """
+    import time
+
+    from .raster import rasterize, shade
+    from .vtk_bridge import VTKPipeline
+
+    start = time.perf_counter()
+    scene = _as_scene(scene_or_plotter)
+    shadings = _shadings(shadings)
+    gl = _gl_info()
+    seconds = {"vtk": 0.0, "shadekit": 0.0}
+    t0 = time.perf_counter()
+    ours = rasterize(scene)  # visibility does not depend on the shading: once for all
+    sk_ids = (ours.actor, ours.cell)
+    seconds["shadekit"] += time.perf_counter() - t0
+    measurements: list[Measurement] = []
+    # VTK draws the same pixels, positions and point normals for Gouraud and Phong (only the lit
+    # pass differs), so their G-buffer, and all that follows from it, is made once
+    on_vtk: dict[str, tuple[Any, Any, _PixelMasks, _PixelMasks]] = {}
+    for shading in shadings:
+        kind = "flat" if shading == "flat" else "smooth"
+        if shading == "gouraud":  # the vertex colours VTK will be handed
+            t0 = time.perf_counter()
+            colors = _vertex_colors(scene, "vtk")
+            seconds["shadekit"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        with VTKPipeline(scene, shading) as pipe:
+            lit = pipe.lit()
+            vgb = on_vtk[kind][0] if kind in on_vtk else pipe.gbuffer()
+            if shading == "gouraud":
+                unlit, quantised = _gouraud_vtk_side(pipe, vgb, scene, colors)
+        seconds["vtk"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        if kind not in on_vtk:
+            vtk_ids = (vgb.actor_id, vgb.cell_id)
+            on_vtk[kind] = (vgb, _vtk_fragments(vgb, scene), _pixel_masks(vtk_ids, None, lit.shape[:2]),
+                            _pixel_masks(vtk_ids, sk_ids, lit.shape[:2]))
+        _, vtk_pixels, vtk_masks, both_masks = on_vtk[kind]
+        raster = _image_of(ours, shade(ours, scene, shading, "vtk")[0], scene.background)
+        textbook = _image_of(ours, shade(ours, scene, shading, "phong")[0], scene.background)
+        if shading == "gouraud":
+            evaluated = _image_of(vtk_pixels, _interpolated(vtk_pixels, quantised), scene.background)
+            checks = [("gbuffer", unlit, evaluated, vtk_masks), ("raster", unlit, raster, both_masks),
+                      ("lit_gouraud", lit, raster, both_masks), ("textbook", lit, textbook, both_masks)]
+        else:
+            evaluated = _image_of(vtk_pixels, shade(vtk_pixels, scene, shading, "vtk")[0], scene.background)
+            checks = [("gbuffer", lit, evaluated, vtk_masks), ("raster", lit, raster, both_masks),
+                      ("textbook", lit, textbook, both_masks)]
+        for check, vtk_image, sk_image, masks in checks:
+            key = f"{shading}:{check}" if f"{shading}:{check}" in DESCRIPTIONS else check
+            measurements.append(_measure(shading, check, DESCRIPTIONS[key], vtk_image, sk_image, masks,
+                                         BARS.get(check, ())))
+        seconds["shadekit"] += time.perf_counter() - t0
+    seconds["total"] = time.perf_counter() - start
+    return CrossCheckReport(tuple(measurements), _scene_summary(scene), gl, seconds)
