@@ -14,7 +14,7 @@ from .colors import direct_rgb, map_scalars
 from .errors import MeshError, ValidationError
 from .lights import Light, validate_lights
 from .material import Material
-from .normals import WEIGHTINGS
+from .normals import WEIGHTINGS, split_sharp_edges
 from .surface import Surface, polygons, surface_of
 
 NORMAL_SOURCES = ("pymeshlab", "mesh")
@@ -57,6 +57,9 @@ class MeshActor:
         Point normals computed by pymeshlab (default), or the mesh's own ``Normals``.
     weighting : str
         pymeshlab point-normal weighting (see :func:`shadekit.point_normals`).
+    feature_angle : float, optional
+        Split the surface along edges sharper than this many degrees (see
+        :func:`shadekit.split_sharp_edges`), so hard edges stay hard under smooth shading.
 
     Attributes
     ----------
@@ -81,6 +84,7 @@ class MeshActor:
     preference: str = "point"
     normals: str = "pymeshlab"
     weighting: str = "angle"
+    feature_angle: float | None = None
     _colors: tuple[str, np.ndarray] | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -92,17 +96,21 @@ class MeshActor:
         if self.rgb not in (None, True, False):
             raise ValidationError(f"rgb must be True, False or None, got {self.rgb!r}")
         if self.scalars is None:
-            object.__setattr__(self, "mesh", polygons(self.mesh))
+            object.__setattr__(self, "mesh", self._split(polygons(self.mesh)))
             return
         given = _dataset(self.mesh)
         assoc, rgb = self._resolve_colors(given)
         carrier = given.copy(deep=False)
         (carrier.point_data if assoc == "point" else carrier.cell_data)[_CARRIED] = rgb
-        mesh = polygons(carrier)
+        mesh = self._split(polygons(carrier))
         data = mesh.point_data if assoc == "point" else mesh.cell_data
         rgb = np.asarray(data.pop(_CARRIED), dtype=np.float64)
         object.__setattr__(self, "mesh", mesh)
         object.__setattr__(self, "_colors", (assoc, rgb))
+
+    def _split(self, mesh: pv.PolyData) -> pv.PolyData:
+        """The polygons, split along sharp edges when a ``feature_angle`` is given."""
+        return mesh if self.feature_angle is None else split_sharp_edges(mesh, self.feature_angle)
 
     def surface(self) -> Surface:
         """The cached camera-independent arrays of this mesh (see :class:`shadekit.surface.Surface`)."""

@@ -298,3 +298,17 @@ def test_split_sharp_edges_follows_the_feature_angle_and_keeps_the_input(sphere)
     assert split.n_points == sphere.n_points
     np.testing.assert_array_equal(split.point_data["Normals"], sphere.point_data["Normals"])  # its own kept
     np.testing.assert_array_equal(sk.cell_normals(split), sk.cell_normals(sphere))  # order and winding kept
+
+
+def test_mesh_actor_feature_angle_splits_and_keeps_its_colours():
+    box = polydata(BOX_POINTS, BOX_QUADS)
+    smooth = sk.MeshActor(box, scalars=BOX_POINTS[:, 2], cmap="gray")
+    hard = sk.MeshActor(box, scalars=BOX_POINTS[:, 2], cmap="gray", feature_angle=30.0)
+    assert smooth.mesh.n_points == 8 and hard.mesh.n_points == 24
+    ids = hard.mesh.point_data["vtkOriginalPointIds"]
+    np.testing.assert_array_equal(hard.colors()[1], smooth.colors()[1][ids])
+    normals = hard.surface().point_normals
+    for face, face_normal in zip(hard.mesh.irregular_faces, sk.cell_normals(box)):
+        np.testing.assert_allclose(normals[list(face)], [face_normal] * 4, atol=1e-15)
+    with pytest.raises(sk.ValidationError, match="feature_angle"):
+        sk.MeshActor(box, feature_angle=-5)
