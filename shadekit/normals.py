@@ -2,8 +2,11 @@
 
 Cell normals are computed here with Newell's method. Point normals come from MeshLab's vcglib through
 pymeshlab. Each weighting below gives the unit vertex normal as the normalised sum, over the triangles
-around a vertex, of the triangle's unit normal ``n_f`` times a weight (vcglib's ``UpdateNormal``, picked
-by MeshLab's ``compute_normal_per_vertex`` filter; checked against a plain numpy version in the tests):
+around a vertex, of the triangle's unit normal ``n_f`` times a weight. MeshLab's filter
+``compute_normal_per_vertex`` runs vcglib's ``UpdateNormal``: ``NormalizePerFace`` (resp.
+``NormalizePerFaceByArea``) then ``PerVertexFromCurrentFaceNormal`` for "average" (resp. "area"),
+``PerVertexAngleWeighted`` for "angle", ``PerVertexNelsonMaxWeighted`` for "max", each followed by
+``NormalizePerVertex``. The tests check all four against these formulas written in plain numpy:
 
 ``"average"`` ("Simple Average")
     weight 1: the lecture's "average of the neighbouring faces" (every incident triangle counts the same).
@@ -107,21 +110,29 @@ def cell_normals_from_arrays(
     fans = sizes - 2
     fan_start = np.cumsum(fans) - fans  # index of each polygon's first fan triangle
     fan_cell = np.repeat(np.arange(sizes.size), fans)
-    start = first[fan_cell]  # where each fan triangle's polygon starts in the connectivity
-    vk = start + 1 + np.arange(fan_cell.size) - fan_start[fan_cell]
-    v0 = points[connectivity[start]]
-    e1 = points[connectivity[vk]] - v0
-    e2 = points[connectivity[vk + 1]] - v0
-    newell = np.cross(e1, e2)
-    size2 = np.einsum("ij,ij->i", e1, e1) + np.einsum("ij,ij->i", e2, e2)  # squared size of the polygon
-    if fans.max() > 1:
-        newell = np.add.reduceat(newell, fan_start, axis=0)
-        size2 = np.add.reduceat(size2, fan_start)
-    centers = np.add.reduceat(points[connectivity], first, axis=0) / sizes[:, None]
+    vk = first[fan_cell] + 1 + np.arange(fan_cell.size) - fan_start[fan_cell]  # where vk is in connectivity
+    v0 = np.take(points, connectivity[first[fan_cell]], axis=0)
+    e1 = np.take(points, connectivity[vk], axis=0)
+    e1 -= v0
+    e2 = np.take(points, connectivity[vk + 1], axis=0)
+    e2 -= v0
+
+    def per_polygon(fan_values: np.ndarray) -> np.ndarray:
+        return fan_values if fans.max() == 1 else np.add.reduceat(fan_values, fan_start, axis=0)
+
+    newell = per_polygon(np.cross(e1, e2))
+    size2 = per_polygon(np.einsum("ij,ij->i", e1, e1) + np.einsum("ij,ij->i", e2, e2))  # squared size
+    # v1..v(n-1), taken from v0, are the fans' e1 and the last fan's e2 (e1 is summed in place: done with)
+    centers = per_polygon(e1)
+    centers += e2[fan_start + fans - 1]
+    centers /= sizes[:, None]
+    centers += v0[fan_start]
 
     length = np.sqrt(np.einsum("ij,ij->i", newell, newell))
     flat = ~(length > DEGENERATE_AREA * size2)  # NaN-safe
-    normals = np.divide(newell, length[:, None], out=np.zeros_like(newell), where=~flat[:, None])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        normals = np.divide(newell, length[:, None], out=newell)
+    normals[flat] = 0.0
     if flat.any():
         _warn(f"{int(flat.sum())} of {sizes.size} faces are degenerate (zero area) and get a zero normal")
     return normals, centers
