@@ -339,8 +339,10 @@ def point_normals(
     Returns
     -------
     (P, 3) float64
-        Zero (with a :class:`GeometryWarning`) for points that no face uses, as the 359 loose points of
-        pymeshlab's sample ``bone.ply``, and for points whose faces all have zero area. Never NaN.
+        One per point of a ``PolyData``, in order (a volumetric mesh: one per point of its outer
+        surface, ``polygons(mesh)``). Zero (with a :class:`GeometryWarning`) for points that no face
+        uses, as the 359 loose points of pymeshlab's sample ``bone.ply``, and for points whose faces all
+        have zero area. Never NaN.
 
     Examples
     --------
