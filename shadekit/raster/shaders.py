@@ -128,8 +128,8 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
     surf = actor.surface()
     cell_rgb = _cell_colors(actor)
     normals = surf.cell_normals[frag.cell] * _facing_sign(frag)
-    if model == "vtk":  # VTK: the face normal, but light and view vectors per fragment
-        material = actor.material.per_point(frag.index.shape[0], None if cell_rgb is None else cell_rgb[frag.cell])
+    if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
+        material = actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag))
         lit = illuminate(frag.position, normals, scene.camera, lights, material, model, clamp=False)
         return lit.total, lit.overflow
     total = cell_illumination(actor, scene, model, clamp=False).total[frag.cell]
