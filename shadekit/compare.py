@@ -911,7 +911,7 @@ def _gouraud_vtk_side(pipe: Any, vgb: Any, scene: Any, colors: tuple[list, list]
 
 def _interpolated(gb: Any, quantised: tuple[list, list]) -> np.ndarray:
     """shadekit's interpolation of the 8-bit vertex colours over the fragments of ``gb`` (facing-aware)."""
-    from .raster.render import interpolate
+    from .raster.shaders import interpolate
 
     frag = gb.fragments
     out = np.empty((frag.index.size, 3))
