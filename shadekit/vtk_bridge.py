@@ -43,13 +43,11 @@ from vtkmodules.vtkRenderingOpenGL2 import vtkCameraPass, vtkRenderPassCollectio
 
 from . import _validate as v
 from .errors import RenderError, ValidationError
-from .lights import AmbientLight, AreaLight, SpotLight
+from .lights import AmbientLight, AreaLight
 from .material import Material, PointMaterial
 from .scene import MeshActor, Scene
 
 SHADINGS = ("flat", "gouraud", "phong")
-#: VTK clamps ``vtkProperty.SetSpecularPower`` and ``vtkLight.SetExponent`` to this.
-VTK_MAX_POWER = 128.0
 #: Cell ids are packed into 24-bit RGB (0 is the background).
 MAX_CELLS = 2**24 - 1
 
@@ -121,8 +119,6 @@ def _vtk_lights(scene: Scene) -> list[Any]:
     for light in scene.lights:
         if isinstance(light, AmbientLight):
             continue
-        if isinstance(light, SpotLight) and light.exponent > VTK_MAX_POWER:
-            raise RenderError(f"VTK clamps a spot light's exponent to {VTK_MAX_POWER:g}; got {light.exponent!r}")
         out.extend(lt.to_vtk() for lt in (light.sample() if isinstance(light, AreaLight) else [light]))
     return out
 
@@ -132,42 +128,30 @@ def _rgb3(value: Any) -> np.ndarray:
 
 
 def _vtk_property(material: Material, ambient_radiance: np.ndarray, scalar_colors: bool) -> vtkProperty:
-    """``material.to_vtk()`` with ``L_a`` folded into the ambient term, exactly as VTK's shader will use it.
+    """``material.to_vtk()`` with the scene's ``L_a`` folded into the ambient term.
 
-    VTK's shader computes ``coefficient * colour`` per term and clamps coefficients to
-    [0, 1], so the products are handed over with the coefficient <= 1 and the rest in
-    the (unclamped) colour. With scalar colours VTK replaces the ambient and diffuse
-    colours by the scalars, so only grey coefficients and a grey ``L_a`` can be
-    represented there.
+    VTK's shader computes ``ambient * ambient_color`` whatever the lights, so it gets
+    the product ``k_a * ambient_color * L_a`` (coefficient 1, the product as colour:
+    colours are not clamped, coefficients are). With scalar colours VTK replaces the
+    ambient and diffuse colours by the scalars, so only grey coefficients and a grey
+    ``L_a`` can be handed over there, in the coefficients.
     """
-    if material.specular_power > VTK_MAX_POWER:
-        raise RenderError(
-            f"VTK clamps specular_power to {VTK_MAX_POWER:g}; got {material.specular_power!r}, which VTK cannot render"
-        )
     prop = material.to_vtk()
-    terms = (
-        ("ambient", material.ambient, material.effective_ambient_color, ambient_radiance,
-         prop.SetAmbient, prop.SetAmbientColor),
-        ("diffuse", material.diffuse, material.color, np.ones(3), prop.SetDiffuse, prop.SetDiffuseColor),
-        ("specular", material.specular, material.specular_color, np.ones(3), prop.SetSpecular, prop.SetSpecularColor),
-    )
-    for name, coeff, colour, scale, set_coeff, set_colour in terms:
-        k = _rgb3(coeff) * scale
-        if scalar_colors and name != "specular":
-            if np.ptp(k) > 0:
-                raise RenderError(
-                    f"with scalar colours VTK replaces the {name} colour, so it cannot apply a per-RGB {name} "
-                    f"coefficient{' or a coloured ambient light' if name == 'ambient' else ''} (got {tuple(k)})"
-                )
-            if k[0] > 1:
-                raise RenderError(f"VTK clamps the {name} coefficient to 1; with scalar colours it cannot show {k[0]!r}")
-            set_coeff(float(k[0]))
-            continue
-        product = k * _rgb3(colour)
-        scalar = min(1.0, float(k.max()))
-        set_coeff(scalar)
-        if scalar > 0:
-            set_colour(*(product / scalar))
+    k_a = _rgb3(material.ambient) * ambient_radiance
+    if not scalar_colors:
+        prop.SetAmbient(1.0)
+        prop.SetAmbientColor(*(k_a * _rgb3(material.effective_ambient_color)))
+        return prop
+    for name, k, what in (("diffuse", _rgb3(material.diffuse), "coefficient"),
+                          ("ambient", k_a, "coefficient or a coloured ambient light")):
+        if np.ptp(k) > 0:
+            raise RenderError(
+                f"with scalar colours VTK replaces the {name} colour, so it cannot apply a per-RGB {name} {what} "
+                f"(got {tuple(float(x) for x in k)})"
+            )
+    if k_a[0] > 1:
+        raise RenderError(f"VTK clamps the ambient coefficient to 1; with scalar colours it cannot show k_a L_a = {k_a[0]!r}")
+    prop.SetAmbient(float(k_a[0]))
     return prop
 
 

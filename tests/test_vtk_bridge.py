@@ -184,11 +184,16 @@ def test_render_vtk_colors_validates() -> None:
 # -- what VTK cannot show ----------------------------------------------------------------
 def test_refuses_what_vtk_would_clamp() -> None:
     sphere = pv.Sphere()
-    with pytest.raises(sk.RenderError, match="specular_power"):
+    with pytest.raises(sk.ShadekitError, match="specular_power"):
         sk.render_vtk(sk.Scene(sphere, sk.Material(specular=1, specular_power=200), sk.Headlight(), window_size=WINDOW))
     spot = sk.SpotLight((0, 0, 2), (0, 0, 0), cone_angle=20, exponent=300)
-    with pytest.raises(sk.RenderError, match="exponent"):
+    with pytest.raises(sk.ShadekitError, match="exponent"):
         sk.render_vtk(sk.Scene(sphere, lights=spot, window_size=WINDOW))
+    with pytest.raises(sk.ShadekitError, match="diffuse"):
+        sk.render_vtk(sk.Scene(sphere, sk.Material(diffuse=1.5), sk.Headlight(), window_size=WINDOW))
+    bright = sk.MeshActor(sphere, sk.Material(ambient=0.8), scalars=sphere.points[:, 2])
+    with pytest.raises(sk.RenderError, match="clamps the ambient coefficient"):
+        sk.render_vtk(sk.Scene(bright, lights=sk.AmbientLight(intensity=2.0), window_size=WINDOW))
     coloured = sk.MeshActor(sphere, sk.Material(diffuse=(0.2, 0.5, 0.9)), scalars=sphere.points[:, 2])
     with pytest.raises(sk.RenderError, match="per-RGB diffuse"):
         sk.render_vtk(sk.Scene(coloured, lights=sk.Headlight(), window_size=WINDOW))

@@ -85,6 +85,10 @@ CASES = {
                              specular=(0.6, 0.2, 0.4), specular_color=(1.0, 0.9, 0.6), specular_power=12),
     ),
     "no light (VTK draws unlit)": dict(lights=[sk.AmbientLight(intensity=0.5)], min_range=0),
+    "ambient light above 1 (k_a L_a > 1, VTK clamps coefficients: folded into the colour)": dict(
+        lights=[sk.AmbientLight(color=(1.0, 0.8, 0.6), intensity=1.5), sk.DirectionalLight((-1, -1, -1), intensity=0.4)],
+        material=sk.Material(color=(0.4, 0.3, 0.2), ambient=0.9, diffuse=0.6, specular=0.5, specular_power=8),
+    ),
 }
 
 
