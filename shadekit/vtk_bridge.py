@@ -180,13 +180,15 @@ class _VTKActor:
             data.GetPointData().SetActiveNormals("Normals")
         colors = actor.colors()
         self.color_association = None if colors is None else colors[0]
-        self.cell_colors = None
+        self.cell_colors = None  # the cell colours VTK uses, as floats
         if colors is not None:
             rgb = _to_uint8("scalar colours", colors[1])
-            (data.point_data if colors[0] == _POINT else data.cell_data)[_RGB] = rgb
             if colors[0] == _POINT:
-                data.point_data[_COLOR] = rgb / 255.0
-            self.cell_colors = rgb / 255.0 if colors[0] == _CELL else None
+                data.point_data[_RGB] = rgb
+                data.point_data[_COLOR] = rgb / 255.0  # for the value pass
+            else:
+                data.cell_data[_RGB] = rgb
+                self.cell_colors = rgb / 255.0
         self.data = data
         self.surface = surf
         self.material = actor.material
@@ -194,17 +196,17 @@ class _VTKActor:
         self.mapper.SetInputData(data)
         self.actor = vtkActor()
         self.actor.SetMapper(self.mapper)
-        self.lit = _vtk_property(actor.material, ambient_radiance, colors is not None)
-        getattr(self.lit, {"flat": "SetInterpolationToFlat", "gouraud": "SetInterpolationToGouraud",
+        self.lit_property = _vtk_property(actor.material, ambient_radiance, colors is not None)
+        getattr(self.lit_property, {"flat": "SetInterpolationToFlat", "gouraud": "SetInterpolationToGouraud",
                            "phong": "SetInterpolationToPhong"}[shading])()
-        self.unlit = vtkProperty()
-        self.unlit.LightingOff()
-        self.unlit.SetAmbient(0.0)
-        self.unlit.SetDiffuse(1.0)
+        self.unlit_property = vtkProperty()  # lighting off outputs ambient + diffuse colour: exactly the colour
+        self.unlit_property.LightingOff()
+        self.unlit_property.SetAmbient(0.0)
+        self.unlit_property.SetDiffuse(1.0)
 
     def show_colors(self, association: str | None, name: str | None, lit: bool) -> None:
         """Colour by the uint8 RGB array ``name`` of ``association`` data (or not at all), lit or unlit."""
-        self.actor.SetProperty(self.lit if lit else self.unlit)
+        self.actor.SetProperty(self.lit_property if lit else self.unlit_property)
         if association is None:
             self.mapper.ScalarVisibilityOff()
             return
