@@ -7,7 +7,7 @@ writes PNG files.
 
 from .gbuffer import Fragments, GBuffer, coverage_count, rasterize
 from .image import save_image
-from .render import SHADINGS, RenderedImage, render, shade
+from .shaders import SHADINGS, RenderedImage, render, shade
 
 __all__ = ["Fragments", "GBuffer", "RenderedImage", "SHADINGS", "coverage_count", "rasterize", "render",
            "save_image", "shade"]

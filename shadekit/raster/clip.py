@@ -50,24 +50,26 @@ def clip_matrix(camera, aspect: float) -> np.ndarray:
 
 
 @numba.njit(cache=True, inline="always")
-def _viewport(cx, cy, cz, cw, width, height, out_win, i):  # pragma: no cover - compiled
-    """Window coordinates in float32 arithmetic, as llvmpipe's draw module computes them."""
-    f32 = np.float32
-    inv_w = f32(1.0) / cw
-    xn = cx * inv_w
-    yn = cy * inv_w
-    # llvmpipe's viewport is a multiply-add (fused when the CPU has FMA): the float32 product
-    # is exact in float64, so one float64 add and a float32 rounding reproduce it.
-    out_win[i, 0] = f32(np.float64(xn) * (0.5 * width) + 0.5 * width)
-    out_win[i, 1] = f32(np.float64(yn) * (0.5 * height) + 0.5 * height)
-    out_win[i, 2] = f32(np.float64(cz * inv_w) * 0.5 + 0.5)
+def _snap(window_coordinate):  # pragma: no cover - compiled
+    """llvmpipe's ``subpixel_snap(x - 0.5)``: pixel centres to integers, round to 1/256 (ties to even)."""
+    fixed = (np.float64(window_coordinate) - 0.5) * FIXED_ONE
+    return np.int32(np.rint(min(max(fixed, -_FIXED_LIMIT), _FIXED_LIMIT)))
 
 
 @numba.njit(cache=True, inline="always")
-def snap(window_coordinate):  # pragma: no cover - compiled
-    """llvmpipe's ``subpixel_snap(x - 0.5)``: pixel centres to integers, round to 1/256 (ties to even)."""
-    fixed = (np.float64(window_coordinate) - 0.5) * FIXED_ONE
-    return np.int64(np.rint(min(max(fixed, -_FIXED_LIMIT), _FIXED_LIMIT)))
+def _viewport(cx, cy, cz, cw, width, height, out_fixed, out_window, i):  # pragma: no cover - compiled
+    """Window coordinates in float32 arithmetic, as llvmpipe's draw module computes them, and snapped."""
+    f32 = np.float32
+    inv_w = f32(1.0) / cw
+    # llvmpipe's viewport is a multiply-add (fused when the CPU has FMA): the float32 product
+    # is exact in float64, so one float64 add and a float32 rounding reproduce it.
+    xw = f32(np.float64(cx * inv_w) * (0.5 * width) + 0.5 * width)
+    yw = f32(np.float64(cy * inv_w) * (0.5 * height) + 0.5 * height)
+    out_fixed[i, 0] = _snap(xw)
+    out_fixed[i, 1] = _snap(yw)
+    out_window[i, 0] = xw
+    out_window[i, 1] = yw
+    out_window[i, 2] = f32(np.float64(cz * inv_w) * 0.5 + 0.5)
 
 
 @numba.njit(cache=True, inline="always")
@@ -89,8 +91,8 @@ def _outcode(cx, cy, cz, cw):  # pragma: no cover - compiled
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def project_points(points, m64, m32, width, height, out_clip, out_win, out_code):  # pragma: no cover
-    """Clip coordinates (float64 for interpolation, float32 as the shader for position) and window."""
+def project_points(points, m64, m32, width, height, out_clip, out_fixed, out_window, out_code):  # pragma: no cover
+    """Clip coordinates (float64 for interpolation, float32 as the shader for position), snapped window."""
     f32 = np.float32
     for i in numba.prange(points.shape[0]):
         x, y, z = points[i, 0], points[i, 1], points[i, 2]
@@ -103,9 +105,10 @@ def project_points(points, m64, m32, width, height, out_clip, out_win, out_code)
         c3 = m32[3, 0] * xs + m32[3, 1] * ys + m32[3, 2] * zs + m32[3, 3]
         out_code[i] = _outcode(c0, c1, c2, c3)
         if out_code[i] == 0:
-            _viewport(c0, c1, c2, c3, width, height, out_win, i)
+            _viewport(c0, c1, c2, c3, width, height, out_fixed, out_window, i)
         else:
-            out_win[i, 0] = out_win[i, 1] = out_win[i, 2] = 0.0
+            out_fixed[i, 0] = out_fixed[i, 1] = 0
+            out_window[i, 0] = out_window[i, 1] = out_window[i, 2] = 0.0
 
 
 @numba.njit(cache=True, nogil=True)
@@ -129,8 +132,8 @@ def clip_triangles(candidates, triangles, clip, planes, width, height):  # pragm
         The triangle each output triangle came from.
     sub_triangles : (S, 3) int32
         Indices into the new vertex arrays.
-    sub_clip : (V, 4) float64, sub_win : (V, 3) float32
-        Clip and window coordinates of the new vertices.
+    sub_clip : (V, 4) float64, sub_fixed : (V, 2) int32, sub_window : (V, 3) float32
+        Clip coordinates, snapped window positions and window coordinates of the new vertices.
     """
     f32 = np.float32
     n_max = 9  # a triangle clipped by 6 planes has at most 9 vertices
@@ -189,11 +192,12 @@ def clip_triangles(candidates, triangles, clip, planes, width, height):  # pragm
             n_sub += 1
         n_vert += n
     sub_clip = verts[:n_vert].copy()
-    sub_win = np.empty((n_vert, 3), np.float32)
+    sub_fixed = np.empty((n_vert, 2), np.int32)
+    sub_window = np.empty((n_vert, 3), np.float32)
     for i in range(n_vert):
         _viewport(f32(sub_clip[i, 0]), f32(sub_clip[i, 1]), f32(sub_clip[i, 2]), f32(sub_clip[i, 3]),
-                  width, height, sub_win, i)
-    return src[:n_sub].copy(), sub[:n_sub].copy(), sub_clip, sub_win
+                  width, height, sub_fixed, sub_window, i)
+    return src[:n_sub].copy(), sub[:n_sub].copy(), sub_clip, sub_fixed, sub_window
 
 
 class Projected:
@@ -203,18 +207,23 @@ class Projected:
     ----------
     clip : (P, 4) float64
         Clip coordinates (for perspective-correct interpolation).
+    fixed : (P, 2) int32
+        Window positions (pixels, y up) on llvmpipe's subpixel grid: ``round(256 (x_w - 1/2))``,
+        so pixel centres are multiples of 256 (zero for points outside the view volume).
     window : (P, 3) float32
-        Window coordinates ``x_w, y_w`` (pixels, y up) and depth ``z_w`` in [0, 1]
-        (zero for points outside the view volume); :func:`snap` puts them on llvmpipe's grid.
+        Window coordinates ``x_w, y_w`` (pixels, y up) and depth ``z_w`` in [0, 1], as
+        llvmpipe computes them (for the depth plane).
     outcode : (P,) uint8
         Bits of the clip planes each point is outside.
     """
 
-    __slots__ = ("clip", "window", "outcode")
+    __slots__ = ("clip", "fixed", "window", "outcode")
 
     def __init__(self, points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> None:
         n = points.shape[0]
         self.clip = np.empty((n, 4))
+        self.fixed = np.empty((n, 2), np.int32)
         self.window = np.empty((n, 3), np.float32)
         self.outcode = np.empty(n, np.uint8)
-        project_points(points, matrix, matrix.astype(np.float32), width, height, self.clip, self.window, self.outcode)
+        project_points(points, matrix, matrix.astype(np.float32), width, height, self.clip, self.fixed, self.window,
+                       self.outcode)

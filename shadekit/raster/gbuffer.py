@@ -21,7 +21,7 @@ from ..errors import MeshError, ValidationError
 from ..scene import Scene
 from ..surface import Surface
 from .clip import _PLANES, Projected, clip_matrix, clip_triangles
-from .scan import BAND_ROWS, bin_triangles, raster_bands, resolve_fragments, setup_triangles
+from .scan import BAND_ROWS, bin_triangles, collect_fragments, raster_bands, resolve_fragments, setup_triangles
 
 
 class Fragments(NamedTuple):
@@ -185,20 +185,22 @@ class _Frame:
         self.actor = np.full(0 if count_mode else n, -1, np.int16)
         self.counts = np.zeros((2, n if count_mode else 0), np.int32)
 
-    def draw(self, triangles, window, outcode, source, actor: int) -> np.ndarray:
+    def draw(self, triangles, fixed, window, outcode, source, actor: int) -> np.ndarray:
         """Set up, bin and rasterize one list of triangles; returns their setup states."""
         n_bands = math.ceil(self.height / BAND_ROWS)
         band0 = np.empty(triangles.shape[0], np.int32)
         band1 = np.empty(triangles.shape[0], np.int32)
-        state = setup_triangles(triangles, window, outcode, self.width, self.height, BAND_ROWS, band0, band1)
+        state = setup_triangles(triangles, fixed, outcode, self.width, self.height, BAND_ROWS, band0, band1)
         offsets, items = bin_triangles(state, band0, band1, n_bands)
         with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
-            raster_bands(triangles, window, offsets, items, source, self.width, self.height, BAND_ROWS, actor,
+            raster_bands(triangles, fixed, window, offsets, items, source, self.width, self.height, BAND_ROWS, actor,
                          self.depth, self.code, self.actor, self.counts)
         return state
 
 
 _NO_SOURCE = np.zeros(0, np.int64)
+# Fixed block count for collecting fragments (independent of the thread count).
+_COLLECT_BLOCKS = 64
 
 
 def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tuple[_Frame, list]:
@@ -210,12 +212,13 @@ def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tupl
         surf = actor.surface()
         triangles = _triangles32(surf)
         proj = Projected(surf.points, matrix, width, height)
-        state = frame.draw(triangles, proj.window, proj.outcode, _NO_SOURCE, a)
+        state = frame.draw(triangles, proj.fixed, proj.window, proj.outcode, _NO_SOURCE, a)
         crossing = np.flatnonzero(state == 2)
         if crossing.size:
-            source, sub, _, sub_window = clip_triangles(crossing, triangles, proj.clip, _PLANES, width, height)
+            source, sub, _, sub_fixed, sub_window = clip_triangles(crossing, triangles, proj.clip, _PLANES, width,
+                                                                   height)
             if source.size:
-                frame.draw(sub, sub_window, np.zeros(sub_window.shape[0], np.uint8), source, a)
+                frame.draw(sub, sub_fixed, sub_window, np.zeros(sub_window.shape[0], np.uint8), source, a)
         drawn.append((surf, triangles, proj))
     return frame, drawn
 
@@ -256,24 +259,13 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     scene = _check_scene(scene)
     width, height = _size(scene, window_size)
     frame, drawn = _draw_scene(scene, width, height, count_mode=False)
-    pixels = np.flatnonzero(frame.code >= 0)
-    code = frame.code[pixels]
-    triangle = code >> 1
-    front = (code & 1) == 0
-    actor = frame.actor[pixels]
-    if len(drawn) == 1:
-        parts = [(drawn[0], slice(None))]
-    else:
-        parts = [(d, np.flatnonzero(actor == a)) for a, d in enumerate(drawn)]
+    pixels, triangle, front, actor = collect_fragments(frame.code, frame.actor, _COLLECT_BLOCKS)
     n = pixels.size
-    cell = np.empty(n, np.int64)
-    bary, position, normal, depth = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty(n)
-    for (surf, triangles, proj), sel in parts:
-        out = [np.empty((pixels[sel].size, 3)) for _ in range(3)] + [np.empty(pixels[sel].size)]
-        resolve_fragments(pixels[sel], triangle[sel], triangles, proj.clip, surf.points, surf.point_normals,
-                          surf.cell_normals, surf.triangle_cells, width, height, *out)
-        bary[sel], position[sel], normal[sel], depth[sel] = out
-        cell[sel] = surf.triangle_cells[triangle[sel]]
+    cell, depth = np.empty(n, np.int64), np.empty(n)
+    bary, position, normal = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    for a, (surf, triangles, proj) in enumerate(drawn):
+        resolve_fragments(a, pixels, actor, triangle, triangles, proj.clip, surf.points, surf.point_normals,
+                          surf.cell_normals, surf.triangle_cells, width, height, cell, bary, position, normal, depth)
     fragments = Fragments(pixels, actor, triangle, cell, bary, position, normal, front, depth)
     return GBuffer((width, height), fragments, tuple(d[0] for d in drawn))
 

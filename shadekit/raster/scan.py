@@ -11,9 +11,9 @@ Coverage
     an edge through pixel centres belongs to the triangle on its left or lower side, so
     two triangles sharing an edge cover each of its pixels exactly once.
 Depth
-    Window depth is interpolated linearly in screen space from the unsnapped vertex
-    positions and tested with ``GL_LEQUAL`` (VTK's depth function) against a buffer
-    cleared to 1. Nothing is culled: back faces are drawn and flagged.
+    Window depth (float32, as llvmpipe's) is interpolated linearly in screen space from
+    the unsnapped window positions and tested with ``GL_LEQUAL`` (VTK's depth function) against a
+    buffer cleared to 1. Nothing is culled: back faces are drawn and flagged.
 Order and threads
     The screen is cut into bands of rows; each band is rasterized by one thread, and
     sees its triangles in submission order (deterministic binning), so every pixel
@@ -25,7 +25,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from .clip import FIXED_ONE, FIXED_ORDER, snap
+from .clip import FIXED_ONE, FIXED_ORDER
 
 #: Rows per screen band (the unit of parallel work).
 BAND_ROWS = 8
@@ -35,8 +35,25 @@ _CULLED, _DRAW, _CLIP = 0, 1, 2
 _BIN_CHUNKS = 32
 
 
+@numba.njit(cache=True, inline="always")
+def _vertices(triangles, fixed, t):  # pragma: no cover - compiled
+    i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+    return (i0, i1, i2, np.int64(fixed[i0, 0]), np.int64(fixed[i0, 1]), np.int64(fixed[i1, 0]),
+            np.int64(fixed[i1, 1]), np.int64(fixed[i2, 0]), np.int64(fixed[i2, 1]))
+
+
+@numba.njit(cache=True, inline="always")
+def _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1):  # pragma: no cover - compiled
+    """Pixel centres (integers on the snapped grid) of the bounding box, clamped to the screen rows given."""
+    px0 = max((min(x0, x1, x2) + FIXED_ONE - 1) >> FIXED_ORDER, 0)
+    px1 = min(max(x0, x1, x2) >> FIXED_ORDER, width - 1)
+    py0 = max((min(y0, y1, y2) + FIXED_ONE - 1) >> FIXED_ORDER, row0)
+    py1 = min(max(y0, y1, y2) >> FIXED_ORDER, row1)
+    return px0, px1, py0, py1
+
+
 @numba.njit(parallel=True, cache=True, nogil=True)
-def setup_triangles(triangles, window, outcode, width, height, band_rows, band0, band1):  # pragma: no cover
+def setup_triangles(triangles, fixed, outcode, width, height, band_rows, band0, band1):  # pragma: no cover
     """Classify triangles (drawn, clipped, culled) and find the bands each drawn one touches.
 
     Returns the state per triangle (0 culled, 1 drawn, 2 to be clipped); ``band0``
@@ -45,22 +62,15 @@ def setup_triangles(triangles, window, outcode, width, height, band_rows, band0,
     n = triangles.shape[0]
     state = np.empty(n, np.int8)
     for t in numba.prange(n):
-        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-        c_or = outcode[i0] | outcode[i1] | outcode[i2]
-        if c_or != 0:
-            state[t] = _CULLED if (outcode[i0] & outcode[i1] & outcode[i2]) != 0 else _CLIP
-            continue
-        x0, y0 = snap(window[i0, 0]), snap(window[i0, 1])
-        x1, y1 = snap(window[i1, 0]), snap(window[i1, 1])
-        x2, y2 = snap(window[i2, 0]), snap(window[i2, 1])
+        i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, fixed, t)
         state[t] = _CULLED
+        if (outcode[i0] | outcode[i1] | outcode[i2]) != 0:
+            if (outcode[i0] & outcode[i1] & outcode[i2]) == 0:
+                state[t] = _CLIP
+            continue
         if (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1) == 0:
             continue  # llvmpipe draws neither orientation of a zero-area triangle
-        # pixel centres (integers on the snapped grid) inside the bounding box
-        px0 = max((min(x0, x1, x2) + FIXED_ONE - 1) >> FIXED_ORDER, 0)
-        px1 = min(max(x0, x1, x2) >> FIXED_ORDER, width - 1)
-        py0 = max((min(y0, y1, y2) + FIXED_ONE - 1) >> FIXED_ORDER, 0)
-        py1 = min(max(y0, y1, y2) >> FIXED_ORDER, height - 1)
+        px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
         if px0 <= px1 and py0 <= py1:
             band0[t] = py0 // band_rows
             band1[t] = py1 // band_rows
@@ -106,7 +116,7 @@ def bin_triangles(state, band0, band1, n_bands):  # pragma: no cover - compiled
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def raster_bands(triangles, window, offsets, items, source, width, height, band_rows, actor,
+def raster_bands(triangles, fixed, window, offsets, items, source, width, height, band_rows, actor,
                  depth, code, actor_buf, counts):  # pragma: no cover - compiled
     """Rasterize the binned triangles band by band.
 
@@ -124,11 +134,16 @@ def raster_bands(triangles, window, offsets, items, source, width, height, band_
         row1 = min(row0 + band_rows, height) - 1
         for k in range(offsets[b], offsets[b + 1]):
             t = items[k]
-            tid = source[t] if use_source else t
-            i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            x0, y0 = snap(window[i0, 0]), snap(window[i0, 1])
-            x1, y1 = snap(window[i1, 0]), snap(window[i1, 1])
-            x2, y2 = snap(window[i2, 0]), snap(window[i2, 1])
+            i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, fixed, t)
+            # depth plane over the unsnapped window positions, as llvmpipe's setup computes it
+            bx, by, z0 = np.float64(window[i0, 0]) - 0.5, np.float64(window[i0, 1]) - 0.5, np.float64(window[i0, 2])
+            ex1, ey1, ez1 = window[i1, 0] - 0.5 - bx, window[i1, 1] - 0.5 - by, window[i1, 2] - z0
+            ex2, ey2, ez2 = window[i2, 0] - 0.5 - bx, window[i2, 1] - 0.5 - by, window[i2, 2] - z0
+            det = ex1 * ey2 - ex2 * ey1
+            dzdx = dzdy = 0.0
+            if det != 0.0:
+                dzdx = (ez1 * ey2 - ez2 * ey1) / det
+                dzdy = (ex1 * ez2 - ex2 * ez1) / det
             area = (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1)
             # llvmpipe's area > 0 is clockwise in OpenGL's y-up window: a back face (front is CCW)
             back = 1 if area > 0 else 0
@@ -148,28 +163,16 @@ def raster_bands(triangles, window, offsets, items, source, width, height, band_
                 c1 += 1
             if dcdx2 < 0 or (dcdx2 == 0 and dcdy2 > 0):
                 c2 += 1
-            px0 = max((min(x0, x1, x2) + FIXED_ONE - 1) >> FIXED_ORDER, 0)
-            px1 = min(max(x0, x1, x2) >> FIXED_ORDER, width - 1)
-            py0 = max((min(y0, y1, y2) + FIXED_ONE - 1) >> FIXED_ORDER, row0)
-            py1 = min(max(y0, y1, y2) >> FIXED_ORDER, row1)
-            # depth plane from the unsnapped window positions (pixel centres at +0.5)
-            wx0, wy0, wz0 = np.float64(window[i0, 0]), np.float64(window[i0, 1]), np.float64(window[i0, 2])
-            ex1, ey1, ez1 = window[i1, 0] - wx0, window[i1, 1] - wy0, window[i1, 2] - wz0
-            ex2, ey2, ez2 = window[i2, 0] - wx0, window[i2, 1] - wy0, window[i2, 2] - wz0
-            det = ex1 * ey2 - ex2 * ey1
-            dzdx = dzdy = 0.0
-            if det != 0.0:
-                dzdx = (ez1 * ey2 - ez2 * ey1) / det
-                dzdy = (ex1 * ez2 - ex2 * ez1) / det
-            value = 2 * tid + back
+            px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1)
+            value = 2 * (source[t] if use_source else t) + back
+            step0, step1, step2 = dcdx0 << FIXED_ORDER, dcdx1 << FIXED_ORDER, dcdx2 << FIXED_ORDER
             for py in range(py0, py1 + 1):
-                ys = py << FIXED_ORDER
-                xs = px0 << FIXED_ORDER
+                ys, xs = py << FIXED_ORDER, px0 << FIXED_ORDER
                 e0 = c0 + dcdy0 * ys - dcdx0 * xs
                 e1 = c1 + dcdy1 * ys - dcdx1 * xs
                 e2 = c2 + dcdy2 * ys - dcdx2 * xs
                 row = (height - 1 - py) * width
-                z = wz0 + dzdx * (px0 + 0.5 - wx0) + dzdy * (py + 0.5 - wy0)
+                z = z0 + dzdx * (px0 - bx) + dzdy * (py - by)
                 for px in range(px0, px1 + 1):
                     if e0 > 0 and e1 > 0 and e2 > 0:
                         p = row + px
@@ -181,16 +184,53 @@ def raster_bands(triangles, window, offsets, items, source, width, height, band_
                                 depth[p] = zf
                                 code[p] = value
                                 actor_buf[p] = actor
-                    e0 -= dcdx0 << FIXED_ORDER
-                    e1 -= dcdx1 << FIXED_ORDER
-                    e2 -= dcdx2 << FIXED_ORDER
+                    e0 -= step0
+                    e1 -= step1
+                    e2 -= step2
                     z += dzdx
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def resolve_fragments(pixels, tri_ids, triangles, clip, points, point_normals, cell_normals, triangle_cells,
-                      width, height, out_bary, out_position, out_normal, out_depth):  # pragma: no cover - compiled
-    """Perspective-correct barycentrics, world position, unit normal and depth at covered pixel centres.
+def collect_fragments(code, actor_buf, n_blocks):  # pragma: no cover - compiled
+    """The covered pixels of a frame in row-major order: (index, triangle, back, actor).
+
+    Two passes over fixed blocks of the buffer (count, then write), so the order and
+    the result do not depend on the thread count.
+    """
+    n = code.shape[0]
+    step = (n + n_blocks - 1) // n_blocks
+    counts = np.zeros(n_blocks + 1, np.int64)
+    for blk in numba.prange(n_blocks):
+        c = 0
+        for p in range(blk * step, min(n, (blk + 1) * step)):
+            if code[p] >= 0:
+                c += 1
+        counts[blk + 1] = c
+    starts = np.cumsum(counts)
+    total = starts[n_blocks]
+    index = np.empty(total, np.int64)
+    triangle = np.empty(total, np.int64)
+    front = np.empty(total, np.bool_)
+    actor = np.empty(total, np.int16)
+    for blk in numba.prange(n_blocks):
+        f = starts[blk]
+        for p in range(blk * step, min(n, (blk + 1) * step)):
+            value = code[p]
+            if value >= 0:
+                index[f] = p
+                triangle[f] = value >> 1
+                front[f] = (value & 1) == 0
+                actor[f] = actor_buf[p]
+                f += 1
+    return index, triangle, front, actor
+
+
+@numba.njit(parallel=True, cache=True, nogil=True)
+def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, points, point_normals, cell_normals,
+                      triangle_cells, width, height, out_cell, out_bary, out_position, out_normal,
+                      out_depth):  # pragma: no cover - compiled
+    """Cell id, perspective-correct barycentrics, world position, unit normal and depth of the fragments of
+    actor ``which``.
 
     The weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the
     triangle's homogeneous clip coordinates, which is exact for clipped triangles
@@ -199,6 +239,8 @@ def resolve_fragments(pixels, tri_ids, triangles, clip, points, point_normals, c
     interpolated clip coordinates (OpenGL's window depth).
     """
     for f in numba.prange(pixels.shape[0]):
+        if fragment_actor[f] != which:
+            continue
         p = pixels[f]
         t = tri_ids[f]
         row = p // width
@@ -218,6 +260,8 @@ def resolve_fragments(pixels, tri_ids, triangles, clip, points, point_normals, c
             w0, w1, w2 = w0 / s, w1 / s, w2 / s
         else:
             w0 = w1 = w2 = 1.0 / 3.0
+        c = triangle_cells[t]
+        out_cell[f] = c
         out_bary[f, 0], out_bary[f, 1], out_bary[f, 2] = w0, w1, w2
         zc = w0 * clip[i0, 2] + w1 * clip[i1, 2] + w2 * clip[i2, 2]
         wc = w0 * aw + w1 * bw + w2 * cw
@@ -231,6 +275,4 @@ def resolve_fragments(pixels, tri_ids, triangles, clip, points, point_normals, c
         if length > 1e-12:
             out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = nx / length, ny / length, nz / length
         else:
-            c = triangle_cells[t]
-            out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = (
-                cell_normals[c, 0], cell_normals[c, 1], cell_normals[c, 2])
+            out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = cell_normals[c, 0], cell_normals[c, 1], cell_normals[c, 2]

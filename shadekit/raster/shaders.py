@@ -5,9 +5,9 @@ pixel:
 
 ``"flat"``
     One intensity per polygon: the reflection model at the polygon's centroid with its
-    cell normal (:func:`~shadekit.cell_illumination`). With ``model="vtk"`` the face
-    normal stays constant but the model is evaluated at every pixel's own position,
-    as VTK lights flat polygons per fragment.
+    cell normal, as :func:`~shadekit.cell_illumination` (evaluated for the polygons in
+    view only). With ``model="vtk"`` the face normal stays constant but the model is
+    evaluated at every pixel's own position, as VTK lights flat polygons per fragment.
 ``"gouraud"``
     The vertex intensities of :func:`~shadekit.point_illumination`, clamped as vertex
     colours are, and interpolated perspective-correctly over each triangle, as OpenGL
@@ -32,7 +32,7 @@ from .. import _validate as v
 from ..errors import ValidationError
 from ..reflection import MODELS, PackedLights, illuminate, pack_lights
 from ..scene import MeshActor, Scene
-from ..shading import _cell_colors, _point_colors, cell_illumination, point_illumination
+from ..shading import _cell_colors, _point_colors, point_illumination
 from .gbuffer import Fragments, GBuffer, _check_scene, rasterize
 
 SHADINGS = ("flat", "gouraud", "phong")
@@ -90,6 +90,17 @@ def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cov
             out[f, c] = b0 * values[i0, c] + b1 * values[i1, c] + b2 * values[i2, c]
 
 
+@numba.njit(parallel=True, cache=True, nogil=True)
+def compose(index, rgb, background, out):  # pragma: no cover - compiled
+    """The framebuffer: ``background`` everywhere, then each fragment's colour clamped to [0, 1]."""
+    for p in numba.prange(out.shape[0]):
+        out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
+    for f in numba.prange(index.shape[0]):
+        p = index[f]
+        for c in range(3):
+            out[p, c] = min(max(rgb[f, c], 0.0), 1.0)
+
+
 def _interpolate(frag: Fragments, triangles: np.ndarray, values: np.ndarray) -> np.ndarray:
     out = np.empty((frag.triangle.shape[0], values.shape[1]))
     interpolate(frag.barycentric, frag.triangle, triangles, np.ascontiguousarray(values, dtype=np.float64), out)
@@ -100,9 +111,11 @@ def _subset(frag: Fragments, sel: np.ndarray | None) -> Fragments:
     return frag if sel is None else Fragments(*(a[sel] for a in frag))
 
 
-def _facing_sign(frag: Fragments) -> np.ndarray:
-    """+1 for front faces, -1 for back faces (two-sided lighting), as a column."""
-    return np.where(frag.front_facing, 1.0, -1.0)[:, None]
+def _oriented(normals: np.ndarray, frag: Fragments) -> np.ndarray:
+    """Normals flipped on back faces (two-sided lighting)."""
+    if frag.front_facing.all():
+        return normals
+    return normals * np.where(frag.front_facing, 1.0, -1.0)[:, None]
 
 
 def _pixel_colors(actor: MeshActor, frag: Fragments) -> np.ndarray | None:
@@ -119,27 +132,30 @@ def _pixel_colors(actor: MeshActor, frag: Fragments) -> np.ndarray | None:
 def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
     colors = _pixel_colors(actor, frag)
     material = actor.material.per_point(frag.index.shape[0], colors)
-    lit = illuminate(frag.position, frag.normal * _facing_sign(frag), scene.camera, lights, material, model,
-                     clamp=False)
+    lit = illuminate(frag.position, _oriented(frag.normal, frag), scene.camera, lights, material, model, clamp=False)
     return lit.total, lit.overflow
 
 
 def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
     surf = actor.surface()
     cell_rgb = _cell_colors(actor)
-    normals = surf.cell_normals[frag.cell] * _facing_sign(frag)
-    if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
-        material = actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag))
-        lit = illuminate(frag.position, normals, scene.camera, lights, material, model, clamp=False)
+    if model == "vtk":  # VTK: the face normal, but light and view vectors per fragment
+        material = actor.material.per_point(frag.index.shape[0], None if cell_rgb is None else cell_rgb[frag.cell])
+        lit = illuminate(frag.position, _oriented(surf.cell_normals[frag.cell], frag), scene.camera, lights, material,
+                         model, clamp=False)
         return lit.total, lit.overflow
-    total = cell_illumination(actor, scene, model, clamp=False).total[frag.cell]
-    back = np.flatnonzero(~frag.front_facing)
-    if back.size:  # the same polygons seen from behind, lit with the flipped normal
-        cells, where = np.unique(frag.cell[back], return_inverse=True)
-        material = actor.material.per_point(cells.size, None if cell_rgb is None else cell_rgb[cells])
-        flipped = illuminate(surf.cell_centers[cells], -surf.cell_normals[cells], scene.camera, lights, material,
-                             model, clamp=False)
-        total[back] = flipped.total[where]
+    # the lecture's flat shading (as cell_illumination): one value per polygon, at its centroid with its
+    # normal, flipped when it is seen from behind; evaluated for the polygons in view only
+    key = 2 * frag.cell + ~frag.front_facing
+    seen = np.zeros(2 * surf.cell_normals.shape[0], bool)
+    seen[key] = True
+    keys = np.flatnonzero(seen)
+    slot = np.cumsum(seen) - 1
+    cells = keys >> 1
+    normals = surf.cell_normals[cells] * np.where(keys & 1, -1.0, 1.0)[:, None]
+    material = actor.material.per_point(cells.size, None if cell_rgb is None else cell_rgb[cells])
+    lit = illuminate(surf.cell_centers[cells], normals, scene.camera, lights, material, model, clamp=False)
+    total = lit.total[slot[key]]
     return total, int(np.count_nonzero(total > 1.0))
 
 
@@ -240,8 +256,7 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
     gbuffer = rasterize(scene, window_size=(width * n, height * n))
     rgb, overflow = shade(gbuffer, scene, shading, model)
     image = np.empty((height * n * width * n, 3))
-    image[:] = scene.background
-    image[gbuffer.fragments.index] = np.clip(rgb, 0.0, 1.0)
+    compose(gbuffer.fragments.index, rgb, np.asarray(scene.background, dtype=np.float64), image)
     image = image.reshape(height * n, width * n, 3)
     if n > 1:
         image = image.reshape(height, n, width, n, 3).mean(axis=(1, 3))

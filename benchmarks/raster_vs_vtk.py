@@ -1,0 +1,245 @@
+"""shadekit's rasterizer next to VTK's offscreen OpenGL (Mesa llvmpipe here) on the same scene, in one run.
+
+Both render the same mesh (a UV sphere of about 1,000,000 triangles by default), material,
+3 lights (directional, point, spot) and window (1920 x 1080), with Phong shading. Each is
+warmed up with one untimed frame, then every timed frame orbits the camera, so nothing that
+depends on the camera can be reused, as when a user turns a model around:
+
+* shadekit: ``sk.render(scene.replace(camera=...))`` -> (H, W, 3) float image; the
+  camera-independent arrays (triangles, normals) come from the per-mesh cache.
+* VTK: set the camera of a ``pyvista.Plotter(off_screen=True)``, ``plotter.render()`` and
+  ``plotter.screenshot()`` (the 8-bit image read back).
+
+Printed: the time of each (best and median of the repeats), their ratio, and shadekit's peak
+memory during a render (numpy allocations traced by ``tracemalloc``, and the process RSS)
+against the bytes of the mesh arrays plus the G-buffer. ``--cold`` also starts a new process
+that imports shadekit and renders once (numba's on-disk cache warm, the mesh cache empty).
+
+Run: ``python benchmarks/raster_vs_vtk.py [--size 1920x1080] [--resolution 1000 502] [--repeats 5]
+[--shading phong] [--cold] [--json]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import subprocess
+import sys
+import textwrap
+import time
+import tracemalloc
+
+import numba
+import numpy as np
+import pyvista as pv
+
+import shadekit as sk
+
+
+def rss_mb() -> tuple[float, float]:
+    """(current, peak) resident set size of this process in MiB."""
+    fields = {}
+    with open("/proc/self/status") as status:
+        for line in status:
+            key, _, value = line.partition(":")
+            fields[key] = value
+    return int(fields["VmRSS"].split()[0]) / 1024, int(fields["VmHWM"].split()[0]) / 1024
+
+
+def build(resolution: tuple[int, int], size: tuple[int, int]):
+    """The mesh, its actor, the lights, and the scene of the benchmark."""
+    mesh = pv.Sphere(radius=1.0, theta_resolution=resolution[0], phi_resolution=resolution[1])
+    material = sk.Material(color=(0.9, 0.6, 0.3), ambient=0.1, diffuse=0.7, specular=0.5, specular_power=30)
+    lights = [
+        sk.DirectionalLight(direction=(-1, -1, -1), intensity=0.8),
+        sk.PointLight(position=(2.5, 2.0, 2.0), attenuation=(1.0, 0.05, 0.0), color=(1.0, 0.95, 0.9)),
+        sk.SpotLight(position=(0, 3, 3), focal_point=(0, 0, 0), cone_angle=25, exponent=2, color=(0.7, 0.8, 1.0)),
+    ]
+    actor = sk.MeshActor(mesh, material, normals="mesh")  # the sphere's own normals, as VTK uses them
+    scene = sk.Scene(actor, lights=lights, camera=orbit(mesh, size, 0), window_size=size)
+    return mesh, actor, scene
+
+
+def orbit(mesh: pv.PolyData, size: tuple[int, int], k: int) -> sk.Camera:
+    """Frame k of an orbit: 7 degrees of azimuth per frame, the sphere filling most of the height."""
+    angle = math.radians(30 + 7 * k)
+    direction = (-math.cos(angle), -math.sin(angle), -0.5)
+    cam = sk.Camera.framing(mesh.bounds, size, direction=direction)
+    centre = np.asarray(cam.focal_point)
+    closer = centre + 0.62 * (np.asarray(cam.position) - centre)
+    return sk.Camera(position=tuple(closer), focal_point=cam.focal_point, view_up=cam.view_up).reset_clipping_range(
+        mesh.bounds)
+
+
+def time_shadekit(scene: sk.Scene, cameras: list[sk.Camera], shading: str) -> tuple[list[float], sk.RenderedImage]:
+    sk.render(scene, shading)  # warm-up: cache load, surface arrays, first touch of memory
+    times = []
+    for cam in cameras:
+        frame = scene.replace(camera=cam)
+        t0 = time.perf_counter()
+        image = sk.render(frame, shading)
+        times.append(time.perf_counter() - t0)
+    return times, image
+
+
+def vtk_plotter(mesh: pv.PolyData, scene: sk.Scene, shading: str) -> pv.Plotter:
+    pl = pv.Plotter(off_screen=True, window_size=scene.window_size, lighting=None)
+    pl.disable_anti_aliasing()
+    actor = pl.add_mesh(mesh)  # the sphere's own point normals, as shadekit's actor uses them
+    prop = actor.GetProperty()
+    prop.DeepCopy(scene.actors[0].material.to_vtk())
+    prop.SetInterpolation({"flat": 0, "gouraud": 1, "phong": 2}[shading])
+    for light in scene.lights:
+        pl.renderer.AddLight(light.to_vtk())
+    pl.background_color = scene.background
+    pl.camera_set = True
+    return pl
+
+
+def set_vtk_camera(pl: pv.Plotter, cam: sk.Camera) -> None:
+    vcam = pl.renderer.GetActiveCamera()
+    vcam.SetPosition(*cam.position)
+    vcam.SetFocalPoint(*cam.focal_point)
+    vcam.SetViewUp(*cam.view_up)
+    vcam.SetViewAngle(cam.view_angle)
+    vcam.SetClippingRange(*cam.clipping_range)
+
+
+def time_vtk(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shading: str) -> list[float]:
+    pl = vtk_plotter(mesh, scene, shading)
+    set_vtk_camera(pl, scene.camera)
+    pl.show(auto_close=False)  # warm-up: context, shaders, vertex buffers
+    pl.screenshot(return_img=True)
+    times = []
+    for cam in cameras:
+        set_vtk_camera(pl, cam)
+        t0 = time.perf_counter()
+        pl.render()
+        pl.screenshot(return_img=True)
+        times.append(time.perf_counter() - t0)
+    multisamples = pl.ren_win.GetMultiSamples()
+    pl.close()
+    assert multisamples == 0
+    return times
+
+
+def memory(scene: sk.Scene, camera: sk.Camera, shading: str) -> dict:
+    """Peak memory of one render (tracemalloc traces numpy's allocations) against the mesh arrays + G-buffer."""
+    surf = scene.actors[0].surface()
+    mesh_bytes = sum(a.nbytes for a in (surf.points, surf.triangles, surf.triangle_cells, surf.cell_normals,
+                                        surf.cell_centers, surf.point_normals))
+    frame = scene.replace(camera=camera)
+    rss_before, _ = rss_mb()
+    tracemalloc.start()
+    image = sk.render(frame, shading)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    rss_after, rss_peak = rss_mb()
+    gbuffer_bytes = sum(a.nbytes for a in image.gbuffer.fragments)
+    w, h = scene.window_size
+    gbuffer_images = w * h * (2 + 8 + 8 + 8 + 1 + 1 + 3 * 24)  # the same G-buffer as full (H, W) images
+    budget = 3 * (mesh_bytes + gbuffer_bytes)
+    return {
+        "mesh_array_mb": mesh_bytes / 2**20,
+        "gbuffer_mb": gbuffer_bytes / 2**20,
+        "gbuffer_as_images_mb": gbuffer_images / 2**20,
+        "render_peak_mb": peak / 2**20,
+        "peak_with_mesh_mb": (peak + mesh_bytes) / 2**20,
+        "budget_mb": budget / 2**20,
+        "peak_over_budget": (peak + mesh_bytes) / budget,
+        "rss_before_mb": rss_before,
+        "rss_after_mb": rss_after,
+        "rss_peak_process_mb": rss_peak,
+    }
+
+
+COLD = """
+import time
+t0 = time.perf_counter()
+import pyvista as pv, shadekit as sk
+t1 = time.perf_counter()
+mesh = pv.Sphere(radius=1.0, theta_resolution={r0}, phi_resolution={r1})
+t2 = time.perf_counter()
+lights = [sk.DirectionalLight((-1, -1, -1)), sk.PointLight((2.5, 2, 2)), sk.SpotLight((0, 3, 3), (0, 0, 0), cone_angle=25)]
+scene = sk.Scene(sk.MeshActor(mesh, sk.Material(specular=0.5, specular_power=30), normals="mesh"), lights=lights,
+                 window_size=({w}, {h}))
+image = sk.render(scene, "{shading}")
+t3 = time.perf_counter()
+print(t1 - t0, t3 - t2)
+"""
+
+
+def cold_start(args) -> dict:
+    code = textwrap.dedent(COLD.format(r0=args.resolution[0], r1=args.resolution[1], w=args.size[0], h=args.size[1],
+                                       shading=args.shading))
+    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)  # fills numba's cache if cold
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    import_s, first_render_s = map(float, out.stdout.split())
+    return {"import_s": import_s, "first_render_s": first_render_s, "cold_total_s": import_s + first_render_s}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", default="1920x1080", help="window WIDTHxHEIGHT")
+    parser.add_argument("--resolution", type=int, nargs=2, default=(1000, 502), metavar=("THETA", "PHI"),
+                        help="pv.Sphere theta and phi resolution (default: 1,000,000 triangles)")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--shading", default="phong", choices=("flat", "gouraud", "phong"))
+    parser.add_argument("--cold", action="store_true", help="also time a cold first call in a new process")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    args = parser.parse_args()
+    args.size = tuple(int(s) for s in args.size.lower().split("x"))
+
+    mesh, actor, scene = build(args.resolution, args.size)
+    t0 = time.perf_counter()
+    actor.surface()
+    surface_s = time.perf_counter() - t0
+    cameras = [orbit(mesh, args.size, k + 1) for k in range(args.repeats)]
+    sk_times, image = time_shadekit(scene, cameras, args.shading)
+    vtk_times = time_vtk(mesh, scene, cameras, args.shading)
+    result = {
+        "triangles": int(actor.surface().triangles.shape[0]),
+        "window_size": list(args.size),
+        "shading": args.shading,
+        "covered_pixels": int(image.gbuffer.fragments.index.size),
+        "shadekit_s": min(sk_times),
+        "vtk_s": min(vtk_times),
+        "ratio": min(sk_times) / min(vtk_times),
+        "shadekit_median_s": statistics.median(sk_times),
+        "vtk_median_s": statistics.median(vtk_times),
+        "median_ratio": statistics.median(sk_times) / statistics.median(vtk_times),
+        "shadekit_times_s": sk_times,
+        "vtk_times_s": vtk_times,
+        "surface_cache_fill_s": surface_s,
+        "threads": numba.get_num_threads(),
+        "gl_renderer": sk.gl_info().get("renderer", "?"),
+    }
+    result.update(memory(scene, cameras[0], args.shading))
+    if args.cold:
+        result.update(cold_start(args))
+    if args.json:
+        print(json.dumps(result))
+        return
+    print(f"{result['triangles']:,} triangles, {args.size[0]}x{args.size[1]}, {args.shading} shading, 3 lights, "
+          f"{result['covered_pixels']:,} pixels covered, {result['threads']} numba threads, VTK on "
+          f"{result['gl_renderer']}")
+    print(f"{'':24}{'best s':>10}{'median s':>10}")
+    print(f"{'shadekit sk.render':24}{result['shadekit_s']:10.3f}{result['shadekit_median_s']:10.3f}")
+    print(f"{'VTK render+screenshot':24}{result['vtk_s']:10.3f}{result['vtk_median_s']:10.3f}")
+    print(f"{'ratio shadekit / VTK':24}{result['ratio']:10.3f}{result['median_ratio']:10.3f}   (goal <= 0.5)")
+    print(f"surface cache fill (once per mesh): {surface_s:.3f} s")
+    print(f"memory: mesh arrays {result['mesh_array_mb']:.1f} MiB, G-buffer {result['gbuffer_mb']:.1f} MiB "
+          f"({result['gbuffer_as_images_mb']:.1f} MiB as full images); render peak (tracemalloc) "
+          f"{result['render_peak_mb']:.1f} MiB, + mesh {result['peak_with_mesh_mb']:.1f} MiB = "
+          f"{result['peak_over_budget']:.2f} x the budget 3 x (mesh + G-buffer) = {result['budget_mb']:.1f} MiB; "
+          f"RSS {result['rss_before_mb']:.0f} -> {result['rss_after_mb']:.0f} MiB (process peak "
+          f"{result['rss_peak_process_mb']:.0f} MiB, VTK included)")
+    if args.cold:
+        print(f"cold first call (new process, numba cache warm): import {result['import_s']:.2f} s + first render "
+              f"{result['first_render_s']:.2f} s = {result['cold_total_s']:.2f} s   (goal < 3 s)")
+
+
+if __name__ == "__main__":
+    main()
