@@ -1002,11 +1002,13 @@ def crosscheck(scene_or_plotter: Any, shadings: Any = SHADINGS) -> CrossCheckRep
     sk_ids = (ours.actor, ours.cell)
     seconds["shadekit"] += time.perf_counter() - t0
     measurements: list[Measurement] = []
-    # VTK draws the same pixels, positions and point normals for Gouraud and Phong (only the lit
-    # pass differs), so their G-buffer, and all that follows from it, is made once
-    on_vtk: dict[str, tuple[Any, Any, _PixelMasks, _PixelMasks]] = {}
-    for shading in shadings:
-        kind = "flat" if shading == "flat" else "smooth"
+    # VTK rasterizes the same pixels, cell ids and positions whatever the interpolation (only the lit
+    # pass and the normals differ), and flat shading takes its normals from the cell ids: so VTK's
+    # G-buffer is read once, in a smooth shading's pipeline when one is asked for (it has the
+    # point normals), and what follows from it is made once.
+    first = next((s for s in shadings if s != "flat"), shadings[0])
+    on_vtk: tuple[Any, Any, _PixelMasks, _PixelMasks] | None = None
+    for shading in (first,) + tuple(s for s in shadings if s != first):
         if shading == "gouraud":  # the vertex colours VTK will be handed
             t0 = time.perf_counter()
             colors = _vertex_colors(scene, "vtk")
@@ -1014,16 +1016,16 @@ def crosscheck(scene_or_plotter: Any, shadings: Any = SHADINGS) -> CrossCheckRep
         t0 = time.perf_counter()
         with VTKPipeline(scene, shading) as pipe:
             lit = pipe.lit()
-            vgb = on_vtk[kind][0] if kind in on_vtk else pipe.gbuffer()
+            vgb = pipe.gbuffer() if on_vtk is None else on_vtk[0]
             if shading == "gouraud":
                 unlit, quantised = _gouraud_vtk_side(pipe, vgb, scene, colors)
         seconds["vtk"] += time.perf_counter() - t0
         t0 = time.perf_counter()
-        if kind not in on_vtk:
+        if on_vtk is None:
             vtk_ids = (vgb.actor_id, vgb.cell_id)
-            on_vtk[kind] = (vgb, _vtk_fragments(vgb, scene), _pixel_masks(vtk_ids, None, lit.shape[:2]),
-                            _pixel_masks(vtk_ids, sk_ids, lit.shape[:2]))
-        _, vtk_pixels, vtk_masks, both_masks = on_vtk[kind]
+            on_vtk = (vgb, _vtk_fragments(vgb, scene), _pixel_masks(vtk_ids, None, lit.shape[:2]),
+                      _pixel_masks(vtk_ids, sk_ids, lit.shape[:2]))
+        _, vtk_pixels, vtk_masks, both_masks = on_vtk
         raster = _image_of(ours, shade(ours, scene, shading, "vtk")[0], scene.background)
         textbook = _image_of(ours, shade(ours, scene, shading, "phong")[0], scene.background)
         if shading == "gouraud":
@@ -1039,5 +1041,6 @@ def crosscheck(scene_or_plotter: Any, shadings: Any = SHADINGS) -> CrossCheckRep
             measurements.append(_measure(shading, check, DESCRIPTIONS[key], vtk_image, sk_image, masks,
                                          BARS.get(check, ())))
         seconds["shadekit"] += time.perf_counter() - t0
+    measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start
     return CrossCheckReport(tuple(measurements), _scene_summary(scene), gl, seconds)

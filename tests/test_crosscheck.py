@@ -193,3 +193,17 @@ def test_default_scene_at_full_size():
     assert report.passed, report.table()
     assert report["phong", "raster"].metrics.pixels > 15000
     assert np.isclose(report["phong", "raster"].coverage_agreement, 1.0, atol=0.005)
+
+
+def test_vtk_gbuffer_does_not_depend_on_the_shading():
+    """crosscheck reads VTK's G-buffer once: VTK draws the same pixels, ids and positions in every shading."""
+    mesh = bunny()
+    scene = sk.Scene(mesh, SHINY, [sk.Headlight()], camera=camera_for(mesh, direction=(0.6, -0.25, -1.0),
+                                                                     view_up=(0, 1, 0)), window_size=SIZE)
+    flat, gouraud, phong = (sk.vtk_gbuffer(scene, s) for s in ("flat", "gouraud", "phong"))
+    for other in (flat, gouraud):
+        np.testing.assert_array_equal(other.cell_id, phong.cell_id)
+        np.testing.assert_array_equal(other.position, phong.position)
+        np.testing.assert_array_equal(other.front_facing, phong.front_facing)
+    np.testing.assert_array_equal(gouraud.normal, phong.normal)
+    assert phong.mask.sum() > 500
