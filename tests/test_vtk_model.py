@@ -183,3 +183,14 @@ def test_headlight_shortcut_departs_from_the_lecture() -> None:
     vtk_diff, _, _ = _gbuffer_vs_vtk(scene, "phong", "vtk")
     assert vtk_diff.max() <= BAR
     assert lecture_diff.max() >= 20
+
+
+@pytest.mark.parametrize("shading", ["flat", "phong"])
+def test_pyvista_default_light_kit(shading: str) -> None:
+    """PyVista's light kit (a headlight and four camera lights), as Scene.from_plotter reads it."""
+    pl = pv.Plotter(off_screen=True, window_size=WINDOW)
+    pl.add_mesh(_sphere(), color="tan", ambient=0.2, specular=0.6, specular_power=15, smooth_shading=True)
+    scene = sk.Scene.from_plotter(pl)
+    pl.close()
+    assert len(scene.lights) == 6
+    _assert_bar(scene, shading)
