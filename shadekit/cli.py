@@ -64,13 +64,19 @@ def _quiet_vtk() -> None:
 
 def _compare(args: argparse.Namespace) -> int:
     from .compare import crosscheck
+    from .errors import ValidationError
     from .io import DEFAULT_SCENE, read_scene
 
     path = Path(args.scene) if args.scene else DEFAULT_SCENE
     scene = read_scene(path)
+    out = Path(args.out)
+    try:  # before the renders: a bad --out fails at once
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise ValidationError(f"--out {str(out)!r} cannot be created as a folder: {err.strerror or err}") from None
     _quiet_vtk()
     report = crosscheck(scene, shadings=tuple(dict.fromkeys(args.shading)))
-    files = report.save(args.out)
+    files = report.save(out)
     if args.json:
         print(json.dumps(report.to_dict(), indent=2))
         return 0 if report.passed else 1
@@ -83,7 +89,7 @@ def _compare(args: argparse.Namespace) -> int:
     print()
     print(report.table())
     print()
-    print(f"images and report.json: {Path(args.out)} ({len(files)} files)")
+    print(f"images and report.json: {out} ({len(files)} files)")
     failures = report.failures()
     n_bars = sum(len(m.bars) for m in report.measurements)
     if failures:
@@ -106,10 +112,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return _compare(args)
-    except ShadekitError as err:
-        print(f"shadekit: error: {err}", file=sys.stderr)
-        return 2
-    except OSError as err:  # e.g. --out is not writable
+    except (ShadekitError, OSError) as err:  # a bad file or argument, no OpenGL, an unwritable --out
         print(f"shadekit: error: {err}", file=sys.stderr)
         return 2
 

@@ -89,6 +89,14 @@ def test_bad_scene_files_exit_2_with_one_line(tmp_path, capsys, content, message
     assert not (tmp_path / "o").exists()
 
 
+def test_an_out_folder_that_cannot_be_made_exits_2(small_scene, tmp_path, capsys):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    assert main(["compare", str(small_scene), "--out", str(blocker / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("shadekit: error: --out") and err.count("\n") == 1
+
+
 def test_bad_arguments_exit_2(capsys):
     with pytest.raises(SystemExit) as info:
         main(["compare", "--shading", "toon"])
