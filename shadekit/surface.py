@@ -62,12 +62,15 @@ def polygons(mesh: Any) -> pv.PolyData:
         if mesh is None or not isinstance(mesh, pv.DataSet):
             raise MeshError("expected a PyVista or VTK mesh, got something pyvista.wrap cannot read")
     if not isinstance(mesh, pv.PolyData):
-        mesh = mesh.extract_surface()
+        try:
+            mesh = mesh.extract_surface(algorithm="dataset_surface")
+        except TypeError:  # PyVista before the `algorithm` keyword
+            mesh = mesh.extract_surface()
+    if mesh.n_strips:
+        mesh = mesh.triangulate()
     if mesh.n_points == 0 or mesh.GetNumberOfPolys() == 0:
         kinds = f"{mesh.n_points} points, {mesh.n_lines} lines, {mesh.n_verts} vertices"
         raise MeshError(f"the mesh has no polygons to shade ({kinds}); shadekit shades surfaces only")
-    if mesh.n_strips:
-        mesh = mesh.triangulate()
     if mesh.n_lines or mesh.n_verts:
         first = mesh.n_verts + mesh.n_lines  # VTK numbers vertices, then lines, then polygons
         only = pv.PolyData()

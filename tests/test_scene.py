@@ -186,7 +186,6 @@ def test_triangle_strips_are_triangulated():
     assert sk.MeshActor(mixed).mesh.n_cells == 3
 
 
-@pytest.mark.xfail(strict=True, reason="surface.polygons looks for polygons before it triangulates strips (reported)")
 def test_a_strip_only_mesh_is_triangulated():
     strip = pv.PolyData(STRIP_POINTS, strips=[4, 0, 1, 2, 3])
     assert sk.MeshActor(strip).mesh.n_cells == 2
