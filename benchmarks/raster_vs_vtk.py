@@ -3,7 +3,8 @@
 Both render the same mesh (a UV sphere of about 1,000,000 triangles by default), material,
 3 lights (directional, point, spot) and window (1920 x 1080), with Phong shading. Each is
 warmed up with one untimed frame, then every timed frame orbits the camera, so nothing that
-depends on the camera can be reused, as when a user turns a model around:
+depends on the camera can be reused, as when a user turns a model around; the two alternate
+frame by frame, so that both see the same load on a shared machine:
 
 * shadekit: ``sk.render(scene.replace(camera=...))`` -> (H, W, 3) float image; the
   camera-independent arrays (triangles, normals) come from the per-mesh cache.
@@ -73,17 +74,6 @@ def orbit(mesh: pv.PolyData, size: tuple[int, int], k: int) -> sk.Camera:
         mesh.bounds)
 
 
-def time_shadekit(scene: sk.Scene, cameras: list[sk.Camera], shading: str) -> tuple[list[float], sk.RenderedImage]:
-    sk.render(scene, shading)  # warm-up: cache load, surface arrays, first touch of memory
-    times = []
-    for cam in cameras:
-        frame = scene.replace(camera=cam)
-        t0 = time.perf_counter()
-        image = sk.render(frame, shading)
-        times.append(time.perf_counter() - t0)
-    return times, image
-
-
 def vtk_plotter(mesh: pv.PolyData, scene: sk.Scene, shading: str) -> pv.Plotter:
     pl = pv.Plotter(off_screen=True, window_size=scene.window_size, lighting=None)
     pl.disable_anti_aliasing()
@@ -107,22 +97,28 @@ def set_vtk_camera(pl: pv.Plotter, cam: sk.Camera) -> None:
     vcam.SetClippingRange(*cam.clipping_range)
 
 
-def time_vtk(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shading: str) -> list[float]:
+def time_both(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shading: str):
+    """Frame by frame, VTK then shadekit on the same camera, so both see the same load on a shared machine."""
     pl = vtk_plotter(mesh, scene, shading)
     set_vtk_camera(pl, scene.camera)
     pl.show(auto_close=False)  # warm-up: context, shaders, vertex buffers
     pl.screenshot(return_img=True)
-    times = []
+    sk.render(scene, shading)  # warm-up: numba cache load, surface arrays, first touch of memory
+    sk_times, vtk_times = [], []
     for cam in cameras:
         set_vtk_camera(pl, cam)
         t0 = time.perf_counter()
         pl.render()
         pl.screenshot(return_img=True)
-        times.append(time.perf_counter() - t0)
+        vtk_times.append(time.perf_counter() - t0)
+        frame = scene.replace(camera=cam)
+        t0 = time.perf_counter()
+        image = sk.render(frame, shading)
+        sk_times.append(time.perf_counter() - t0)
     multisamples = pl.ren_win.GetMultiSamples()
     pl.close()
     assert multisamples == 0
-    return times
+    return sk_times, vtk_times, image
 
 
 def memory(scene: sk.Scene, camera: sk.Camera, shading: str) -> dict:
@@ -197,8 +193,7 @@ def main() -> None:
     actor.surface()
     surface_s = time.perf_counter() - t0
     cameras = [orbit(mesh, args.size, k + 1) for k in range(args.repeats)]
-    sk_times, image = time_shadekit(scene, cameras, args.shading)
-    vtk_times = time_vtk(mesh, scene, cameras, args.shading)
+    sk_times, vtk_times, image = time_both(mesh, scene, cameras, args.shading)
     result = {
         "triangles": int(actor.surface().triangles.shape[0]),
         "window_size": list(args.size),

@@ -253,8 +253,8 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     --------
     >>> import pyvista as pv, shadekit as sk
     >>> gb = sk.rasterize(sk.Scene(pv.Cube(), window_size=(80, 60)))
-    >>> sorted(set(gb.cell[gb.mask].tolist()))
-    [0, 1, 2, 3, 4, 5]
+    >>> sorted(set(gb.cell[gb.mask].tolist()))  # the three faces seen from PyVista's default view
+    [1, 3, 5]
     """
     scene = _check_scene(scene)
     width, height = _size(scene, window_size)

@@ -140,10 +140,9 @@ def raster_bands(triangles, fixed, window, offsets, items, source, width, height
             ex1, ey1, ez1 = window[i1, 0] - 0.5 - bx, window[i1, 1] - 0.5 - by, window[i1, 2] - z0
             ex2, ey2, ez2 = window[i2, 0] - 0.5 - bx, window[i2, 1] - 0.5 - by, window[i2, 2] - z0
             det = ex1 * ey2 - ex2 * ey1
-            dzdx = dzdy = 0.0
-            if det != 0.0:
-                dzdx = (ez1 * ey2 - ez2 * ey1) / det
-                dzdy = (ex1 * ez2 - ex2 * ez1) / det
+            inv_det = 1.0 / det if det != 0.0 else 0.0
+            dzdx = (ez1 * ey2 - ez2 * ey1) * inv_det
+            dzdy = (ex1 * ez2 - ex2 * ez1) * inv_det
             area = (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1)
             # llvmpipe's area > 0 is clockwise in OpenGL's y-up window: a back face (front is CCW)
             back = 1 if area > 0 else 0
@@ -174,7 +173,7 @@ def raster_bands(triangles, fixed, window, offsets, items, source, width, height
                 row = (height - 1 - py) * width
                 z = z0 + dzdx * (px0 - bx) + dzdy * (py - by)
                 for px in range(px0, px1 + 1):
-                    if e0 > 0 and e1 > 0 and e2 > 0:
+                    if ((e0 - 1) | (e1 - 1) | (e2 - 1)) >= 0:  # all three > 0
                         p = row + px
                         if count_mode:
                             counts[back, p] += 1

@@ -236,8 +236,8 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
     Examples
     --------
     >>> import pyvista as pv, shadekit as sk
-    >>> scene = sk.Scene(pv.Sphere(), sk.Material(color="gold", specular=0.5, specular_power=20),
-    ...                  [sk.Headlight()], window_size=(64, 48))
+    >>> material = sk.Material(color="gold", diffuse=0.6, specular=0.3, specular_power=20)
+    >>> scene = sk.Scene(pv.Sphere(), material, [sk.Headlight()], window_size=(64, 48))
     >>> image = sk.render(scene, shading="phong")
     >>> image.shape, image.overflow
     ((48, 64, 3), 0)
