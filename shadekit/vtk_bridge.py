@@ -42,6 +42,7 @@ from vtkmodules.vtkRenderingCore import (
 from vtkmodules.vtkRenderingOpenGL2 import vtkCameraPass, vtkRenderPassCollection, vtkSequencePass, vtkValuePass
 
 from . import _validate as v
+from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
 from .lights import AmbientLight, AreaLight
 from .material import Material, PointMaterial
@@ -155,13 +156,6 @@ def _vtk_property(material: Material, ambient_radiance: np.ndarray, scalar_color
     return prop
 
 
-def _to_uint8(name: str, rgb: np.ndarray) -> np.ndarray:
-    rgb = v.finite_array(name, rgb, (None, 3))
-    if rgb.size and (rgb.min() < 0 or rgb.max() > 1):
-        raise ValidationError(f"{name} must be RGB values in [0, 1]")
-    return np.rint(rgb * 255.0).astype(np.uint8)
-
-
 class _VTKActor:
     """One mesh of the scene in VTK: its polydata (with shadekit's normals), mapper, actor and properties."""
 
@@ -182,7 +176,7 @@ class _VTKActor:
         self.color_association = None if colors is None else colors[0]
         self.cell_colors = None  # the cell colours VTK uses, as floats
         if colors is not None:
-            rgb = _to_uint8("scalar colours", colors[1])
+            rgb = rgb_to_uint8(colors[1])
             if colors[0] == _POINT:
                 data.point_data[_RGB] = rgb
                 data.point_data[_COLOR] = rgb / 255.0  # for the value pass
@@ -557,7 +551,7 @@ def render_vtk_colors(scene: Scene, point_colors: Sequence[Any]) -> np.ndarray:
     scene : Scene
         Meshes, camera, window size and background (lights and materials are unused).
     point_colors : sequence of (N_points, 3) arrays
-        One per mesh, RGB in [0, 1]; VTK receives them as 8-bit colours (``rint(255 c)``).
+        One per mesh, RGB in [0, 1]; VTK receives them as 8-bit colours (:func:`shadekit.rgb_to_uint8`).
 
     Returns
     -------
@@ -576,7 +570,7 @@ def render_vtk_colors(scene: Scene, point_colors: Sequence[Any]) -> np.ndarray:
     if len(point_colors) != len(scene.actors):
         raise ValidationError(f"point_colors needs one array per mesh ({len(scene.actors)}), got {len(point_colors)}")
     colors = [
-        (_POINT, _to_uint8(f"point_colors[{k}]", np.asarray(c)))
+        (_POINT, rgb_to_uint8(c))
         for k, c in enumerate(point_colors)
     ]
     for k, ((_, rgb), actor) in enumerate(zip(colors, scene.actors)):
