@@ -302,3 +302,14 @@ def test_save_image_refuses_bad_paths(tmp_path):
         sk.save_image(tmp_path / "x.jpg", np.zeros((2, 2, 3)))
     with pytest.raises(sk.ValidationError, match="does not exist"):
         sk.save_image(tmp_path / "missing" / "x.png", np.zeros((2, 2, 3)))
+
+
+def test_shading_a_gbuffer_of_another_scene_is_refused():
+    from shadekit.raster import shade
+
+    scene = sk.Scene(pv.Sphere(), lights=[sk.Headlight()], window_size=(20, 10))
+    other = sk.Scene(pv.Cube(), lights=[sk.Headlight()], window_size=(20, 10))
+    with pytest.raises(sk.ValidationError, match="G-buffer"):
+        shade(sk.rasterize(other), scene)
+    rgb, _ = shade(sk.rasterize(scene, window_size=(40, 20)), scene, "flat")
+    assert rgb.shape[1] == 3 and np.all(rgb >= 0)

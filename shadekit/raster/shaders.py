@@ -161,19 +161,23 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
 
 def _shade_gouraud(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
     surf = actor.surface()
-    vertex = point_illumination(actor, scene, model, clamp=False).total
-    per_pixel = [(np.flatnonzero(frag.front_facing), vertex)]
-    if not frag.front_facing.all():
+    groups = [(frag.front_facing, point_illumination(actor, scene, model, clamp=False).total)]
+    if not frag.front_facing.all():  # the vertices lit from behind, for the back faces in view
         material = actor.material.per_point(surf.points.shape[0], _point_colors(actor))
         flipped = illuminate(surf.points, -surf.point_normals, scene.camera, lights, material, model, clamp=False)
-        per_pixel.append((np.flatnonzero(~frag.front_facing), flipped.total))
+        groups.append((~frag.front_facing, flipped.total))
     total = np.empty((frag.index.shape[0], 3))
     overflow = 0
-    for sel, values in per_pixel:
-        part = _subset(frag, sel)
+    for mask, vertex in groups:
+        whole = bool(mask.all())
+        part = frag if whole else _subset(frag, np.flatnonzero(mask))
         # vertex colours are clamped before OpenGL interpolates them; overflow is counted unclamped
-        overflow += int(np.count_nonzero(_interpolate(part, surf.triangles, values) > 1.0))
-        total[sel] = _interpolate(part, surf.triangles, np.clip(values, 0.0, 1.0))
+        overflow += int(np.count_nonzero(_interpolate(part, surf.triangles, vertex) > 1.0))
+        colours = _interpolate(part, surf.triangles, np.clip(vertex, 0.0, 1.0))
+        if whole:
+            total = colours
+        else:
+            total[mask] = colours
     return total, overflow
 
 
@@ -181,7 +185,16 @@ _SHADERS = {"flat": _shade_flat, "gouraud": _shade_gouraud, "phong": _shade_phon
 
 
 def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "phong") -> tuple[np.ndarray, int]:
-    """Shade the covered pixels of a G-buffer.
+    """Shade the covered pixels of a G-buffer (the second half of :func:`render`).
+
+    Parameters
+    ----------
+    gbuffer : GBuffer
+        :func:`~shadekit.rasterize` of ``scene`` (at any window size).
+    scene : Scene
+        The scene the G-buffer was rasterized from: materials, lights and camera.
+    shading, model : str
+        As in :func:`render`.
 
     Returns
     -------
@@ -189,9 +202,24 @@ def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "
         Unclamped intensity of each fragment, in ``gbuffer.fragments`` order.
     overflow : int
         Channel values above 1.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> from shadekit.raster import shade
+    >>> scene = sk.Scene(pv.Sphere(), lights=[sk.Headlight()], window_size=(40, 30))
+    >>> gbuffer = sk.rasterize(scene)
+    >>> rgb, overflow = shade(gbuffer, scene, "gouraud")
+    >>> rgb.shape == (gbuffer.fragments.index.size, 3), overflow
+    (True, 0)
     """
     shader = _SHADERS[v.choice("shading", shading, SHADINGS)]
     model = v.choice("model", model, MODELS)
+    scene = _check_scene(scene)
+    if not isinstance(gbuffer, GBuffer) or len(gbuffer.surfaces) != len(scene.actors) or any(
+        surf is not actor.surface() for surf, actor in zip(gbuffer.surfaces, scene.actors)
+    ):
+        raise ValidationError("the G-buffer must come from sk.rasterize of this scene (same meshes, unchanged)")
     lights = pack_lights(scene.lights, scene.camera)
     frag = gbuffer.fragments
     rgb = np.empty((frag.index.shape[0], 3))
