@@ -7,6 +7,11 @@
 
 import os as _os
 
+# OpenMP threads that spin-wait after each parallel loop (libgomp's default) take the cores from VTK's
+# llvmpipe threads in the same process and from other processes: a cross-check ran 1.5-2x slower on
+# 2 busy cores. Let them sleep instead; libgomp reads this when it loads (user settings win).
+_os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 if "NUMBA_THREADING_LAYER" not in _os.environ and "NUMBA_THREADING_LAYER_PRIORITY" not in _os.environ:
     import numba as _numba
 
