@@ -7,6 +7,9 @@ test does without shadekit: VTK's three lit renders (flat, Gouraud, Phong), time
 ways, both warm (after one untimed run of everything, so EGL is up and numba's cache
 is loaded):
 
+The three are run in turn, ``--repeats`` times, and each reported as its median, so
+that a busy machine slows all of them alike.
+
 ``render_vtk``
     ``sk.render_vtk(scene, shading)`` three times: a fresh offscreen window each, as a
     test calls it.
@@ -35,14 +38,15 @@ SHADINGS = ("flat", "gouraud", "phong")
 GOAL = 5.0
 
 
-def timed(fn, repeats: int) -> float:
-    """Median wall time of ``fn()`` over ``repeats`` runs."""
-    times = []
+def interleaved(fns, repeats: int) -> list[float]:
+    """Median wall time of each of ``fns``, run in turn ``repeats`` times (so that a busy machine slows all alike)."""
+    times: list[list[float]] = [[] for _ in fns]
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+        for fn, out in zip(fns, times):
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+    return [statistics.median(t) for t in times]
 
 
 def main() -> None:
@@ -70,11 +74,11 @@ def main() -> None:
     report = check()  # warm-up: EGL, numba cache, pymeshlab normals of the mesh (cached on the mesh)
     vtk_renders()
     vtk_rerenders()
-    t_vtk = timed(vtk_renders, args.repeats)
-    t_rerender = timed(vtk_rerenders, args.repeats)
-    t_check = timed(check, args.repeats)
+    splits = []
+    t_vtk, t_rerender, t_check = interleaved([vtk_renders, vtk_rerenders, lambda: splits.append(check().seconds)],
+                                             args.repeats)
     with tempfile.TemporaryDirectory() as folder:
-        t_save = timed(lambda: report.save(folder), max(1, args.repeats // 2))
+        (t_save,) = interleaved([lambda: report.save(folder)], max(1, args.repeats // 2))
     for pipe in pipes:
         pipe.close()
 
@@ -83,6 +87,8 @@ def main() -> None:
         "scene": f"default scene ({scene.actors[0].mesh.n_cells} triangles, {len(scene.lights)} lights, {w}x{h})",
         "renderer": report.gl.get("renderer", "?"),
         "crosscheck_s": t_check,
+        "crosscheck_vtk_s": statistics.median(x["vtk"] for x in splits),
+        "crosscheck_shadekit_s": statistics.median(x["shadekit"] for x in splits),
         "vtk_render_vtk_s": t_vtk,
         "vtk_rerender_s": t_rerender,
         "ratio": t_check / t_vtk,
@@ -95,7 +101,8 @@ def main() -> None:
         print(json.dumps(result, indent=2))
         return
     print(f"{result['scene']}, VTK on {result['renderer']}, median of {args.repeats}, warm")
-    print(f"  crosscheck (3 shadings)                  {t_check * 1000:8.1f} ms")
+    print(f"  crosscheck (3 shadings)                  {t_check * 1000:8.1f} ms   (VTK's passes "
+          f"{result['crosscheck_vtk_s'] * 1000:.0f} ms, shadekit and metrics {result['crosscheck_shadekit_s'] * 1000:.0f} ms)")
     print(f"  VTK: 3 lit renders with sk.render_vtk    {t_vtk * 1000:8.1f} ms   ratio {result['ratio']:.2f}x "
           f"(goal <= {GOAL:g}x: {'met' if result['ratio'] <= GOAL else 'NOT met'})")
     print(f"  VTK: 3 lit re-renders of open windows    {t_rerender * 1000:8.1f} ms   ratio "

@@ -277,7 +277,11 @@ class Bar:
                 "pixels": self.pixels, "passed": self.passed}
 
 
-def _frozen(arr: np.ndarray) -> np.ndarray:
+def _frozen(arr: Any) -> np.ndarray:
+    """A read-only copy of ``arr`` (``arr`` itself when it already is one)."""
+    arr = np.asarray(arr)
+    if not arr.flags.writeable and arr.base is None:
+        return arr
     arr = np.array(arr, copy=True)
     arr.flags.writeable = False
     return arr
@@ -439,8 +443,12 @@ def _pixel_masks(vtk_ids: tuple[Any, Any], shadekit_ids: tuple[Any, Any] | None,
 
 
 def _measure(shading: str, check: str, description: str, vtk_image: Any, shadekit_image: Any,
-             masks: _PixelMasks, bars: tuple[tuple[str, str, float], ...]) -> Measurement:
-    ref, cand = to_levels(vtk_image, "vtk_image"), to_levels(shadekit_image, "shadekit_image")
+             masks: _PixelMasks, bars: tuple[tuple[str, str, float], ...],
+             levels: tuple[np.ndarray, np.ndarray] | None = None) -> Measurement:
+    """:func:`measure` with the masks made; ``levels`` are the two images in levels when known already."""
+    if levels is None:
+        levels = to_levels(vtk_image, "vtk_image"), to_levels(shadekit_image, "shadekit_image")
+    ref, cand = levels
     if ref.shape != cand.shape:
         raise ValidationError(f"the images must have the same shape, got {ref.shape} and {cand.shape}")
     if masks.compared.shape != ref.shape[:2]:
@@ -1036,10 +1044,13 @@ def crosscheck(scene_or_plotter: Any, shadings: Any = SHADINGS) -> CrossCheckRep
             evaluated = _image_of(vtk_pixels, shade(vtk_pixels, scene, shading, "vtk")[0], scene.background)
             checks = [("gbuffer", lit, evaluated, vtk_masks), ("raster", lit, raster, both_masks),
                       ("textbook", lit, textbook, both_masks)]
+        levels = {id(image): (_frozen(image), to_levels(image)) for image in (lit, raster, textbook, evaluated)
+                  + ((unlit,) if shading == "gouraud" else ())}  # each image frozen and converted once
         for check, vtk_image, sk_image, masks in checks:
             key = f"{shading}:{check}" if f"{shading}:{check}" in DESCRIPTIONS else check
-            measurements.append(_measure(shading, check, DESCRIPTIONS[key], vtk_image, sk_image, masks,
-                                         BARS.get(check, ())))
+            (ref, ref_levels), (cand, cand_levels) = levels[id(vtk_image)], levels[id(sk_image)]
+            measurements.append(_measure(shading, check, DESCRIPTIONS[key], ref, cand, masks, BARS.get(check, ()),
+                                         (ref_levels, cand_levels)))
         seconds["shadekit"] += time.perf_counter() - t0
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start
