@@ -7,6 +7,7 @@ lecture's claim on the renders with numbers worked by hand.
 
 from __future__ import annotations
 
+import re
 import runpy
 from pathlib import Path
 
@@ -302,3 +303,10 @@ def test_there_is_an_example_per_concept():
     for script in EXAMPLES:
         text = script.read_text()
         assert text.startswith('"""\n') and "\n===" in text.split('"""')[1], f"{script.name}: no title docstring"
+
+
+def test_the_api_reference_documents_every_public_name():
+    api = (Path(__file__).parents[1] / "docs" / "api.rst").read_text()
+    documented = set(re.findall(r"^\.\. (?:autofunction|autoclass|autodata|data):: (\w+)", api, flags=re.M))
+    assert sorted(set(sk.__all__) - documented) == []
+    assert sorted(documented - set(sk.__all__)) == []
