@@ -533,35 +533,47 @@ def _png_of(image: Any) -> bytes:
     return buffer.getvalue()
 
 
-def heatmap_png(measurement: Measurement) -> bytes:
-    """PNG bytes: the absolute difference of the compared pixels as a heat map with a colour bar (matplotlib).
+@functools.lru_cache(maxsize=32)
+def _colour_bar(vmax: float, height: int) -> np.ndarray:
+    """The heat map's colour bar, drawn by matplotlib (Agg), as a read-only uint8 RGB image.
 
-    Pixels not compared (background, coverage or id mismatch) are drawn slate grey.
+    The bar itself spans rows 10 to ``10 + height``; one drawing serves every heat map
+    with the same scale.
     """
-    import io
-
     import matplotlib
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
     from matplotlib.figure import Figure
 
+    W, H = 130, height + 20
+    fig = Figure(figsize=(W / 100, H / 100), dpi=100)
+    canvas = FigureCanvasAgg(fig)
+    cax = fig.add_axes((4 / W, 10 / H, 12 / W, height / H))
+    bar = fig.colorbar(ScalarMappable(Normalize(0.0, vmax), matplotlib.colormaps[_HEAT_CMAP]), cax=cax)
+    bar.set_label("|VTK - shadekit| (8-bit levels,\nmax of R, G, B)", fontsize=7)
+    bar.ax.tick_params(labelsize=7)
+    canvas.draw()
+    return _frozen(np.asarray(canvas.buffer_rgba())[..., :3])
+
+
+def heatmap_png(measurement: Measurement) -> bytes:
+    """PNG bytes: the absolute difference of the compared pixels as a heat map with a colour bar.
+
+    The heat map is pixel for pixel (no resampling); pixels not compared (background,
+    coverage or id mismatch) are slate grey; the colour bar is matplotlib's.
+    """
+    from PIL import Image, ImageDraw
+
     m = measurement
     h, w = m.compared.shape
     _, vmax = _diff_levels(m)
-    W, H = w + 150, h + 40  # pixels at dpi 100: the image at its own size, a colour bar, a title
-    fig = Figure(figsize=(W / 100, H / 100), dpi=100)
-    FigureCanvasAgg(fig)
-    fig.figimage(_heat_rgb(m), xo=10, yo=10, origin="upper")  # pixel for pixel, no resampling
-    cax = fig.add_axes(((w + 25) / W, 10 / H, 12 / W, h / H))
-    scale = ScalarMappable(Normalize(0.0, vmax), matplotlib.colormaps[_HEAT_CMAP])
-    bar = fig.colorbar(scale, cax=cax)
-    bar.set_label("|VTK - shadekit| (8-bit levels,\nmax of R, G, B)", fontsize=7)
-    bar.ax.tick_params(labelsize=7)
-    fig.text(0.5, 1 - 14 / H, _title(m), ha="center", va="center", fontsize=7)
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=100)
-    return buffer.getvalue()
+    bar = _colour_bar(vmax, h)
+    canvas = Image.new("RGB", (w + 20 + bar.shape[1], h + 40), "white")
+    canvas.paste(Image.fromarray(_heat_rgb(m)), (10, 30))
+    canvas.paste(Image.fromarray(np.ascontiguousarray(bar)), (w + 15, 20))
+    ImageDraw.Draw(canvas).text((10, 8), _title(m), fill="black", font=_font())
+    return _png_of(canvas)
 
 
 def _font(size: int = 11) -> Any:
