@@ -38,6 +38,8 @@ from .gbuffer import Fragments, GBuffer, _check_scene, rasterize
 SHADINGS = ("flat", "gouraud", "phong")
 #: Largest supersampling factor (n x n samples per pixel).
 MAX_SUPERSAMPLE = 8
+#: Largest sample grid side (width or height times the supersampling factor).
+MAX_SAMPLES_PER_SIDE = 65536
 
 
 class RenderedImage(np.ndarray):
@@ -139,8 +141,9 @@ def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: Packed
 def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
     surf = actor.surface()
     cell_rgb = _cell_colors(actor)
-    if model == "vtk":  # VTK: the face normal, but light and view vectors per fragment
-        material = actor.material.per_point(frag.index.shape[0], None if cell_rgb is None else cell_rgb[frag.cell])
+    if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
+        # (VTK interpolates point colours even with flat interpolation: tests/test_crosscheck.py, point scalars)
+        material = actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag))
         lit = illuminate(frag.position, _oriented(surf.cell_normals[frag.cell], frag), scene.camera, lights, material,
                          model, clamp=False)
         return lit.total, lit.overflow
@@ -281,6 +284,9 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
         raise ValidationError(f"supersample must be an integer in 1..{MAX_SUPERSAMPLE}, got {supersample!r}")
     n = int(supersample)
     width, height = scene.window_size
+    if max(width, height) * n > MAX_SAMPLES_PER_SIDE:
+        raise ValidationError(f"supersample={n} on a {width}x{height} window needs {width * n}x{height * n} samples; "
+                              f"at most {MAX_SAMPLES_PER_SIDE} per side are rasterized")
     gbuffer = rasterize(scene, window_size=(width * n, height * n))
     rgb, overflow = shade(gbuffer, scene, shading, model)
     image = np.empty((height * n * width * n, 3))
