@@ -9,7 +9,8 @@ import pytest
 from PIL import Image
 
 import shadekit as sk
-from shadekit.compare import MASK_COLORS, Bar, CrossCheckReport, mask_image, measure, write_atomic
+from shadekit.compare import Bar, CrossCheckReport, measure
+from shadekit.report_images import MASK_COLORS, mask_image, write_atomic
 
 
 def gray(value, shape=(4, 5)):

@@ -1,0 +1,199 @@
+"""The pictures of a cross-check report: difference heat maps, pixel masks, side-by-side views.
+
+Every function takes a :class:`~shadekit.compare.Measurement` and returns PNG bytes (or
+an image array); :func:`write_atomic` puts bytes on disk without ever leaving a
+half-written file. The heat maps are drawn pixel for pixel, with matplotlib's colour
+bar (Agg backend, no display); text and layout are done with Pillow, which is much
+faster than a matplotlib figure per image.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+import numpy as np
+
+from .compare import Measurement, _frozen, to_levels
+
+#: Colours of the pixel categories in the mask image.
+MASK_COLORS = {
+    "background": (0, 0, 0),
+    "compared": (90, 90, 90),
+    "silhouette (compared)": (255, 255, 255),
+    "id mismatch": (255, 170, 0),
+    "coverage mismatch": (230, 30, 30),
+}
+_HEAT_CMAP = "inferno"
+
+
+def mask_image(measurement: Measurement) -> np.ndarray:
+    """The pixel categories of a measurement as a uint8 RGB image (colours of :data:`MASK_COLORS`)."""
+    m = measurement
+    out = np.zeros(m.compared.shape + (3,), dtype=np.uint8)
+    for name, where in (
+        ("compared", m.compared),
+        ("silhouette (compared)", m.compared & m.silhouette_mask),
+        ("id mismatch", m.id_mismatch),
+        ("coverage mismatch", m.coverage_mismatch),
+    ):
+        out[where] = MASK_COLORS[name]
+    return out
+
+
+def _diff_levels(m: Measurement) -> tuple[np.ndarray, float]:
+    """Per pixel max-channel difference, and the top of the colour scale (at least 2 levels)."""
+    diff = np.abs(to_levels(m.vtk_image) - to_levels(m.shadekit_image)).max(axis=2)
+    return diff, max(2.0, float(np.ceil(m.metrics.max_abs)))
+
+
+#: Colour of pixels left out of the heat map (not compared).
+_NOT_COMPARED = (89, 115, 140)
+
+
+def _heat_rgb(m: Measurement) -> np.ndarray:
+    """The heat map as a uint8 RGB image (compared pixels coloured, the others slate grey)."""
+    import matplotlib
+
+    diff, vmax = _diff_levels(m)
+    rgb = matplotlib.colormaps[_HEAT_CMAP](np.clip(diff / vmax, 0.0, 1.0))[..., :3]
+    out = np.round(rgb * 255).astype(np.uint8)
+    out[~m.compared] = _NOT_COMPARED
+    return out
+
+
+def _title(m: Measurement) -> str:
+    d = m.metrics
+    return (f"{m.shading} / {m.check}: max_abs {d.max_abs:.2f}, mean_abs {d.mean_abs:.3f}, "
+            f"within_1 {d.within_1:.4f} over {d.pixels} compared pixels")
+
+
+def _png_of(image: Any) -> bytes:
+    import io
+
+    buffer = io.BytesIO()
+    image.save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+@functools.lru_cache(maxsize=32)
+def _colour_bar(vmax: float, height: int) -> np.ndarray:
+    """The heat map's colour bar, drawn by matplotlib (Agg), as a read-only uint8 RGB image.
+
+    The bar itself spans rows 10 to ``10 + height``; one drawing serves every heat map
+    with the same scale.
+    """
+    import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+    from matplotlib.figure import Figure
+
+    W, H = 130, height + 20
+    fig = Figure(figsize=(W / 100, H / 100), dpi=100)
+    canvas = FigureCanvasAgg(fig)
+    cax = fig.add_axes((4 / W, 10 / H, 12 / W, height / H))
+    bar = fig.colorbar(ScalarMappable(Normalize(0.0, vmax), matplotlib.colormaps[_HEAT_CMAP]), cax=cax)
+    bar.set_label("|VTK - shadekit| (8-bit levels,\nmax of R, G, B)", fontsize=7)
+    bar.ax.tick_params(labelsize=7)
+    canvas.draw()
+    return _frozen(np.asarray(canvas.buffer_rgba())[..., :3])
+
+
+def heatmap_png(measurement: Measurement) -> bytes:
+    """PNG bytes: the absolute difference of the compared pixels as a heat map with a colour bar.
+
+    The heat map is pixel for pixel (no resampling); pixels not compared (background,
+    coverage or id mismatch) are slate grey; the colour bar is matplotlib's.
+    """
+    from PIL import Image, ImageDraw
+
+    m = measurement
+    h, w = m.compared.shape
+    _, vmax = _diff_levels(m)
+    bar = _colour_bar(vmax, h)
+    canvas = Image.new("RGB", (w + 20 + bar.shape[1], h + 40), "white")
+    canvas.paste(Image.fromarray(_heat_rgb(m)), (10, 30))
+    canvas.paste(Image.fromarray(np.ascontiguousarray(bar)), (w + 15, 20))
+    ImageDraw.Draw(canvas).text((10, 8), _title(m), fill="black", font=_font())
+    return _png_of(canvas)
+
+
+def _font(size: int = 11) -> Any:
+    from PIL import ImageFont
+
+    return ImageFont.load_default(size=size)
+
+
+def mask_png(measurement: Measurement) -> bytes:
+    """PNG bytes: the silhouette mask with every pixel category, and a legend with their counts."""
+    from PIL import Image, ImageDraw
+
+    m = measurement
+    h, w = m.compared.shape
+    counts = m.pixel_counts
+    n_of = {"background": counts["background"], "compared": counts["compared"] - counts["silhouette"],
+            "silhouette (compared)": counts["silhouette"], "id mismatch": counts["id_mismatch"],
+            "coverage mismatch": counts["coverage_mismatch"]}
+    canvas = Image.new("RGB", (w + 230, max(h, 20 * len(MASK_COLORS) + 20) + 24), "white")
+    canvas.paste(Image.fromarray(mask_image(m)), (0, 24))
+    draw = ImageDraw.Draw(canvas)
+    font = _font()
+    draw.text((4, 5), f"{m.shading} / {m.check}: pixels by category", fill="black", font=font)
+    for k, (name, colour) in enumerate(MASK_COLORS.items()):
+        y = 34 + 20 * k
+        draw.rectangle((w + 10, y, w + 24, y + 12), fill=colour, outline=(128, 128, 128))
+        draw.text((w + 30, y - 1), f"{name}: {n_of[name]}", fill="black", font=font)
+    return _png_of(canvas)
+
+
+def side_by_side_png(measurement: Measurement) -> bytes:
+    """PNG bytes: VTK's image, shadekit's image and their difference (heat map with its scale), side by side."""
+    from PIL import Image, ImageDraw
+
+    m = measurement
+    h, w = m.compared.shape
+    _, vmax = _diff_levels(m)
+    gap, top, bar_w = 6, 40, 60
+    canvas = Image.new("RGB", (3 * w + 2 * gap + bar_w, h + top), "white")
+    draw = ImageDraw.Draw(canvas)
+    font = _font()
+    panels = (("VTK", to_levels(m.vtk_image)), ("shadekit", to_levels(m.shadekit_image)),
+              ("|difference| on compared pixels", None))
+    for k, (label, levels) in enumerate(panels):
+        x = k * (w + gap)
+        image = _heat_rgb(m) if levels is None else np.rint(levels).astype(np.uint8)
+        canvas.paste(Image.fromarray(image), (x, top))
+        draw.text((x + 2, top - 14), label, fill="black", font=font)
+    draw.text((2, 2), _title(m), fill="black", font=font)
+    # the heat map's colour scale
+    import matplotlib
+
+    x0 = 3 * w + 2 * gap + 6
+    ramp = matplotlib.colormaps[_HEAT_CMAP](np.linspace(1, 0, h))[:, :3]
+    column = np.repeat(np.round(ramp * 255).astype(np.uint8)[:, None, :], 10, axis=1)
+    canvas.paste(Image.fromarray(column), (x0, top))
+    draw.text((x0 + 13, top - 2), f"{vmax:g}", fill="black", font=font)
+    draw.text((x0 + 13, top + h - 12), "0", fill="black", font=font)
+    draw.text((x0 + 13, top + h // 2 - 6), "levels", fill="black", font=font)
+    return _png_of(canvas)
+
+
+def write_atomic(path: Any, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
+
+    A reader never sees a half-written file, and a failure leaves no temporary file behind.
+    """
+    import os
+    import secrets
+    from pathlib import Path
+
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp")
+    try:
+        with open(tmp, "xb") as handle:
+            handle.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
