@@ -55,15 +55,16 @@ import pyvista as pv
 from . import _validate as v
 from .camera import Camera
 from .colors import rgb_to_uint8
-from .compare import measure, write_atomic
+from .compare import difference_map, measure
 from .errors import ValidationError
 from .io import DATA_DIR, read_mesh
 from .lights import AmbientLight, AreaLight, DirectionalLight, Headlight, Light, PointLight
 from .material import Material
 from .raster import RenderedImage, render, shade
+from .report_images import mask_image, write_atomic
 from .scene import MeshActor, Scene
 from .shading import point_illumination
-from .vtk_bridge import VTKPipeline, render_vtk_colors
+from .vtk_bridge import VTKPipeline
 
 #: Default panel size (width, height) in pixels: every render of the gallery has this window size.
 PANEL_SIZE = (260, 260)
@@ -287,7 +288,7 @@ def compose(
     >>> from shadekit import gallery
     >>> fig = gallery.compose([gallery.Panel("grey", np.full((40, 60, 3), 0.5))], "one panel")
     >>> fig.size, fig.box("grey")
-    ((76, 132), (8, 88, 68, 128))
+    ((76, 136), (8, 88, 68, 128))
     """
     panels = tuple(panels)
     if not panels or not all(isinstance(p, Panel) for p in panels):
@@ -396,8 +397,6 @@ def _n_colors(image: np.ndarray, where: np.ndarray) -> int:
 
 def _difference(a: Any, b: Any, where: np.ndarray) -> np.ma.MaskedArray:
     """Largest channel difference in 8-bit levels, shown only ``where``."""
-    from .compare import difference_map
-
     return np.ma.masked_array(difference_map(a, b), mask=~where)
 
 
@@ -685,8 +684,9 @@ def specular_power_sweep(
         image = _render(_with_materials(scene, lambda m, a=alpha: replace(m, specular_power=a)))
         panels.append(Panel(f"alpha = {alpha:g}", image, f"highlight: {_bright(image)} px"))
         curves.append((f"alpha = {alpha:g}", phi, np.cos(np.radians(phi)) ** alpha))
-    panels.append(Panel("decay factor", curves=curves, note=r"$(\mathbf{r}\cdot\mathbf{v})^\alpha = \cos^\alpha\varphi$",
-                        xlabel="angle phi between r and v (degrees)", ylabel="cos^alpha(phi)"))
+    decay = r"$(\mathbf{r}\cdot\mathbf{v})^\alpha = \cos^\alpha\varphi$"
+    panels.append(Panel("decay factor", curves=curves, note=decay, xlabel=r"$\varphi$, the angle of r to v (degrees)",
+                        ylabel=r"$\cos^\alpha\varphi$"))
     return compose(panels, "Specular reflection: the exponent alpha controls the decay of the highlight",
                    out=out, show=show)
 
@@ -732,7 +732,7 @@ def overflow(
     panels = [
         Panel("clamped to [0, 1]", image, f"as shown: {image.overflow} values clamped"),
         Panel("raw sum", np.ma.masked_array(raw.max(axis=2), mask=~covered), f"max(R, G, B) up to {raw.max():.2f}",
-              cmap="magma", vmin=0.0, vmax=max(1.0, float(raw.max())), colorbar="I = I_a + I_d + I_s, unclamped"),
+              cmap="magma", vmin=0.0, vmax=max(1.0, float(raw.max())), colorbar=r"$I = I_a + I_d + I_s$, unclamped"),
         Panel("channels above 1", above.astype(np.float64),
               f"R {counts[0]} px, G {counts[1]} px, B {counts[2]} px"),
     ]
@@ -1040,7 +1040,7 @@ def vtk_vs_textbook(
     ``model="vtk"`` (VTK's shader) and VTK's offscreen OpenGL render. Bottom row: how
     far each shadekit image is from VTK's (8-bit levels, on the pixels where both show
     the same cell; grey elsewhere), and the pixel categories of that comparison
-    (:func:`shadekit.compare.mask_image`). The default scene is lit by a single
+    (:func:`shadekit.report_images.mask_image`). The default scene is lit by a single
     headlight, where VTK takes a shortcut: its specular term is ``(n_z)^alpha`` instead
     of the lecture's ``(r.v)^alpha``, so its highlights are broader.
 
@@ -1060,8 +1060,6 @@ def vtk_vs_textbook(
     >>> fig["|vtk model - VTK|"].note.startswith("mean")
     True
     """
-    from .compare import mask_image
-
     if scene is None:
         scene = bunny_scene(HEADLIGHT_MATERIAL, (AmbientLight(intensity=1.0), Headlight()), window_size)
     with VTKPipeline(scene, shading) as pipe:

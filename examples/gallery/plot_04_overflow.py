@@ -14,7 +14,6 @@ is :math:`0.05 + 1.44\\cos\\theta` and exceeds 1 where :math:`\\cos\\theta > 0.6
 """
 
 import matplotlib.pyplot as plt
-import numpy as np
 
 import shadekit as sk
 from shadekit import gallery
