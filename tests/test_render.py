@@ -313,3 +313,9 @@ def test_shading_a_gbuffer_of_another_scene_is_refused():
         shade(sk.rasterize(other), scene)
     rgb, _ = shade(sk.rasterize(scene, window_size=(40, 20)), scene, "flat")
     assert rgb.shape[1] == 3 and np.all(rgb >= 0)
+
+
+def test_supersampling_beyond_the_sample_limit_is_refused():
+    scene = sk.Scene(pv.Sphere(), window_size=(16384, 16))
+    with pytest.raises(sk.ValidationError, match="per side"):
+        sk.render(scene, supersample=8)

@@ -199,6 +199,8 @@ class _Frame:
 
 
 _NO_SOURCE = np.zeros(0, np.int64)
+#: Most pixels (samples) one rasterization takes (2**30: 16 GiB of G-buffer).
+MAX_PIXELS = 2**30
 # Fixed block count for collecting fragments (independent of the thread count).
 _COLLECT_BLOCKS = 64
 
@@ -229,6 +231,8 @@ def _size(scene: Scene, window_size: Any) -> tuple[int, int]:
     size = tuple(window_size) if isinstance(window_size, (tuple, list, np.ndarray)) else ()
     if len(size) != 2 or not all(isinstance(s, (int, np.integer)) and 0 < s <= 65536 for s in size):
         raise ValidationError(f"window_size must be (width, height), integers in 1..65536, got {window_size!r}")
+    if size[0] * size[1] > MAX_PIXELS:
+        raise ValidationError(f"window_size {size[0]}x{size[1]} has more than {MAX_PIXELS} pixels")
     return int(size[0]), int(size[1])
 
 

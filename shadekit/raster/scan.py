@@ -256,7 +256,8 @@ def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, p
         w2 = (ay * bw - aw * by) * xn + (aw * bx - ax * bw) * yn + (ax * by - ay * bx)
         s = w0 + w1 + w2
         if s != 0.0:
-            w0, w1, w2 = w0 / s, w1 / s, w2 / s
+            inv = 1.0 / s
+            w0, w1, w2 = w0 * inv, w1 * inv, w2 * inv
         else:
             w0 = w1 = w2 = 1.0 / 3.0
         c = triangle_cells[t]
@@ -272,6 +273,7 @@ def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, p
         nz = w0 * point_normals[i0, 2] + w1 * point_normals[i1, 2] + w2 * point_normals[i2, 2]
         length = np.sqrt(nx * nx + ny * ny + nz * nz)
         if length > 1e-12:
-            out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = nx / length, ny / length, nz / length
+            inv = 1.0 / length
+            out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = nx * inv, ny * inv, nz * inv
         else:
             out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = cell_normals[c, 0], cell_normals[c, 1], cell_normals[c, 2]
