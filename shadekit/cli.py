@@ -8,6 +8,11 @@ the metrics, writes the images and ``report.json`` to ``DIR``, and exits with
 * 1 when a bar failed,
 * 2 on a bad scene file, bad arguments, or when VTK's offscreen rendering cannot start.
 
+``shadekit render [SCENE_FILE] [--shading S] [--model M] [--supersample N] [--out PNG]`` renders
+a scene with shadekit's own rasterizer (no OpenGL involved) and writes a PNG.
+
+``shadekit gallery [--out DIR] [--no-vtk]`` writes the comparison gallery's figures.
+
 Examples
 --------
 >>> from shadekit.cli import main
@@ -23,6 +28,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
+from .reflection import MODELS
 from .vtk_bridge import SHADINGS
 
 DEFAULT_OUT = "shadekit-out"
@@ -52,7 +58,51 @@ def _parser() -> argparse.ArgumentParser:
     compare.add_argument("--json", action="store_true", help="print the report as JSON instead of a table")
     compare.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
                          help=f"folder for the images and report.json (default: ./{DEFAULT_OUT})")
+    render = commands.add_parser(
+        "render",
+        help="render a scene with shadekit's own rasterizer (no OpenGL) and write a PNG",
+        description="Render a scene with shadekit's software rasterizer and write it as PNG.",
+    )
+    render.add_argument("scene", nargs="?", metavar="SCENE_FILE",
+                        help="a TOML scene file (default: the built-in bunny scene)")
+    render.add_argument("--shading", choices=SHADINGS, default="phong", help="shading algorithm (default: phong)")
+    render.add_argument("--model", choices=MODELS, default="phong", help="reflection model (default: phong)")
+    render.add_argument("--supersample", type=int, default=1, metavar="N",
+                        help="N x N samples per pixel, box-filtered (default: 1)")
+    render.add_argument("--out", default="shadekit-render.png", metavar="PNG",
+                        help="the PNG to write (default: ./shadekit-render.png)")
+    gallery = commands.add_parser(
+        "gallery",
+        help="write the gallery's comparison figures (one PNG per lecture concept)",
+        description="Write every figure of shadekit.gallery as PNG.",
+    )
+    gallery.add_argument("--out", default="shadekit-gallery", metavar="DIR",
+                         help="folder for the figures (default: ./shadekit-gallery)")
+    gallery.add_argument("--no-vtk", action="store_true", help="skip the two figures that render with VTK")
     return parser
+
+
+def _render(args: argparse.Namespace) -> int:
+    from .io import DEFAULT_SCENE, read_scene
+    from .raster import render, save_image
+
+    scene = read_scene(Path(args.scene) if args.scene else DEFAULT_SCENE)
+    image = render(scene, shading=args.shading, model=args.model, supersample=args.supersample)
+    save_image(args.out, image)
+    print(f"{args.out}: {scene.window_size[0]}x{scene.window_size[1]}, {args.shading} shading, "
+          f"model={args.model!r}, {image.overflow} channel values clamped")
+    return 0
+
+
+def _gallery(args: argparse.Namespace) -> int:
+    from .gallery import build_all
+
+    if not args.no_vtk:
+        _quiet_vtk()
+    figures = build_all(args.out, vtk=not args.no_vtk)
+    for name, figure in figures.items():
+        print(f"{name}: {figure.path}")
+    return 0
 
 
 def _quiet_vtk() -> None:
@@ -110,8 +160,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2
+    run = {"compare": _compare, "render": _render, "gallery": _gallery}[args.command]
     try:
-        return _compare(args)
+        return run(args)
     except (ShadekitError, OSError) as err:  # a bad file or argument, no OpenGL, an unwritable --out
         print(f"shadekit: error: {err}", file=sys.stderr)
         return 2

@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import shadekit as sk
@@ -115,3 +116,29 @@ def test_installed_script_runs_the_default_scene(tmp_path):
     assert "PASS: all" in run.stdout
     assert (tmp_path / "shadekit-out" / "report.json").is_file()
     assert (tmp_path / "shadekit-out" / "phong-raster-side-by-side.png").is_file()
+
+
+def test_render_writes_the_rasterizer_image(small_scene, tmp_path, capsys):
+    from PIL import Image
+
+    out = tmp_path / "bunny.png"
+    assert main(["render", str(small_scene), "--shading", "flat", "--model", "vtk", "--out", str(out)]) == 0
+    assert "96x72, flat shading" in capsys.readouterr().out
+    written = np.asarray(Image.open(out).convert("RGB"))
+    image = np.asarray(sk.render(sk.read_scene(small_scene), shading="flat", model="vtk"))
+    expected = sk.rgb_to_uint8(image.reshape(-1, 3)).reshape(image.shape)
+    assert np.array_equal(written, expected)
+
+
+def test_render_refuses_a_bad_supersample(small_scene, tmp_path, capsys):
+    assert main(["render", str(small_scene), "--supersample", "0", "--out", str(tmp_path / "x.png")]) == 2
+    assert "supersample" in capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()
+
+
+@pytest.mark.slow
+def test_gallery_writes_every_figure_without_vtk(tmp_path, capsys):
+    assert main(["gallery", "--out", str(tmp_path), "--no-vtk"]) == 0
+    written = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert len(written) == 9 and "gouraud_highlight.png" in written
+    assert all(line.split(": ")[1].endswith(".png") for line in capsys.readouterr().out.splitlines())
