@@ -17,7 +17,7 @@ PyVista)::
     file = "bunny.ply"                # relative to the scene file; any format read_mesh reads
     scalars = "RGB"                   # optional: colour by a point/cell array of the file ...
     cmap = "viridis"                  # ... with MeshActor's cmap, clim, rgb, preference,
-                                      #     normals and weighting keywords
+                                      #     normals, weighting and feature_angle keywords
     [mesh.material]                   # optional: Material keywords
     color = "tan"                     # colour name or [r, g, b]
     ambient = 0.2                     # scalars or [r, g, b] coefficients
@@ -72,7 +72,8 @@ LIGHT_TYPES = {
     "headlight": Headlight,
 }
 _SCENE_KEYS = ("window_size", "background", "mesh", "lights", "camera")
-_MESH_KEYS = ("file", "material", "scalars", "cmap", "clim", "rgb", "preference", "normals", "weighting")
+_MESH_KEYS = ("file", "material", "scalars", "cmap", "clim", "rgb", "preference", "normals", "weighting",
+              "feature_angle")
 _MATERIAL_KEYS = tuple(Material.__dataclass_fields__)
 _CAMERA_KEYS = tuple(Camera.__dataclass_fields__)
 _FRAMING_KEYS = ("direction", "view_up", "view_angle", "parallel_projection")

@@ -186,6 +186,14 @@ def test_scalars_keys_reach_the_mesh_actor(tmp_path):
     assert (actor.scalars, actor.cmap, actor.clim) == ("height", "gray", (-0.5, 0.5))
 
 
+def test_feature_angle_splits_the_mesh_at_sharp_edges(tmp_path):
+    pv.Cube().triangulate().save(tmp_path / "cube.vtp")
+    smooth = sk.read_scene(write(tmp_path, '[[mesh]]\nfile = "cube.vtp"\n')).actors[0]
+    hard = sk.read_scene(write(tmp_path, '[[mesh]]\nfile = "cube.vtp"\nfeature_angle = 30\n')).actors[0]
+    assert hard.feature_angle == 30
+    assert (smooth.mesh.n_points, hard.mesh.n_points) == (8, 24)  # each corner split into its 3 faces
+
+
 @pytest.mark.parametrize(
     "text, error, message",
     [
