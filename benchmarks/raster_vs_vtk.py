@@ -11,13 +11,18 @@ frame by frame, so that both see the same load on a shared machine:
 * VTK: set the camera of a ``pyvista.Plotter(off_screen=True)``, ``plotter.render()`` and
   ``plotter.screenshot()`` (the 8-bit image read back).
 
-Printed: the time of each (best and median of the repeats), their ratio, and shadekit's peak
+Printed: the time of each (best and median of the repeats, and the median CPU time of the
+process, llvmpipe's threads included, which a busy shared machine distorts less), their
+ratios, and shadekit's peak
 memory during a render (numpy allocations traced by ``tracemalloc``, and the process RSS)
 against the bytes of the mesh arrays plus the G-buffer. ``--cold`` also starts a new process
 that imports shadekit and renders once (numba's on-disk cache warm, the mesh cache empty).
 
+The camera orbits as ``Plotter.reset_camera()`` frames the sphere (``--zoom 1``, about 290,000
+pixels covered); ``--zoom 1.6`` brings it closer (about 790,000 pixels, more per-pixel shading).
+
 Run: ``python benchmarks/raster_vs_vtk.py [--size 1920x1080] [--resolution 1000 502] [--repeats 5]
-[--shading phong] [--cold] [--json]``
+[--zoom 1.0] [--shading phong] [--cold] [--json]``
 """
 
 from __future__ import annotations
@@ -25,6 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import statistics
 import subprocess
 import sys
@@ -49,7 +55,7 @@ def rss_mb() -> tuple[float, float]:
     return int(fields["VmRSS"].split()[0]) / 1024, int(fields["VmHWM"].split()[0]) / 1024
 
 
-def build(resolution: tuple[int, int], size: tuple[int, int]):
+def build(resolution: tuple[int, int], size: tuple[int, int], zoom: float):
     """The mesh, its actor, the lights, and the scene of the benchmark."""
     mesh = pv.Sphere(radius=1.0, theta_resolution=resolution[0], phi_resolution=resolution[1])
     material = sk.Material(color=(0.9, 0.6, 0.3), ambient=0.1, diffuse=0.7, specular=0.5, specular_power=30)
@@ -59,17 +65,18 @@ def build(resolution: tuple[int, int], size: tuple[int, int]):
         sk.SpotLight(position=(0, 3, 3), focal_point=(0, 0, 0), cone_angle=25, exponent=2, color=(0.7, 0.8, 1.0)),
     ]
     actor = sk.MeshActor(mesh, material, normals="mesh")  # the sphere's own normals, as VTK uses them
-    scene = sk.Scene(actor, lights=lights, camera=orbit(mesh, size, 0), window_size=size)
+    scene = sk.Scene(actor, lights=lights, camera=orbit(mesh, size, 0, zoom), window_size=size)
     return mesh, actor, scene
 
 
-def orbit(mesh: pv.PolyData, size: tuple[int, int], k: int) -> sk.Camera:
-    """Frame k of an orbit: 7 degrees of azimuth per frame, the sphere filling most of the height."""
+def orbit(mesh: pv.PolyData, size: tuple[int, int], k: int, zoom: float = 1.0) -> sk.Camera:
+    """Frame k of an orbit, 7 degrees of azimuth per frame, framed as ``Plotter.reset_camera()`` frames the
+    mesh, then moved ``zoom`` times closer (``zoom=1.6``: the sphere fills most of the window's height)."""
     angle = math.radians(30 + 7 * k)
     direction = (-math.cos(angle), -math.sin(angle), -0.5)
     cam = sk.Camera.framing(mesh.bounds, size, direction=direction)
     centre = np.asarray(cam.focal_point)
-    closer = centre + 0.62 * (np.asarray(cam.position) - centre)
+    closer = centre + (np.asarray(cam.position) - centre) / zoom
     return sk.Camera(position=tuple(closer), focal_point=cam.focal_point, view_up=cam.view_up).reset_clipping_range(
         mesh.bounds)
 
@@ -104,21 +111,23 @@ def time_both(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shad
     pl.show(auto_close=False)  # warm-up: context, shaders, vertex buffers
     pl.screenshot(return_img=True)
     sk.render(scene, shading)  # warm-up: numba cache load, surface arrays, first touch of memory
-    sk_times, vtk_times = [], []
+    sk_times, vtk_times, sk_cpu, vtk_cpu = [], [], [], []
     for cam in cameras:
         set_vtk_camera(pl, cam)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         pl.render()
         pl.screenshot(return_img=True)
         vtk_times.append(time.perf_counter() - t0)
+        vtk_cpu.append(time.process_time() - c0)
         frame = scene.replace(camera=cam)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         image = sk.render(frame, shading)
         sk_times.append(time.perf_counter() - t0)
+        sk_cpu.append(time.process_time() - c0)
     multisamples = pl.ren_win.GetMultiSamples()
     pl.close()
     assert multisamples == 0
-    return sk_times, vtk_times, image
+    return sk_times, vtk_times, sk_cpu, vtk_cpu, image
 
 
 def memory(scene: sk.Scene, camera: sk.Camera, shading: str) -> dict:
@@ -182,23 +191,26 @@ def main() -> None:
     parser.add_argument("--resolution", type=int, nargs=2, default=(1000, 502), metavar=("THETA", "PHI"),
                         help="pv.Sphere theta and phi resolution (default: 1,000,000 triangles)")
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--zoom", type=float, default=1.0,
+                        help="camera this many times closer than Plotter.reset_camera() (more pixels to shade)")
     parser.add_argument("--shading", default="phong", choices=("flat", "gouraud", "phong"))
     parser.add_argument("--cold", action="store_true", help="also time a cold first call in a new process")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
     args.size = tuple(int(s) for s in args.size.lower().split("x"))
 
-    mesh, actor, scene = build(args.resolution, args.size)
+    mesh, actor, scene = build(args.resolution, args.size, args.zoom)
     t0 = time.perf_counter()
     actor.surface()
     surface_s = time.perf_counter() - t0
-    cameras = [orbit(mesh, args.size, k + 1) for k in range(args.repeats)]
-    sk_times, vtk_times, image = time_both(mesh, scene, cameras, args.shading)
+    cameras = [orbit(mesh, args.size, k + 1, args.zoom) for k in range(args.repeats)]
+    sk_times, vtk_times, sk_cpu, vtk_cpu, image = time_both(mesh, scene, cameras, args.shading)
     result = {
         "triangles": int(actor.surface().triangles.shape[0]),
         "window_size": list(args.size),
         "shading": args.shading,
         "covered_pixels": int(image.gbuffer.fragments.index.size),
+        "zoom": args.zoom,
         "shadekit_s": min(sk_times),
         "vtk_s": min(vtk_times),
         "ratio": min(sk_times) / min(vtk_times),
@@ -207,9 +219,13 @@ def main() -> None:
         "median_ratio": statistics.median(sk_times) / statistics.median(vtk_times),
         "shadekit_times_s": sk_times,
         "vtk_times_s": vtk_times,
+        "shadekit_cpu_s": statistics.median(sk_cpu),
+        "vtk_cpu_s": statistics.median(vtk_cpu),
+        "cpu_ratio": statistics.median(sk_cpu) / statistics.median(vtk_cpu),
         "surface_cache_fill_s": surface_s,
         "threads": numba.get_num_threads(),
         "gl_renderer": sk.gl_info().get("renderer", "?"),
+        "load_average": os.getloadavg()[0],
     }
     result.update(memory(scene, cameras[0], args.shading))
     if args.cold:
@@ -220,10 +236,13 @@ def main() -> None:
     print(f"{result['triangles']:,} triangles, {args.size[0]}x{args.size[1]}, {args.shading} shading, 3 lights, "
           f"{result['covered_pixels']:,} pixels covered, {result['threads']} numba threads, VTK on "
           f"{result['gl_renderer']}")
-    print(f"{'':24}{'best s':>10}{'median s':>10}")
-    print(f"{'shadekit sk.render':24}{result['shadekit_s']:10.3f}{result['shadekit_median_s']:10.3f}")
-    print(f"{'VTK render+screenshot':24}{result['vtk_s']:10.3f}{result['vtk_median_s']:10.3f}")
-    print(f"{'ratio shadekit / VTK':24}{result['ratio']:10.3f}{result['median_ratio']:10.3f}   (goal <= 0.5)")
+    print(f"{'':24}{'best s':>10}{'median s':>10}{'CPU s':>10}")
+    print(f"{'shadekit sk.render':24}{result['shadekit_s']:10.3f}{result['shadekit_median_s']:10.3f}"
+          f"{result['shadekit_cpu_s']:10.3f}")
+    print(f"{'VTK render+screenshot':24}{result['vtk_s']:10.3f}{result['vtk_median_s']:10.3f}{result['vtk_cpu_s']:10.3f}")
+    print(f"{'ratio shadekit / VTK':24}{result['ratio']:10.3f}{result['median_ratio']:10.3f}{result['cpu_ratio']:10.3f}"
+          "   (goal <= 0.5 in wall time)")
+    print(f"load average at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     print(f"surface cache fill (once per mesh): {surface_s:.3f} s")
     print(f"memory: mesh arrays {result['mesh_array_mb']:.1f} MiB, G-buffer {result['gbuffer_mb']:.1f} MiB "
           f"({result['gbuffer_as_images_mb']:.1f} MiB as full images); render peak (tracemalloc) "

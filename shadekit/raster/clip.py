@@ -28,6 +28,10 @@ FIXED_ONE = 1 << FIXED_ORDER
 # triangles can be that far out, and they never reach the edge functions.
 _FIXED_LIMIT = float(1 << 30)
 
+#: Columns of the per-point screen record (:class:`Projected`): snapped x, y (int32);
+#: window x, y, z (float32); outcode (int32). Eight columns: two records per cache line.
+SX, SY, XW, YW, ZW, CODE = 0, 1, 2, 3, 4, 5
+SCREEN_COLUMNS = 8
 # outcode bits: x < -w, x > w, y < -w, y > w, z < -w (near), z > w (far)
 _PLANES = np.array(
     [[1.0, 0.0, 0.0, 1.0], [-1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0],
@@ -57,7 +61,7 @@ def _snap(window_coordinate):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, inline="always")
-def _viewport(cx, cy, cz, cw, width, height, out_fixed, out_window, i):  # pragma: no cover - compiled
+def _viewport(cx, cy, cz, cw, width, height, screen, screen_f, i):  # pragma: no cover - compiled
     """Window coordinates in float32 arithmetic, as llvmpipe's draw module computes them, and snapped."""
     f32 = np.float32
     inv_w = f32(1.0) / cw
@@ -65,11 +69,11 @@ def _viewport(cx, cy, cz, cw, width, height, out_fixed, out_window, i):  # pragm
     # is exact in float64, so one float64 add and a float32 rounding reproduce it.
     xw = f32(np.float64(cx * inv_w) * (0.5 * width) + 0.5 * width)
     yw = f32(np.float64(cy * inv_w) * (0.5 * height) + 0.5 * height)
-    out_fixed[i, 0] = _snap(xw)
-    out_fixed[i, 1] = _snap(yw)
-    out_window[i, 0] = xw
-    out_window[i, 1] = yw
-    out_window[i, 2] = f32(np.float64(cz * inv_w) * 0.5 + 0.5)
+    screen[i, SX] = _snap(xw)
+    screen[i, SY] = _snap(yw)
+    screen_f[i, XW] = xw
+    screen_f[i, YW] = yw
+    screen_f[i, ZW] = f32(np.float64(cz * inv_w) * 0.5 + 0.5)
 
 
 @numba.njit(cache=True, inline="always")
@@ -91,8 +95,8 @@ def _outcode(cx, cy, cz, cw):  # pragma: no cover - compiled
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def project_points(points, m64, m32, width, height, out_clip, out_fixed, out_window, out_code):  # pragma: no cover
-    """Clip coordinates (float64 for interpolation, float32 as the shader for position), snapped window."""
+def project_points(points, m64, m32, width, height, out_clip, screen, screen_f):  # pragma: no cover - compiled
+    """Clip coordinates (float64 for interpolation, float32 as the shader for position) and the screen record."""
     f32 = np.float32
     for i in numba.prange(points.shape[0]):
         x, y, z = points[i, 0], points[i, 1], points[i, 2]
@@ -103,12 +107,13 @@ def project_points(points, m64, m32, width, height, out_clip, out_fixed, out_win
         c1 = m32[1, 0] * xs + m32[1, 1] * ys + m32[1, 2] * zs + m32[1, 3]
         c2 = m32[2, 0] * xs + m32[2, 1] * ys + m32[2, 2] * zs + m32[2, 3]
         c3 = m32[3, 0] * xs + m32[3, 1] * ys + m32[3, 2] * zs + m32[3, 3]
-        out_code[i] = _outcode(c0, c1, c2, c3)
-        if out_code[i] == 0:
-            _viewport(c0, c1, c2, c3, width, height, out_fixed, out_window, i)
+        code = _outcode(c0, c1, c2, c3)
+        screen[i, CODE] = code
+        if code == 0:
+            _viewport(c0, c1, c2, c3, width, height, screen, screen_f, i)
         else:
-            out_fixed[i, 0] = out_fixed[i, 1] = 0
-            out_window[i, 0] = out_window[i, 1] = out_window[i, 2] = 0.0
+            screen[i, SX] = screen[i, SY] = 0
+            screen_f[i, XW] = screen_f[i, YW] = screen_f[i, ZW] = 0.0
 
 
 @numba.njit(cache=True, nogil=True)
@@ -132,8 +137,8 @@ def clip_triangles(candidates, triangles, clip, planes, width, height):  # pragm
         The triangle each output triangle came from.
     sub_triangles : (S, 3) int32
         Indices into the new vertex arrays.
-    sub_clip : (V, 4) float64, sub_fixed : (V, 2) int32, sub_window : (V, 3) float32
-        Clip coordinates, snapped window positions and window coordinates of the new vertices.
+    sub_clip : (V, 4) float64, sub_screen : (V, 8) int32
+        Clip coordinates and screen records (see :class:`Projected`) of the new vertices.
     """
     f32 = np.float32
     n_max = 9  # a triangle clipped by 6 planes has at most 9 vertices
@@ -192,12 +197,12 @@ def clip_triangles(candidates, triangles, clip, planes, width, height):  # pragm
             n_sub += 1
         n_vert += n
     sub_clip = verts[:n_vert].copy()
-    sub_fixed = np.empty((n_vert, 2), np.int32)
-    sub_window = np.empty((n_vert, 3), np.float32)
+    sub_screen = np.zeros((n_vert, SCREEN_COLUMNS), np.int32)
+    sub_screen_f = sub_screen.view(np.float32)
     for i in range(n_vert):
         _viewport(f32(sub_clip[i, 0]), f32(sub_clip[i, 1]), f32(sub_clip[i, 2]), f32(sub_clip[i, 3]),
-                  width, height, sub_fixed, sub_window, i)
-    return src[:n_sub].copy(), sub[:n_sub].copy(), sub_clip, sub_fixed, sub_window
+                  width, height, sub_screen, sub_screen_f, i)
+    return src[:n_sub].copy(), sub[:n_sub].copy(), sub_clip, sub_screen
 
 
 class Projected:
@@ -207,23 +212,23 @@ class Projected:
     ----------
     clip : (P, 4) float64
         Clip coordinates (for perspective-correct interpolation).
-    fixed : (P, 2) int32
-        Window positions (pixels, y up) on llvmpipe's subpixel grid: ``round(256 (x_w - 1/2))``,
-        so pixel centres are multiples of 256 (zero for points outside the view volume).
-    window : (P, 3) float32
-        Window coordinates ``x_w, y_w`` (pixels, y up) and depth ``z_w`` in [0, 1], as
-        llvmpipe computes them (for the depth plane).
-    outcode : (P,) uint8
-        Bits of the clip planes each point is outside.
+    screen : (P, 8) int32
+        One 32-byte record per point, what the rasterizer reads: columns ``SX, SY`` hold
+        the window position (pixels, y up) on llvmpipe's subpixel grid,
+        ``round(256 (x_w - 1/2))``, so that pixel centres are multiples of 256; columns
+        ``XW, YW, ZW`` hold the float32 window coordinates ``x_w, y_w, z_w`` as llvmpipe
+        computes them (read through :attr:`screen_f`); ``CODE`` the outcode, the bits of
+        the clip planes the point is outside. Points outside have zero positions.
+    screen_f : (P, 8) float32
+        The same memory seen as float32.
     """
 
-    __slots__ = ("clip", "fixed", "window", "outcode")
+    __slots__ = ("clip", "screen", "screen_f")
 
     def __init__(self, points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> None:
         n = points.shape[0]
         self.clip = np.empty((n, 4))
-        self.fixed = np.empty((n, 2), np.int32)
-        self.window = np.empty((n, 3), np.float32)
-        self.outcode = np.empty(n, np.uint8)
-        project_points(points, matrix, matrix.astype(np.float32), width, height, self.clip, self.fixed, self.window,
-                       self.outcode)
+        self.screen = np.zeros((n, SCREEN_COLUMNS), np.int32)
+        self.screen_f = self.screen.view(np.float32)
+        project_points(points, matrix, matrix.astype(np.float32), width, height, self.clip, self.screen,
+                       self.screen_f)

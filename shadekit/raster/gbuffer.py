@@ -156,19 +156,27 @@ def _check_scene(scene: Any) -> Scene:
     return scene
 
 
-def _triangles32(surf: Surface) -> np.ndarray:
-    """The surface's triangles as int32 (half the memory traffic), cached with the surface."""
+class _Packed(NamedTuple):
+    """Camera-independent buffers of a surface in the layouts the kernels read."""
+
+    triangles: np.ndarray  # (T, 3) int32: half the memory traffic of int64
+    vertices: np.ndarray  # (P, 6) float64: position and unit normal of a point in one row
+
+
+def _packed(surf: Surface) -> _Packed:
+    """The surface's packed buffers, made once and cached with the surface."""
     packed = _PACKED.get(surf)
     if packed is None:
         if surf.triangles.shape[0] >= 2**30 or surf.points.shape[0] >= 2**31:
             raise MeshError(f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
                             f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points")
-        packed = _PACKED[surf] = np.ascontiguousarray(surf.triangles, dtype=np.int32)
+        packed = _PACKED[surf] = _Packed(np.ascontiguousarray(surf.triangles, dtype=np.int32),
+                                         np.ascontiguousarray(np.hstack([surf.points, surf.point_normals])))
     return packed
 
 
-# Surface -> int32 triangles; a Surface is replaced (and its entry dropped) when its mesh changes.
-_PACKED: "weakref.WeakKeyDictionary[Surface, np.ndarray]" = weakref.WeakKeyDictionary()
+# Surface -> packed buffers; a Surface is replaced (and its entry dropped) when its mesh changes.
+_PACKED: "weakref.WeakKeyDictionary[Surface, _Packed]" = weakref.WeakKeyDictionary()
 
 
 class _Frame:
@@ -185,16 +193,16 @@ class _Frame:
         self.actor = np.full(0 if count_mode else n, -1, np.int16)
         self.counts = np.zeros((2, n if count_mode else 0), np.int32)
 
-    def draw(self, triangles, fixed, window, outcode, source, actor: int) -> np.ndarray:
+    def draw(self, triangles, screen, source, actor: int) -> np.ndarray:
         """Set up, bin and rasterize one list of triangles; returns their setup states."""
         n_bands = math.ceil(self.height / BAND_ROWS)
         band0 = np.empty(triangles.shape[0], np.int32)
         band1 = np.empty(triangles.shape[0], np.int32)
-        state = setup_triangles(triangles, fixed, outcode, self.width, self.height, BAND_ROWS, band0, band1)
+        state = setup_triangles(triangles, screen, self.width, self.height, BAND_ROWS, band0, band1)
         offsets, items = bin_triangles(state, band0, band1, n_bands)
         with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
-            raster_bands(triangles, fixed, window, offsets, items, source, self.width, self.height, BAND_ROWS, actor,
-                         self.depth, self.code, self.actor, self.counts)
+            raster_bands(triangles, screen, screen.view(np.float32), offsets, items, source, self.width, self.height,
+                         BAND_ROWS, actor, self.depth, self.code, self.actor, self.counts)
         return state
 
 
@@ -212,16 +220,15 @@ def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tupl
     drawn = []
     for a, actor in enumerate(scene.actors):
         surf = actor.surface()
-        triangles = _triangles32(surf)
+        packed = _packed(surf)
         proj = Projected(surf.points, matrix, width, height)
-        state = frame.draw(triangles, proj.fixed, proj.window, proj.outcode, _NO_SOURCE, a)
+        state = frame.draw(packed.triangles, proj.screen, _NO_SOURCE, a)
         crossing = np.flatnonzero(state == 2)
         if crossing.size:
-            source, sub, _, sub_fixed, sub_window = clip_triangles(crossing, triangles, proj.clip, _PLANES, width,
-                                                                   height)
+            source, sub, _, sub_screen = clip_triangles(crossing, packed.triangles, proj.clip, _PLANES, width, height)
             if source.size:
-                frame.draw(sub, sub_fixed, sub_window, np.zeros(sub_window.shape[0], np.uint8), source, a)
-        drawn.append((surf, triangles, proj))
+                frame.draw(sub, sub_screen, source, a)
+        drawn.append((surf, packed, proj))
     return frame, drawn
 
 
@@ -267,9 +274,9 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     n = pixels.size
     cell, depth = np.empty(n, np.int64), np.empty(n)
     bary, position, normal = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
-    for a, (surf, triangles, proj) in enumerate(drawn):
-        resolve_fragments(a, pixels, actor, triangle, triangles, proj.clip, surf.points, surf.point_normals,
-                          surf.cell_normals, surf.triangle_cells, width, height, cell, bary, position, normal, depth)
+    for a, (surf, packed, proj) in enumerate(drawn):
+        resolve_fragments(a, pixels, actor, triangle, packed.triangles, proj.clip, packed.vertices, surf.cell_normals,
+                          surf.triangle_cells, width, height, cell, bary, position, normal, depth)
     fragments = Fragments(pixels, actor, triangle, cell, bary, position, normal, front, depth)
     return GBuffer((width, height), fragments, tuple(d[0] for d in drawn))
 

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from .clip import FIXED_ONE, FIXED_ORDER
+from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW
 
 #: Rows per screen band (the unit of parallel work).
 BAND_ROWS = 8
@@ -36,10 +36,10 @@ _BIN_CHUNKS = 32
 
 
 @numba.njit(cache=True, inline="always")
-def _vertices(triangles, fixed, t):  # pragma: no cover - compiled
+def _vertices(triangles, screen, t):  # pragma: no cover - compiled
     i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-    return (i0, i1, i2, np.int64(fixed[i0, 0]), np.int64(fixed[i0, 1]), np.int64(fixed[i1, 0]),
-            np.int64(fixed[i1, 1]), np.int64(fixed[i2, 0]), np.int64(fixed[i2, 1]))
+    return (i0, i1, i2, np.int64(screen[i0, SX]), np.int64(screen[i0, SY]), np.int64(screen[i1, SX]),
+            np.int64(screen[i1, SY]), np.int64(screen[i2, SX]), np.int64(screen[i2, SY]))
 
 
 @numba.njit(cache=True, inline="always")
@@ -53,7 +53,7 @@ def _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1):  # pragma: no cover -
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def setup_triangles(triangles, fixed, outcode, width, height, band_rows, band0, band1):  # pragma: no cover
+def setup_triangles(triangles, screen, width, height, band_rows, band0, band1):  # pragma: no cover - compiled
     """Classify triangles (drawn, clipped, culled) and find the bands each drawn one touches.
 
     Returns the state per triangle (0 culled, 1 drawn, 2 to be clipped); ``band0``
@@ -62,10 +62,11 @@ def setup_triangles(triangles, fixed, outcode, width, height, band_rows, band0, 
     n = triangles.shape[0]
     state = np.empty(n, np.int8)
     for t in numba.prange(n):
-        i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, fixed, t)
+        i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
         state[t] = _CULLED
-        if (outcode[i0] | outcode[i1] | outcode[i2]) != 0:
-            if (outcode[i0] & outcode[i1] & outcode[i2]) == 0:
+        o0, o1, o2 = screen[i0, CODE], screen[i1, CODE], screen[i2, CODE]
+        if (o0 | o1 | o2) != 0:
+            if (o0 & o1 & o2) == 0:
                 state[t] = _CLIP
             continue
         if (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1) == 0:
@@ -116,7 +117,7 @@ def bin_triangles(state, band0, band1, n_bands):  # pragma: no cover - compiled
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def raster_bands(triangles, fixed, window, offsets, items, source, width, height, band_rows, actor,
+def raster_bands(triangles, screen, screen_f, offsets, items, source, width, height, band_rows, actor,
                  depth, code, actor_buf, counts):  # pragma: no cover - compiled
     """Rasterize the binned triangles band by band.
 
@@ -134,11 +135,13 @@ def raster_bands(triangles, fixed, window, offsets, items, source, width, height
         row1 = min(row0 + band_rows, height) - 1
         for k in range(offsets[b], offsets[b + 1]):
             t = items[k]
-            i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, fixed, t)
+            i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
             # depth plane over the unsnapped window positions, as llvmpipe's setup computes it
-            bx, by, z0 = np.float64(window[i0, 0]) - 0.5, np.float64(window[i0, 1]) - 0.5, np.float64(window[i0, 2])
-            ex1, ey1, ez1 = window[i1, 0] - 0.5 - bx, window[i1, 1] - 0.5 - by, window[i1, 2] - z0
-            ex2, ey2, ez2 = window[i2, 0] - 0.5 - bx, window[i2, 1] - 0.5 - by, window[i2, 2] - z0
+            bx, by = np.float64(screen_f[i0, XW]) - 0.5, np.float64(screen_f[i0, YW]) - 0.5
+            z0 = np.float64(screen_f[i0, ZW])
+            ex1, ey1 = screen_f[i1, XW] - 0.5 - bx, screen_f[i1, YW] - 0.5 - by
+            ex2, ey2 = screen_f[i2, XW] - 0.5 - bx, screen_f[i2, YW] - 0.5 - by
+            ez1, ez2 = screen_f[i1, ZW] - z0, screen_f[i2, ZW] - z0
             det = ex1 * ey2 - ex2 * ey1
             inv_det = 1.0 / det if det != 0.0 else 0.0
             dzdx = (ez1 * ey2 - ez2 * ey1) * inv_det
@@ -225,13 +228,14 @@ def collect_fragments(code, actor_buf, n_blocks):  # pragma: no cover - compiled
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, points, point_normals, cell_normals,
+def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, vertices, cell_normals,
                       triangle_cells, width, height, out_cell, out_bary, out_position, out_normal,
                       out_depth):  # pragma: no cover - compiled
     """Cell id, perspective-correct barycentrics, world position, unit normal and depth of the fragments of
     actor ``which``.
 
-    The weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the
+    ``vertices`` holds each point's position and unit normal in one row of 6. The
+    weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the
     triangle's homogeneous clip coordinates, which is exact for clipped triangles
     too. The normal is the interpolated point normal, renormalized (the cell normal
     where the point normals cancel); the depth is ``(z / w) / 2 + 1/2`` of the
@@ -267,10 +271,10 @@ def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, p
         wc = w0 * aw + w1 * bw + w2 * cw
         out_depth[f] = min(max(0.5 * zc / wc + 0.5, 0.0), 1.0) if wc != 0.0 else 1.0
         for r in range(3):
-            out_position[f, r] = w0 * points[i0, r] + w1 * points[i1, r] + w2 * points[i2, r]
-        nx = w0 * point_normals[i0, 0] + w1 * point_normals[i1, 0] + w2 * point_normals[i2, 0]
-        ny = w0 * point_normals[i0, 1] + w1 * point_normals[i1, 1] + w2 * point_normals[i2, 1]
-        nz = w0 * point_normals[i0, 2] + w1 * point_normals[i1, 2] + w2 * point_normals[i2, 2]
+            out_position[f, r] = w0 * vertices[i0, r] + w1 * vertices[i1, r] + w2 * vertices[i2, r]
+        nx = w0 * vertices[i0, 3] + w1 * vertices[i1, 3] + w2 * vertices[i2, 3]
+        ny = w0 * vertices[i0, 4] + w1 * vertices[i1, 4] + w2 * vertices[i2, 4]
+        nz = w0 * vertices[i0, 5] + w1 * vertices[i1, 5] + w2 * vertices[i2, 5]
         length = np.sqrt(nx * nx + ny * ny + nz * nz)
         if length > 1e-12:
             inv = 1.0 / length
