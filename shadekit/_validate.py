@@ -9,10 +9,12 @@ import numpy as np
 from .errors import ValidationError
 
 
-def finite_array(name: str, value: Any, shape: tuple[int | None, ...] | None = None) -> np.ndarray:
-    """Return ``value`` as a float64 array, checking that it is finite and of ``shape``.
+def float_array(name: str, value: Any, shape: tuple[int | None, ...] | None = None) -> np.ndarray:
+    """Return ``value`` as a float64 array of ``shape``, not yet checked to be finite.
 
-    ``None`` in ``shape`` accepts any length along that axis.
+    ``None`` in ``shape`` accepts any length along that axis. For callers that check
+    finiteness more cheaply themselves (inside a compiled kernel); others use
+    :func:`finite_array`.
     """
     try:
         arr = np.asarray(value, dtype=np.float64)
@@ -22,6 +24,15 @@ def finite_array(name: str, value: Any, shape: tuple[int | None, ...] | None = N
         ok = arr.ndim == len(shape) and all(s is None or s == a for s, a in zip(shape, arr.shape))
         if not ok:
             raise ValidationError(f"{name} must have shape {_shape_text(shape)}, got shape {arr.shape}")
+    return arr
+
+
+def finite_array(name: str, value: Any, shape: tuple[int | None, ...] | None = None) -> np.ndarray:
+    """Return ``value`` as a float64 array, checking that it is finite and of ``shape``.
+
+    ``None`` in ``shape`` accepts any length along that axis.
+    """
+    arr = float_array(name, value, shape)
     if not np.all(np.isfinite(arr)):
         raise ValidationError(f"{name} must be finite (no NaN or inf), got {short(value)}")
     return arr
