@@ -18,8 +18,12 @@
 Light attenuation ``1 / (c + l d + q d^2)`` and spot cones (``cos^exponent`` inside,
 0 outside) belong to the lights and apply in every model.
 
-The hot loop is compiled with numba (:func:`illuminate`); :func:`illuminate_reference`
-is the same formula in plain numpy, kept as the reference the tests compare it with.
+Symbols: ``l`` the unit vector from the point to the light, ``n`` the unit normal,
+``v`` the unit vector from the point to the eye, ``r = 2 (l.n) n - l`` the reflected ray.
+
+:func:`illuminate` runs a compiled kernel (numba, threaded over blocks of points);
+:func:`illuminate_reference` is the same formula in plain numpy, light by light, kept
+as the reference the tests compare the kernel with (they agree to about 1e-15).
 """
 
 from __future__ import annotations
@@ -36,7 +40,6 @@ from .lights import AmbientLight, AreaLight, Headlight, Light, SpotLight, valida
 from .material import Material, PointMaterial
 
 MODELS = ("phong", "blinn-phong", "vtk")
-_MODEL_CODE = {"phong": 0, "blinn-phong": 1, "vtk": 2}
 #: VTK's floor on ``r.v`` before the specular power (``max(1e-5, dot(r, v))``).
 VTK_SPECULAR_FLOOR = 1e-5
 #: VTK's floor on ``n_z`` in its single-headlight shortcut (``max(0.000001, normal.z)``).
@@ -130,9 +133,54 @@ def pack_lights(lights: Sequence[Light] | Light, camera: Camera | None = None) -
     )
 
 
-def _inputs(points, normals, eye, lights, material, model, parallel):
-    points = v.finite_array("points", points, (None, 3))
-    normals = v.finite_array("normals", normals, (points.shape[0], 3))
+class _Terms(NamedTuple):
+    """How a model departs from the lecture's Phong formula (read by both the kernel and the reference)."""
+
+    half_vector: bool  #: specular base ``n.h`` (Blinn-Phong) instead of ``r.v``
+    specular_floor: float  #: lower bound of the specular base: 0, or VTK's 1e-5
+    headlight_shortcut: bool  #: VTK's single-headlight formula ``df = max(1e-6, n_z)``, ``sf = df^alpha``
+    unlit: bool  #: VTK without any light: ``I_d = k_d * color``
+
+
+def _model_terms(model: str, packed: PackedLights) -> _Terms:
+    vtk = model == "vtk"
+    return _Terms(
+        half_vector=model == "blinn-phong",
+        specular_floor=VTK_SPECULAR_FLOOR if vtk else 0.0,
+        headlight_shortcut=vtk and packed.headlight_only,
+        unlit=vtk and packed.positional.shape[0] == 0,
+    )
+
+
+def _point_material(material: Material | PointMaterial, n_points: int) -> PointMaterial:
+    """``material`` as validated, C-contiguous per-point arrays with 1 or ``n_points`` rows."""
+    if isinstance(material, Material):
+        material = material.per_point()
+    if not isinstance(material, PointMaterial):
+        raise ValidationError(f"material must be a Material or a PointMaterial, got {material!r}")
+    arrays = []
+    for name, arr in zip(PointMaterial._fields, material):
+        power = name == "specular_power"
+        arr = v.finite_array(f"material {name}", arr, (None,) if power else (None, 3))
+        if arr.shape[0] not in (1, n_points):
+            raise ValidationError(
+                f"material {name} must have 1 or {n_points} rows (one per point), got {arr.shape[0]}"
+            )
+        if (power and not np.all(arr > 0)) or np.any(arr < 0):
+            raise ValidationError(f"material {name} must be {'> 0' if power else '>= 0'}, got {v.short(arr)}")
+        arrays.append(np.ascontiguousarray(arr))
+    return PointMaterial(*arrays)
+
+
+def _inputs(points, normals, eye, lights, material, model, parallel, check_finite=True):
+    """Validate and convert the arguments shared by :func:`illuminate` and :func:`illuminate_reference`.
+
+    With ``check_finite=False`` the points and normals are only shape-checked: the
+    kernel tests them for NaN and inf itself, on the way.
+    """
+    as_array = v.finite_array if check_finite else v.float_array
+    points = np.ascontiguousarray(as_array("points", points, (None, 3)))
+    normals = np.ascontiguousarray(as_array("normals", normals, (points.shape[0], 3)))
     model = v.choice("model", model, MODELS)
     camera = eye if isinstance(eye, Camera) else None
     if camera is not None:
@@ -144,24 +192,8 @@ def _inputs(points, normals, eye, lights, material, model, parallel):
             v.unit_vector3("eye (view direction)", eye) if parallel else v.vector3("eye", eye)
         )
     packed = lights if isinstance(lights, PackedLights) else pack_lights(lights, camera)
-    if isinstance(material, Material):
-        material = material.per_point()
-    if not isinstance(material, PointMaterial):
-        raise ValidationError(f"material must be a Material or a PointMaterial, got {material!r}")
-    for name, arr in zip(PointMaterial._fields, material):
-        if arr.shape[0] not in (1, points.shape[0]):
-            raise ValidationError(
-                f"material {name} must have 1 or {points.shape[0]} rows (one per point), got {arr.shape[0]}"
-            )
+    material = _point_material(material, points.shape[0])
     return points, normals, eye_vec, bool(parallel), packed, material, model
-
-
-def _finish(amb: np.ndarray, dif: np.ndarray, spe: np.ndarray, clamp: bool) -> Illumination:
-    total = amb + dif + spe
-    overflow = int(np.count_nonzero(total > 1.0))
-    if clamp:
-        np.clip(total, 0.0, 1.0, out=total)
-    return Illumination(amb, dif, spe, total, overflow)
 
 
 def illuminate(
@@ -182,15 +214,15 @@ def illuminate(
     points : (N, 3) array
         Surface positions, world coordinates.
     normals : (N, 3) array
-        Unit surface normals (not renormalised here).
+        Unit surface normals (not renormalised here; a zero normal is unlit).
     eye : Camera or 3-vector
         A :class:`~shadekit.Camera` (needed for camera lights and headlights), or the
         eye position, or with ``parallel=True`` the view direction (from the eye into
         the scene).
     lights : light, sequence of lights, or PackedLights
-        Any mix of shadekit lights.
+        Any mix of shadekit lights (:func:`pack_lights` once for many calls).
     material : Material or PointMaterial
-        One material for all points, or per-point values.
+        One material for all points, or per-point values (each array with 1 or N rows).
     model : {"phong", "blinn-phong", "vtk"}
         Which reflection model (see the module docstring).
     parallel : bool
@@ -203,7 +235,18 @@ def illuminate(
     Returns
     -------
     Illumination
-        ``ambient``, ``diffuse``, ``specular`` and ``total``, each ``(N, 3)``, and ``overflow``.
+        ``ambient``, ``diffuse``, ``specular`` and ``total``, each ``(N, 3)`` float64, and ``overflow``.
+
+    Raises
+    ------
+    ValidationError
+        Arrays of the wrong shape, NaN or inf, an unknown model, material arrays whose
+        rows match neither 1 nor N, or camera lights or a headlight without a Camera.
+
+    Notes
+    -----
+    Each point is computed on its own, in blocks of a fixed size, so the result is the
+    same bit for bit whatever the number of threads (``numba.set_num_threads``).
 
     Examples
     --------
@@ -217,20 +260,22 @@ def illuminate(
     ([[1.0, 1.0, 1.0]], 0)
     """
     points, normals, eye_vec, parallel, packed, mat, model = _inputs(
-        points, normals, eye, lights, material, model, parallel
+        points, normals, eye, lights, material, model, parallel, check_finite=False
     )
+    terms = _model_terms(model, packed)
     n = points.shape[0]
-    amb = np.empty((n, 3))
-    dif = np.empty((n, 3))
-    spe = np.empty((n, 3))
+    amb, dif, spe, total = (np.empty((n, 3)) for _ in range(4))
+    counts = np.zeros((-(-n // _BLOCK), 2), dtype=np.int64)
     _kernel(
-        np.ascontiguousarray(points), np.ascontiguousarray(normals), eye_vec, parallel,
+        points, normals, eye_vec, parallel,
         packed.positional, packed.position, packed.direction, packed.radiance, packed.attenuation,
-        packed.cos_cone, packed.exponent, packed.ambient,
-        model == "vtk" and packed.headlight_only, _MODEL_CODE[model],
-        *(np.ascontiguousarray(a) for a in mat), amb, dif, spe,
+        packed.cos_cone, packed.exponent, packed.ambient, *terms, *mat, clamp,
+        amb, dif, spe, total, counts,
     )
-    return _finish(amb, dif, spe, clamp)
+    if counts[:, 1].any():  # the kernel met NaN or inf: raise the usual error
+        v.finite_array("points", points)
+        v.finite_array("normals", normals)
+    return Illumination(amb, dif, spe, total, int(counts[:, 0].sum()))
 
 
 def illuminate_reference(
@@ -246,7 +291,8 @@ def illuminate_reference(
 ) -> Illumination:
     """:func:`illuminate` in plain numpy, light by light: the reference for the compiled kernel.
 
-    Same parameters and result as :func:`illuminate`.
+    Same parameters and result as :func:`illuminate` (to rounding: the two agree to
+    about 1e-15), about 10 to 30 times slower.
 
     Examples
     --------
@@ -256,126 +302,326 @@ def illuminate_reference(
     [[1.0, 1.0, 1.0]]
     """
     p, nrm, eye_vec, parallel, packed, mat, model = _inputs(points, normals, eye, lights, material, model, parallel)
+    terms = _model_terms(model, packed)
+    n = p.shape[0]
     if parallel:
         view = np.broadcast_to(-eye_vec, p.shape)
     else:
-        view = eye_vec - p
-        view = view / np.linalg.norm(view, axis=1, keepdims=True)
-    n = p.shape[0]
+        view = _unit_rows(eye_vec - p)
     amb = np.broadcast_to(mat.ambient * packed.ambient, (n, 3)).copy()
-    dif = np.zeros((n, 3))
+    dif = np.broadcast_to(mat.diffuse, (n, 3)).copy() if terms.unlit else np.zeros((n, 3))
     spe = np.zeros((n, 3))
     power = mat.specular_power[:, None]
     for k in range(packed.positional.shape[0]):
         if packed.positional[k]:
-            to_point = p - packed.position[k]
-            dist = np.linalg.norm(to_point, axis=1, keepdims=True)
-            to_point = to_point / dist
-            to_light = -to_point
-            att = 1.0 / (packed.attenuation[k, 0] + packed.attenuation[k, 1] * dist
-                         + packed.attenuation[k, 2] * dist * dist)
+            to_light = packed.position[k] - p
+            dist = np.linalg.norm(to_light, axis=1, keepdims=True)
+            to_light = _unit_rows(to_light, dist)
+            with np.errstate(divide="ignore"):  # a point on a light with c = 0: masked below (l = 0)
+                att = 1.0 / (packed.attenuation[k, 0] + packed.attenuation[k, 1] * dist
+                             + packed.attenuation[k, 2] * dist * dist)
             if packed.cos_cone[k] != _NO_CONE:
-                cone_dot = to_point @ packed.direction[k]
+                cone_dot = -to_light @ packed.direction[k]
                 inside = cone_dot >= packed.cos_cone[k]
                 att = att * np.where(inside, np.maximum(cone_dot, 0.0) ** packed.exponent[k], 0.0)[:, None]
         else:
             to_light = np.broadcast_to(-packed.direction[k], p.shape)
             att = np.ones((n, 1))
-        if model == "vtk" and packed.headlight_only:
+        if terms.headlight_shortcut:
             df = np.maximum(VTK_HEADLIGHT_FLOOR, np.sum(nrm * -packed.direction[k], axis=1, keepdims=True))
-            sf = df**power
+            base = df
         else:
             ndotl = np.sum(nrm * to_light, axis=1, keepdims=True)
             df = np.maximum(0.0, ndotl)
-            if model == "blinn-phong":
+            if terms.half_vector:
                 half = to_light + view
                 half = half / np.maximum(np.linalg.norm(half, axis=1, keepdims=True), 1e-300)
                 base = np.maximum(0.0, np.sum(nrm * half, axis=1, keepdims=True))
             else:
                 reflected = 2.0 * ndotl * nrm - to_light
-                rv = np.sum(reflected * view, axis=1, keepdims=True)
-                base = np.maximum(VTK_SPECULAR_FLOOR, rv) if model == "vtk" else np.maximum(0.0, rv)
-            sf = np.where(df > 0, base**power, 0.0)
-        light = packed.radiance[k] * att
+                base = np.maximum(terms.specular_floor, np.sum(reflected * view, axis=1, keepdims=True))
+        light = packed.radiance[k] * np.where(df > 0, att, 0.0)  # nothing from behind the surface
         dif += mat.diffuse * df * light
-        spe += mat.specular * sf * light
-    if model == "vtk" and packed.positional.shape[0] == 0:
-        dif += mat.diffuse  # VTK draws unlit without lights: ambient + diffuse colour
-    return _finish(amb, dif, spe, clamp)
+        spe += mat.specular * base**power * light
+    total = amb + dif + spe
+    overflow = int(np.count_nonzero(total > 1.0))
+    if clamp:
+        np.clip(total, 0.0, 1.0, out=total)
+    return Illumination(amb, dif, spe, total, overflow)
 
 
-@numba.njit(parallel=True, cache=True, nogil=True)
-def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, lcos, lexp, ambient,
-            headlight_only, model, m_amb, m_dif, m_spe, m_pow, out_amb, out_dif, out_spe):  # pragma: no cover
-    n = points.shape[0]
-    n_lights = positional.shape[0]
-    # 1 where the material has a row per point, 0 where one row serves all
-    per_a = min(m_amb.shape[0] - 1, 1)
-    per_d = min(m_dif.shape[0] - 1, 1)
-    per_s = min(m_spe.shape[0] - 1, 1)
-    per_p = min(m_pow.shape[0] - 1, 1)
-    for i in numba.prange(n):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        if parallel:
-            vx, vy, vz = -eye[0], -eye[1], -eye[2]
+def _unit_rows(vectors: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
+    """Each row divided by its length; a zero row stays zero (no NaN)."""
+    if lengths is None:
+        lengths = np.linalg.norm(vectors, axis=1, keepdims=True)
+    return np.divide(vectors, lengths, out=np.zeros_like(vectors), where=lengths > 0)
+
+
+# -- the compiled kernel ---------------------------------------------------------------------------
+#
+# The kernel takes the points in blocks of _BLOCK and holds each block as a structure of
+# arrays: row r of the scratch array ``s`` is one quantity (a coordinate, a factor, a
+# channel sum) for every point of the block. Each step is then a plain loop over the
+# block that the compiler turns into SIMD code, and light-independent work (loading,
+# the view vector, the material) is done once per block. Blocks are independent and
+# always cut at the same points, so threads change nothing in the result.
+#
+# Compilation flags: error_model="numpy" lets divisions vectorise (IEEE results, no
+# ZeroDivisionError checks); fastmath "contract" allows fused multiply-adds only (no
+# reassociation, no approximate functions, NaN tests keep their meaning).
+
+_BLOCK = 256
+_JIT = dict(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+#: Exponents up to this that are whole numbers go by repeated squaring.
+_MAX_SQUARING_EXPONENT = 2.0**31
+
+# Rows of the scratch array.
+_PX, _PY, _PZ = 0, 1, 2  # point
+_NX, _NY, _NZ = 3, 4, 5  # normal n
+_VX, _VY, _VZ = 6, 7, 8  # v, towards the eye
+_LX, _LY, _LZ = 9, 10, 11  # l, towards the light being added
+_ATT = 12  # its attenuation x spot factor
+_DF = 13  # diffuse factor max(0, l.n) (spot cosine while the cone is evaluated)
+_BASE = 14  # specular base, max(floor, r.v) or max(0, n.h)
+_SF = 15  # specular factor base^alpha
+_DIF, _SPE, _AMB, _TOT = 16, 19, 22, 25  # 3 rows each (R, G, B): the sums, then the terms
+_KA, _KD, _KS = 28, 31, 34  # 3 rows each: the material
+_ROWS = 37
+
+
+@numba.njit(**_JIT)
+def _power(s, src, dst, exponent, m):  # pragma: no cover - compiled
+    """``s[dst] = s[src] ** exponent`` over the block (``s[src] >= 0``; it is used up).
+
+    Whole exponents (specular powers, spot exponents) by repeated squaring, which
+    vectorises and agrees with ``pow`` to a few ulp; any other exponent with ``pow``.
+    """
+    if exponent == np.floor(exponent) and exponent <= _MAX_SQUARING_EXPONENT:
+        e = int(exponent)
+        for j in range(m):
+            s[dst, j] = 1.0
+        while e > 0:
+            if e & 1:
+                for j in range(m):
+                    s[dst, j] *= s[src, j]
+            e >>= 1
+            if e > 0:
+                for j in range(m):
+                    s[src, j] *= s[src, j]
+    else:
+        for j in range(m):
+            s[dst, j] = s[src, j] ** exponent
+
+
+@numba.njit(**_JIT)
+def _load_geometry(s, points, normals, m):  # pragma: no cover - compiled
+    """Points and normals into their rows; true if any value is NaN or inf."""
+    probe = 0.0
+    for j in range(m):
+        s[_PX, j] = points[j, 0]
+        s[_PY, j] = points[j, 1]
+        s[_PZ, j] = points[j, 2]
+        s[_NX, j] = normals[j, 0]
+        s[_NY, j] = normals[j, 1]
+        s[_NZ, j] = normals[j, 2]
+        # 0 * x is 0 for finite x and NaN for NaN or inf, so probe stays 0 exactly when all are finite
+        probe += (points[j, 0] * 0.0 + points[j, 1] * 0.0 + points[j, 2] * 0.0
+                  + normals[j, 0] * 0.0 + normals[j, 1] * 0.0 + normals[j, 2] * 0.0)
+    return probe != 0.0
+
+
+@numba.njit(**_JIT)
+def _view_rays(s, m, eye, parallel):  # pragma: no cover - compiled
+    """``v``: towards the eye position, or against the view direction ``eye`` in parallel projection."""
+    if parallel:
+        for j in range(m):
+            s[_VX, j] = -eye[0]
+            s[_VY, j] = -eye[1]
+            s[_VZ, j] = -eye[2]
+        return
+    ex, ey, ez = eye[0], eye[1], eye[2]
+    for j in range(m):
+        x = ex - s[_PX, j]
+        y = ey - s[_PY, j]
+        z = ez - s[_PZ, j]
+        length = np.sqrt(x * x + y * y + z * z)
+        inv = 1.0 / length if length > 0.0 else 0.0
+        s[_VX, j] = x * inv
+        s[_VY, j] = y * inv
+        s[_VZ, j] = z * inv
+
+
+@numba.njit(**_JIT)
+def _directional_rays(s, m, dx, dy, dz):  # pragma: no cover - compiled
+    """``l = -direction`` everywhere, no attenuation."""
+    for j in range(m):
+        s[_LX, j] = -dx
+        s[_LY, j] = -dy
+        s[_LZ, j] = -dz
+        s[_ATT, j] = 1.0
+
+
+@numba.njit(**_JIT)
+def _positional_rays(s, m, qx, qy, qz, constant, linear, quadratic):  # pragma: no cover - compiled
+    """``l`` towards the light at ``(qx, qy, qz)`` and the attenuation ``1 / (c + l d + q d^2)``."""
+    for j in range(m):
+        x = qx - s[_PX, j]
+        y = qy - s[_PY, j]
+        z = qz - s[_PZ, j]
+        dist = np.sqrt(x * x + y * y + z * z)
+        inv = 1.0 / dist if dist > 0.0 else 0.0
+        s[_LX, j] = x * inv
+        s[_LY, j] = y * inv
+        s[_LZ, j] = z * inv
+        s[_ATT, j] = 1.0 / (constant + linear * dist + quadratic * dist * dist)
+
+
+@numba.njit(**_JIT)
+def _spot_cone(s, m, ax, ay, az, cos_cone, exponent):  # pragma: no cover - compiled
+    """Multiply the attenuation by ``(cos)^exponent`` inside the cone around the axis, 0 outside."""
+    for j in range(m):
+        cos = -(s[_LX, j] * ax + s[_LY, j] * ay + s[_LZ, j] * az)
+        s[_DF, j] = cos
+        s[_BASE, j] = max(cos, 0.0)
+    _power(s, _BASE, _SF, exponent, m)
+    for j in range(m):
+        s[_ATT, j] = s[_ATT, j] * s[_SF, j] if s[_DF, j] >= cos_cone else 0.0
+
+
+@numba.njit(**_JIT)
+def _phong_factors(s, m, floor):  # pragma: no cover - compiled
+    """``df = max(0, l.n)`` and the base ``max(floor, r.v)`` with ``r = 2 (l.n) n - l``."""
+    for j in range(m):
+        nx, ny, nz = s[_NX, j], s[_NY, j], s[_NZ, j]
+        lx, ly, lz = s[_LX, j], s[_LY, j], s[_LZ, j]
+        ndotl = nx * lx + ny * ly + nz * lz
+        twice = 2.0 * ndotl
+        rv = (twice * nx - lx) * s[_VX, j] + (twice * ny - ly) * s[_VY, j] + (twice * nz - lz) * s[_VZ, j]
+        s[_DF, j] = max(0.0, ndotl)
+        s[_BASE, j] = max(floor, rv)
+
+
+@numba.njit(**_JIT)
+def _blinn_factors(s, m):  # pragma: no cover - compiled
+    """``df = max(0, l.n)`` and the base ``max(0, n.h)`` with ``h`` the unit half-vector of ``l`` and ``v``."""
+    for j in range(m):
+        nx, ny, nz = s[_NX, j], s[_NY, j], s[_NZ, j]
+        lx, ly, lz = s[_LX, j], s[_LY, j], s[_LZ, j]
+        hx, hy, hz = lx + s[_VX, j], ly + s[_VY, j], lz + s[_VZ, j]
+        length = max(np.sqrt(hx * hx + hy * hy + hz * hz), 1e-300)
+        s[_DF, j] = max(0.0, nx * lx + ny * ly + nz * lz)
+        s[_BASE, j] = max(0.0, (nx * hx + ny * hy + nz * hz) / length)
+
+
+@numba.njit(**_JIT)
+def _headlight_factors(s, m, dx, dy, dz):  # pragma: no cover - compiled
+    """VTK's single-headlight shortcut: ``df = max(1e-6, n_z)`` with ``n_z = -n.direction``, base ``df``."""
+    for j in range(m):
+        df = max(VTK_HEADLIGHT_FLOOR, -(s[_NX, j] * dx + s[_NY, j] * dy + s[_NZ, j] * dz))
+        s[_DF, j] = df
+        s[_BASE, j] = df
+
+
+@numba.njit(**_JIT)
+def _add_light(s, m, r, g, b):  # pragma: no cover - compiled
+    """Add this light's ``df * att * L`` and ``sf * att * L`` to the sums; nothing where ``df = 0``."""
+    for j in range(m):
+        df = s[_DF, j]
+        weight = s[_ATT, j] if df > 0.0 else 0.0
+        wd = df * weight
+        ws = s[_SF, j] * weight
+        s[_DIF, j] += wd * r
+        s[_DIF + 1, j] += wd * g
+        s[_DIF + 2, j] += wd * b
+        s[_SPE, j] += ws * r
+        s[_SPE + 1, j] += ws * g
+        s[_SPE + 2, j] += ws * b
+
+
+@numba.njit(**_JIT)
+def _load_rgb(s, row, values, per_point, m):  # pragma: no cover - compiled
+    """Three rows from ``values``: its first ``m`` rows, or its one row repeated."""
+    for c in range(3):
+        if per_point:
+            for j in range(m):
+                s[row + c, j] = values[j, c]
         else:
-            vx, vy, vz = eye[0] - px, eye[1] - py, eye[2] - pz
-            inv = 1.0 / np.sqrt(vx * vx + vy * vy + vz * vz)
-            vx, vy, vz = vx * inv, vy * inv, vz * inv
-        ia = i * per_a
-        id_ = i * per_d
-        is_ = i * per_s
-        power = m_pow[i * per_p]
-        dr = dg = db = 1.0 if model == 2 and n_lights == 0 else 0.0  # VTK draws unlit without lights
-        sr = sg = sb = 0.0
-        for k in range(n_lights):
-            att = 1.0
+            value = values[0, c]
+            for j in range(m):
+                s[row + c, j] = value
+
+
+@numba.njit(**_JIT)
+def _combine(s, m, ambient, clamp):  # pragma: no cover - compiled
+    """The terms ``I_a = k_a L_a``, ``I_d = k_d sum``, ``I_s = k_s sum`` and their total; returns the overflow count."""
+    overflow = 0
+    for c in range(3):
+        la = ambient[c]
+        for j in range(m):
+            a = s[_KA + c, j] * la
+            d = s[_KD + c, j] * s[_DIF + c, j]
+            e = s[_KS + c, j] * s[_SPE + c, j]
+            total = a + d + e
+            overflow += total > 1.0
+            s[_AMB + c, j] = a
+            s[_DIF + c, j] = d
+            s[_SPE + c, j] = e
+            s[_TOT + c, j] = min(max(total, 0.0), 1.0) if clamp else total
+    return overflow
+
+
+@numba.njit(**_JIT)
+def _store_rgb(s, row, out, m):  # pragma: no cover - compiled
+    """Three rows into the ``(m, 3)`` output block."""
+    for j in range(m):
+        for c in range(3):
+            out[j, c] = s[row + c, j]
+
+
+@numba.njit(parallel=True, **_JIT)
+def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, lcos, lexp, ambient,
+            half_vector, specular_floor, headlight_shortcut, unlit, m_amb, m_dif, m_spe, m_pow, clamp,
+            out_amb, out_dif, out_spe, out_tot, counts):  # pragma: no cover - compiled
+    """Fill the four outputs; ``counts[b]`` = (overflows, any NaN or inf input) of block ``b``."""
+    n = points.shape[0]
+    per_a, per_d, per_s, per_p = m_amb.shape[0] > 1, m_dif.shape[0] > 1, m_spe.shape[0] > 1, m_pow.shape[0] > 1
+    for b in numba.prange((n + _BLOCK - 1) // _BLOCK):
+        i0 = b * _BLOCK
+        i1 = min(i0 + _BLOCK, n)
+        m = i1 - i0
+        s = np.empty((_ROWS, _BLOCK))
+        counts[b, 1] = _load_geometry(s, points[i0:i1], normals[i0:i1], m)
+        _view_rays(s, m, eye, parallel)
+        start = 1.0 if unlit else 0.0
+        for c in range(3):
+            for j in range(m):
+                s[_DIF + c, j] = start
+                s[_SPE + c, j] = 0.0
+        powers = m_pow[i0:i1] if per_p else m_pow
+        for k in range(positional.shape[0]):
             if positional[k]:
-                tx, ty, tz = px - lpos[k, 0], py - lpos[k, 1], pz - lpos[k, 2]
-                dist = np.sqrt(tx * tx + ty * ty + tz * tz)
-                tx, ty, tz = tx / dist, ty / dist, tz / dist
-                lx, ly, lz = -tx, -ty, -tz
-                att = 1.0 / (latt[k, 0] + latt[k, 1] * dist + latt[k, 2] * dist * dist)
-                if lcos[k] != -2.0:
-                    cone_dot = tx * ldir[k, 0] + ty * ldir[k, 1] + tz * ldir[k, 2]
-                    if cone_dot >= lcos[k]:
-                        att *= max(cone_dot, 0.0) ** lexp[k]
-                    else:
-                        att = 0.0
+                _positional_rays(s, m, lpos[k, 0], lpos[k, 1], lpos[k, 2], latt[k, 0], latt[k, 1], latt[k, 2])
+                if lcos[k] != _NO_CONE:
+                    _spot_cone(s, m, ldir[k, 0], ldir[k, 1], ldir[k, 2], lcos[k], lexp[k])
             else:
-                lx, ly, lz = -ldir[k, 0], -ldir[k, 1], -ldir[k, 2]
-            if headlight_only:
-                df = max(1e-6, -(nx * ldir[k, 0] + ny * ldir[k, 1] + nz * ldir[k, 2]))
-                sf = df**power
+                _directional_rays(s, m, ldir[k, 0], ldir[k, 1], ldir[k, 2])
+            if headlight_shortcut:
+                _headlight_factors(s, m, ldir[k, 0], ldir[k, 1], ldir[k, 2])
+            elif half_vector:
+                _blinn_factors(s, m)
             else:
-                ndotl = nx * lx + ny * ly + nz * lz
-                df = max(0.0, ndotl)
-                sf = 0.0
-                if df > 0.0:
-                    if model == 1:
-                        hx, hy, hz = lx + vx, ly + vy, lz + vz
-                        hn = np.sqrt(hx * hx + hy * hy + hz * hz)
-                        hn = max(hn, 1e-300)
-                        base = max(0.0, (nx * hx + ny * hy + nz * hz) / hn)
-                    else:
-                        rv = (2.0 * ndotl * nx - lx) * vx + (2.0 * ndotl * ny - ly) * vy + (2.0 * ndotl * nz - lz) * vz
-                        base = max(1e-5, rv) if model == 2 else max(0.0, rv)
-                    sf = base**power
-            wd = df * att
-            ws = sf * att
-            dr += wd * lrad[k, 0]
-            dg += wd * lrad[k, 1]
-            db += wd * lrad[k, 2]
-            sr += ws * lrad[k, 0]
-            sg += ws * lrad[k, 1]
-            sb += ws * lrad[k, 2]
-        out_amb[i, 0] = m_amb[ia, 0] * ambient[0]
-        out_amb[i, 1] = m_amb[ia, 1] * ambient[1]
-        out_amb[i, 2] = m_amb[ia, 2] * ambient[2]
-        out_dif[i, 0] = m_dif[id_, 0] * dr
-        out_dif[i, 1] = m_dif[id_, 1] * dg
-        out_dif[i, 2] = m_dif[id_, 2] * db
-        out_spe[i, 0] = m_spe[is_, 0] * sr
-        out_spe[i, 1] = m_spe[is_, 1] * sg
-        out_spe[i, 2] = m_spe[is_, 2] * sb
+                _phong_factors(s, m, specular_floor)
+            if per_p:
+                for j in range(m):
+                    s[_SF, j] = s[_BASE, j] ** powers[j]
+            else:
+                _power(s, _BASE, _SF, powers[0], m)
+            _add_light(s, m, lrad[k, 0], lrad[k, 1], lrad[k, 2])
+        _load_rgb(s, _KA, m_amb[i0:i1] if per_a else m_amb, per_a, m)
+        _load_rgb(s, _KD, m_dif[i0:i1] if per_d else m_dif, per_d, m)
+        _load_rgb(s, _KS, m_spe[i0:i1] if per_s else m_spe, per_s, m)
+        counts[b, 0] = _combine(s, m, ambient, clamp)
+        _store_rgb(s, _AMB, out_amb[i0:i1], m)
+        _store_rgb(s, _DIF, out_dif[i0:i1], m)
+        _store_rgb(s, _SPE, out_spe[i0:i1], m)
+        _store_rgb(s, _TOT, out_tot[i0:i1], m)
