@@ -20,6 +20,7 @@ if "NUMBA_THREADING_LAYER" not in _os.environ and "NUMBA_THREADING_LAYER_PRIORIT
     _numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
 
 from .camera import Camera
+from .discontinuity import near_discontinuity
 from .colors import colormap_table, direct_rgb, map_scalars, rgb_to_uint8
 from .compare import (
     Bar,
@@ -69,7 +70,7 @@ __all__ = [
     "ValidationError", "WEIGHTINGS", "cell_normals", "colormap_table", "direct_rgb", "illuminate",
     "illuminate_reference", "light_from_vtk", "map_scalars", "pack_lights", "point_normals",
     "point_cloud_normals", "split_sharp_edges",
-    "cell_illumination", "point_illumination", "shade_cells", "shade_points", "rgb_to_uint8",
+    "cell_illumination", "point_illumination", "shade_cells", "shade_points", "rgb_to_uint8", "near_discontinuity",
     "Fragments", "GBuffer", "RenderedImage", "coverage_count", "rasterize", "render", "save_image",
     "SHADINGS", "VTKGBuffer", "VTKPipeline", "gl_info", "render_vtk", "render_vtk_colors", "vtk_gbuffer",
     "scene_from_plotter",

@@ -298,8 +298,12 @@ class Measurement:
 
     Every pixel falls in exactly one of: ``background`` (neither side covers it),
     ``coverage_mismatch`` (one side only), ``id_mismatch`` (both cover it with a
-    different mesh or cell) and ``compared``; ``pixel_counts`` says how many of each,
-    and ``silhouette`` gives the metrics of the compared pixels on an outline apart.
+    different mesh or cell), ``discontinuity`` (the surface point lies within float32
+    rounding of a jump of the reflection model, a spot cone's edge or a terminator, where
+    VTK's float32 shader may land on either side: see :mod:`shadekit.discontinuity`) and
+    ``compared``; ``pixel_counts`` says how many of each, ``silhouette`` gives the metrics
+    of the compared pixels on an outline apart, and ``discontinuity`` those of the
+    pixels at a jump (never part of a bar, never dropped from the report).
 
     Attributes
     ----------
@@ -308,8 +312,9 @@ class Measurement:
         ``"lit_gouraud"``).
     description : str
         What was compared with what.
-    metrics, silhouette : DifferenceMetrics
-        Over all compared pixels, and over the compared pixels on the silhouette.
+    metrics, silhouette, discontinuity : DifferenceMetrics
+        Over all compared pixels, over the compared pixels on the silhouette, and over
+        the pixels at a discontinuity of the model (not compared).
     coverage_agreement, id_agreement : float or None
         Fraction of all pixels where both agree on background vs surface, and of the
         pixels both cover where the (mesh, cell) ids agree; ``None`` where shadekit
@@ -318,7 +323,7 @@ class Measurement:
         The thresholds this check must meet (empty: informative only).
     vtk_image, shadekit_image : (H, W, 3) arrays
         The two images (uint8, and floats in [0, 1]).
-    compared, silhouette_mask, coverage_mismatch, id_mismatch : (H, W) bool
+    compared, silhouette_mask, coverage_mismatch, id_mismatch, discontinuity_mask : (H, W) bool
         The pixel masks.
     """
 
@@ -336,6 +341,8 @@ class Measurement:
     silhouette_mask: np.ndarray
     coverage_mismatch: np.ndarray
     id_mismatch: np.ndarray
+    discontinuity: DifferenceMetrics
+    discontinuity_mask: np.ndarray
 
     @property
     def passed(self) -> bool:
@@ -346,14 +353,16 @@ class Measurement:
     def pixel_counts(self) -> dict[str, int]:
         """How many pixels are compared (and of those, on the silhouette), mismatched, or background."""
         total = self.compared.size
-        cov, ids, cmp_ = (int(m.sum()) for m in (self.coverage_mismatch, self.id_mismatch, self.compared))
+        cov, ids, cmp_, jumps = (int(m.sum()) for m in (self.coverage_mismatch, self.id_mismatch, self.compared,
+                                                         self.discontinuity_mask))
         return {
             "total": total,
             "compared": cmp_,
             "silhouette": int((self.compared & self.silhouette_mask).sum()),
             "coverage_mismatch": cov,
             "id_mismatch": ids,
-            "background": total - cov - ids - cmp_,
+            "discontinuity": jumps,
+            "background": total - cov - ids - cmp_ - jumps,
         }
 
     def to_dict(self) -> dict[str, Any]:
@@ -361,6 +370,7 @@ class Measurement:
         out: dict[str, Any] = {"shading": self.shading, "check": self.check, "description": self.description}
         out.update(self.metrics.to_dict())
         out["silhouette"] = self.silhouette.to_dict()
+        out["discontinuity"] = self.discontinuity.to_dict()
         out["coverage_agreement"] = self.coverage_agreement
         out["id_agreement"] = self.id_agreement
         out["pixel_counts"] = self.pixel_counts
@@ -420,6 +430,11 @@ class _PixelMasks(NamedTuple):
     id_mismatch: np.ndarray
     coverage_agreement: float | None
     id_agreement: float | None
+    discontinuity: np.ndarray | None = None
+
+    def without(self, jumps: np.ndarray) -> "_PixelMasks":
+        """These masks with the pixels of ``jumps`` moved from compared to discontinuity."""
+        return self._replace(compared=_frozen(self.compared & ~jumps), discontinuity=_frozen(self.compared & jumps))
 
 
 def _ids(name: str, ids: tuple[Any, Any], shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -459,6 +474,7 @@ def _measure(shading: str, check: str, description: str, vtk_image: Any, shadeki
     if masks.compared.shape != ref.shape[:2]:
         raise ValidationError(f"the ids have shape {masks.compared.shape}, the images {ref.shape[:2]}")
     metrics = _metrics(ref, cand, masks.compared)
+    jumps = masks.discontinuity if masks.discontinuity is not None else _frozen(np.zeros_like(masks.compared))
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)
     made = []
     for metric, op, limit in bars:
@@ -473,6 +489,7 @@ def _measure(shading: str, check: str, description: str, vtk_image: Any, shadeki
         vtk_image=_frozen(np.asarray(vtk_image)), shadekit_image=_frozen(np.asarray(shadekit_image)),
         compared=masks.compared, silhouette_mask=masks.silhouette,
         coverage_mismatch=masks.coverage_mismatch, id_mismatch=masks.id_mismatch,
+        discontinuity=_metrics(ref, cand, jumps), discontinuity_mask=jumps,
     )
 
 
@@ -553,17 +570,18 @@ class CrossCheckReport:
 
     def table(self) -> str:
         """The metrics as a plain-text table, one row per measurement."""
-        head = ("shading", "check", "max_abs", "mean_abs", "within_1", "pixels", "silh.px", "coverage", "ids", "bars")
+        head = ("shading", "check", "max_abs", "mean_abs", "within_1", "pixels", "silh.px", "jump.px", "coverage", "ids",
+                "bars")
         rows = [head]
         for m in self.measurements:
             d = m.metrics
             bars = ", ".join(f"{b} {'ok' if b.passed else 'FAIL'}" for b in m.bars) or "(no bar)"
             opt = lambda x: "-" if x is None else f"{x:.4f}"  # noqa: E731
             rows.append((m.shading, m.check, f"{d.max_abs:.2f}", f"{d.mean_abs:.3f}", f"{d.within_1:.4f}",
-                         str(d.pixels), str(m.silhouette.pixels), opt(m.coverage_agreement),
+                         str(d.pixels), str(m.silhouette.pixels), str(m.discontinuity.pixels), opt(m.coverage_agreement),
                          opt(m.id_agreement), bars))
         widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
-        right = {2, 3, 4, 5, 6, 7, 8}
+        right = {2, 3, 4, 5, 6, 7, 8, 9}
         lines = ["  ".join(c.rjust(w) if i in right else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths))).rstrip()
                  for r in rows]
         lines.insert(1, "  ".join("-" * w for w in widths))
@@ -714,6 +732,26 @@ def _vtk_fragments(vgb: Any, scene: Any) -> Any:
     frags = Fragments(index=index, actor=actor.astype(np.int16), triangle=triangle, cell=cell, barycentric=bary,
                       position=position, normal=normal, front_facing=front, depth=np.zeros(index.size))
     return GBuffer(scene.window_size, frags, surfaces)
+
+
+def _jumps(gbuffer: Any, scene: Any, shading: str) -> np.ndarray:
+    """(H, W) bool: fragments lit within rounding of a jump of the model (:mod:`shadekit.discontinuity`)."""
+    from .discontinuity import near_discontinuity
+    from .reflection import pack_lights
+
+    frag = gbuffer.fragments
+    w, h = gbuffer.window_size
+    out = np.zeros(h * w, dtype=bool)
+    lights = pack_lights(scene.lights, scene.camera)
+    for k, (actor, surf) in enumerate(zip(scene.actors, gbuffer.surfaces)):
+        sel = np.flatnonzero(frag.actor == k)
+        normals = surf.cell_normals[frag.cell[sel]] if shading == "flat" else frag.normal[sel]
+        normals = normals * np.where(frag.front_facing[sel], 1.0, -1.0)[:, None]  # two-sided, as VTK
+        material = actor.material.per_point()
+        if actor.colors() is not None:  # data colours (<= 1) replace the diffuse colour: bound it by k_d
+            material = material._replace(diffuse=np.broadcast_to(np.asarray(actor.material.diffuse), (1, 3)))
+        out[frag.index[sel]] = near_discontinuity(frag.position[sel], normals, scene.camera, lights, material)
+    return out.reshape(h, w)
 
 
 def _image_of(gbuffer: Any, rgb: np.ndarray, background: Any) -> np.ndarray:
@@ -876,8 +914,11 @@ def crosscheck(scene_or_plotter: Any, shadings: Any = SHADINGS) -> CrossCheckRep
                       ("lit_gouraud", lit, raster, both_masks), ("textbook", lit, textbook, both_masks)]
         else:
             evaluated = _image_of(vtk_pixels, shade(vtk_pixels, scene, shading, "vtk")[0], scene.background)
-            checks = [("gbuffer", lit, evaluated, vtk_masks), ("raster", lit, raster, both_masks),
-                      ("textbook", lit, textbook, both_masks)]
+            vtk_jumps = _jumps(vtk_pixels, scene, shading)
+            jumps = vtk_jumps | _jumps(ours, scene, shading)
+            checks = [("gbuffer", lit, evaluated, vtk_masks.without(vtk_jumps)),
+                      ("raster", lit, raster, both_masks.without(jumps)),
+                      ("textbook", lit, textbook, both_masks.without(jumps))]
         levels = {id(image): (_frozen(image), to_levels(image)) for image in (lit, raster, textbook, evaluated)
                   + ((unlit,) if shading == "gouraud" else ())}  # each image frozen and converted once
         for check, vtk_image, sk_image, masks in checks:

@@ -23,6 +23,7 @@ MASK_COLORS = {
     "silhouette (compared)": (255, 255, 255),
     "id mismatch": (255, 170, 0),
     "coverage mismatch": (230, 30, 30),
+    "discontinuity": (40, 150, 255),
 }
 _HEAT_CMAP = "inferno"
 
@@ -36,6 +37,7 @@ def mask_image(measurement: Measurement) -> np.ndarray:
         ("silhouette (compared)", m.compared & m.silhouette_mask),
         ("id mismatch", m.id_mismatch),
         ("coverage mismatch", m.coverage_mismatch),
+        ("discontinuity", m.discontinuity_mask),
     ):
         out[where] = MASK_COLORS[name]
     return out
@@ -134,7 +136,7 @@ def mask_png(measurement: Measurement) -> bytes:
     counts = m.pixel_counts
     n_of = {"background": counts["background"], "compared": counts["compared"] - counts["silhouette"],
             "silhouette (compared)": counts["silhouette"], "id mismatch": counts["id_mismatch"],
-            "coverage mismatch": counts["coverage_mismatch"]}
+            "coverage mismatch": counts["coverage_mismatch"], "discontinuity": counts["discontinuity"]}
     canvas = Image.new("RGB", (w + 230, max(h, 20 * len(MASK_COLORS) + 20) + 24), "white")
     canvas.paste(Image.fromarray(mask_image(m)), (0, 24))
     draw = ImageDraw.Draw(canvas)

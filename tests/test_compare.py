@@ -134,7 +134,7 @@ def test_measure_puts_every_pixel_in_one_category():
     m = measure("flat", "raster", "hand-made", vtk, ours, ids(vtk_cells), ids(sk_cells),
                 bars=(("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995)))
     assert m.pixel_counts == {"total": 5, "compared": 2, "silhouette": 0, "coverage_mismatch": 1,
-                              "id_mismatch": 1, "background": 1}
+                              "id_mismatch": 1, "discontinuity": 0, "background": 1}
     assert m.metrics.pixels == 2 and m.metrics.max_abs == pytest.approx(2.5)
     assert m.coverage_agreement == pytest.approx(0.8)
     assert m.id_agreement == pytest.approx(2 / 3)

@@ -1,0 +1,106 @@
+"""Where the reflection model jumps: surface points within rounding of a discontinuity.
+
+The reflection model is discontinuous in two places:
+
+* the edge of a spot light's cone: inside, the light counts with ``cos^exponent``; a hair
+  outside, not at all;
+* the terminator ``n.l = 0`` of a light, where the specular term switches on with
+  ``sign(df)`` (or ``n.l > 0``) at a value that need not be 0.
+
+VTK evaluates its shader in float32 and shadekit in float64, so a pixel whose surface point
+lies within float32 rounding of one of these can come out on the other side in VTK: both
+answers are right, and they differ by the size of the jump. The cross-check counts such
+pixels apart (never silently dropping them) instead of failing on them.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import numpy as np
+
+from .camera import Camera
+from .lights import Light
+from .material import Material, PointMaterial
+from .reflection import PackedLights, pack_lights
+
+#: How close (in cosine) to a discontinuity a point must be to count as "at" it: some
+#: hundred float32 epsilons, well above what VTK's float32 view-space arithmetic moves a
+#: dot product of unit vectors, and far below anything a real lighting bug would hide in.
+TOLERANCE = 1e-5
+#: A jump smaller than half an 8-bit level cannot change a pixel.
+_HALF_LEVEL = 0.5 / 255
+
+
+def near_discontinuity(
+    points: Any,
+    normals: Any,
+    eye: Camera | Any,
+    lights: Sequence[Light] | Light | PackedLights,
+    material: Material | PointMaterial,
+    tolerance: float = TOLERANCE,
+) -> np.ndarray:
+    """Which points lie within ``tolerance`` of a jump of the reflection model worth half a level.
+
+    Parameters
+    ----------
+    points, normals : (N, 3) arrays
+        Surface positions and the (unit) normals they are lit with.
+    eye : Camera or 3-vector
+        The camera or the eye position (the specular jump depends on the view).
+    lights : lights or PackedLights
+        As for :func:`shadekit.illuminate`.
+    material : Material or PointMaterial
+        The jumps are weighed with the material's diffuse and specular colours.
+    tolerance : float
+        Distance, in cosine, from a cone edge or a terminator.
+
+    Returns
+    -------
+    (N,) bool
+
+    Examples
+    --------
+    A point exactly on the edge of a 30-degree cone, and one well inside it:
+
+    >>> import numpy as np, shadekit as sk
+    >>> spot = sk.SpotLight(position=(0, 0, 1), focal_point=(0, 0, 0), cone_angle=30)
+    >>> edge = np.tan(np.radians(30))
+    >>> sk.near_discontinuity([[edge, 0, 0], [0.1, 0, 0]], [[0, 0, 1], [0, 0, 1]], (0, 0, 5), spot,
+    ...                       sk.Material()).tolist()
+    [True, False]
+    """
+    points = np.asarray(points, dtype=np.float64)
+    normals = np.asarray(normals, dtype=np.float64)
+    camera = eye if isinstance(eye, Camera) else None
+    eye_pos = np.asarray(camera.position if camera is not None else eye, dtype=np.float64)
+    packed = lights if isinstance(lights, PackedLights) else pack_lights(lights, camera)
+    mat = material.per_point() if isinstance(material, Material) else material
+    view = eye_pos - points
+    view /= np.maximum(np.linalg.norm(view, axis=1, keepdims=True), 1e-300)
+    diffuse, specular = mat.diffuse.max(axis=1), mat.specular.max(axis=1)
+    near = np.zeros(points.shape[0], dtype=bool)
+    for k in range(packed.positional.shape[0]):
+        radiance = packed.radiance[k].max()
+        if packed.positional[k]:
+            to_point = points - packed.position[k]
+            dist = np.linalg.norm(to_point, axis=1)
+            to_point /= np.maximum(dist, 1e-300)[:, None]
+            to_light = -to_point
+            att = 1.0 / (packed.attenuation[k] @ np.array([np.ones_like(dist), dist, dist * dist]))
+            if packed.cos_cone[k] > -2.0:
+                cone_dot = to_point @ packed.direction[k]
+                at_edge = np.abs(cone_dot - packed.cos_cone[k]) < tolerance
+                lit = np.maximum(0.0, np.sum(normals * to_light, axis=1))
+                jump = (diffuse * lit + specular) * radiance * att * max(packed.cos_cone[k], 0.0) ** packed.exponent[k]
+                near |= at_edge & (jump > _HALF_LEVEL)
+                att = att * (cone_dot >= packed.cos_cone[k] - tolerance)
+        else:
+            to_light = np.broadcast_to(-packed.direction[k], points.shape)
+            att = np.ones(points.shape[0])
+        at_terminator = np.abs(np.sum(normals * to_light, axis=1)) < tolerance
+        # at n.l = 0 the reflected ray is -l: the specular term jumps by k_s L (max(r.v, 0))^alpha
+        rv = np.maximum(0.0, -np.sum(to_light * view, axis=1))
+        jump = specular * radiance * att * rv ** mat.specular_power
+        near |= at_terminator & (jump > _HALF_LEVEL)
+    return near
