@@ -28,7 +28,7 @@ import numpy as np
 from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW
 
 #: Rows per screen band (the unit of parallel work).
-BAND_ROWS = 8
+BAND_ROWS = 16
 # Triangle states after setup
 _CULLED, _DRAW, _CLIP = 0, 1, 2
 # Fixed chunk count for binning, independent of the thread count (determinism).
