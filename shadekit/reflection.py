@@ -329,17 +329,17 @@ def illuminate_reference(
             att = np.ones((n, 1))
         if terms.headlight_shortcut:
             df = np.maximum(VTK_HEADLIGHT_FLOOR, np.sum(nrm * -packed.direction[k], axis=1, keepdims=True))
-            base = df
+            base = np.minimum(df, 1.0)
         else:
             ndotl = np.sum(nrm * to_light, axis=1, keepdims=True)
             df = np.maximum(0.0, ndotl)
             if terms.half_vector:
                 half = to_light + view
                 half = half / np.maximum(np.linalg.norm(half, axis=1, keepdims=True), 1e-300)
-                base = np.maximum(0.0, np.sum(nrm * half, axis=1, keepdims=True))
+                base = np.clip(np.sum(nrm * half, axis=1, keepdims=True), 0.0, 1.0)
             else:
                 reflected = 2.0 * ndotl * nrm - to_light
-                base = np.maximum(terms.specular_floor, np.sum(reflected * view, axis=1, keepdims=True))
+                base = np.clip(np.sum(reflected * view, axis=1, keepdims=True), terms.specular_floor, 1.0)
         light = packed.radiance[k] * np.where(df > 0, att, 0.0)  # nothing from behind the surface
         dif += mat.diffuse * df * light
         spe += mat.specular * base**power * light
@@ -490,7 +490,11 @@ def _spot_cone(s, m, ax, ay, az, cos_cone, exponent):  # pragma: no cover - comp
 
 @numba.njit(**_JIT)
 def _phong_factors(s, m, floor):  # pragma: no cover - compiled
-    """``df = max(0, l.n)`` and the base ``max(floor, r.v)`` with ``r = 2 (l.n) n - l``."""
+    """``df = max(0, l.n)`` and the base ``max(floor, r.v)`` with ``r = 2 (l.n) n - l``.
+
+    Bases are at most 1 for unit vectors; capping them at 1 keeps a normal that is not
+    of unit length from overflowing the power (to inf, then NaN where ``k_s = 0``).
+    """
     for j in range(m):
         nx, ny, nz = s[_NX, j], s[_NY, j], s[_NZ, j]
         lx, ly, lz = s[_LX, j], s[_LY, j], s[_LZ, j]
@@ -498,28 +502,28 @@ def _phong_factors(s, m, floor):  # pragma: no cover - compiled
         twice = 2.0 * ndotl
         rv = (twice * nx - lx) * s[_VX, j] + (twice * ny - ly) * s[_VY, j] + (twice * nz - lz) * s[_VZ, j]
         s[_DF, j] = max(0.0, ndotl)
-        s[_BASE, j] = max(floor, rv)
+        s[_BASE, j] = min(1.0, max(floor, rv))
 
 
 @numba.njit(**_JIT)
 def _blinn_factors(s, m):  # pragma: no cover - compiled
-    """``df = max(0, l.n)`` and the base ``max(0, n.h)`` with ``h`` the unit half-vector of ``l`` and ``v``."""
+    """``df = max(0, l.n)`` and the base ``max(0, n.h)`` (capped at 1) with ``h`` the unit half-vector of ``l`` and ``v``."""
     for j in range(m):
         nx, ny, nz = s[_NX, j], s[_NY, j], s[_NZ, j]
         lx, ly, lz = s[_LX, j], s[_LY, j], s[_LZ, j]
         hx, hy, hz = lx + s[_VX, j], ly + s[_VY, j], lz + s[_VZ, j]
         length = max(np.sqrt(hx * hx + hy * hy + hz * hz), 1e-300)
         s[_DF, j] = max(0.0, nx * lx + ny * ly + nz * lz)
-        s[_BASE, j] = max(0.0, (nx * hx + ny * hy + nz * hz) / length)
+        s[_BASE, j] = min(1.0, max(0.0, (nx * hx + ny * hy + nz * hz) / length))
 
 
 @numba.njit(**_JIT)
 def _headlight_factors(s, m, dx, dy, dz):  # pragma: no cover - compiled
-    """VTK's single-headlight shortcut: ``df = max(1e-6, n_z)`` with ``n_z = -n.direction``, base ``df``."""
+    """VTK's single-headlight shortcut: ``df = max(1e-6, n_z)`` with ``n_z = -n.direction``, base ``df`` (capped at 1)."""
     for j in range(m):
         df = max(VTK_HEADLIGHT_FLOOR, -(s[_NX, j] * dx + s[_NY, j] * dy + s[_NZ, j] * dz))
         s[_DF, j] = df
-        s[_BASE, j] = df
+        s[_BASE, j] = min(1.0, df)
 
 
 @numba.njit(**_JIT)

@@ -334,6 +334,7 @@ def _random_scene(rng: np.random.Generator, n: int, kinds: list[str], per_point:
     normals = rng.normal(size=(n, 3))
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     normals[rng.random(n) < 0.05] = 0.0  # degenerate faces have zero normals
+    normals[rng.random(n) < 0.05] *= 3.0  # not unit length (against the contract): still no inf or NaN
     lights: list[sk.Light] = []
     for kind in kinds:
         colour = tuple(rng.random(3))
@@ -384,8 +385,8 @@ def test_kernel_agrees_with_reference_and_never_gives_nan(seed, n, kinds, model,
     parallel = view == "parallel"
     eye = tuple(rng.normal(size=3) * 5) if view != "on a point" else tuple(points[-1])
     if view == "camera":
-        eye = sk.Camera(position=eye, focal_point=(0.0, 0.0, 0.0), view_up=(0.3, 0.4, 0.5),
-                        parallel_projection=bool(rng.integers(2)))
+        up = tuple(np.cross(eye, rng.normal(size=3)))  # square to the view direction
+        eye = sk.Camera(position=eye, focal_point=(0.0, 0.0, 0.0), view_up=up, parallel_projection=bool(rng.integers(2)))
         if headlight:
             lights.append(sk.Headlight(intensity=float(rng.uniform(0, 1))))
     kernel = sk.illuminate(points, normals, eye, lights, material, model, parallel=parallel, clamp=clamp)
