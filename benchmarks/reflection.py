@@ -6,14 +6,19 @@ point-light evaluations per second (points x 4 lights / seconds) for
 ``sk.illuminate`` (numba) and ``sk.illuminate_reference`` (numpy), measured in the
 same run, best of several repeats after a warm-up, and their ratio.
 
+The kernel is also timed on one thread, and the machine's load average is printed:
+the figures are wall-clock times on a machine that other jobs may share.
+
 Run: ``python benchmarks/reflection.py [--points N] [--repeats R] [--model phong]``
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
+import numba
 import numpy as np
 
 import shadekit as sk
@@ -53,27 +58,30 @@ def main() -> None:
     args = parser.parse_args()
 
     points, normals, eye, lights, material = scene(args.points)
-    packed = sk.pack_lights(lights)
     evaluations = args.points * len(lights)
 
     def compiled():
-        return sk.illuminate(points, normals, eye, packed, material, args.model)
+        return sk.illuminate(points, normals, eye, lights, material, args.model)
 
     def reference():
-        return sk.illuminate_reference(points, normals, eye, packed, material, args.model)
+        return sk.illuminate_reference(points, normals, eye, lights, material, args.model)
 
     diff = max(float(np.max(np.abs(a - b))) for a, b in zip(compiled()[:4], reference()[:4]))
+    threads = numba.get_num_threads()
     t_kernel = best_time(compiled, args.repeats)
+    numba.set_num_threads(1)
+    t_single = best_time(compiled, max(2, args.repeats // 2))
+    numba.set_num_threads(threads)
     t_numpy = best_time(reference, max(2, args.repeats // 2))
-    rate_kernel = evaluations / t_kernel / 1e6
-    rate_numpy = evaluations / t_numpy / 1e6
+    rate = {name: evaluations / t / 1e6 for name, t in (("kernel", t_kernel), ("single", t_single), ("numpy", t_numpy))}
     print(f"{args.points:,} points x {len(lights)} lights, model={args.model!r}, "
-          f"numba threads={__import__('numba').get_num_threads()}")
-    print(f"sk.illuminate (numba kernel)   : {t_kernel * 1e3:8.1f} ms  {rate_kernel:8.1f} M point-lights/s")
-    print(f"sk.illuminate_reference (numpy): {t_numpy * 1e3:8.1f} ms  {rate_numpy:8.1f} M point-lights/s")
-    print(f"ratio kernel / numpy           : {rate_kernel / rate_numpy:8.1f} x")
-    print(f"max |kernel - reference|       : {diff:.2e}")
-    print(f"goal >= 100 M point-lights/s   : {'met' if rate_kernel >= 100 else 'NOT met'}")
+          f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
+    print(f"sk.illuminate, {threads} threads          : {t_kernel * 1e3:8.1f} ms  {rate['kernel']:8.1f} M point-lights/s")
+    print(f"sk.illuminate, 1 thread           : {t_single * 1e3:8.1f} ms  {rate['single']:8.1f} M point-lights/s")
+    print(f"sk.illuminate_reference (numpy)   : {t_numpy * 1e3:8.1f} ms  {rate['numpy']:8.1f} M point-lights/s")
+    print(f"ratio kernel / numpy              : {rate['kernel'] / rate['numpy']:8.1f} x")
+    print(f"max |kernel - reference|          : {diff:.2e}")
+    print(f"goal >= 100 M point-lights/s      : {'met' if rate['kernel'] >= 100 else 'NOT met'}")
 
 
 if __name__ == "__main__":

@@ -370,7 +370,7 @@ def _unit_rows(vectors: np.ndarray, lengths: np.ndarray | None = None) -> np.nda
 # ZeroDivisionError checks); fastmath "contract" allows fused multiply-adds only (no
 # reassociation, no approximate functions, NaN tests keep their meaning).
 
-_BLOCK = 256
+_BLOCK = 128  # 37 rows x 128 points x 8 bytes: the scratch array fits the 48 KiB L1 cache
 _JIT = dict(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
 #: Exponents up to this that are whole numbers go by repeated squaring.
 _MAX_SQUARING_EXPONENT = 2.0**31
