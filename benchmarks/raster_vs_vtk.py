@@ -1,7 +1,9 @@
 """shadekit's rasterizer next to VTK's offscreen OpenGL (Mesa llvmpipe here) on the same scene, in one run.
 
 Both render the same mesh (a UV sphere of about 1,000,000 triangles by default), material,
-3 lights (directional, point, spot) and window (1920 x 1080), with Phong shading. Each is
+3 lights (directional, point, spot; and the ambient term) and window (1920 x 1080), with Phong
+shading (``model="phong"``, the lecture's; ``sk.render(..., model="vtk")`` matches VTK's pixels
+to 1 level on this scene). Each is
 warmed up with one untimed frame, then every timed frame orbits the camera, so nothing that
 depends on the camera can be reused, as when a user turns a model around; the two alternate
 frame by frame, so that both see the same load on a shared machine:
@@ -60,6 +62,7 @@ def build(resolution: tuple[int, int], size: tuple[int, int], zoom: float):
     mesh = pv.Sphere(radius=1.0, theta_resolution=resolution[0], phi_resolution=resolution[1])
     material = sk.Material(color=(0.9, 0.6, 0.3), ambient=0.1, diffuse=0.7, specular=0.5, specular_power=30)
     lights = [
+        sk.AmbientLight(intensity=1.0),  # VTK's ambient term is the property's k_a * ambient colour: L_a = 1
         sk.DirectionalLight(direction=(-1, -1, -1), intensity=0.8),
         sk.PointLight(position=(2.5, 2.0, 2.0), attenuation=(1.0, 0.05, 0.0), color=(1.0, 0.95, 0.9)),
         sk.SpotLight(position=(0, 3, 3), focal_point=(0, 0, 0), cone_angle=25, exponent=2, color=(0.7, 0.8, 1.0)),
@@ -85,11 +88,12 @@ def vtk_plotter(mesh: pv.PolyData, scene: sk.Scene, shading: str) -> pv.Plotter:
     pl = pv.Plotter(off_screen=True, window_size=scene.window_size, lighting=None)
     pl.disable_anti_aliasing()
     actor = pl.add_mesh(mesh)  # the sphere's own point normals, as shadekit's actor uses them
-    prop = actor.GetProperty()
-    prop.DeepCopy(scene.actors[0].material.to_vtk())
+    prop = scene.actors[0].material.to_vtk()
     prop.SetInterpolation({"flat": 0, "gouraud": 1, "phong": 2}[shading])
+    actor.SetProperty(prop)
     for light in scene.lights:
-        pl.renderer.AddLight(light.to_vtk())
+        if not isinstance(light, sk.AmbientLight):
+            pl.renderer.AddLight(light.to_vtk())
     pl.background_color = scene.background
     pl.camera_set = True
     return pl
@@ -104,13 +108,13 @@ def set_vtk_camera(pl: pv.Plotter, cam: sk.Camera) -> None:
     vcam.SetClippingRange(*cam.clipping_range)
 
 
-def time_both(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shading: str):
+def time_both(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shading: str, model: str):
     """Frame by frame, VTK then shadekit on the same camera, so both see the same load on a shared machine."""
     pl = vtk_plotter(mesh, scene, shading)
     set_vtk_camera(pl, scene.camera)
     pl.show(auto_close=False)  # warm-up: context, shaders, vertex buffers
     pl.screenshot(return_img=True)
-    sk.render(scene, shading)  # warm-up: numba cache load, surface arrays, first touch of memory
+    sk.render(scene, shading, model)  # warm-up: numba cache load, surface arrays, first touch of memory
     sk_times, vtk_times, sk_cpu, vtk_cpu = [], [], [], []
     for cam in cameras:
         set_vtk_camera(pl, cam)
@@ -121,7 +125,7 @@ def time_both(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shad
         vtk_cpu.append(time.process_time() - c0)
         frame = scene.replace(camera=cam)
         t0, c0 = time.perf_counter(), time.process_time()
-        image = sk.render(frame, shading)
+        image = sk.render(frame, shading, model)
         sk_times.append(time.perf_counter() - t0)
         sk_cpu.append(time.process_time() - c0)
     multisamples = pl.ren_win.GetMultiSamples()
@@ -130,7 +134,7 @@ def time_both(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shad
     return sk_times, vtk_times, sk_cpu, vtk_cpu, image
 
 
-def memory(scene: sk.Scene, camera: sk.Camera, shading: str) -> dict:
+def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict:
     """Peak memory of one render (tracemalloc traces numpy's allocations) against the mesh arrays + G-buffer."""
     surf = scene.actors[0].surface()
     mesh_bytes = sum(a.nbytes for a in (surf.points, surf.triangles, surf.triangle_cells, surf.cell_normals,
@@ -138,7 +142,7 @@ def memory(scene: sk.Scene, camera: sk.Camera, shading: str) -> dict:
     frame = scene.replace(camera=camera)
     rss_before, _ = rss_mb()
     tracemalloc.start()
-    image = sk.render(frame, shading)
+    image = sk.render(frame, shading, model)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     rss_after, rss_peak = rss_mb()
@@ -167,7 +171,8 @@ import pyvista as pv, shadekit as sk
 t1 = time.perf_counter()
 mesh = pv.Sphere(radius=1.0, theta_resolution={r0}, phi_resolution={r1})
 t2 = time.perf_counter()
-lights = [sk.DirectionalLight((-1, -1, -1)), sk.PointLight((2.5, 2, 2)), sk.SpotLight((0, 3, 3), (0, 0, 0), cone_angle=25)]
+lights = [sk.AmbientLight(), sk.DirectionalLight((-1, -1, -1)), sk.PointLight((2.5, 2, 2)),
+          sk.SpotLight((0, 3, 3), (0, 0, 0), cone_angle=25)]
 scene = sk.Scene(sk.MeshActor(mesh, sk.Material(specular=0.5, specular_power=30), normals="mesh"), lights=lights,
                  window_size=({w}, {h}))
 image = sk.render(scene, "{shading}")
@@ -194,6 +199,7 @@ def main() -> None:
     parser.add_argument("--zoom", type=float, default=1.0,
                         help="camera this many times closer than Plotter.reset_camera() (more pixels to shade)")
     parser.add_argument("--shading", default="phong", choices=("flat", "gouraud", "phong"))
+    parser.add_argument("--model", default="phong", choices=sk.MODELS, help="shadekit's reflection model")
     parser.add_argument("--cold", action="store_true", help="also time a cold first call in a new process")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
@@ -204,11 +210,12 @@ def main() -> None:
     actor.surface()
     surface_s = time.perf_counter() - t0
     cameras = [orbit(mesh, args.size, k + 1, args.zoom) for k in range(args.repeats)]
-    sk_times, vtk_times, sk_cpu, vtk_cpu, image = time_both(mesh, scene, cameras, args.shading)
+    sk_times, vtk_times, sk_cpu, vtk_cpu, image = time_both(mesh, scene, cameras, args.shading, args.model)
     result = {
         "triangles": int(actor.surface().triangles.shape[0]),
         "window_size": list(args.size),
         "shading": args.shading,
+        "model": args.model,
         "covered_pixels": int(image.gbuffer.fragments.index.size),
         "zoom": args.zoom,
         "shadekit_s": min(sk_times),
@@ -227,13 +234,14 @@ def main() -> None:
         "gl_renderer": sk.gl_info().get("renderer", "?"),
         "load_average": os.getloadavg()[0],
     }
-    result.update(memory(scene, cameras[0], args.shading))
+    result.update(memory(scene, cameras[0], args.shading, args.model))
     if args.cold:
         result.update(cold_start(args))
     if args.json:
         print(json.dumps(result))
         return
-    print(f"{result['triangles']:,} triangles, {args.size[0]}x{args.size[1]}, {args.shading} shading, 3 lights, "
+    print(f"{result['triangles']:,} triangles, {args.size[0]}x{args.size[1]}, {args.shading} shading "
+          f"(model {args.model!r}), 3 lights + ambient, "
           f"{result['covered_pixels']:,} pixels covered, {result['threads']} numba threads, VTK on "
           f"{result['gl_renderer']}")
     print(f"{'':24}{'best s':>10}{'median s':>10}{'CPU s':>10}")
