@@ -319,3 +319,38 @@ def test_supersampling_beyond_the_sample_limit_is_refused():
     scene = sk.Scene(pv.Sphere(), window_size=(16384, 16))
     with pytest.raises(sk.ValidationError, match="per side"):
         sk.render(scene, supersample=8)
+
+
+@pytest.mark.parametrize("shading", ["flat", "phong"])
+def test_vtk_model_matches_a_lit_plotter_screenshot(make_plotter, shading):
+    """With model="vtk" the rasterizer's pixels are VTK's: a lit pyvista render of the same sphere, material,
+    lights and camera agrees within one 8-bit level on every covered pixel (measured: at most 1)."""
+    sphere = pv.Sphere(radius=1.0, theta_resolution=48, phi_resolution=48)
+    material = sk.Material(color=(0.9, 0.6, 0.3), ambient=0.1, diffuse=0.7, specular=0.5, specular_power=30)
+    lights = [sk.AmbientLight(), sk.DirectionalLight((-1, -1, -1), intensity=0.8),
+              sk.SpotLight((0, 3, 3), (0, 0, 0), cone_angle=25, exponent=2)]
+    camera = sk.Camera(position=(3.0, 2.0, 2.5), focal_point=(0, 0, 0), view_up=(0, 0, 1), clipping_range=(1.0, 9.0))
+    normals = "pymeshlab" if shading == "flat" else "mesh"
+    scene = sk.Scene(sk.MeshActor(sphere, material, normals=normals), lights=lights, camera=camera,
+                     window_size=(120, 90))
+    ours = sk.render(scene, shading, model="vtk")
+    pl = make_plotter(window_size=(120, 90), lighting=None)
+    pl.disable_anti_aliasing()
+    actor = pl.add_mesh(sphere)
+    prop = material.to_vtk()
+    prop.SetInterpolation({"flat": 0, "phong": 2}[shading])
+    actor.SetProperty(prop)
+    for light in lights[1:]:
+        pl.renderer.AddLight(light.to_vtk())
+    pl.camera_set = True
+    vcam = pl.renderer.GetActiveCamera()
+    vcam.SetPosition(*camera.position)
+    vcam.SetFocalPoint(*camera.focal_point)
+    vcam.SetViewUp(*camera.view_up)
+    pl.show(auto_close=False)
+    vcam.SetClippingRange(*camera.clipping_range)
+    pl.render()
+    theirs = pl.screenshot(return_img=True).astype(float)
+    levels = np.floor(np.asarray(ours) * 255 + 0.5)
+    diff = np.abs(levels - theirs).max(axis=2)[ours.gbuffer.mask]
+    assert diff.size > 2000 and diff.max() <= 1
