@@ -139,6 +139,7 @@ def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict
     surf = scene.actors[0].surface()
     mesh_bytes = sum(a.nbytes for a in (surf.points, surf.triangles, surf.triangle_cells, surf.cell_normals,
                                         surf.cell_centers, surf.point_normals))
+    packed_bytes = sum(a.nbytes for a in sk.raster.gbuffer._packed(surf))  # int32 triangles, point rows
     frame = scene.replace(camera=camera)
     rss_before, _ = rss_mb()
     tracemalloc.start()
@@ -155,9 +156,10 @@ def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict
         "gbuffer_mb": gbuffer_bytes / 2**20,
         "gbuffer_as_images_mb": gbuffer_images / 2**20,
         "render_peak_mb": peak / 2**20,
-        "peak_with_mesh_mb": (peak + mesh_bytes) / 2**20,
+        "packed_cache_mb": packed_bytes / 2**20,
+        "peak_with_mesh_mb": (peak + mesh_bytes + packed_bytes) / 2**20,
         "budget_mb": budget / 2**20,
-        "peak_over_budget": (peak + mesh_bytes) / budget,
+        "peak_over_budget": (peak + mesh_bytes + packed_bytes) / budget,
         "rss_before_mb": rss_before,
         "rss_after_mb": rss_after,
         "rss_peak_process_mb": rss_peak,
@@ -252,9 +254,10 @@ def main() -> None:
           "   (goal <= 0.5 in wall time)")
     print(f"load average at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     print(f"surface cache fill (once per mesh): {surface_s:.3f} s")
-    print(f"memory: mesh arrays {result['mesh_array_mb']:.1f} MiB, G-buffer {result['gbuffer_mb']:.1f} MiB "
+    print(f"memory: mesh arrays {result['mesh_array_mb']:.1f} MiB (+ {result['packed_cache_mb']:.1f} MiB of the "
+          f"rasterizer's cached packed copies), G-buffer {result['gbuffer_mb']:.1f} MiB "
           f"({result['gbuffer_as_images_mb']:.1f} MiB as full images); render peak (tracemalloc) "
-          f"{result['render_peak_mb']:.1f} MiB, + mesh {result['peak_with_mesh_mb']:.1f} MiB = "
+          f"{result['render_peak_mb']:.1f} MiB, + mesh + packed {result['peak_with_mesh_mb']:.1f} MiB = "
           f"{result['peak_over_budget']:.2f} x the budget 3 x (mesh + G-buffer) = {result['budget_mb']:.1f} MiB; "
           f"RSS {result['rss_before_mb']:.0f} -> {result['rss_after_mb']:.0f} MiB (process peak "
           f"{result['rss_peak_process_mb']:.0f} MiB, VTK included)")
