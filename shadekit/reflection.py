@@ -152,8 +152,12 @@ def _model_terms(model: str, packed: PackedLights) -> _Terms:
     )
 
 
-def _point_material(material: Material | PointMaterial, n_points: int) -> PointMaterial:
-    """``material`` as validated, C-contiguous per-point arrays with 1 or ``n_points`` rows."""
+def _point_material(material: Material | PointMaterial, n_points: int, check_values: bool = True) -> PointMaterial:
+    """``material`` as C-contiguous float64 per-point arrays with 1 or ``n_points`` rows.
+
+    With ``check_values=False`` only types and shapes are checked (the kernel tests the
+    values, NaN and inf and signs, itself).
+    """
     if isinstance(material, Material):
         material = material.per_point()
     if not isinstance(material, PointMaterial):
@@ -161,24 +165,26 @@ def _point_material(material: Material | PointMaterial, n_points: int) -> PointM
     arrays = []
     for name, arr in zip(PointMaterial._fields, material):
         power = name == "specular_power"
-        arr = v.finite_array(f"material {name}", arr, (None,) if power else (None, 3))
+        as_array = v.finite_array if check_values else v.float_array
+        arr = as_array(f"material {name}", arr, (None,) if power else (None, 3))
         if arr.shape[0] not in (1, n_points):
             raise ValidationError(
                 f"material {name} must have 1 or {n_points} rows (one per point), got {arr.shape[0]}"
             )
-        if (power and not np.all(arr > 0)) or np.any(arr < 0):
+        if check_values and ((power and not np.all(arr > 0)) or np.any(arr < 0)):
             raise ValidationError(f"material {name} must be {'> 0' if power else '>= 0'}, got {v.short(arr)}")
         arrays.append(np.ascontiguousarray(arr))
     return PointMaterial(*arrays)
 
 
-def _inputs(points, normals, eye, lights, material, model, parallel, check_finite=True):
+def _inputs(points, normals, eye, lights, material, model, parallel, check_values=True):
     """Validate and convert the arguments shared by :func:`illuminate` and :func:`illuminate_reference`.
 
-    With ``check_finite=False`` the points and normals are only shape-checked: the
-    kernel tests them for NaN and inf itself, on the way.
+    With ``check_values=False`` the points, normals and material arrays are only
+    shape-checked: the kernel tests their values itself, on the way, and a failed test
+    comes back here with ``check_values=True`` for the error message.
     """
-    as_array = v.finite_array if check_finite else v.float_array
+    as_array = v.finite_array if check_values else v.float_array
     points = np.ascontiguousarray(as_array("points", points, (None, 3)))
     normals = np.ascontiguousarray(as_array("normals", normals, (points.shape[0], 3)))
     model = v.choice("model", model, MODELS)
@@ -192,7 +198,7 @@ def _inputs(points, normals, eye, lights, material, model, parallel, check_finit
             v.unit_vector3("eye (view direction)", eye) if parallel else v.vector3("eye", eye)
         )
     packed = lights if isinstance(lights, PackedLights) else pack_lights(lights, camera)
-    material = _point_material(material, points.shape[0])
+    material = _point_material(material, points.shape[0], check_values)
     return points, normals, eye_vec, bool(parallel), packed, material, model
 
 
@@ -259,9 +265,8 @@ def illuminate(
     >>> out.total.round(6).tolist(), out.overflow
     ([[1.0, 1.0, 1.0]], 0)
     """
-    points, normals, eye_vec, parallel, packed, mat, model = _inputs(
-        points, normals, eye, lights, material, model, parallel, check_finite=False
-    )
+    checked = _inputs(points, normals, eye, lights, material, model, parallel, check_values=False)
+    points, normals, eye_vec, parallel, packed, mat, model = checked
     terms = _model_terms(model, packed)
     n = points.shape[0]
     amb, dif, spe, total = (np.empty((n, 3)) for _ in range(4))
@@ -272,9 +277,8 @@ def illuminate(
         packed.cos_cone, packed.exponent, packed.ambient, *terms, *mat, clamp,
         amb, dif, spe, total, counts,
     )
-    if counts[:, 1].any():  # the kernel met NaN or inf: raise the usual error
-        v.finite_array("points", points)
-        v.finite_array("normals", normals)
+    if counts[:, 1].any():  # the kernel met a bad value: check again, for the usual error
+        _inputs(points, normals, eye_vec, packed, mat, model, parallel)
     return Illumination(amb, dif, spe, total, int(counts[:, 0].sum()))
 
 
@@ -544,15 +548,34 @@ def _add_light(s, m, r, g, b):  # pragma: no cover - compiled
 
 @numba.njit(**_JIT)
 def _load_rgb(s, row, values, per_point, m):  # pragma: no cover - compiled
-    """Three rows from ``values``: its first ``m`` rows, or its one row repeated."""
+    """Three rows from ``values``: its first ``m`` rows, or its one row repeated; true if any is NaN, inf or < 0."""
+    probe = 0.0
+    negative = 0
     for c in range(3):
         if per_point:
             for j in range(m):
-                s[row + c, j] = values[j, c]
+                value = values[j, c]
+                s[row + c, j] = value
+                probe += value * 0.0
+                negative += value < 0.0
         else:
             value = values[0, c]
+            probe += value * 0.0
+            negative += value < 0.0
             for j in range(m):
                 s[row + c, j] = value
+    return probe != 0.0 or negative > 0
+
+
+@numba.njit(**_JIT)
+def _bad_powers(powers, m):  # pragma: no cover - compiled
+    """True if any specular power is NaN, inf or <= 0."""
+    probe = 0.0
+    not_positive = 0
+    for j in range(m):
+        probe += powers[j] * 0.0
+        not_positive += powers[j] <= 0.0
+    return probe != 0.0 or not_positive > 0
 
 
 @numba.njit(**_JIT)
@@ -586,7 +609,7 @@ def _store_rgb(s, row, out, m):  # pragma: no cover - compiled
 def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, lcos, lexp, ambient,
             half_vector, specular_floor, headlight_shortcut, unlit, m_amb, m_dif, m_spe, m_pow, clamp,
             out_amb, out_dif, out_spe, out_tot, counts):  # pragma: no cover - compiled
-    """Fill the four outputs; ``counts[b]`` = (overflows, any NaN or inf input) of block ``b``."""
+    """Fill the four outputs; ``counts[b]`` = (overflows, any bad input value) of block ``b``."""
     n = points.shape[0]
     per_a, per_d, per_s, per_p = m_amb.shape[0] > 1, m_dif.shape[0] > 1, m_spe.shape[0] > 1, m_pow.shape[0] > 1
     for b in numba.prange((n + _BLOCK - 1) // _BLOCK):
@@ -594,7 +617,7 @@ def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, 
         i1 = min(i0 + _BLOCK, n)
         m = i1 - i0
         s = np.empty((_ROWS, _BLOCK))
-        counts[b, 1] = _load_geometry(s, points[i0:i1], normals[i0:i1], m)
+        bad = _load_geometry(s, points[i0:i1], normals[i0:i1], m)
         _view_rays(s, m, eye, parallel)
         start = 1.0 if unlit else 0.0
         for c in range(3):
@@ -602,6 +625,7 @@ def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, 
                 s[_DIF + c, j] = start
                 s[_SPE + c, j] = 0.0
         powers = m_pow[i0:i1] if per_p else m_pow
+        bad |= _bad_powers(powers, m if per_p else 1)
         for k in range(positional.shape[0]):
             if positional[k]:
                 _positional_rays(s, m, lpos[k, 0], lpos[k, 1], lpos[k, 2], latt[k, 0], latt[k, 1], latt[k, 2])
@@ -621,10 +645,11 @@ def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, 
             else:
                 _power(s, _BASE, _SF, powers[0], m)
             _add_light(s, m, lrad[k, 0], lrad[k, 1], lrad[k, 2])
-        _load_rgb(s, _KA, m_amb[i0:i1] if per_a else m_amb, per_a, m)
-        _load_rgb(s, _KD, m_dif[i0:i1] if per_d else m_dif, per_d, m)
-        _load_rgb(s, _KS, m_spe[i0:i1] if per_s else m_spe, per_s, m)
+        bad |= _load_rgb(s, _KA, m_amb[i0:i1] if per_a else m_amb, per_a, m)
+        bad |= _load_rgb(s, _KD, m_dif[i0:i1] if per_d else m_dif, per_d, m)
+        bad |= _load_rgb(s, _KS, m_spe[i0:i1] if per_s else m_spe, per_s, m)
         counts[b, 0] = _combine(s, m, ambient, clamp)
+        counts[b, 1] = bad
         _store_rgb(s, _AMB, out_amb[i0:i1], m)
         _store_rgb(s, _DIF, out_dif[i0:i1], m)
         _store_rgb(s, _SPE, out_spe[i0:i1], m)

@@ -324,6 +324,16 @@ def test_kernel_finds_nan_in_any_block():
     normals[300, 0] = -np.inf
     with pytest.raises(sk.ValidationError, match="normals must be finite"):
         sk.illuminate(points, normals, (0, 0, 5), sk.DirectionalLight(DOWN))
+    normals[300, 0] = 0.0
+    colours, powers = np.full((1000, 3), 0.5), np.full(1000, 10.0)
+    for array, index, value, message in [(colours, (700, 1), np.nan, "material diffuse must be finite"),
+                                         (colours, (999, 2), -0.1, "material diffuse must be >= 0"),
+                                         (powers, 900, 0.0, "material specular_power must be > 0")]:
+        array[index] = value
+        material = sk.PointMaterial(np.zeros((1, 3)), colours, np.zeros((1, 3)), powers)
+        with pytest.raises(sk.ValidationError, match=message):
+            sk.illuminate(points, normals, (0, 0, 5), sk.DirectionalLight(DOWN), material)
+        array[index] = 0.5 if array is colours else 10.0
 
 
 # -- the kernel against the reference ----------------------------------------------------------------
