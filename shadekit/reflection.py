@@ -247,12 +247,15 @@ def illuminate(
     ------
     ValidationError
         Arrays of the wrong shape, NaN or inf, an unknown model, material arrays whose
-        rows match neither 1 nor N, or camera lights or a headlight without a Camera.
+        rows match neither 1 nor N or whose values are negative (a specular power <= 0),
+        or camera lights or a headlight without a Camera.
 
     Notes
     -----
     Each point is computed on its own, in blocks of a fixed size, so the result is the
-    same bit for bit whatever the number of threads (``numba.set_num_threads``).
+    same bit for bit whatever the number of threads (``numba.set_num_threads``). The
+    kernel is compiled once and cached on disk; ``benchmarks/reflection.py`` measures
+    it at about 200 million point-light evaluations per second on 2 cores.
 
     Examples
     --------
@@ -274,7 +277,7 @@ def illuminate(
     _kernel(
         points, normals, eye_vec, parallel,
         packed.positional, packed.position, packed.direction, packed.radiance, packed.attenuation,
-        packed.cos_cone, packed.exponent, packed.ambient, *terms, *mat, clamp,
+        packed.cos_cone, packed.exponent, packed.ambient, *terms, *mat, bool(clamp),
         amb, dif, spe, total, counts,
     )
     if counts[:, 1].any():  # the kernel met a bad value: check again, for the usual error
