@@ -765,16 +765,10 @@ def _image_of(gbuffer: Any, rgb: np.ndarray, background: Any) -> np.ndarray:
 
 def _vertex_colors(scene: Any, model: str) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Gouraud's per-vertex colours of every mesh, for front faces and (normals flipped) for back faces."""
-    from .reflection import illuminate, pack_lights
-    from .shading import _point_colors, point_illumination
+    from .shading import point_illumination
 
-    lights = pack_lights(scene.lights, scene.camera)
-    front, back = [], []
-    for actor in scene.actors:
-        surf = actor.surface()
-        front.append(point_illumination(actor, scene, model).total)
-        material = actor.material.per_point(surf.points.shape[0], _point_colors(actor))
-        back.append(illuminate(surf.points, -surf.point_normals, scene.camera, lights, material, model).total)
+    front = [point_illumination(actor, scene, model).total for actor in scene.actors]
+    back = [point_illumination(actor, scene, model, back=True).total for actor in scene.actors]
     return front, back
 
 

@@ -120,6 +120,57 @@ class MeshActor:
         """``(association, (N, 3) RGB in [0, 1])`` per point or cell of :attr:`mesh`, or ``None`` without scalars."""
         return self._colors
 
+    def point_colors(self) -> np.ndarray | None:
+        """Base colour per point, ``(P, 3)``: cell colours are averaged over the polygons around each point.
+
+        ``None`` without scalars. A point that no polygon uses keeps black.
+
+        Examples
+        --------
+        >>> import numpy as np, pyvista as pv, shadekit as sk
+        >>> square = pv.Plane(i_resolution=2, j_resolution=1)  # two quads side by side
+        >>> actor = sk.MeshActor(square, scalars=np.array([[255, 0, 0], [0, 0, 255]], np.uint8))
+        >>> actor.point_colors()[:3].round(2).tolist()
+        [[1.0, 0.0, 0.0], [0.5, 0.0, 0.5], [0.0, 0.0, 1.0]]
+        """
+        if self._colors is None:
+            return None
+        assoc, rgb = self._colors
+        if assoc == "point":
+            return rgb
+        conn, sizes = self._polygon_corners()
+        total = np.zeros((self.mesh.n_points, 3))
+        np.add.at(total, conn, rgb[np.repeat(np.arange(sizes.size), sizes)])
+        count = np.bincount(conn, minlength=self.mesh.n_points).astype(np.float64)[:, None]
+        return np.divide(total, count, out=np.zeros_like(total), where=count > 0)
+
+    def cell_colors(self) -> np.ndarray | None:
+        """Base colour per polygon, ``(C, 3)``: point colours are averaged over each polygon's vertices.
+
+        ``None`` without scalars.
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> quad = pv.Plane(i_resolution=1, j_resolution=1)
+        >>> sk.MeshActor(quad, scalars=[0.0, 0.0, 1.0, 1.0], cmap="gray").cell_colors().tolist()
+        [[0.5, 0.5, 0.5]]
+        """
+        if self._colors is None:
+            return None
+        assoc, rgb = self._colors
+        if assoc == "cell":
+            return rgb
+        conn, sizes = self._polygon_corners()
+        offsets = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+        return np.add.reduceat(rgb[conn], offsets, axis=0) / sizes[:, None]
+
+    def _polygon_corners(self) -> tuple[np.ndarray, np.ndarray]:
+        """The point id of every polygon corner, and the number of corners of each polygon."""
+        polys = self.mesh.GetPolys()
+        conn = np.asarray(polys.GetConnectivityArray(), dtype=np.int64)
+        return conn, np.diff(np.asarray(polys.GetOffsetsArray(), dtype=np.int64))
+
     def _resolve_colors(self, mesh: pv.DataSet) -> tuple[str, np.ndarray]:
         """Association and RGB colours of the scalars on the mesh as given."""
         name = self.scalars if isinstance(self.scalars, str) else None

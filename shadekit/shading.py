@@ -24,44 +24,6 @@ from .scene import MeshActor, Scene
 ARRAY_NAMES = {"total": "shade_rgb", "ambient": "shade_ambient", "diffuse": "shade_diffuse", "specular": "shade_specular"}
 
 
-def _point_colors(actor: MeshActor) -> np.ndarray | None:
-    """Per-point base colours of an actor (cell colours averaged over the polygons around each point)."""
-    colors = actor.colors()
-    if colors is None:
-        return None
-    assoc, rgb = colors
-    if assoc == "point":
-        return rgb
-    conn, sizes = _polygon_corners(actor)
-    corner_cells = np.repeat(np.arange(sizes.size), sizes)
-    n_points = actor.mesh.n_points
-    total = np.zeros((n_points, 3))
-    np.add.at(total, conn, rgb[corner_cells])
-    count = np.bincount(conn, minlength=n_points).astype(np.float64)[:, None]
-    # a point that no polygon uses has no colour of its own: it keeps black (and gets no light either)
-    return np.divide(total, count, out=np.zeros_like(total), where=count > 0)
-
-
-def _cell_colors(actor: MeshActor) -> np.ndarray | None:
-    """Per-cell base colours of an actor (point colours averaged over each polygon's vertices)."""
-    colors = actor.colors()
-    if colors is None:
-        return None
-    assoc, rgb = colors
-    if assoc == "cell":
-        return rgb
-    conn, sizes = _polygon_corners(actor)
-    offsets = np.concatenate(([0], np.cumsum(sizes)[:-1]))
-    return np.add.reduceat(rgb[conn], offsets, axis=0) / sizes[:, None]
-
-
-def _polygon_corners(actor: MeshActor) -> tuple[np.ndarray, np.ndarray]:
-    """The point id of every polygon corner, and the number of corners of each polygon."""
-    polys = actor.mesh.GetPolys()
-    conn = np.asarray(polys.GetConnectivityArray(), dtype=np.int64)
-    return conn, np.diff(np.asarray(polys.GetOffsetsArray(), dtype=np.int64))
-
-
 def cell_illumination(actor: MeshActor, scene: Scene, model: str = "phong", clamp: bool = True) -> Illumination:
     """Flat shading's one intensity per polygon: the model at each centroid with the cell normal.
 
@@ -75,16 +37,20 @@ def cell_illumination(actor: MeshActor, scene: Scene, model: str = "phong", clam
     (6, 3)
     """
     surf = actor.surface()
-    colors = _cell_colors(actor)
+    colors = actor.cell_colors()
     material = actor.material.per_point(surf.cell_centers.shape[0], colors)
     return illuminate(surf.cell_centers, surf.cell_normals, scene.camera, pack_lights(scene.lights, scene.camera),
                       material, model, clamp=clamp)
 
 
-def point_illumination(actor: MeshActor, scene: Scene, model: str = "phong", clamp: bool = True) -> Illumination:
+def point_illumination(
+    actor: MeshActor, scene: Scene, model: str = "phong", clamp: bool = True, back: bool = False
+) -> Illumination:
     """Gouraud shading's per-vertex intensities: the model at each point with its point normal.
 
-    Per-cell colours are averaged over the cells around each point.
+    Per-cell colours are averaged over the cells around each point. With ``back=True``
+    the points are lit with their normals flipped: the vertex colours of the back faces
+    under two-sided lighting (as OpenGL and VTK light a surface seen from behind).
 
     Examples
     --------
@@ -94,8 +60,9 @@ def point_illumination(actor: MeshActor, scene: Scene, model: str = "phong", cla
     (842, 3)
     """
     surf = actor.surface()
-    material = actor.material.per_point(surf.points.shape[0], _point_colors(actor))
-    return illuminate(surf.points, surf.point_normals, scene.camera, pack_lights(scene.lights, scene.camera),
+    material = actor.material.per_point(surf.points.shape[0], actor.point_colors())
+    normals = -surf.point_normals if back else surf.point_normals
+    return illuminate(surf.points, normals, scene.camera, pack_lights(scene.lights, scene.camera),
                       material, model, clamp=clamp)
 
 

@@ -32,7 +32,7 @@ from .. import _validate as v
 from ..errors import ValidationError
 from ..reflection import MODELS, PackedLights, illuminate, pack_lights
 from ..scene import MeshActor, Scene
-from ..shading import _cell_colors, _point_colors, point_illumination
+from ..shading import point_illumination
 from .gbuffer import Fragments, GBuffer, _check_scene, rasterize
 
 SHADINGS = ("flat", "gouraud", "phong")
@@ -140,7 +140,7 @@ def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: Packed
 
 def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
     surf = actor.surface()
-    cell_rgb = _cell_colors(actor)
+    cell_rgb = actor.cell_colors()
     if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
         # (VTK interpolates point colours even with flat interpolation: tests/test_crosscheck.py, point scalars)
         material = actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag))
@@ -166,9 +166,7 @@ def _shade_gouraud(actor: MeshActor, frag: Fragments, scene: Scene, lights: Pack
     surf = actor.surface()
     groups = [(frag.front_facing, point_illumination(actor, scene, model, clamp=False).total)]
     if not frag.front_facing.all():  # the vertices lit from behind, for the back faces in view
-        material = actor.material.per_point(surf.points.shape[0], _point_colors(actor))
-        flipped = illuminate(surf.points, -surf.point_normals, scene.camera, lights, material, model, clamp=False)
-        groups.append((~frag.front_facing, flipped.total))
+        groups.append((~frag.front_facing, point_illumination(actor, scene, model, clamp=False, back=True).total))
     total = np.empty((frag.index.shape[0], 3))
     overflow = 0
     for mask, vertex in groups:
