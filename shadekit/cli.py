@@ -34,6 +34,11 @@ from .vtk_bridge import SHADINGS
 DEFAULT_OUT = "shadekit-out"
 
 
+def _scene_argument(command: argparse.ArgumentParser) -> None:
+    command.add_argument("scene", nargs="?", metavar="SCENE_FILE",
+                         help="a TOML scene file (default: the built-in bunny scene)")
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
 
@@ -51,8 +56,7 @@ def _parser() -> argparse.ArgumentParser:
             "(gbuffer, raster, textbook), write the images and report.json, and exit 1 when a bar fails."
         ),
     )
-    compare.add_argument("scene", nargs="?", metavar="SCENE_FILE",
-                         help="a TOML scene file (default: the built-in bunny scene)")
+    _scene_argument(compare)
     compare.add_argument("--shading", nargs="+", choices=SHADINGS, default=list(SHADINGS), metavar="SHADING",
                          help=f"shadings to check, any of {', '.join(SHADINGS)} (default: all three)")
     compare.add_argument("--json", action="store_true", help="print the report as JSON instead of a table")
@@ -63,8 +67,7 @@ def _parser() -> argparse.ArgumentParser:
         help="render a scene with shadekit's own rasterizer (no OpenGL) and write a PNG",
         description="Render a scene with shadekit's software rasterizer and write it as PNG.",
     )
-    render.add_argument("scene", nargs="?", metavar="SCENE_FILE",
-                        help="a TOML scene file (default: the built-in bunny scene)")
+    _scene_argument(render)
     render.add_argument("--shading", choices=SHADINGS, default="phong", help="shading algorithm (default: phong)")
     render.add_argument("--model", choices=MODELS, default="phong", help="reflection model (default: phong)")
     render.add_argument("--supersample", type=int, default=1, metavar="N",
