@@ -66,6 +66,7 @@ def polygons(mesh: Any) -> pv.PolyData:
             mesh = mesh.extract_surface(algorithm="dataset_surface")
         except TypeError:  # PyVista before the `algorithm` keyword
             mesh = mesh.extract_surface()
+    _check_point_ids(mesh)
     if mesh.n_strips:
         mesh = mesh.triangulate()
     if mesh.n_points == 0 or mesh.GetNumberOfPolys() == 0:
@@ -81,6 +82,20 @@ def polygons(mesh: Any) -> pv.PolyData:
             only.cell_data[name] = np.asarray(array)[first : first + mesh.GetNumberOfPolys()]
         mesh = only
     return mesh
+
+
+def _check_point_ids(mesh: pv.PolyData) -> None:
+    """Refuse polygons or strips that name points the mesh does not have.
+
+    VTK filters read such ids out of bounds (``vtkPolyDataNormals`` corrupts the heap), and
+    numpy or the compiled kernels would index past the point array.
+    """
+    n = mesh.n_points
+    for kind, cells in (("polygon", mesh.GetPolys()), ("strip", mesh.GetStrips())):
+        conn = np.asarray(cells.GetConnectivityArray())
+        if conn.size and (conn.min() < 0 or conn.max() >= n):
+            bad = int(np.count_nonzero((conn < 0) | (conn >= n)))
+            raise MeshError(f"{bad} {kind} corners refer to point ids outside 0..{n - 1} (the mesh has {n} points)")
 
 
 def polygon_arrays(mesh: pv.PolyData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

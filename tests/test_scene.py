@@ -108,6 +108,34 @@ def test_meshes_without_polygons_are_refused(mesh):
         sk.Scene(mesh)
 
 
+def _triangle_naming(point_id: int, strip: bool = False) -> pv.PolyData:
+    """Three points and one triangle (or strip) whose last corner is ``point_id``."""
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+
+    mesh = pv.PolyData()
+    mesh.points = np.eye(3)
+    cells = vtkCellArray()
+    cells.InsertNextCell(3)
+    for i in (0, 1, point_id):
+        cells.InsertCellPoint(i)
+    (mesh.SetStrips if strip else mesh.SetPolys)(cells)
+    return mesh
+
+
+@pytest.mark.parametrize("point_id", [7, -1])
+@pytest.mark.parametrize("strip", [False, True])
+def test_point_ids_outside_the_mesh_are_refused_before_vtk_reads_them(point_id, strip):
+    # VTK's vtkPolyDataNormals (split_sharp_edges) aborted the process on such a mesh; -1 silently
+    # took the last point in cell_normals
+    mesh = _triangle_naming(point_id, strip)
+    kind = "strip" if strip else "polygon"
+    for make in (sk.Scene, sk.cell_normals, sk.point_normals, lambda m: sk.split_sharp_edges(m, 30),
+                 lambda m: sk.MeshActor(m, feature_angle=30)):
+        with pytest.raises(sk.MeshError, match=rf"1 {kind} corners refer to point ids outside 0\.\.2"):
+            make(mesh)
+    assert sk.cell_normals(_triangle_naming(2, strip)).shape == (1, 3)
+
+
 # -- replace ---------------------------------------------------------------------------------------
 def test_replace_changes_only_what_is_asked():
     lights = (sk.Headlight(),)
