@@ -321,6 +321,22 @@ def test_supersampling_beyond_the_sample_limit_is_refused():
         sk.render(scene, supersample=8)
 
 
+def test_a_render_larger_than_the_memory_is_refused_before_it_is_drawn():
+    # Linux overcommits: without the check the process was killed when the buffers were filled
+    from shadekit.raster.gbuffer import _available_memory, ensure_memory
+
+    with pytest.raises(sk.ValidationError, match=r"needs 4294967296\.0 GiB of memory, but only .* GiB is available"):
+        ensure_memory("it", 2**62)
+    ensure_memory("it", 1)
+    have = _available_memory()
+    need = 32768 * 32768 * 34  # frame buffers and float64 image of 2**30 samples: 34 GiB
+    if have is None or have >= need:
+        pytest.skip(f"this machine has {have} bytes available, enough for the 2**30-sample render")
+    scene = sk.Scene(pv.Sphere(), lights=[sk.Headlight()], window_size=(16384, 16384))
+    with pytest.raises(sk.ValidationError, match=r"rendering 32768x32768 samples needs 34\.0 GiB of memory"):
+        sk.render(scene, supersample=2)
+
+
 @pytest.mark.parametrize("shading", ["flat", "phong"])
 def test_vtk_model_matches_a_lit_plotter_screenshot(make_plotter, shading):
     """With model="vtk" the rasterizer's pixels are VTK's: a lit pyvista render of the same sphere, material,

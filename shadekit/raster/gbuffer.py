@@ -9,6 +9,7 @@ whatever the depth complexity ("deferred" shading).
 from __future__ import annotations
 
 import math
+import os
 import weakref
 from dataclasses import dataclass
 from functools import cached_property
@@ -207,8 +208,47 @@ class _Frame:
 
 
 _NO_SOURCE = np.zeros(0, np.int64)
-#: Most pixels (samples) one rasterization takes (2**30: 16 GiB of G-buffer).
+#: Most pixels (samples) one rasterization takes (2**30: about 120 GiB of G-buffer when all are covered).
 MAX_PIXELS = 2**30
+#: Bytes per pixel of the frame buffers (float32 depth, int32 fragment code, int16 actor).
+FRAME_BYTES = 10
+#: Bytes per covered pixel of the fragments and their resolution (measured peak, rounded up).
+FRAGMENT_BYTES = 112
+
+
+def _available_memory() -> int | None:
+    """Bytes the system can still hand out (Linux ``MemAvailable``), or ``None`` where unknown."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, ValueError, OSError):
+        return None
+
+
+def ensure_memory(what: str, need: int) -> None:
+    """Refuse, before allocating, work that needs more memory than the system has available.
+
+    Linux overcommits: a too large ``numpy`` buffer is not refused when it is made but
+    gets the process killed when it is filled, so the rasterizer asks first.
+
+    Examples
+    --------
+    >>> ensure_memory("a small frame", 1000)
+    >>> ensure_memory("a frame of 2**62 bytes", 2**62)
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.ValidationError: a frame of 2**62 bytes needs 4294967296.0 GiB of memory, ...
+    """
+    have = _available_memory()
+    if have is not None and need > have:
+        raise ValidationError(f"{what} needs {need / 2**30:.1f} GiB of memory, but only {have / 2**30:.1f} GiB "
+                              f"is available: use a smaller window_size or supersample")
 # Fixed block count for collecting fragments (independent of the thread count).
 _COLLECT_BLOCKS = 64
 
@@ -236,7 +276,9 @@ def _size(scene: Scene, window_size: Any) -> tuple[int, int]:
     if window_size is None:
         return scene.window_size
     size = tuple(window_size) if isinstance(window_size, (tuple, list, np.ndarray)) else ()
-    if len(size) != 2 or not all(isinstance(s, (int, np.integer)) and 0 < s <= 65536 for s in size):
+    if len(size) != 2 or not all(
+        isinstance(s, (int, np.integer)) and not isinstance(s, (bool, np.bool_)) and 0 < s <= 65536 for s in size
+    ):
         raise ValidationError(f"window_size must be (width, height), integers in 1..65536, got {window_size!r}")
     if size[0] * size[1] > MAX_PIXELS:
         raise ValidationError(f"window_size {size[0]}x{size[1]} has more than {MAX_PIXELS} pixels")
@@ -269,7 +311,10 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     """
     scene = _check_scene(scene)
     width, height = _size(scene, window_size)
+    ensure_memory(f"rasterizing {width}x{height} pixels", width * height * FRAME_BYTES)
     frame, drawn = _draw_scene(scene, width, height, count_mode=False)
+    covered = int(np.count_nonzero(frame.code >= 0))
+    ensure_memory(f"the G-buffer of {covered} covered pixels", covered * FRAGMENT_BYTES)
     pixels, triangle, front, actor = collect_fragments(frame.code, frame.actor, _COLLECT_BLOCKS)
     n = pixels.size
     cell, depth = np.empty(n, np.int64), np.empty(n)
@@ -301,5 +346,6 @@ def coverage_count(scene: Scene, *, window_size: tuple[int, int] | None = None) 
     """
     scene = _check_scene(scene)
     width, height = _size(scene, window_size)
+    ensure_memory(f"counting coverage of {width}x{height} pixels", width * height * 8)
     frame, _ = _draw_scene(scene, width, height, count_mode=True)
     return frame.counts[0].reshape(height, width), frame.counts[1].reshape(height, width)

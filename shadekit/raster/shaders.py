@@ -33,13 +33,15 @@ from ..errors import ValidationError
 from ..reflection import MODELS, PackedLights, illuminate, pack_lights
 from ..scene import MeshActor, Scene
 from ..shading import point_illumination
-from .gbuffer import Fragments, GBuffer, _check_scene, rasterize
+from .gbuffer import FRAME_BYTES, Fragments, GBuffer, _check_scene, ensure_memory, rasterize
 
 SHADINGS = ("flat", "gouraud", "phong")
 #: Largest supersampling factor (n x n samples per pixel).
 MAX_SUPERSAMPLE = 8
 #: Largest sample grid side (width or height times the supersampling factor).
 MAX_SAMPLES_PER_SIDE = 65536
+#: Bytes per covered pixel that shading adds to the G-buffer (measured peak, rounded up).
+SHADING_BYTES = 96
 
 
 class RenderedImage(np.ndarray):
@@ -285,9 +287,14 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
     if max(width, height) * n > MAX_SAMPLES_PER_SIDE:
         raise ValidationError(f"supersample={n} on a {width}x{height} window needs {width * n}x{height * n} samples; "
                               f"at most {MAX_SAMPLES_PER_SIDE} per side are rasterized")
+    samples = width * n * height * n
+    # the frame buffers and the float64 image, before anything is drawn
+    ensure_memory(f"rendering {width * n}x{height * n} samples", samples * (FRAME_BYTES + 24))
     gbuffer = rasterize(scene, window_size=(width * n, height * n))
+    ensure_memory(f"shading {gbuffer.fragments.index.size} covered pixels",
+                  gbuffer.fragments.index.size * SHADING_BYTES + samples * 24)
     rgb, overflow = shade(gbuffer, scene, shading, model)
-    image = np.empty((height * n * width * n, 3))
+    image = np.empty((samples, 3))
     compose(gbuffer.fragments.index, rgb, np.asarray(scene.background, dtype=np.float64), image)
     image = image.reshape(height * n, width * n, 3)
     if n > 1:
