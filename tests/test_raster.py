@@ -213,6 +213,18 @@ def test_camera_inside_mesh_and_near_plane_clipping_match_vtk():
     assert np.array_equal(gb.cell, vtk_cell_ids(scene))
 
 
+@pytest.mark.parametrize("focal_point, view_up", [((0, 0, 1), (0, 1, 0)), ((0, 1, 0.5), (0, 0, 1))])
+def test_eye_on_the_surface_matches_vtk(focal_point, view_up):
+    # the eye at the sphere's pole: looking out, the fitted clipping range is (1.8e-21, 1.8e-18) and
+    # clipped vertices had w = 0 in float32 (a ZeroDivisionError in the clipper); looking along the
+    # tangent plane, half the view sees the inside of the sphere
+    scene = sk.Scene(pv.Sphere(), camera=sk.Camera((0, 0, 0.5), focal_point, view_up), window_size=(40, 30))
+    cells = sk.rasterize(scene).cell
+    assert np.array_equal(cells, vtk_cell_ids(scene))
+    assert np.count_nonzero(cells >= 0) == (0 if focal_point == (0, 0, 1) else 480)  # VTK's count
+    assert np.all(np.isfinite(sk.render(scene, shading="phong")))
+
+
 def test_mesh_behind_the_camera_is_not_drawn():
     cam = sk.Camera(position=(0, 0, 0), focal_point=(0, 0, 1), view_up=(0, 1, 0), clipping_range=(0.1, 10))
     gb = sk.rasterize(sk.Scene(pv.Sphere(center=(0, 0, -3)), camera=cam, window_size=(40, 30)))

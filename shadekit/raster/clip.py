@@ -98,6 +98,8 @@ def _outcode(cx, cy, cz, cw):  # pragma: no cover - compiled
         code |= 16
     if cz > cw:
         code |= 32
+    if not cw > 0.0:  # at the eye (x = y = z = w = 0 after rounding): no window position
+        code |= 16
     return code
 
 
@@ -192,6 +194,11 @@ def clip_triangles(candidates, triangles, clip, planes, width, height):  # pragm
             if n < 3:
                 break
         if n < 3:
+            continue
+        at_eye = False
+        for j in range(n):  # a near plane within rounding of the eye leaves w <= 0 after interpolation
+            at_eye = at_eye or not f32(poly[j, 3]) > 0.0
+        if at_eye:
             continue
         for j in range(n):
             for r in range(4):
