@@ -209,6 +209,13 @@ class MeshActor:
         return assoc, map_scalars(values, self.cmap, self.clim)
 
 
+def check_scene(scene: Any) -> "Scene":
+    """``scene`` itself when it is a :class:`Scene`, else a ValidationError naming what was given."""
+    if not isinstance(scene, Scene):
+        raise ValidationError(f"expected a shadekit Scene, got {type(scene).__name__}")
+    return scene
+
+
 def _dataset(mesh: Any) -> pv.DataSet:
     """A PyVista dataset for ``mesh`` (VTK objects wrapped), or a MeshError."""
     if isinstance(mesh, pv.DataSet):

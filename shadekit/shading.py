@@ -17,9 +17,8 @@ import numpy as np
 import pyvista as pv
 
 from . import _validate as v
-from .errors import ValidationError
 from .reflection import MODELS, Illumination, illuminate, pack_lights
-from .scene import MeshActor, Scene
+from .scene import MeshActor, Scene, check_scene
 
 ARRAY_NAMES = {"total": "shade_rgb", "ambient": "shade_ambient", "diffuse": "shade_diffuse", "specular": "shade_specular"}
 
@@ -77,8 +76,7 @@ def _shaded_copy(actor: MeshActor, result: Illumination, data: str, model: str) 
 
 
 def _check(scene: Scene, model: str) -> None:
-    if not isinstance(scene, Scene):
-        raise ValidationError(f"expected a shadekit Scene, got {type(scene).__name__}")
+    check_scene(scene)
     v.choice("model", model, MODELS)
 
 

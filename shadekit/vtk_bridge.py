@@ -46,7 +46,7 @@ from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
 from .lights import AmbientLight, AreaLight
 from .material import Material, PointMaterial
-from .scene import MeshActor, Scene
+from .scene import MeshActor, Scene, check_scene
 
 SHADINGS = ("flat", "gouraud", "phong")
 #: Cell ids are packed into 24-bit RGB (0 is the background).
@@ -309,8 +309,7 @@ class VTKPipeline:
     """
 
     def __init__(self, scene: Scene, shading: str = "phong") -> None:
-        if not isinstance(scene, Scene):
-            raise ValidationError(f"expected a shadekit Scene, got {type(scene).__name__}")
+        check_scene(scene)
         self.shading = v.choice("shading", shading, SHADINGS)
         self.scene = scene
         n_cells = sum(a.mesh.n_cells for a in scene.actors)

@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from ..errors import MeshError, ValidationError
-from ..scene import Scene
+from ..scene import Scene, check_scene
 from ..surface import Surface
 from .clip import _PLANES, Projected, clip_matrix, clip_triangles
 from .scan import BAND_ROWS, bin_triangles, collect_fragments, raster_bands, resolve_fragments, setup_triangles
@@ -149,12 +149,6 @@ class GBuffer:
         """Fraction of pixels covered."""
         w, h = self.window_size
         return self.fragments.index.shape[0] / (w * h)
-
-
-def _check_scene(scene: Any) -> Scene:
-    if not isinstance(scene, Scene):
-        raise ValidationError(f"expected a shadekit Scene, got {type(scene).__name__}")
-    return scene
 
 
 class _Packed(NamedTuple):
@@ -309,7 +303,7 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     >>> sorted(set(gb.cell[gb.mask].tolist()))  # the three faces seen from PyVista's default view
     [1, 3, 5]
     """
-    scene = _check_scene(scene)
+    scene = check_scene(scene)
     width, height = _size(scene, window_size)
     ensure_memory(f"rasterizing {width}x{height} pixels", width * height * FRAME_BYTES)
     frame, drawn = _draw_scene(scene, width, height, count_mode=False)
@@ -344,7 +338,7 @@ def coverage_count(scene: Scene, *, window_size: tuple[int, int] | None = None) 
     >>> int(front.max()), int(back.max())
     (1, 1)
     """
-    scene = _check_scene(scene)
+    scene = check_scene(scene)
     width, height = _size(scene, window_size)
     ensure_memory(f"counting coverage of {width}x{height} pixels", width * height * 8)
     frame, _ = _draw_scene(scene, width, height, count_mode=True)

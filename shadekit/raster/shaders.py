@@ -31,9 +31,9 @@ import numpy as np
 from .. import _validate as v
 from ..errors import ValidationError
 from ..reflection import MODELS, PackedLights, illuminate, pack_lights
-from ..scene import MeshActor, Scene
+from ..scene import MeshActor, Scene, check_scene
 from ..shading import point_illumination
-from .gbuffer import FRAME_BYTES, Fragments, GBuffer, _check_scene, ensure_memory, rasterize
+from .gbuffer import FRAME_BYTES, Fragments, GBuffer, ensure_memory, rasterize
 
 SHADINGS = ("flat", "gouraud", "phong")
 #: Largest supersampling factor (n x n samples per pixel).
@@ -218,7 +218,7 @@ def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "
     """
     shader = _SHADERS[v.choice("shading", shading, SHADINGS)]
     model = v.choice("model", model, MODELS)
-    scene = _check_scene(scene)
+    scene = check_scene(scene)
     if not isinstance(gbuffer, GBuffer) or len(gbuffer.surfaces) != len(scene.actors) or any(
         surf is not actor.surface() for surf, actor in zip(gbuffer.surfaces, scene.actors)
     ):
@@ -275,7 +275,7 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
     >>> image[0, 0].tolist()  # the background
     [0.0, 0.0, 0.0]
     """
-    scene = _check_scene(scene)
+    scene = check_scene(scene)
     v.choice("shading", shading, SHADINGS)
     v.choice("model", model, MODELS)
     if isinstance(supersample, bool) or not isinstance(supersample, (int, np.integer)) or not (
