@@ -756,10 +756,12 @@ def _jumps(gbuffer: Any, scene: Any, shading: str) -> np.ndarray:
 
 def _image_of(gbuffer: Any, rgb: np.ndarray, background: Any) -> np.ndarray:
     """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere."""
+    from .raster.shaders import compose
+
     w, h = gbuffer.window_size
     image = np.empty((h * w, 3))
-    image[:] = background
-    image[gbuffer.fragments.index] = np.clip(rgb, 0.0, 1.0)
+    compose(gbuffer.fragments.index, np.ascontiguousarray(rgb, dtype=np.float64),
+            np.asarray(background, dtype=np.float64), image)
     return image.reshape(h, w, 3)
 
 
