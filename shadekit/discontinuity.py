@@ -19,7 +19,9 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from . import _validate as v
 from .camera import Camera
+from .errors import ValidationError
 from .lights import Light
 from .material import Material, PointMaterial
 from .reflection import PackedLights, pack_lights
@@ -70,10 +72,13 @@ def near_discontinuity(
     ...                       sk.Material()).tolist()
     [True, False]
     """
-    points = np.asarray(points, dtype=np.float64)
-    normals = np.asarray(normals, dtype=np.float64)
+    points = v.finite_array("points", points, (None, 3))
+    normals = v.finite_array("normals", normals, (points.shape[0], 3))
     camera = eye if isinstance(eye, Camera) else None
-    eye_pos = np.asarray(camera.position if camera is not None else eye, dtype=np.float64)
+    eye_pos = np.asarray(camera.position if camera is not None else v.vector3("eye", eye))
+    tolerance = v.positive("tolerance", tolerance)
+    if not isinstance(material, (Material, PointMaterial)):
+        raise ValidationError(f"material must be a shadekit Material or PointMaterial, got {type(material).__name__}")
     packed = lights if isinstance(lights, PackedLights) else pack_lights(lights, camera)
     mat = material.per_point() if isinstance(material, Material) else material
     view = eye_pos - points

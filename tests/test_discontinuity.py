@@ -55,3 +55,20 @@ def test_a_pixel_on_a_cone_edge_is_counted_apart_not_failed():
     assert m.discontinuity.max_abs > 50  # the jump is real, and reported
     assert m.pixel_counts["discontinuity"] == m.discontinuity.pixels
     assert report.to_dict()["shadings"]["phong"]["gbuffer"]["discontinuity"]["pixels"] == m.discontinuity.pixels
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"points": [[0, 0]]}, r"points must have shape \(N, 3\)"),
+    ({"normals": [[0, 0, 1], [0, 0, 1]]}, r"normals must have shape \(1, 3\)"),
+    ({"points": [[np.nan, 0, 0]]}, "points must be finite"),
+    ({"eye": (0, 0)}, "eye"),
+    ({"tolerance": 0}, "tolerance must be a finite number > 0"),
+    ({"material": "gold"}, "material must be a shadekit Material or PointMaterial, got str"),
+])
+def test_bad_arguments_are_refused(kwargs, message):
+    args = {"points": [[0, 0, 0]], "normals": [[0, 0, 1]], "eye": (0, 0, 5), "lights": sk.Headlight(),
+            "material": sk.Material()}
+    args.update(kwargs)
+    with pytest.raises(sk.ValidationError, match=message):
+        sk.near_discontinuity(args.pop("points"), args.pop("normals"), args.pop("eye"), args.pop("lights"),
+                              args.pop("material"), **args)
