@@ -29,8 +29,9 @@ Caveats, where the shadekit scene cannot hold what VTK does:
 * Without point normals VTK's Gouraud/Phong lights with the face normal (from screen
   derivatives), shadekit with pymeshlab's smooth normals: there the renders differ on
   purpose, since shadekit hands VTK the same normals it uses itself.
-* Switched-off lights are left out; VTK still counts them when it decides whether a
-  lone headlight takes its shortcut (see ``docs/vtk_departures.md``).
+* Switched-off lights give no light, but VTK still counts some of them when it decides
+  whether a lone headlight takes its shortcut (see ``docs/vtk_departures.md``): those
+  become lights of intensity 0, which shadekit counts the same way; the others are left out.
 * User cell normals on the input are replaced by shadekit's geometric cell normals; a
   non-uniform scale in an actor's transform interpolates normalised normals (VTK
   interpolates the transformed, unnormalised ones).
@@ -46,7 +47,7 @@ import numpy as np
 import pyvista as pv
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import reference
-from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+from vtkmodules.vtkRenderingCore import vtkActor, vtkLight, vtkPolyDataMapper
 
 from .camera import Camera
 from .errors import ValidationError
@@ -122,10 +123,25 @@ def _mesh_actor(name: str, actor: vtkActor) -> MeshActor:
 
 
 def _lights(renderer: Any) -> list[Light]:
+    """The renderer's lights; a switched-off light that VTK counts becomes a light of intensity 0.
+
+    VTK's lone-headlight shortcut is off as soon as a light follows the first light switched
+    on, or a positional light stands anywhere, switched on or not (vtkOpenGLRenderer's light
+    complexity); a shadekit light of intensity 0 has the same effect and adds no light.
+    """
     lights: list[Light] = [AmbientLight((1.0, 1.0, 1.0), 1.0)]
-    on = [light for light in renderer.GetLights() if light.GetSwitch()]
-    lights += [light_from_vtk(light) for light in on]
-    if not on and renderer.GetAutomaticLightCreation():
+    seen_on = False
+    for light in renderer.GetLights():
+        if light.GetSwitch():
+            seen_on = True
+            lights.append(light_from_vtk(light))
+        elif seen_on or light.GetPositional():
+            dark = vtkLight()
+            dark.DeepCopy(light)
+            dark.SetSwitch(True)
+            dark.SetIntensity(0.0)
+            lights.append(light_from_vtk(dark))
+    if not seen_on and renderer.GetAutomaticLightCreation():
         lights.append(Headlight())  # what vtkRenderer::CreateLight adds at the first render
     return lights
 

@@ -105,6 +105,24 @@ def test_lone_headlight_takes_vtks_shortcut() -> None:
     assert np.abs(np.rint(out.total * 255) - shot[gb.mask]).max() <= 1
 
 
+@pytest.mark.parametrize("order", ["headlight first", "off light first", "off positional light first"])
+def test_switched_off_lights_count_for_the_headlight_shortcut_as_in_vtk(order: str) -> None:
+    """VTK drops its lone-headlight shortcut for an off light after the headlight, or an off positional one."""
+    pl = _plotter(lighting="none")
+    pl.add_mesh(pv.Sphere(radius=0.8), color="white", smooth_shading=True, specular=0.8, specular_power=10)
+    off = pv.Light(position=(1, 1, 1), positional=order == "off positional light first")
+    off.switch_off()
+    lights = [pv.Light(light_type="headlight"), off]
+    for light in lights if order == "headlight first" else lights[::-1]:
+        pl.add_light(light)
+    shot = pl.screenshot(return_img=True)
+    scene = sk.Scene.from_plotter(pl)
+    pl.close()
+    assert _levels(shot, sk.render_vtk(scene, "phong")).max() <= 1
+    shortcut = sk.pack_lights(scene.lights, scene.camera).headlight_only
+    assert shortcut == (order == "off light first")
+
+
 def test_multisampling_only_changes_edges() -> None:
     """With PyVista's default 8 samples VTK blends the pixels that a triangle edge crosses
     (silhouettes, and edges between differently coloured cells); every other pixel agrees."""
