@@ -12,12 +12,24 @@ import os as _os
 # 2 busy cores. Let them sleep instead; libgomp reads this when it loads (user settings win).
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-if "NUMBA_THREADING_LAYER" not in _os.environ and "NUMBA_THREADING_LAYER_PRIORITY" not in _os.environ:
-    import numba as _numba
+import numba as _numba
 
+if "NUMBA_THREADING_LAYER" not in _os.environ and "NUMBA_THREADING_LAYER_PRIORITY" not in _os.environ:
     # pymeshlab bundles a TBB too old for numba, which then warns on every parallel start;
     # prefer OpenMP (deterministic results do not depend on the layer: each pixel/point is independent).
     _numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
+
+if "NUMBA_CACHE_DIR" not in _os.environ:
+    # numba's on-disk cache goes to the user's cache folder, not into the installed package: files
+    # written there at run time outlive `pip uninstall` and turn the leftover folder into a namespace
+    # package that shadows a later (editable) install. Set before the compiled modules are imported.
+    _cache = _os.path.join(_os.environ.get("XDG_CACHE_HOME") or _os.path.expanduser("~/.cache"), "shadekit", "numba")
+    try:
+        _os.makedirs(_cache, exist_ok=True)
+    except OSError:
+        pass  # not writable: numba's own fallbacks apply
+    else:
+        _numba.config.CACHE_DIR = _cache
 
 from .camera import Camera
 from .discontinuity import near_discontinuity
@@ -57,6 +69,7 @@ from .shading import cell_illumination, point_illumination, shade_cells, shade_p
 from .surface import Surface
 from .plotter_import import scene_from_plotter
 from .vtk_bridge import SHADINGS, VTKGBuffer, VTKPipeline, gl_info, render_vtk, render_vtk_colors, vtk_gbuffer
+from . import testing  # sk.testing.assert_lighting_matches_vtk, without a second import
 
 __version__ = "0.1.0"
 
