@@ -2,7 +2,7 @@
 
 Build (from the repository root)::
 
-    pip install -r docs/requirements.txt -e .
+    pip install -r docs/requirements.txt .
     sphinx-build -b html docs docs/_build/html
 
 The gallery (``examples/gallery/plot_*.py``) is run by sphinx-gallery during the build,
