@@ -66,8 +66,8 @@ def _heat_rgb(m: Measurement) -> np.ndarray:
 
 def _title(m: Measurement) -> str:
     d = m.metrics
-    return (f"{m.shading} / {m.check}: max_abs {d.max_abs:.2f}, mean_abs {d.mean_abs:.3f}, "
-            f"within_1 {d.within_1:.4f} over {d.pixels} compared pixels")
+    return (f"{m.shading} / {m.check}: max_abs {d.max_abs:.2f}, mean_abs {d.mean_abs:.3f} levels; "
+            f"{100 * d.within_1:.2f} % of {d.pixels} compared pixels within 1 level")
 
 
 def _png_of(image: Any) -> bytes:
