@@ -24,7 +24,7 @@ from .camera import Camera
 from .errors import ValidationError
 from .lights import Light
 from .material import Material, PointMaterial
-from .reflection import PackedLights, pack_lights
+from .reflection import PackedLights, unit_rows, light_rays, pack_lights
 
 #: How close (in cosine) to a discontinuity a point must be to count as "at" it: some
 #: hundred float32 epsilons, well above what VTK's float32 view-space arithmetic moves a
@@ -81,28 +81,19 @@ def near_discontinuity(
         raise ValidationError(f"material must be a shadekit Material or PointMaterial, got {type(material).__name__}")
     packed = lights if isinstance(lights, PackedLights) else pack_lights(lights, camera)
     mat = material.per_point() if isinstance(material, Material) else material
-    view = eye_pos - points
-    view /= np.maximum(np.linalg.norm(view, axis=1, keepdims=True), 1e-300)
+    view = unit_rows(eye_pos - points)
     diffuse, specular = mat.diffuse.max(axis=1), mat.specular.max(axis=1)
     near = np.zeros(points.shape[0], dtype=bool)
     for k in range(packed.positional.shape[0]):
         radiance = packed.radiance[k].max()
-        if packed.positional[k]:
-            to_point = points - packed.position[k]
-            dist = np.linalg.norm(to_point, axis=1)
-            to_point /= np.maximum(dist, 1e-300)[:, None]
-            to_light = -to_point
-            att = 1.0 / (packed.attenuation[k] @ np.array([np.ones_like(dist), dist, dist * dist]))
-            if packed.cos_cone[k] > -2.0:
-                cone_dot = to_point @ packed.direction[k]
-                at_edge = np.abs(cone_dot - packed.cos_cone[k]) < tolerance
-                lit = np.maximum(0.0, np.sum(normals * to_light, axis=1))
-                jump = (diffuse * lit + specular) * radiance * att * max(packed.cos_cone[k], 0.0) ** packed.exponent[k]
-                near |= at_edge & (jump > _HALF_LEVEL)
-                att = att * (cone_dot >= packed.cos_cone[k] - tolerance)
-        else:
-            to_light = np.broadcast_to(-packed.direction[k], points.shape)
-            att = np.ones(points.shape[0])
+        to_light, att, cone_dot = light_rays(points, packed, k)
+        att = att[:, 0]
+        if cone_dot is not None:
+            at_edge = np.abs(cone_dot - packed.cos_cone[k]) < tolerance
+            lit = np.maximum(0.0, np.sum(normals * to_light, axis=1))
+            jump = (diffuse * lit + specular) * radiance * att * max(packed.cos_cone[k], 0.0) ** packed.exponent[k]
+            near |= at_edge & (jump > _HALF_LEVEL)
+            att = att * (cone_dot >= packed.cos_cone[k] - tolerance)
         at_terminator = np.abs(np.sum(normals * to_light, axis=1)) < tolerance
         # at n.l = 0 the reflected ray is -l: the specular term jumps by k_s L (max(r.v, 0))^alpha
         rv = np.maximum(0.0, -np.sum(to_light * view, axis=1))

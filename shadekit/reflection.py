@@ -314,26 +314,16 @@ def illuminate_reference(
     if parallel:
         view = np.broadcast_to(-eye_vec, p.shape)
     else:
-        view = _unit_rows(eye_vec - p)
+        view = unit_rows(eye_vec - p)
     amb = np.broadcast_to(mat.ambient * packed.ambient, (n, 3)).copy()
     dif = np.broadcast_to(mat.diffuse, (n, 3)).copy() if terms.unlit else np.zeros((n, 3))
     spe = np.zeros((n, 3))
     power = mat.specular_power[:, None]
     for k in range(packed.positional.shape[0]):
-        if packed.positional[k]:
-            to_light = packed.position[k] - p
-            dist = np.linalg.norm(to_light, axis=1, keepdims=True)
-            to_light = _unit_rows(to_light, dist)
-            with np.errstate(divide="ignore"):  # a point on a light with c = 0: masked below (l = 0)
-                att = 1.0 / (packed.attenuation[k, 0] + packed.attenuation[k, 1] * dist
-                             + packed.attenuation[k, 2] * dist * dist)
-            if packed.cos_cone[k] != _NO_CONE:
-                cone_dot = -to_light @ packed.direction[k]
-                inside = cone_dot >= packed.cos_cone[k]
-                att = att * np.where(inside, np.maximum(cone_dot, 0.0) ** packed.exponent[k], 0.0)[:, None]
-        else:
-            to_light = np.broadcast_to(-packed.direction[k], p.shape)
-            att = np.ones((n, 1))
+        to_light, att, cone_dot = light_rays(p, packed, k)
+        if cone_dot is not None:
+            inside = cone_dot >= packed.cos_cone[k]
+            att = att * np.where(inside, np.maximum(cone_dot, 0.0) ** packed.exponent[k], 0.0)[:, None]
         if terms.headlight_shortcut:
             df = np.maximum(VTK_HEADLIGHT_FLOOR, np.sum(nrm * -packed.direction[k], axis=1, keepdims=True))
             base = np.minimum(df, 1.0)
@@ -357,7 +347,26 @@ def illuminate_reference(
     return Illumination(amb, dif, spe, total, overflow)
 
 
-def _unit_rows(vectors: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
+def light_rays(points: np.ndarray, packed: PackedLights, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Light ``k`` of ``packed`` seen from each point, in numpy (the kernel has its own compiled steps).
+
+    Returns the unit direction ``l`` towards the light ``(N, 3)`` (zero at the light itself),
+    the distance attenuation ``1 / (c + l d + q d^2)`` ``(N, 1)`` (1 for a directional light),
+    and for a spot light the cosine between the spot axis and the ray to each point ``(N,)``
+    (``None`` without a cone).
+    """
+    if not packed.positional[k]:
+        return np.broadcast_to(-packed.direction[k], points.shape), np.ones((points.shape[0], 1)), None
+    to_light = packed.position[k] - points
+    dist = np.linalg.norm(to_light, axis=1, keepdims=True)
+    to_light = unit_rows(to_light, dist)
+    with np.errstate(divide="ignore"):  # a point on a light with c = 0: l = 0 there, so it adds no light
+        att = 1.0 / (packed.attenuation[k, 0] + packed.attenuation[k, 1] * dist + packed.attenuation[k, 2] * dist * dist)
+    cone_dot = None if packed.cos_cone[k] == _NO_CONE else -to_light @ packed.direction[k]
+    return to_light, att, cone_dot
+
+
+def unit_rows(vectors: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
     """Each row divided by its length; a zero row stays zero (no NaN)."""
     if lengths is None:
         lengths = np.linalg.norm(vectors, axis=1, keepdims=True)
