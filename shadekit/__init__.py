@@ -69,7 +69,7 @@ from .shading import cell_illumination, point_illumination, shade_cells, shade_p
 from .surface import Surface
 from .plotter_import import scene_from_plotter
 from .vtk_bridge import SHADINGS, VTKGBuffer, VTKPipeline, gl_info, render_vtk, render_vtk_colors, vtk_gbuffer
-from . import testing  # sk.testing.assert_lighting_matches_vtk, without a second import
+from . import testing  # noqa: F401  (sk.testing.assert_lighting_matches_vtk without a second import)
 
 __version__ = "0.1.0"
 

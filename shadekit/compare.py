@@ -737,20 +737,18 @@ def _vtk_fragments(vgb: Any, scene: Any) -> Any:
 def _jumps(gbuffer: Any, scene: Any, shading: str) -> np.ndarray:
     """(H, W) bool: fragments lit within rounding of a jump of the model (:mod:`shadekit.discontinuity`)."""
     from .discontinuity import near_discontinuity
+    from .raster import Fragments
+    from .raster.shaders import fragment_surface
     from .reflection import pack_lights
 
     frag = gbuffer.fragments
     w, h = gbuffer.window_size
     out = np.zeros(h * w, dtype=bool)
     lights = pack_lights(scene.lights, scene.camera)
-    for k, (actor, surf) in enumerate(zip(scene.actors, gbuffer.surfaces)):
-        sel = np.flatnonzero(frag.actor == k)
-        normals = surf.cell_normals[frag.cell[sel]] if shading == "flat" else frag.normal[sel]
-        normals = normals * np.where(frag.front_facing[sel], 1.0, -1.0)[:, None]  # two-sided, as VTK
-        material = actor.material.per_point()
-        if actor.colors() is not None:  # data colours (<= 1) replace the diffuse colour: bound it by k_d
-            material = material._replace(diffuse=np.broadcast_to(np.asarray(actor.material.diffuse), (1, 3)))
-        out[frag.index[sel]] = near_discontinuity(frag.position[sel], normals, scene.camera, lights, material)
+    for k, actor in enumerate(scene.actors):
+        part = Fragments(*(a[frag.actor == k] for a in frag))
+        normals, material = fragment_surface(actor, part, shading)  # what the shaders light it with
+        out[part.index] = near_discontinuity(part.position, normals, scene.camera, lights, material)
     return out.reshape(h, w)
 
 

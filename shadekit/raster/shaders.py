@@ -31,6 +31,7 @@ import numpy as np
 from .. import _validate as v
 from ..errors import ValidationError
 from ..reflection import MODELS, PackedLights, illuminate, pack_lights
+from ..material import PointMaterial
 from ..scene import MeshActor, Scene, check_scene
 from ..shading import point_illumination
 from .gbuffer import FRAME_BYTES, Fragments, GBuffer, ensure_memory, rasterize
@@ -133,10 +134,20 @@ def _pixel_colors(actor: MeshActor, frag: Fragments) -> np.ndarray | None:
     return np.clip(_interpolate(frag, actor.surface().triangles, rgb), 0.0, 1.0)
 
 
+def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> tuple[np.ndarray, PointMaterial]:
+    """What a per-pixel shader lights each fragment with: its normal and its material.
+
+    The normal is the cell normal for ``"flat"`` (VTK's flat shading) or the interpolated
+    point normal, flipped on back faces (two-sided lighting); the material carries the
+    fragment's base colour (point colours interpolated, cell colours looked up).
+    """
+    normals = actor.surface().cell_normals[frag.cell] if shading == "flat" else frag.normal
+    return _oriented(normals, frag), actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag))
+
+
 def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
-    colors = _pixel_colors(actor, frag)
-    material = actor.material.per_point(frag.index.shape[0], colors)
-    lit = illuminate(frag.position, _oriented(frag.normal, frag), scene.camera, lights, material, model, clamp=False)
+    normals, material = fragment_surface(actor, frag, "phong")
+    lit = illuminate(frag.position, normals, scene.camera, lights, material, model, clamp=False)
     return lit.total, lit.overflow
 
 
@@ -145,9 +156,8 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
     cell_rgb = actor.cell_colors()
     if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
         # (VTK interpolates point colours even with flat interpolation: tests/test_crosscheck.py, point scalars)
-        material = actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag))
-        lit = illuminate(frag.position, _oriented(surf.cell_normals[frag.cell], frag), scene.camera, lights, material,
-                         model, clamp=False)
+        normals, material = fragment_surface(actor, frag, "flat")
+        lit = illuminate(frag.position, normals, scene.camera, lights, material, model, clamp=False)
         return lit.total, lit.overflow
     # the lecture's flat shading (as cell_illumination): one value per polygon, at its centroid with its
     # normal, flipped when it is seen from behind; evaluated for the polygons in view only
