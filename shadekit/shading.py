@@ -36,10 +36,7 @@ def cell_illumination(actor: MeshActor, scene: Scene, model: str = "phong", clam
     (6, 3)
     """
     surf = actor.surface()
-    colors = actor.cell_colors()
-    material = actor.material.per_point(surf.cell_centers.shape[0], colors)
-    return illuminate(surf.cell_centers, surf.cell_normals, scene.camera, pack_lights(scene.lights, scene.camera),
-                      material, model, clamp=clamp)
+    return _lit(actor, scene, surf.cell_centers, surf.cell_normals, actor.cell_colors(), model, clamp)
 
 
 def point_illumination(
@@ -59,10 +56,16 @@ def point_illumination(
     (842, 3)
     """
     surf = actor.surface()
-    material = actor.material.per_point(surf.points.shape[0], actor.point_colors())
     normals = -surf.point_normals if back else surf.point_normals
-    return illuminate(surf.points, normals, scene.camera, pack_lights(scene.lights, scene.camera),
-                      material, model, clamp=clamp)
+    return _lit(actor, scene, surf.points, normals, actor.point_colors(), model, clamp)
+
+
+def _lit(actor: MeshActor, scene: Scene, points: np.ndarray, normals: np.ndarray, colors: np.ndarray | None,
+         model: str, clamp: bool) -> Illumination:
+    """The scene's lights on an actor's points with ``normals`` and base ``colors``."""
+    material = actor.material.per_point(points.shape[0], colors)
+    return illuminate(points, normals, scene.camera, pack_lights(scene.lights, scene.camera), material, model,
+                      clamp=clamp)
 
 
 def _shaded_copy(actor: MeshActor, result: Illumination, data: str, model: str) -> pv.PolyData:
