@@ -9,15 +9,17 @@ recomputing it, as VTK itself does.
 
 from __future__ import annotations
 
+import functools
 import weakref
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, field
+from typing import Any, Callable
 
 import numpy as np
 import pyvista as pv
 
 from .errors import MeshError
 from .normals import cell_normals_from_arrays, point_normals_from_arrays
+from .reflection import unit_rows
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,7 +39,8 @@ class Surface:
     cell_centers : (C, 3) float64
         Centroid (mean of the vertices) of each polygon.
     point_normals : (P, 3) float64
-        Unit point normals; zero for points no face uses.
+        Unit point normals; zero for points no face uses. Computed (with pymeshlab) on
+        first use, so flat shading alone never pays for them.
     """
 
     points: np.ndarray
@@ -45,7 +48,12 @@ class Surface:
     triangle_cells: np.ndarray
     cell_normals: np.ndarray
     cell_centers: np.ndarray
-    point_normals: np.ndarray
+    compute_point_normals: Callable[[], np.ndarray] = field(repr=False)
+
+    @functools.cached_property
+    def point_normals(self) -> np.ndarray:
+        """Unit point normals, computed once on first use."""
+        return self.compute_point_normals()
 
 
 def polygons(mesh: Any) -> pv.PolyData:
@@ -146,11 +154,10 @@ def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pyme
         own = mesh.point_data.get("Normals")
         if own is None:
             raise MeshError("normals='mesh' asks for the mesh's own point normals, but it has no 'Normals' point array")
-        point_n = np.asarray(own, dtype=np.float64)
-        length = np.linalg.norm(point_n, axis=1, keepdims=True)
-        point_n = np.divide(point_n, length, out=np.zeros_like(point_n), where=length > 0)
-    else:
-        point_n = point_normals_from_arrays(points, triangles, weighting)
+        own_normals = unit_rows(np.array(own, dtype=np.float64))
+        point_n = lambda: own_normals  # noqa: E731
+    else:  # the closure holds arrays, not the mesh, so the cache never keeps a mesh alive
+        point_n = functools.partial(point_normals_from_arrays, points, triangles, weighting)
     surf = Surface(points, triangles, triangle_cells, cell_n, centers, point_n)
     if hit is None or hit[0]() is not mesh:
         weakref.finalize(mesh, _CACHE.pop, id(mesh), None)

@@ -368,3 +368,19 @@ def test_bake_lighting_example_writes_images_and_coloured_meshes(tmp_path, capsy
     assert png.shape == (scene.window_size[1], scene.window_size[0], 3)
     np.testing.assert_array_equal(png, example.show_unlit(flat, scene))
     assert "flat" in capsys.readouterr().out
+
+
+def test_flat_shading_computes_no_point_normals_and_the_cache_keeps_no_mesh_alive():
+    import gc
+    import weakref
+
+    mesh = pv.Sphere()
+    scene = sk.Scene(mesh, lights=sk.Headlight())
+    sk.shade_cells(scene)
+    surf = scene.actors[0].surface()
+    assert "point_normals" not in vars(surf)  # pymeshlab not asked: flat shading needs cell normals only
+    assert surf.point_normals.shape == (mesh.n_points, 3) and "point_normals" in vars(surf)
+    alive = weakref.ref(mesh)
+    del mesh, scene, surf
+    gc.collect()
+    assert alive() is None
