@@ -332,7 +332,7 @@ def illuminate_reference(
             df = np.maximum(0.0, ndotl)
             if terms.half_vector:
                 half = to_light + view
-                half = half / np.maximum(np.linalg.norm(half, axis=1, keepdims=True), 1e-300)
+                half = unit_rows(half)
                 base = np.clip(np.sum(nrm * half, axis=1, keepdims=True), 0.0, 1.0)
             else:
                 reflected = 2.0 * ndotl * nrm - to_light

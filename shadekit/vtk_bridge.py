@@ -46,6 +46,7 @@ from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
 from .lights import AmbientLight, AreaLight
 from .material import Material, PointMaterial
+from .reflection import unit_rows
 from .scene import MeshActor, Scene, check_scene
 
 SHADINGS = ("flat", "gouraud", "phong")
@@ -458,9 +459,7 @@ class VTKPipeline:
         if self.shading == "flat":
             nrm = cell_n
         else:
-            nrm = self.point_values(_NORMAL, actor_id)[mask]
-            length = np.linalg.norm(nrm, axis=1, keepdims=True)
-            nrm = np.divide(nrm, length, out=np.zeros_like(nrm), where=length > 0)
+            nrm = unit_rows(self.point_values(_NORMAL, actor_id)[mask])
         front = _front_facing(self.scene, cell_n, pos)
         nrm = np.where(front[:, None], nrm, -nrm)
         point_color = None
