@@ -123,12 +123,35 @@ def non_negative(name: str, value: Any) -> float:
     return v
 
 
-def window_size(name: str, value: Any) -> tuple[int, int]:
-    """An image size ``(width, height)``: two integers in 1..16384."""
+#: The largest window side, in pixels, that a Scene, the rasterizer and VTK's bridge accept.
+MAX_WINDOW_SIDE = 16384
+
+
+def is_integer(value: Any) -> bool:
+    """True for Python and numpy integers, False for booleans (which Python counts as integers)."""
+    return isinstance(value, (int, np.integer)) and not _is_bool(value)
+
+
+def integer(name: str, value: Any, low: int | None = None, high: int | None = None) -> int:
+    """An integer in ``low..high`` (either bound may be open), as a Python ``int``.
+
+    >>> integer("n", 3, 1, 8)
+    3
+    """
+    if not is_integer(value) or (low is not None and value < low) or (high is not None and value > high):
+        if high is None:
+            what = "an integer" if low is None else f"an integer >= {low}"
+        else:
+            what = f"an integer in {low}..{high}" if low is not None else f"an integer <= {high}"
+        raise ValidationError(f"{name} must be {what}, got {short(value)}")
+    return int(value)
+
+
+def window_size(name: str, value: Any, max_side: int = MAX_WINDOW_SIDE) -> tuple[int, int]:
+    """An image size ``(width, height)``: two integers in 1..``max_side`` (a window: :data:`MAX_WINDOW_SIDE`)."""
     size = tuple(value) if isinstance(value, (tuple, list, np.ndarray)) else ()
-    ok = len(size) == 2 and all(isinstance(s, (int, np.integer)) and not _is_bool(s) and 0 < s <= 16384 for s in size)
-    if not ok:
-        raise ValidationError(f"{name} must be (width, height), two integers in 1..16384, got {short(value)}")
+    if not (len(size) == 2 and all(is_integer(s) and 0 < s <= max_side for s in size)):
+        raise ValidationError(f"{name} must be (width, height), two integers in 1..{max_side}, got {short(value)}")
     return (int(size[0]), int(size[1]))
 
 
@@ -157,5 +180,8 @@ def _shape_text(shape: tuple[int | None, ...]) -> str:
 
 
 def short(value: Any) -> str:
-    text = repr(value.tolist() if isinstance(value, np.ndarray) else value)
+    """A value for an error message: numpy arrays and scalars as plain Python, at most 80 characters."""
+    if isinstance(value, (np.ndarray, np.generic)):
+        value = value.tolist()
+    text = repr(value)
     return text if len(text) < 80 else text[:77] + "..."

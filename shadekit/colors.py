@@ -32,8 +32,7 @@ def colormap_table(cmap: str = "viridis", n_colors: int = N_COLORS) -> np.ndarra
     """
     import matplotlib
 
-    if not isinstance(n_colors, (int, np.integer)) or isinstance(n_colors, bool) or not 1 <= n_colors <= 65536:
-        raise ValidationError(f"n_colors must be an integer in 1..65536, got {n_colors!r}")
+    v.integer("n_colors", n_colors, 1, 65536)
     try:
         colormap = matplotlib.colormaps[cmap]
     except (KeyError, TypeError):
@@ -107,6 +106,27 @@ def rgb_to_uint8(rgb: Any) -> np.ndarray:
             f"RGB colours must be in [0, 1] to become 8-bit colours, got values in [{arr.min():g}, {arr.max():g}]"
         )
     return np.floor(arr * 255.0 + 0.5).astype(np.uint8)
+
+
+def image_to_uint8(image: Any) -> np.ndarray:
+    """An ``(H, W, 3)`` image as 8-bit levels: uint8 (``(H, W, 3|4)``) as given, floats in [0, 1] by :func:`rgb_to_uint8`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> image_to_uint8(np.full((1, 2, 3), 0.5))[0, 0].tolist()
+    [128, 128, 128]
+    """
+    arr = np.asarray(image)
+    if arr.ndim != 3 or arr.shape[2] not in (3, 4) or arr.shape[0] == 0 or arr.shape[1] == 0:
+        raise ValidationError(f"an image must have shape (H, W, 3) or (H, W, 4) with H, W > 0, got shape {arr.shape}")
+    if arr.dtype == np.uint8:
+        return arr
+    if arr.shape[2] != 3 or arr.dtype == np.bool_ or not np.issubdtype(arr.dtype, np.floating):
+        raise ValidationError(
+            f"an image must be (H, W, 3) floats in [0, 1] or (H, W, 3|4) uint8 levels, got {arr.dtype} {arr.shape}"
+        )
+    return rgb_to_uint8(arr.reshape(-1, 3)).reshape(arr.shape)
 
 
 def direct_rgb(values: Any) -> np.ndarray:

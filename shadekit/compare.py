@@ -38,6 +38,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from ._arrays import frozen
 from .errors import ValidationError
 from .vtk_bridge import SHADINGS
 
@@ -282,16 +283,6 @@ class Bar:
                 "pixels": self.pixels, "passed": self.passed}
 
 
-def _frozen(arr: Any) -> np.ndarray:
-    """A read-only copy of ``arr`` (``arr`` itself when it already is one)."""
-    arr = np.asarray(arr)
-    if not arr.flags.writeable and arr.base is None:
-        return arr
-    arr = np.array(arr, copy=True)
-    arr.flags.writeable = False
-    return arr
-
-
 @dataclass(frozen=True, eq=False)
 class Measurement:
     """One comparison of a shadekit image with a VTK image, with its masks and bars.
@@ -434,7 +425,7 @@ class _PixelMasks(NamedTuple):
 
     def without(self, jumps: np.ndarray) -> "_PixelMasks":
         """These masks with the pixels of ``jumps`` moved from compared to discontinuity."""
-        return self._replace(compared=_frozen(self.compared & ~jumps), discontinuity=_frozen(self.compared & jumps))
+        return self._replace(compared=frozen(self.compared & ~jumps), discontinuity=frozen(self.compared & jumps))
 
 
 def _ids(name: str, ids: tuple[Any, Any], shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -450,16 +441,16 @@ def _pixel_masks(vtk_ids: tuple[Any, Any], shadekit_ids: tuple[Any, Any] | None,
     v_cov = v_actor >= 0
     if shadekit_ids is None:
         none = np.zeros(shape, dtype=bool)
-        return _PixelMasks(_frozen(v_cov), _frozen(silhouette_mask(np.where(v_cov, v_actor, -1))),
-                           _frozen(none), _frozen(none), None, None)
+        return _PixelMasks(frozen(v_cov), frozen(silhouette_mask(np.where(v_cov, v_actor, -1))),
+                           frozen(none), frozen(none), None, None)
     s_actor, s_cell = _ids("shadekit_ids", shadekit_ids, shape)
     s_cov = s_actor >= 0
     both = v_cov & s_cov
     id_mismatch = both & ((v_actor != s_actor) | (v_cell != s_cell))
     silhouette = silhouette_mask(np.where(v_cov, v_actor, -1), np.where(s_cov, s_actor, -1))
     id_agree = 1.0 if not both.any() else float(1.0 - id_mismatch.sum() / both.sum())
-    return _PixelMasks(_frozen(both & ~id_mismatch), _frozen(silhouette), _frozen(v_cov != s_cov),
-                       _frozen(id_mismatch), coverage_agreement(v_cov, s_cov), id_agree)
+    return _PixelMasks(frozen(both & ~id_mismatch), frozen(silhouette), frozen(v_cov != s_cov),
+                       frozen(id_mismatch), coverage_agreement(v_cov, s_cov), id_agree)
 
 
 def _measure(shading: str, check: str, description: str, vtk_image: Any, shadekit_image: Any,
@@ -474,7 +465,7 @@ def _measure(shading: str, check: str, description: str, vtk_image: Any, shadeki
     if masks.compared.shape != ref.shape[:2]:
         raise ValidationError(f"the ids have shape {masks.compared.shape}, the images {ref.shape[:2]}")
     metrics = _metrics(ref, cand, masks.compared)
-    jumps = masks.discontinuity if masks.discontinuity is not None else _frozen(np.zeros_like(masks.compared))
+    jumps = masks.discontinuity if masks.discontinuity is not None else frozen(np.zeros_like(masks.compared))
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)
     made = []
     for metric, op, limit in bars:
@@ -486,7 +477,7 @@ def _measure(shading: str, check: str, description: str, vtk_image: Any, shadeki
         shading=shading, check=check, description=description,
         metrics=metrics, silhouette=_metrics(ref, cand, masks.compared & masks.silhouette),
         coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement, bars=tuple(made),
-        vtk_image=_frozen(np.asarray(vtk_image)), shadekit_image=_frozen(np.asarray(shadekit_image)),
+        vtk_image=frozen(np.asarray(vtk_image)), shadekit_image=frozen(np.asarray(shadekit_image)),
         compared=masks.compared, silhouette_mask=masks.silhouette,
         coverage_mismatch=masks.coverage_mismatch, id_mismatch=masks.id_mismatch,
         discontinuity=_metrics(ref, cand, jumps), discontinuity_mask=jumps,
@@ -604,7 +595,8 @@ class CrossCheckReport:
         import json
         from pathlib import Path
 
-        from .report_images import MASK_COLORS, heatmap_png, mask_png, side_by_side_png, write_atomic
+        from ._files import write_atomic
+        from .report_images import MASK_COLORS, heatmap_png, mask_png, side_by_side_png
 
         folder = Path(folder)
         try:
@@ -913,7 +905,7 @@ def crosscheck(scene_or_plotter: Any, shadings: Any = SHADINGS) -> CrossCheckRep
             checks = [("gbuffer", lit, evaluated, vtk_masks.without(vtk_jumps)),
                       ("raster", lit, raster, both_masks.without(jumps)),
                       ("textbook", lit, textbook, both_masks.without(jumps))]
-        levels = {id(image): (_frozen(image), to_levels(image)) for image in (lit, raster, textbook, evaluated)
+        levels = {id(image): (frozen(image), to_levels(image)) for image in (lit, raster, textbook, evaluated)
                   + ((unlit,) if shading == "gouraud" else ())}  # each image frozen and converted once
         for check, vtk_image, sk_image, masks in checks:
             key = f"{shading}:{check}" if f"{shading}:{check}" in DESCRIPTIONS else check

@@ -24,7 +24,8 @@ from .camera import Camera
 from .errors import ValidationError
 from .lights import Light
 from .material import Material, PointMaterial
-from .reflection import PackedLights, unit_rows, light_rays, pack_lights
+from ._arrays import unit_rows
+from .reflection import PackedLights, light_rays, pack_lights
 
 #: How close (in cosine) to a discontinuity a point must be to count as "at" it: some
 #: hundred float32 epsilons, well above what VTK's float32 view-space arithmetic moves a

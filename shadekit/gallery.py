@@ -54,14 +54,15 @@ import pyvista as pv
 
 from . import _validate as v
 from .camera import Camera
-from .colors import rgb_to_uint8
+from ._files import png_path, write_atomic
+from .colors import image_to_uint8, rgb_to_uint8
 from .compare import difference_map, measure
 from .errors import ValidationError
 from .io import DATA_DIR, read_mesh
 from .lights import AmbientLight, AreaLight, DirectionalLight, Headlight, Light, PointLight
 from .material import Material
 from .raster import RenderedImage, render, shade
-from .report_images import mask_image, write_atomic
+from .report_images import mask_image
 from .scene import MeshActor, Scene
 from .shading import point_illumination
 from .vtk_bridge import VTKPipeline
@@ -136,7 +137,7 @@ class Panel:
         """The RGB image as the 8-bit levels the PNG holds (``None`` for maps and curves)."""
         if self.image is None or np.ndim(self.image) != 3:
             return None
-        return _levels(self.image)
+        return image_to_uint8(self.image)
 
 
 @dataclass(frozen=True, eq=False)
@@ -301,10 +302,8 @@ def compose(
         raise ValidationError(f"the image panels of a figure must all have one size (H, W), got {sorted(shapes)}")
     (ph, pw), = shapes
     ncols = len(panels) if ncols is None else ncols
-    if isinstance(ncols, bool) or not isinstance(ncols, (int, np.integer)) or ncols < 1:
-        raise ValidationError(f"ncols must be a positive integer, got {ncols!r}")
-    ncols = min(int(ncols), len(panels))
-    target = _png_target(out)
+    ncols = min(v.integer("ncols", ncols, 1), len(panels))
+    target = None if out is None else png_path(out, "a gallery figure")
     size, boxes = _layout(panels, ncols, (pw, ph))
 
     from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg
@@ -343,25 +342,6 @@ def compose(
     return result
 
 
-def _levels(image: Any) -> np.ndarray:
-    """An ``(H, W, 3)`` image as 8-bit levels: uint8 as given, floats rounded as VTK rounds colours."""
-    arr = np.asarray(image)
-    if arr.dtype == np.uint8:
-        return arr
-    return rgb_to_uint8(arr.reshape(-1, 3)).reshape(arr.shape)
-
-
-def _png_target(out: str | os.PathLike | None) -> Path | None:
-    if out is None:
-        return None
-    target = Path(out)
-    if target.suffix.lower() != ".png":
-        raise ValidationError(f"gallery figures are PNG files; the path must end in .png, got {str(out)!r}")
-    if not target.parent.is_dir():
-        raise ValidationError(f"the folder of {str(out)!r} does not exist")
-    return target
-
-
 # -- renders ------------------------------------------------------------------------------------
 
 
@@ -392,7 +372,7 @@ def _pixels(image: RenderedImage, actor: int | None = None) -> np.ndarray:
 
 def _n_colors(image: np.ndarray, where: np.ndarray) -> int:
     """How many different 8-bit colours ``image`` shows over ``where``."""
-    return int(np.unique(_levels(image)[where], axis=0).shape[0])
+    return int(np.unique(image_to_uint8(image)[where], axis=0).shape[0])
 
 
 def _difference(a: Any, b: Any, where: np.ndarray) -> np.ma.MaskedArray:
@@ -423,8 +403,7 @@ def bunny(faces: int | None = None) -> pv.PolyData:
         return mesh
     import pymeshlab
 
-    if isinstance(faces, bool) or not isinstance(faces, (int, np.integer)) or not 4 <= faces <= mesh.n_cells:
-        raise ValidationError(f"faces must be an integer in 4..{mesh.n_cells}, got {faces!r}")
+    v.integer("faces", faces, 4, mesh.n_cells)
     ms = pymeshlab.MeshSet()
     ms.add_mesh(pymeshlab.Mesh(np.asarray(mesh.points, dtype=np.float64),
                                np.asarray(mesh.regular_faces, dtype=np.int32)))

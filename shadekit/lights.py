@@ -380,7 +380,7 @@ class AreaLight(Light):
                 f"AreaLight edge1 {self.edge1} and edge2 {self.edge2} must span a rectangle (non-parallel, non-zero)"
             )
         s = tuple(self.samples) if isinstance(self.samples, (tuple, list, np.ndarray)) else ()
-        if len(s) != 2 or not all(isinstance(n, (int, np.integer)) and not isinstance(n, bool) and n >= 1 for n in s):
+        if len(s) != 2 or not all(v.is_integer(n) and n >= 1 for n in s):
             raise ValidationError(f"AreaLight samples must be two integers >= 1, such as (4, 4); got {self.samples!r}")
         object.__setattr__(self, "samples", (int(s[0]), int(s[1])))
         object.__setattr__(self, "attenuation", _attenuation("AreaLight", self.attenuation))

@@ -272,10 +272,8 @@ def point_cloud_normals(
     points = _finite_points(points)
     if points.shape[0] < 3:
         raise MeshError(f"a point cloud needs at least 3 points to fit planes, got {points.shape[0]}")
-    if not isinstance(neighbours, (int, np.integer)) or isinstance(neighbours, bool) or neighbours < 3:
-        raise ValidationError(f"neighbours must be an integer >= 3, got {neighbours!r}")
-    if not isinstance(smoothing, (int, np.integer)) or isinstance(smoothing, bool) or smoothing < 0:
-        raise ValidationError(f"smoothing must be an integer >= 0, got {smoothing!r}")
+    v.integer("neighbours", neighbours, 3)
+    v.integer("smoothing", smoothing, 0)
     view = None if viewpoint is None else np.array(v.vector3("viewpoint", viewpoint))
     meshes = pymeshlab.MeshSet()
     meshes.add_mesh(pymeshlab.Mesh(vertex_matrix=points))

@@ -35,6 +35,7 @@ import numpy as np
 
 from . import _validate as v
 from .camera import Camera
+from ._arrays import unit_rows
 from .errors import ValidationError
 from .lights import AmbientLight, AreaLight, Headlight, Light, SpotLight, validate_lights
 from .material import Material, PointMaterial
@@ -364,13 +365,6 @@ def light_rays(points: np.ndarray, packed: PackedLights, k: int) -> tuple[np.nda
         att = 1.0 / (packed.attenuation[k, 0] + packed.attenuation[k, 1] * dist + packed.attenuation[k, 2] * dist * dist)
     cone_dot = None if packed.cos_cone[k] == _NO_CONE else -to_light @ packed.direction[k]
     return to_light, att, cone_dot
-
-
-def unit_rows(vectors: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
-    """Each row divided by its length; a zero row stays zero (no NaN)."""
-    if lengths is None:
-        lengths = np.linalg.norm(vectors, axis=1, keepdims=True)
-    return np.divide(vectors, lengths, out=np.zeros_like(vectors), where=lengths > 0)
 
 
 # -- the compiled kernel ---------------------------------------------------------------------------

@@ -1,8 +1,7 @@
 """The pictures of a cross-check report: difference heat maps, pixel masks, side-by-side views.
 
 Every function takes a :class:`~shadekit.compare.Measurement` and returns PNG bytes (or
-an image array); :func:`write_atomic` puts bytes on disk without ever leaving a
-half-written file. The heat maps are drawn pixel for pixel, with matplotlib's colour
+an image array). The heat maps are drawn pixel for pixel, with matplotlib's colour
 bar (Agg backend, no display); text and layout are done with Pillow, which is much
 faster than a matplotlib figure per image.
 """
@@ -14,7 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from .compare import Measurement, _frozen, to_levels
+from ._arrays import frozen
+from .compare import Measurement, to_levels
 
 #: Colours of the pixel categories in the mask image.
 MASK_COLORS = {
@@ -99,7 +99,7 @@ def _colour_bar(vmax: float, height: int) -> np.ndarray:
     bar.set_label("|VTK - shadekit| (8-bit levels,\nmax of R, G, B)", fontsize=7)
     bar.ax.tick_params(labelsize=7)
     canvas.draw()
-    return _frozen(np.asarray(canvas.buffer_rgba())[..., :3])
+    return frozen(np.asarray(canvas.buffer_rgba())[..., :3])
 
 
 def heatmap_png(measurement: Measurement) -> bytes:
@@ -179,23 +179,3 @@ def side_by_side_png(measurement: Measurement) -> bytes:
     draw.text((x0 + 13, top + h - 12), "0", fill="black", font=font)
     draw.text((x0 + 13, top + h // 2 - 6), "levels", fill="black", font=font)
     return _png_of(canvas)
-
-
-def write_atomic(path: Any, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
-
-    A reader never sees a half-written file, and a failure leaves no temporary file behind.
-    """
-    import os
-    import secrets
-    from pathlib import Path
-
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp")
-    try:
-        with open(tmp, "xb") as handle:
-            handle.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise

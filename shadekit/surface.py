@@ -19,7 +19,7 @@ import pyvista as pv
 
 from .errors import MeshError
 from .normals import cell_normals_from_arrays, point_normals_from_arrays
-from .reflection import unit_rows
+from ._arrays import unit_rows
 
 
 @dataclass(frozen=True, eq=False)

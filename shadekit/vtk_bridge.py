@@ -46,7 +46,7 @@ from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
 from .lights import AmbientLight, AreaLight
 from .material import Material, PointMaterial
-from .reflection import unit_rows
+from ._arrays import unit_rows
 from .scene import MeshActor, Scene, check_scene
 
 SHADINGS = ("flat", "gouraud", "phong")

@@ -10,7 +10,8 @@ from PIL import Image
 
 import shadekit as sk
 from shadekit.compare import Bar, CrossCheckReport, measure
-from shadekit.report_images import MASK_COLORS, mask_image, write_atomic
+from shadekit._files import write_atomic
+from shadekit.report_images import MASK_COLORS, mask_image
 
 
 def gray(value, shape=(4, 5)):

@@ -18,6 +18,7 @@ from typing import Any, NamedTuple
 import numba
 import numpy as np
 
+from .. import _validate as v
 from ..errors import MeshError, ValidationError
 from ..scene import Scene, check_scene
 from ..surface import Surface
@@ -204,6 +205,8 @@ class _Frame:
 _NO_SOURCE = np.zeros(0, np.int64)
 #: Most pixels (samples) one rasterization takes (2**30: about 120 GiB of G-buffer when all are covered).
 MAX_PIXELS = 2**30
+#: The largest side of the sample grid (a window of :data:`shadekit._validate.MAX_WINDOW_SIDE`, supersampled).
+MAX_SAMPLES_PER_SIDE = 65536
 #: Bytes per pixel of the frame buffers (float32 depth, int32 fragment code, int16 actor).
 FRAME_BYTES = 10
 #: Bytes per covered pixel of the fragments and their resolution (measured peak, rounded up).
@@ -269,11 +272,7 @@ def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tupl
 def _size(scene: Scene, window_size: Any) -> tuple[int, int]:
     if window_size is None:
         return scene.window_size
-    size = tuple(window_size) if isinstance(window_size, (tuple, list, np.ndarray)) else ()
-    if len(size) != 2 or not all(
-        isinstance(s, (int, np.integer)) and not isinstance(s, (bool, np.bool_)) and 0 < s <= 65536 for s in size
-    ):
-        raise ValidationError(f"window_size must be (width, height), integers in 1..65536, got {window_size!r}")
+    size = v.window_size("window_size", window_size, MAX_SAMPLES_PER_SIDE)
     if size[0] * size[1] > MAX_PIXELS:
         raise ValidationError(f"window_size {size[0]}x{size[1]} has more than {MAX_PIXELS} pixels")
     return int(size[0]), int(size[1])

@@ -34,13 +34,12 @@ from ..reflection import MODELS, PackedLights, illuminate, pack_lights
 from ..material import PointMaterial
 from ..scene import MeshActor, Scene, check_scene
 from ..shading import point_illumination
-from .gbuffer import FRAME_BYTES, Fragments, GBuffer, ensure_memory, rasterize
+from .gbuffer import MAX_SAMPLES_PER_SIDE, FRAME_BYTES, Fragments, GBuffer, ensure_memory, rasterize
 
 SHADINGS = ("flat", "gouraud", "phong")
 #: Largest supersampling factor (n x n samples per pixel).
 MAX_SUPERSAMPLE = 8
 #: Largest sample grid side (width or height times the supersampling factor).
-MAX_SAMPLES_PER_SIDE = 65536
 #: Bytes per covered pixel that shading adds to the G-buffer (measured peak, rounded up).
 SHADING_BYTES = 96
 
@@ -288,11 +287,7 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
     scene = check_scene(scene)
     v.choice("shading", shading, SHADINGS)
     v.choice("model", model, MODELS)
-    if isinstance(supersample, bool) or not isinstance(supersample, (int, np.integer)) or not (
-        1 <= supersample <= MAX_SUPERSAMPLE
-    ):
-        raise ValidationError(f"supersample must be an integer in 1..{MAX_SUPERSAMPLE}, got {supersample!r}")
-    n = int(supersample)
+    n = v.integer("supersample", supersample, 1, MAX_SUPERSAMPLE)
     width, height = scene.window_size
     if max(width, height) * n > MAX_SAMPLES_PER_SIDE:
         raise ValidationError(f"supersample={n} on a {width}x{height} window needs {width * n}x{height * n} samples; "
