@@ -70,3 +70,15 @@ def test_the_fixture_in_a_child_pytest_session(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     assert "2 passed" in run.stdout
     assert not out.exists()  # nothing failed, nothing saved
+
+
+def test_the_plugin_imports_nothing_of_shadekit_in_a_session_that_does_not_use_it(tmp_path):
+    (tmp_path / "test_other.py").write_text("def test_other():\n    pass\n")
+    code = ("import sys, pytest\n"
+            "rc = pytest.main(['--co', '-q', '-p', 'no:cacheprovider'])\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('shadekit', 'numba', 'vtkmodules')))\n"
+            "print('plugin' if 'pytest_shadekit' in sys.modules else 'no plugin')\n")
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    lines = out.stdout.strip().splitlines()
+    assert lines[-1] == "plugin", out.stdout + out.stderr  # the entry point did load the plugin...
+    assert lines[-2] == "[]", out.stdout  # ...and it imported neither shadekit nor numba nor VTK

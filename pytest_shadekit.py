@@ -1,5 +1,9 @@
 """shadekit's pytest plugin (registered through the ``pytest11`` entry point).
 
+A module of its own beside the ``shadekit`` package, so that pytest sessions in every environment
+where shadekit is installed load only this file: shadekit (and numba, VTK, pyvista) is imported
+when a test first uses one of its fixtures, not before.
+
 It adds
 
 - the option ``--shadekit-out DIR``: where reports of failing cross-checks are saved (by
@@ -40,7 +44,7 @@ def pytest_addoption(parser: Any) -> None:
 @pytest.fixture
 def shadekit_crosscheck(request: Any, tmp_path: Path) -> Callable[..., Any]:
     """A function that asserts a scene or plotter is lit by VTK as shadekit predicts."""
-    from .testing import assert_lighting_matches_vtk
+    from shadekit.testing import assert_lighting_matches_vtk
 
     root = request.config.getoption("--shadekit-out")
     test_name = re.sub(r"[^A-Za-z0-9_.-]+", "_", request.node.name)

@@ -1,0 +1,98 @@
+"""numba for shadekit's kernels: their on-disk cache and their threads, set up for shadekit alone.
+
+Every compiled module of shadekit decorates its kernels with :func:`jit`; importing this module
+changes nothing that other code in the process sees:
+
+- **The cache.** Compiled kernels are cached on disk in :func:`cache_dir`
+  (``$XDG_CACHE_HOME/shadekit/numba``, by default ``~/.cache/shadekit/numba``), not in the
+  installed package: files written there at run time would outlive ``pip uninstall`` and turn the
+  leftover folder into a namespace package that shadows a later (editable) install. A cache
+  locator that answers only for shadekit's own source files does this; numba's global
+  ``CACHE_DIR`` is left alone, and a user's ``NUMBA_CACHE_DIR`` wins.
+- **The threads.** numba starts its worker threads once per process. When shadekit is the first
+  to start them (and the user chose no threading layer), it starts them with OpenMP, passively
+  waiting: pymeshlab bundles a TBB too old for numba (a warning on every parallel start), and
+  spinning OpenMP threads take the cores from VTK's CPU renderer in the same process. The
+  environment variable and numba's layer priority are restored right after, so child processes
+  and numba's later settings are as the user left them. This is the one process-wide effect:
+  numba's thread pool is one per process by design.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any, Callable
+
+import numba
+from numba.core import caching
+from numba.np.ufunc import parallel as _parallel
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def cache_dir() -> Path:
+    """The folder of shadekit's compiled-kernel cache (``$NUMBA_CACHE_DIR`` when the user set it).
+
+    Examples
+    --------
+    >>> cache_dir().is_absolute()
+    True
+    """
+    if numba.config.CACHE_DIR:
+        return Path(numba.config.CACHE_DIR)
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "shadekit" / "numba"
+
+
+class _ShadekitCacheLocator(caching.UserProvidedCacheLocator):
+    """Caches the kernels of shadekit's own source files in :func:`cache_dir`, and nothing else."""
+
+    def __init__(self, py_func: Any, py_file: str) -> None:
+        self._py_file = py_file
+        self._lineno = py_func.__code__.co_firstlineno
+        self._cache_path = str(cache_dir() / self.get_suitable_cache_subpath(py_file))
+
+    @classmethod
+    def from_function(cls, py_func: Any, py_file: str) -> Any:
+        if numba.config.CACHE_DIR or not Path(py_file).resolve().is_relative_to(PACKAGE_DIR):
+            return None  # the user's NUMBA_CACHE_DIR, or not shadekit's code: numba's own locators decide
+        # numba's check that the folder can be made and written (None when not: numba falls back)
+        return super(caching.UserProvidedCacheLocator, cls).from_function(py_func, py_file)
+
+
+if _ShadekitCacheLocator not in caching._CacheImpl._locator_classes:
+    caching._CacheImpl._locator_classes.insert(0, _ShadekitCacheLocator)
+
+
+def _start_threads() -> None:
+    """Start numba's thread pool with passive OpenMP threads, unless the user or other code chose first."""
+    if _parallel._is_initialized or {"NUMBA_THREADING_LAYER", "NUMBA_THREADING_LAYER_PRIORITY"} & set(os.environ):
+        return
+    saved_priority = numba.config.THREADING_LAYER_PRIORITY
+    saved_policy = os.environ.get("OMP_WAIT_POLICY")
+    numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
+    if saved_policy is None:
+        os.environ["OMP_WAIT_POLICY"] = "PASSIVE"  # libgomp reads it once, when numba's OpenMP layer loads it
+    try:
+        _parallel._launch_threads()
+    finally:
+        numba.config.THREADING_LAYER_PRIORITY = saved_priority
+        if saved_policy is None:
+            del os.environ["OMP_WAIT_POLICY"]
+
+
+_start_threads()
+
+
+def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
+    """``numba.njit`` with shadekit's on-disk cache: the decorator of every shadekit kernel.
+
+    Kernels must live in shadekit's own source files (the cache is keyed by them).
+
+    Examples
+    --------
+    >>> decorate = jit(parallel=True, nogil=True)  # then ``@decorate`` on a function of a shadekit module
+    >>> callable(decorate)
+    True
+    """
+    return numba.njit(cache=True, **options)
