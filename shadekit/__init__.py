@@ -59,7 +59,8 @@ from .lights import (
     SpotLight,
     light_from_vtk,
 )
-from .io import DATA_DIR, DEFAULT_SCENE, default_scene, read_mesh, read_scene, scene_from_dict
+from .datasets import DATA_DIR, DEFAULT_SCENE, bunny, default_scene
+from .io import read_mesh, read_scene, scene_from_dict
 from .material import Material, PointMaterial
 from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_cloud_normals, point_normals, split_sharp_edges
 from .raster import Fragments, GBuffer, RenderedImage, coverage_count, rasterize, render, save_image
@@ -74,7 +75,7 @@ from . import testing  # noqa: F401  (sk.testing.assert_lighting_matches_vtk wit
 __version__ = "0.1.0"
 
 __all__ = [
-    "DATA_DIR", "DEFAULT_SCENE", "DifferenceMetrics", "coverage_agreement", "default_scene", "difference_map",
+    "DATA_DIR", "DEFAULT_SCENE", "bunny", "DifferenceMetrics", "coverage_agreement", "default_scene", "difference_map",
     "difference_metrics", "id_agreement", "read_mesh", "read_scene", "scene_from_dict", "silhouette_mask",
     "to_levels", "Bar", "CrossCheckReport", "Measurement", "crosscheck", "measure",
     "AmbientLight", "AreaLight", "Camera", "DirectionalLight", "GeometryWarning", "Headlight",

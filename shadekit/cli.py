@@ -86,7 +86,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _render(args: argparse.Namespace) -> int:
-    from .io import DEFAULT_SCENE, read_scene
+    from .datasets import DEFAULT_SCENE
+    from .io import read_scene
     from .raster import render, save_image
 
     scene = read_scene(Path(args.scene) if args.scene else DEFAULT_SCENE)
@@ -118,7 +119,8 @@ def _quiet_vtk() -> None:
 def _compare(args: argparse.Namespace) -> int:
     from .compare import crosscheck
     from .errors import ValidationError
-    from .io import DEFAULT_SCENE, read_scene
+    from .datasets import DEFAULT_SCENE
+    from .io import read_scene
 
     path = Path(args.scene) if args.scene else DEFAULT_SCENE
     scene = read_scene(path)

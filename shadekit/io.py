@@ -57,11 +57,6 @@ from .material import Material
 from .scene import MeshActor, Scene
 from .surface import polygons
 
-#: Folder of the meshes and scenes shipped with shadekit.
-DATA_DIR = Path(__file__).parent / "data"
-#: The built-in scene of ``shadekit compare``.
-DEFAULT_SCENE = DATA_DIR / "default_scene.toml"
-
 #: ``type`` value of a ``[[lights]]`` table -> light class.
 LIGHT_TYPES = {
     "ambient": AmbientLight,
@@ -212,26 +207,6 @@ def scene_from_dict(data: Mapping[str, Any], base_dir: str | Path = ".", source:
     if "camera" in data:
         camera = _camera(data["camera"], scene, f"{where} camera")
         scene = _build(f"{where} camera:", lambda: scene.replace(camera=camera))
-    return scene
-
-
-def default_scene(window_size: tuple[int, int] | None = None) -> Scene:
-    """The built-in scene of ``shadekit compare``: the scanned bunny under a spot, a directional and an ambient light.
-
-    Parameters
-    ----------
-    window_size : (width, height), optional
-        Override the scene file's window size (the camera is framed again).
-
-    Examples
-    --------
-    >>> import shadekit as sk
-    >>> sk.default_scene().actors[0].mesh.n_cells
-    10000
-    """
-    scene = read_scene(DEFAULT_SCENE)
-    if window_size is not None:
-        scene = scene.replace(window_size=window_size)
     return scene
 
 
