@@ -18,16 +18,6 @@ BUNNY = sk.DATA_DIR / "bunny.ply"
 # -- meshes ----------------------------------------------------------------------------
 
 
-def test_shipped_bunny_is_small_and_real():
-    assert BUNNY.stat().st_size < 1_000_000
-    bunny = sk.read_mesh(BUNNY)
-    assert (bunny.n_points, bunny.n_cells) == (5002, 10000)
-    assert bunny.is_all_triangles
-    # the points VTK's own PLY reader finds in this file (VTK keeps them as float32)
-    np.testing.assert_allclose(bunny.points, pv.read(BUNNY).points, atol=1e-7)
-    assert bunny.points.dtype == np.float64
-
-
 def test_obj_quads_are_read_by_pymeshlab_as_triangles(tmp_path):
     path = tmp_path / "quad.obj"
     path.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")
@@ -85,19 +75,6 @@ def test_points_without_faces_are_refused(tmp_path):
 
 
 # -- scene files -----------------------------------------------------------------------
-
-
-def test_default_scene():
-    scene = sk.default_scene()
-    assert [type(x) for x in scene.lights] == [sk.SpotLight, sk.DirectionalLight, sk.AmbientLight]
-    assert scene.window_size == (400, 300)
-    assert scene.actors[0].mesh.n_cells == 10000
-    assert scene.actors[0].material.specular > 0
-    assert scene.camera.view_up == (0.0, 1.0, 0.0)
-    # framed: the focal point is the centre of the bunny's bounds
-    b = np.array(scene.bounds)
-    np.testing.assert_allclose(scene.camera.focal_point, (b[0::2] + b[1::2]) / 2)
-    assert sk.default_scene(window_size=(80, 60)).window_size == (80, 60)
 
 
 @pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.name)

@@ -78,7 +78,7 @@ class Panel:
     vmin: float | None = None
     vmax: float | None = None
     colorbar: str | None = None
-    curves: tuple = ()
+    curves: Sequence[tuple[str, ArrayLike, ArrayLike]] = ()
     xlabel: str = ""
     ylabel: str = ""
     row: int | None = None

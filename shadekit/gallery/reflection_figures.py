@@ -22,7 +22,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any, Callable, Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -36,6 +36,7 @@ from ..raster import RenderedImage, render, shade
 from ..scene import Scene
 from .layout import GalleryFigure, Panel, figure_grid
 from .scenes import PANEL_SIZE, SPHERE_LIGHTS, SWEEP_MATERIAL, bunny_scene, ground_scene, sphere_scene
+
 
 def _unclamped(image: RenderedImage, scene: Scene) -> np.ndarray:
     """The ``(H, W, 3)`` sum ``I_a + I_d + I_s`` behind a render, before the framebuffer clamps it."""

@@ -225,6 +225,6 @@ def masked_difference(image_a: ArrayLike, image_b: ArrayLike, where: np.ndarray)
     >>> from shadekit.gallery.scenes import masked_difference
     >>> a, b = np.zeros((1, 2, 3)), np.full((1, 2, 3), 0.5)
     >>> masked_difference(a, b, np.array([[True, False]])).tolist()
-    [[128.0, None]]
+    [[127.5, None]]
     """
     return np.ma.masked_array(difference_map(image_a, image_b), mask=~where)

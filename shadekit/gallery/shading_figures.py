@@ -20,7 +20,7 @@ Examples
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 import pyvista as pv
@@ -33,6 +33,7 @@ from ..raster import render
 from ..scene import MeshActor, Scene
 from .layout import GalleryFigure, Panel, figure_grid
 from .scenes import BACKGROUND, PANEL_SIZE, SPHERE_LIGHTS, bunny_scene, highlight_scene, masked_difference, sphere_scene
+
 
 def shading_comparison(
     scene: Scene | None = None,

@@ -34,6 +34,7 @@ from ..vtk_bridge import VTKPipeline
 from .layout import GalleryFigure, Panel, figure_grid
 from .scenes import PANEL_SIZE, bunny_scene, highlight_scene, masked_difference
 
+
 def _vtk_label() -> str:
     from vtkmodules.vtkCommonCore import vtkVersion
 
