@@ -30,7 +30,7 @@ DEFAULT_SCENE = DATA_DIR / "default_scene.toml"
 
 
 def default_scene(window_size: WindowSize | None = None) -> Scene:
-    """Read the built-in scene of ``shadekit compare``: the scanned bunny under a spot, a directional and an ambient light.
+    """Read the built-in scene of ``shadekit compare``: the bunny under a spot, a directional and an ambient light.
 
     Parameters
     ----------

@@ -177,6 +177,7 @@ def _axes(fig: Any, size: tuple[int, int], box: tuple[float, float, float, float
 
 def _draw_panel(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int], panel: Panel,
                 renderer: Any) -> None:
+    """Draw one panel's image, map (with its colour bar) or curves into its box of the figure."""
     import matplotlib
 
     left, top, right, bottom = box

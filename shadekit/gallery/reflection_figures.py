@@ -289,9 +289,10 @@ def rgb_coefficients(
 ) -> GalleryFigure:
     """Draw a white sphere under a white light with different coefficients per RGB component.
 
-    The lecture "may use different coefficients for RGB components". The first row shows a scalar ``k_d``, then ``k_d`` per channel (orange), then a
-    blue-tinted ``k_s`` added; the second row splits the last image into its R, G and
-    B channels, each lit by its own ``k_d`` and ``k_s``.
+    The lecture "may use different coefficients for RGB components". The first row
+    shows a scalar ``k_d``, then ``k_d`` per channel (orange), then a blue-tinted
+    ``k_s`` added; the second row splits the last image into its R, G and B channels,
+    each lit by its own ``k_d`` and ``k_s``.
 
     Examples
     --------

@@ -73,6 +73,7 @@ def shading_comparison(
 
 
 def _corner_normal(actor: MeshActor, corner: Sequence[float]) -> np.ndarray:
+    """The point normal of the mesh's vertex nearest ``corner``."""
     surf = actor.surface()
     return surf.point_normals[int(np.argmin(np.linalg.norm(surf.points - np.asarray(corner), axis=1)))]
 
@@ -200,10 +201,11 @@ def gouraud_highlight(
 ) -> GalleryFigure:
     """Draw a highlight inside one large triangle that Gouraud shading loses and Phong shading keeps.
 
-    The lecture asks "can Gouraud shading support specular lighting?". Gouraud shading lights the vertices only, and they lie far from the highlight: it
-    is lost. Phong shading lights every pixel with its interpolated normal and keeps
-    it. Panels: both images, their difference, and the intensity along the row through
-    the highlight (marked in red).
+    The lecture asks "can Gouraud shading support specular lighting?". Gouraud shading
+    lights the vertices only, and they lie far from the highlight: it is lost. Phong
+    shading lights every pixel with its interpolated normal and keeps it. Panels: both
+    images, their difference, and the intensity along the row through the highlight
+    (marked in red).
 
     Parameters
     ----------

@@ -36,6 +36,7 @@ from .scenes import PANEL_SIZE, bunny_scene, highlight_scene, masked_difference
 
 
 def _vtk_label() -> str:
+    """``"VTK <version>"``: the name of VTK's panels."""
     from vtkmodules.vtkCommonCore import vtkVersion
 
     return f"VTK {vtkVersion.GetVTKVersion()}"
