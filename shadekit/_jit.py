@@ -29,6 +29,9 @@ from numba.core import caching
 from numba.np.ufunc import parallel as _parallel
 
 PACKAGE_DIR = Path(__file__).resolve().parent
+# numba 0.61 made these two names public; older releases have them with a leading underscore
+_CacheImpl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+_UserProvidedCacheLocator = getattr(caching, "UserProvidedCacheLocator", None) or caching._UserProvidedCacheLocator
 
 
 def cache_dir() -> Path:
@@ -44,7 +47,7 @@ def cache_dir() -> Path:
     return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "shadekit" / "numba"
 
 
-class _ShadekitCacheLocator(caching.UserProvidedCacheLocator):
+class _ShadekitCacheLocator(_UserProvidedCacheLocator):
     """Caches the kernels of shadekit's own source files in :func:`cache_dir`, and nothing else."""
 
     def __init__(self, py_func: Any, py_file: str) -> None:
@@ -57,11 +60,11 @@ class _ShadekitCacheLocator(caching.UserProvidedCacheLocator):
         if numba.config.CACHE_DIR or not Path(py_file).resolve().is_relative_to(PACKAGE_DIR):
             return None  # the user's NUMBA_CACHE_DIR, or not shadekit's code: numba's own locators decide
         # numba's check that the folder can be made and written (None when not: numba falls back)
-        return super(caching.UserProvidedCacheLocator, cls).from_function(py_func, py_file)
+        return super(_UserProvidedCacheLocator, cls).from_function(py_func, py_file)
 
 
-if _ShadekitCacheLocator not in caching._CacheImpl._locator_classes:
-    caching._CacheImpl._locator_classes.insert(0, _ShadekitCacheLocator)
+if _ShadekitCacheLocator not in _CacheImpl._locator_classes:
+    _CacheImpl._locator_classes.insert(0, _ShadekitCacheLocator)
 
 
 def _start_threads() -> None:
