@@ -59,15 +59,15 @@ from .lights import (
     SpotLight,
     light_from_vtk,
 )
+from .light_packing import PackedLights, pack_lights
 from .io import DATA_DIR, DEFAULT_SCENE, default_scene, read_mesh, read_scene, scene_from_dict
 from .material import Material, PointMaterial
 from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_cloud_normals, point_normals, split_sharp_edges
 from .raster import Fragments, GBuffer, RenderedImage, coverage_count, rasterize, render, save_image
-from .reflection import MODELS, Illumination, PackedLights, illuminate, illuminate_reference, pack_lights
-from .scene import MeshActor, Scene
+from .reflection import MODELS, Illumination, illuminate, illuminate_reference
+from .scene import MeshActor, Scene, scene_from_plotter
 from .shading import cell_illumination, point_illumination, shade_cells, shade_points
 from .surface import Surface
-from .plotter_import import scene_from_plotter
 from .vtk_bridge import SHADINGS, VTKGBuffer, VTKPipeline, gl_info, render_vtk, render_vtk_colors, vtk_gbuffer
 from . import testing  # noqa: F401  (sk.testing.assert_lighting_matches_vtk without a second import)
 

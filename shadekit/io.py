@@ -55,15 +55,15 @@ from .errors import MeshError, ShadekitError, ValidationError
 from .lights import AmbientLight, AreaLight, DirectionalLight, Headlight, PointLight, SpotLight
 from .material import Material
 from .scene import MeshActor, Scene
-from .surface import polygons
+from .mesh import polygons
 
 #: Folder of the meshes and scenes shipped with shadekit.
 DATA_DIR = Path(__file__).parent / "data"
 #: The built-in scene of ``shadekit compare``.
 DEFAULT_SCENE = DATA_DIR / "default_scene.toml"
 
-#: ``type`` value of a ``[[lights]]`` table -> light class.
-LIGHT_TYPES = {
+#: Scene files' light type names: the ``type`` value of a ``[[lights]]`` table -> light class.
+SCENE_FILE_LIGHT_TYPES = {
     "ambient": AmbientLight,
     "directional": DirectionalLight,
     "point": PointLight,
@@ -85,7 +85,7 @@ def read_mesh(path: str | Path) -> pv.PolyData:
     pymeshlab's per-vertex colours, where the file has them, come back as a uint8
     ``"RGB"`` point array (usable as ``MeshActor(mesh, scalars="RGB")``). A file that
     only VTK reads keeps its point and cell data and gives its polygons (a volumetric
-    mesh its outer surface; lines and vertices are dropped, see :func:`shadekit.surface.polygons`).
+    mesh its outer surface; lines and vertices are dropped, see :func:`shadekit.mesh.polygons`).
 
     Parameters
     ----------
@@ -256,9 +256,9 @@ def _mesh_actor(item: Mapping[str, Any], base_dir: Path, where: str) -> MeshActo
 
 def _light(item: Mapping[str, Any], where: str) -> Any:
     kind = item.get("type")
-    if kind not in LIGHT_TYPES:
-        raise ValidationError(f"{where} 'type' must be one of {', '.join(map(repr, LIGHT_TYPES))}; got {kind!r}")
-    cls = LIGHT_TYPES[kind]
+    if kind not in SCENE_FILE_LIGHT_TYPES:
+        raise ValidationError(f"{where} 'type' must be one of {', '.join(map(repr, SCENE_FILE_LIGHT_TYPES))}; got {kind!r}")
+    cls = SCENE_FILE_LIGHT_TYPES[kind]
     options = {k: val for k, val in item.items() if k != "type"}
     _known(options, tuple(cls.__dataclass_fields__), f"{where} ({kind})", "key")
     return _build(f"{where} ({kind}):", lambda: cls(**_tuples(options)))

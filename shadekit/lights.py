@@ -18,8 +18,9 @@ ambient term is the property's ``ambient * ambient_color`` alone), and an
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -36,8 +37,17 @@ class Light:
     """Base class of every shadekit light; :meth:`from_vtk` reads any ``vtkLight``."""
 
     @staticmethod
-    def from_vtk(vtk_light: Any, camera: Any = None) -> "Light":
-        """Read a ``vtkLight`` or ``pyvista.Light``; see :func:`light_from_vtk`.
+    def from_vtk(vtk_light: Any, camera: Camera | Any = None) -> "Light":
+        """Read a ``vtkLight`` or ``pyvista.Light`` into a shadekit light.
+
+        Headlights become :class:`Headlight`; camera lights keep ``frame="camera"`` (their
+        VTK coordinates), so they follow whatever camera the scene has. A positional light
+        with a cone angle below 90 degrees is a :class:`SpotLight`, otherwise a
+        :class:`PointLight` (VTK ignores the cone from 90 degrees on); a non-positional
+        light is a :class:`DirectionalLight` travelling from its position to its focal
+        point. The light's colour is its diffuse colour, the one VTK's shader uses. A scene
+        light with a ``TransformMatrix`` is read at its transformed position and focal point,
+        where VTK renders it.
 
         Parameters
         ----------
@@ -48,14 +58,22 @@ class Light:
             (as VTK places them when it renders with that camera); without, they stay
             in their camera frame.
 
+        Raises
+        ------
+        ValidationError
+            For something that is not a ``vtkLight``, a light that is switched off (VTK
+            ignores it: leave it out), or values a shadekit light refuses.
+
         Examples
         --------
         >>> import pyvista as pv, shadekit as sk
         >>> head = pv.Light(light_type="headlight")
+        >>> sk.Light.from_vtk(head)
+        Headlight(color=(1.0, 1.0, 1.0), intensity=1.0)
         >>> sk.Light.from_vtk(head, sk.Camera(position=(0, 0, 5))).direction
         (0.0, 0.0, -1.0)
         """
-        light = light_from_vtk(vtk_light)
+        light = _read_vtk_light(vtk_light)
         if camera is None:
             return light
         if not isinstance(camera, Camera):
@@ -408,7 +426,8 @@ class AreaLight(Light):
         return lights
 
 
-LIGHT_TYPES = (AmbientLight, DirectionalLight, Headlight, PointLight, SpotLight, AreaLight)
+#: Every shadekit light class.
+LIGHT_CLASSES = (AmbientLight, DirectionalLight, Headlight, PointLight, SpotLight, AreaLight)
 
 
 def _vtk_light(light: Any, position: Any, focal_point: Any, positional: bool) -> Any:
@@ -427,30 +446,8 @@ def _vtk_light(light: Any, position: Any, focal_point: Any, positional: bool) ->
     return out
 
 
-def light_from_vtk(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight | SpotLight":
-    """Read a ``vtkLight`` or ``pyvista.Light`` into a shadekit light.
-
-    Headlights become :class:`Headlight`; camera lights keep ``frame="camera"`` (their
-    VTK coordinates), so they follow whatever camera the scene has. A positional light
-    with a cone angle below 90 degrees is a :class:`SpotLight`, otherwise a
-    :class:`PointLight` (VTK ignores the cone from 90 degrees on); a non-positional
-    light is a :class:`DirectionalLight` travelling from its position to its focal
-    point. The light's colour is its diffuse colour, the one VTK's shader uses. A scene
-    light with a ``TransformMatrix`` is read at its transformed position and focal point,
-    where VTK renders it.
-
-    Raises
-    ------
-    ValidationError
-        For something that is not a ``vtkLight``, a light that is switched off (VTK
-        ignores it: leave it out), or values a shadekit light refuses.
-
-    Examples
-    --------
-    >>> import pyvista as pv, shadekit as sk
-    >>> sk.light_from_vtk(pv.Light(position=(0, 0, 1), light_type="headlight"))
-    Headlight(color=(1.0, 1.0, 1.0), intensity=1.0)
-    """
+def _read_vtk_light(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight | SpotLight":
+    """The shadekit light of a ``vtkLight``, in its own frame (see :meth:`Light.from_vtk`)."""
     import vtk
 
     if not isinstance(vtk_light, vtk.vtkLight):
@@ -474,9 +471,20 @@ def light_from_vtk(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight
     return PointLight(pos, att, color, intensity, frame)
 
 
-def validate_lights(lights: Any) -> tuple[Light, ...]:
-    """A tuple of shadekit lights, or a clear error naming what is not one."""
-    if isinstance(lights, LIGHT_TYPES):
+def validate_lights(lights: Light | Sequence[Light]) -> tuple[Light, ...]:
+    """Check ``lights`` and return them as a tuple; raise a ValidationError naming what is not a light.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> validate_lights(sk.Headlight())
+    (Headlight(color=(1.0, 1.0, 1.0), intensity=1.0),)
+    >>> validate_lights(["headlight"])
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.ValidationError: each light must be one of AmbientLight, DirectionalLight, Headlight, PointLight, SpotLight, AreaLight; got 'headlight'
+    """
+    if isinstance(lights, LIGHT_CLASSES):
         lights = (lights,)
     if isinstance(lights, (str, bytes)):
         raise ValidationError(f"lights must be a light or a sequence of lights, got {lights!r}")
@@ -485,7 +493,25 @@ def validate_lights(lights: Any) -> tuple[Light, ...]:
     except TypeError:
         raise ValidationError(f"lights must be a light or a sequence of lights, got {lights!r}") from None
     for light in lights:
-        if not isinstance(light, LIGHT_TYPES):
-            names = ", ".join(t.__name__ for t in LIGHT_TYPES)
+        if not isinstance(light, LIGHT_CLASSES):
+            names = ", ".join(t.__name__ for t in LIGHT_CLASSES)
             raise ValidationError(f"each light must be one of {names}; got {light!r}")
     return lights
+
+
+def light_from_vtk(vtk_light: Any) -> Light:
+    """Read a ``vtkLight`` into a shadekit light: deprecated, call :meth:`Light.from_vtk`.
+
+    .. deprecated:: 0.1.0
+       Kept one release as an alias; it warns with a ``DeprecationWarning``.
+
+    Examples
+    --------
+    >>> import warnings, pyvista as pv, shadekit as sk
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore", DeprecationWarning)
+    ...     sk.light_from_vtk(pv.Light(light_type="headlight"))
+    Headlight(color=(1.0, 1.0, 1.0), intensity=1.0)
+    """
+    warnings.warn("shadekit.light_from_vtk is deprecated: use shadekit.Light.from_vtk", DeprecationWarning, stacklevel=2)
+    return Light.from_vtk(vtk_light)

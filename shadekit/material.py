@@ -244,5 +244,49 @@ class Material:
         return prop
 
 
+def point_material(material: Material | PointMaterial, n_points: int, check_values: bool = True) -> PointMaterial:
+    """Check ``material`` and return it as C-contiguous float64 per-point arrays with 1 or ``n_points`` rows.
+
+    A :class:`Material` is expanded with :meth:`Material.per_point`; a
+    :class:`PointMaterial` is checked as it is. With ``check_values=False`` only types
+    and shapes are checked (the reflection kernel tests the values, NaN and inf and
+    signs, itself).
+
+    Raises
+    ------
+    ValidationError
+        Something that is no material, arrays of the wrong shape or with rows matching
+        neither 1 nor ``n_points``, and (with ``check_values``) NaN, inf, negative values
+        or a specular power <= 0.
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> point_material(sk.Material(diffuse=0.5), 10).diffuse
+    array([[0.5, 0.5, 0.5]])
+    >>> point_material(sk.PointMaterial(np.zeros((2, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones(1)), 3)
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.ValidationError: material ambient must have 1 or 3 rows (one per point), got 2
+    """
+    if isinstance(material, Material):
+        material = material.per_point()
+    if not isinstance(material, PointMaterial):
+        raise ValidationError(f"material must be a Material or a PointMaterial, got {material!r}")
+    arrays = []
+    for name, arr in zip(PointMaterial._fields, material):
+        power = name == "specular_power"
+        as_array = v.finite_array if check_values else v.float_array
+        arr = as_array(f"material {name}", arr, (None,) if power else (None, 3))
+        if arr.shape[0] not in (1, n_points):
+            raise ValidationError(
+                f"material {name} must have 1 or {n_points} rows (one per point), got {arr.shape[0]}"
+            )
+        if check_values and ((power and not np.all(arr > 0)) or np.any(arr < 0)):
+            raise ValidationError(f"material {name} must be {'> 0' if power else '>= 0'}, got {v.short(arr)}")
+        arrays.append(np.ascontiguousarray(arr))
+    return PointMaterial(*arrays)
+
+
 #: The largest ``specular_power`` a ``vtkProperty`` holds (it clamps to [0, 128]).
 VTK_MAX_SPECULAR_POWER = 128.0

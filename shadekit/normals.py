@@ -35,6 +35,7 @@ import pyvista as pv
 
 from . import _validate as v
 from .errors import MeshError, ValidationError
+from .mesh import polygon_arrays, polygons
 
 #: shadekit name -> MeshLab's "weightmode" of ``compute_normal_per_vertex``.
 WEIGHTINGS = {
@@ -292,7 +293,7 @@ def cell_normals(mesh: Any) -> np.ndarray:
     Parameters
     ----------
     mesh : pyvista or VTK mesh
-        Any mesh with polygons (see :func:`shadekit.surface.polygons`); a mesh without faces is refused.
+        Any mesh with polygons (see :func:`shadekit.mesh.polygons`); a mesh without faces is refused.
 
     Returns
     -------
@@ -305,8 +306,6 @@ def cell_normals(mesh: Any) -> np.ndarray:
     >>> sk.cell_normals(pv.Plane(direction=(0, 0, 1), i_resolution=1, j_resolution=1)).tolist()
     [[0.0, 0.0, 1.0]]
     """
-    from .surface import polygons
-
     mesh = polygons(mesh)
     cells = mesh.GetPolys()
     return cell_normals_from_arrays(mesh.points, cells.GetConnectivityArray(), cells.GetOffsetsArray())[0]
@@ -326,7 +325,7 @@ def point_normals(
     ----------
     mesh : pyvista or VTK mesh
         A surface: polygons are fanned into triangles and strips, lines and vertices dropped first
-        (see :func:`shadekit.surface.polygons`). A ``PolyData`` (or ``PointSet``) without faces is a
+        (see :func:`shadekit.mesh.polygons`). A ``PolyData`` (or ``PointSet``) without faces is a
         point cloud: see :func:`point_cloud_normals`.
     weighting : {"average", "angle", "area", "max"}
         How the faces around a point count (see :mod:`shadekit.normals`): MeshLab's "Simple Average"
@@ -349,8 +348,6 @@ def point_normals(
     >>> n.shape
     (842, 3)
     """
-    from .surface import polygon_arrays, polygons
-
     v.choice("weighting", weighting, tuple(WEIGHTINGS))
     cloud = _point_cloud(mesh)
     if cloud is not None:
@@ -375,7 +372,7 @@ def split_sharp_edges(mesh: Any, feature_angle: float = 30.0) -> pv.PolyData:
     Parameters
     ----------
     mesh : pyvista or VTK mesh
-        A surface (see :func:`shadekit.surface.polygons`); the input is not modified.
+        A surface (see :func:`shadekit.mesh.polygons`); the input is not modified.
     feature_angle : float
         Degrees in [0, 180].
 
@@ -392,8 +389,6 @@ def split_sharp_edges(mesh: Any, feature_angle: float = 30.0) -> pv.PolyData:
     (8, 24)
     """
     from vtkmodules.vtkFiltersCore import vtkPolyDataNormals
-
-    from .surface import polygons
 
     angle = v.non_negative("feature_angle", feature_angle)
     if angle > 180:

@@ -1,7 +1,7 @@
-"""A ``pyvista.Plotter`` as a shadekit Scene: the user's own VTK pipeline, read, never rendered.
+"""A ``pyvista.Plotter`` read into the parts of a shadekit Scene: the user's own VTK pipeline, never rendered.
 
-:func:`scene_from_plotter` (also ``Scene.from_plotter``) reads the plotter's active
-renderer as it is now:
+:meth:`Scene.from_plotter <shadekit.Scene.from_plotter>` builds its Scene from what
+:func:`plotter_parts` reads from the plotter's active renderer as it is now:
 
 * every visible mesh actor, with its transform applied to the points (and normals),
   its ``vtkProperty`` (:meth:`Material.from_vtk`) and its scalar colouring: the colours
@@ -41,7 +41,7 @@ Caveats, where the shadekit scene cannot hold what VTK does:
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pyvista as pv
@@ -51,9 +51,10 @@ from vtkmodules.vtkRenderingCore import vtkActor, vtkLight, vtkPolyDataMapper
 
 from .camera import Camera
 from .errors import ValidationError
-from .lights import AmbientLight, Headlight, Light, light_from_vtk
+from ._typing import WindowSize
+from .lights import AmbientLight, Headlight, Light
 from .material import Material
-from .scene import MeshActor, Scene
+from .mesh_actor import MeshActor
 
 _COLORS = "vtk_colors"
 _VTK_SURFACE, _VTK_PBR = 2, 3
@@ -134,13 +135,13 @@ def _lights(renderer: Any) -> list[Light]:
     for light in renderer.GetLights():
         if light.GetSwitch():
             seen_on = True
-            lights.append(light_from_vtk(light))
+            lights.append(Light.from_vtk(light))
         elif seen_on or light.GetPositional():
             dark = vtkLight()
             dark.DeepCopy(light)
             dark.SetSwitch(True)
             dark.SetIntensity(0.0)
-            lights.append(light_from_vtk(dark))
+            lights.append(Light.from_vtk(dark))
     if not seen_on and renderer.GetAutomaticLightCreation():
         lights.append(Headlight())  # what vtkRenderer::CreateLight adds at the first render
     return lights
@@ -161,37 +162,30 @@ def _camera(renderer: Any, window_size: tuple[int, int]) -> Camera:
                           view_angle=camera.GetViewAngle(), parallel_projection=bool(camera.GetParallelProjection()))
 
 
-def scene_from_plotter(plotter: Any) -> Scene:
-    """Read a ``pyvista.Plotter`` (its active renderer) into a shadekit :class:`Scene`.
+class PlotterParts(NamedTuple):
+    """What a plotter holds, as the keyword arguments of :class:`shadekit.Scene`."""
 
-    See the module documentation for what is read and the caveats.
+    mesh: list[MeshActor]
+    lights: list[Light]
+    camera: Camera
+    window_size: WindowSize
+    background: tuple[float, float, float]
 
-    Parameters
-    ----------
-    plotter : pyvista.Plotter
-        A plotter with one renderer (no subplots) and at least one visible mesh.
 
-    Returns
-    -------
-    Scene
-        The meshes, lights (with ``AmbientLight((1, 1, 1), 1.0)`` first), camera, window
-        size and background of the plotter.
+def plotter_parts(plotter: Any) -> PlotterParts:
+    """Read a ``pyvista.Plotter`` (its active renderer) into the parts of a :class:`shadekit.Scene`.
 
-    Raises
-    ------
-    ValidationError
-        For subplots, a plotter without a visible mesh, or actor settings a Scene
-        cannot represent (wireframe, opacity, edges, lighting off, PBR, textures, backface
-        properties, face culling); the message lists them all.
+    :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>` is the public way in; see
+    it for the parameters and errors, and the module documentation for what is read.
 
     Examples
     --------
-    >>> import pyvista as pv, shadekit as sk
+    >>> import pyvista as pv
     >>> pl = pv.Plotter(off_screen=True, window_size=(64, 48))
-    >>> _ = pl.add_mesh(pv.Sphere(), color="tomato", specular=0.5, smooth_shading=True)
-    >>> scene = sk.Scene.from_plotter(pl)
-    >>> scene.window_size, len(scene.actors), [type(lt).__name__ for lt in scene.lights][:3]
-    ((64, 48), 1, ['AmbientLight', 'Headlight', 'DirectionalLight'])
+    >>> _ = pl.add_mesh(pv.Sphere())
+    >>> parts = plotter_parts(pl)
+    >>> len(parts.mesh), parts.window_size
+    (1, (64, 48))
     >>> pl.close()
     """
     renderers = getattr(plotter, "renderers", None)
@@ -209,8 +203,8 @@ def scene_from_plotter(plotter: Any) -> Scene:
         raise ValidationError("shadekit cannot represent these VTK settings: " + "; ".join(problems))
     actors = [_mesh_actor(name, actor) for name, actor in items]
     window_size = (int(plotter.window_size[0]), int(plotter.window_size[1]))
-    return Scene(
-        actors,
+    return PlotterParts(
+        mesh=actors,
         lights=_lights(renderer),
         camera=_camera(renderer, window_size),
         window_size=window_size,

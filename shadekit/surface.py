@@ -12,14 +12,15 @@ from __future__ import annotations
 import functools
 import weakref
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Callable
 
 import numpy as np
 import pyvista as pv
 
-from .errors import MeshError
-from .normals import cell_normals_from_arrays, point_normals_from_arrays
 from ._arrays import unit_rows
+from .errors import MeshError
+from .mesh import polygon_arrays
+from .normals import cell_normals_from_arrays, point_normals_from_arrays
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,92 +57,29 @@ class Surface:
         return self.compute_point_normals()
 
 
-def polygons(mesh: Any) -> pv.PolyData:
-    """The polygonal surface of any mesh: a ``PolyData`` with faces, or a clear error.
-
-    Volumetric meshes give their outer surface (``extract_surface``); lines and vertices
-    are dropped. A mesh with no polygon at all is refused.
-    """
-    if not isinstance(mesh, pv.DataSet):
-        try:
-            mesh = pv.wrap(mesh)
-        except Exception:
-            raise MeshError(f"expected a PyVista or VTK mesh, got {type(mesh).__name__}") from None
-        if mesh is None or not isinstance(mesh, pv.DataSet):
-            raise MeshError("expected a PyVista or VTK mesh, got something pyvista.wrap cannot read")
-    if not isinstance(mesh, pv.PolyData):
-        try:
-            mesh = mesh.extract_surface(algorithm="dataset_surface")
-        except TypeError:  # PyVista before the `algorithm` keyword
-            mesh = mesh.extract_surface()
-    _check_point_ids(mesh)
-    if mesh.n_strips:
-        mesh = mesh.triangulate()
-    if mesh.n_points == 0 or mesh.GetNumberOfPolys() == 0:
-        kinds = f"{mesh.n_points} points, {mesh.n_lines} lines, {mesh.n_verts} vertices"
-        raise MeshError(f"the mesh has no polygons to shade ({kinds}); shadekit shades surfaces only")
-    if mesh.n_lines or mesh.n_verts:
-        first = mesh.n_verts + mesh.n_lines  # VTK numbers vertices, then lines, then polygons
-        only = pv.PolyData()
-        only.points = mesh.points
-        only.SetPolys(mesh.GetPolys())
-        only.point_data.update(mesh.point_data)
-        for name, array in mesh.cell_data.items():
-            only.cell_data[name] = np.asarray(array)[first : first + mesh.GetNumberOfPolys()]
-        mesh = only
-    return mesh
-
-
-def _check_point_ids(mesh: pv.PolyData) -> None:
-    """Refuse polygons or strips that name points the mesh does not have.
-
-    VTK filters read such ids out of bounds (``vtkPolyDataNormals`` corrupts the heap), and
-    numpy or the compiled kernels would index past the point array.
-    """
-    n = mesh.n_points
-    for kind, cells in (("polygon", mesh.GetPolys()), ("strip", mesh.GetStrips())):
-        conn = np.asarray(cells.GetConnectivityArray())
-        if conn.size and (conn.min() < 0 or conn.max() >= n):
-            bad = int(np.count_nonzero((conn < 0) | (conn >= n)))
-            raise MeshError(f"{bad} {kind} corners refer to point ids outside 0..{n - 1} (the mesh has {n} points)")
-
-
-def polygon_arrays(mesh: pv.PolyData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Triangles, their cell ids and the polygon offsets of a polygon-only PolyData.
-
-    Returns ``(triangles (T, 3), triangle_cells (T,), offsets (C + 1,))`` where polygon
-    ``c`` has the vertex ids ``connectivity[offsets[c]:offsets[c + 1]]``.
-    """
-    conn = np.asarray(mesh.GetPolys().GetConnectivityArray(), dtype=np.int64)
-    offsets = np.asarray(mesh.GetPolys().GetOffsetsArray(), dtype=np.int64)
-    sizes = np.diff(offsets)
-    if sizes.size and sizes.min() == 3 and sizes.max() == 3:
-        return conn.reshape(-1, 3), np.arange(sizes.size, dtype=np.int64), offsets
-    if sizes.size and sizes.min() < 3:
-        raise MeshError(f"the mesh has {int(np.sum(sizes < 3))} polygons with fewer than 3 vertices")
-    n_tri = sizes - 2
-    cells = np.repeat(np.arange(sizes.size, dtype=np.int64), n_tri)
-    first = np.repeat(offsets[:-1], n_tri)
-    k = np.arange(cells.size) - np.repeat(np.cumsum(n_tri) - n_tri, n_tri)
-    tris = np.stack([conn[first], conn[first + k + 1], conn[first + k + 2]], axis=1)
-    return tris, cells, offsets
-
-
 # id(mesh) -> (weak reference to the mesh, cache key, Surface); entries leave with their mesh.
 _CACHE: dict[int, tuple[weakref.ref, tuple, Surface]] = {}
 
 
 def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pymeshlab") -> Surface:
-    """The cached :class:`Surface` of a polygon PolyData.
+    """Compute the :class:`Surface` of a polygon PolyData, or return it from the cache.
 
     Parameters
     ----------
     mesh : pyvista.PolyData
-        Polygons only (see :func:`polygons`).
+        Polygons only (see :func:`shadekit.mesh.polygons`).
     weighting : str
         Point-normal weighting for pymeshlab (see :func:`shadekit.point_normals`).
     normals : {"pymeshlab", "mesh"}
         Compute point normals with pymeshlab, or use the mesh's own ``Normals`` point array.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> cube = pv.Cube()
+    >>> surface = surface_of(cube)
+    >>> surface.triangles.shape, surface.cell_normals.shape, surface_of(cube) is surface
+    ((12, 3), (6, 3), True)
     """
     key = (mesh.GetMTime(), weighting, normals)
     hit = _CACHE.get(id(mesh))

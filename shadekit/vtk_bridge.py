@@ -44,7 +44,7 @@ from vtkmodules.vtkRenderingOpenGL2 import vtkCameraPass, vtkRenderPassCollectio
 from . import _validate as v
 from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
-from .lights import AmbientLight, AreaLight
+from .light_packing import ambient_radiance, direct_lights
 from .material import Material, PointMaterial
 from ._arrays import unit_rows
 from .scene import MeshActor, Scene, check_scene
@@ -108,21 +108,12 @@ def gl_info() -> dict[str, str]:
 
 def _ambient_radiance(scene: Scene) -> np.ndarray:
     """The scene's summed ambient radiance ``L_a`` (RGB)."""
-    total = np.zeros(3)
-    for light in scene.lights:
-        if isinstance(light, AmbientLight):
-            total += light.radiance
-    return total
+    return ambient_radiance(scene.lights)
 
 
 def _vtk_lights(scene: Scene) -> list[Any]:
     """The scene's lights as ``vtkLight`` s: area lights as their samples, ambient lights left out."""
-    out = []
-    for light in scene.lights:
-        if isinstance(light, AmbientLight):
-            continue
-        out.extend(lt.to_vtk() for lt in (light.sample() if isinstance(light, AreaLight) else [light]))
-    return out
+    return [light.to_vtk() for light in direct_lights(scene.lights)]
 
 
 def _rgb3(value: Any) -> np.ndarray:
