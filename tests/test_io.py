@@ -166,6 +166,14 @@ parallel_scale = 0.5
     assert scene.background == (1.0, 1.0, 1.0)
 
 
+def test_scene_file_light_types_name_every_light_class():
+    from shadekit.io import SCENE_FILE_LIGHT_TYPES
+    from shadekit.lights import LIGHT_CLASSES
+
+    assert sorted(SCENE_FILE_LIGHT_TYPES) == ["ambient", "area", "directional", "headlight", "point", "spot"]
+    assert set(SCENE_FILE_LIGHT_TYPES.values()) == set(LIGHT_CLASSES)
+
+
 def test_mesh_path_is_relative_to_the_scene_file(tmp_path):
     (tmp_path / "meshes").mkdir()
     (tmp_path / "meshes" / "b.ply").write_bytes(BUNNY.read_bytes())

@@ -318,3 +318,14 @@ def test_area_light_samples_go_to_vtk_as_point_lights():
     vtk_lights = [p.to_vtk() for p in area.sample()]
     assert all(lt.GetPositional() and lt.GetConeAngle() >= 90 for lt in vtk_lights)
     assert [sk.Light.from_vtk(lt) for lt in vtk_lights] == area.sample()
+
+
+# -- the deprecated alias -----------------------------------------------------------------------
+def test_light_from_vtk_is_a_deprecated_alias_of_light_from_vtk_method():
+    vtk_light = sk.SpotLight(position=(1, 1, 1), cone_angle=20).to_vtk()
+    with pytest.warns(DeprecationWarning, match=r"light_from_vtk is deprecated: use shadekit\.Light\.from_vtk"):
+        light = sk.light_from_vtk(vtk_light)
+    assert light == sk.Light.from_vtk(vtk_light)
+    with pytest.warns(DeprecationWarning), pytest.raises(sk.ValidationError, match="expected a vtkLight"):
+        sk.light_from_vtk((0, 0, 1))
+

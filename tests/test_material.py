@@ -245,3 +245,46 @@ def test_vtk_deep_copy_does_not_keep_the_ambient_colour():
     assert copy.GetDiffuseColor() == m.color
     assert copy.GetAmbientColor() != m.color
     np.testing.assert_allclose(copy.GetAmbientColor(), m.to_vtk().GetColor())
+
+
+# -- per-point material as the reflection model reads it ---------------------------------------------
+def test_point_material_expands_a_material_and_checks_a_point_material():
+    from shadekit.material import point_material
+
+    m = sk.Material(color=(1, 0.5, 0), ambient=0.2, diffuse=0.5, specular=0.3, specular_power=7)
+    out = point_material(m, 10)
+    for got, want in zip(out, m.per_point()):
+        np.testing.assert_array_equal(got, want)
+        assert got.flags.c_contiguous and got.dtype == np.float64
+    fortran = np.asfortranarray(np.full((4, 3), 0.5))
+    per_point = point_material(sk.PointMaterial(fortran, fortran, fortran, [1, 2, 3, 4]), 4)
+    assert per_point.diffuse.flags.c_contiguous and per_point.specular_power.dtype == np.float64
+
+
+@pytest.mark.parametrize("material, message", [
+    ("gold", "material must be a Material or a PointMaterial"),
+    (sk.PointMaterial(np.zeros((2, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.ones(1)),
+     r"material ambient must have 1 or 3 rows \(one per point\), got 2"),
+    (sk.PointMaterial(np.zeros((1, 3)), np.full((1, 3), -0.1), np.zeros((1, 3)), np.ones(1)),
+     "material diffuse must be >= 0"),
+    (sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1)),
+     "material specular_power must be > 0"),
+    (sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.full((1, 3), np.inf), np.ones(1)),
+     "material specular must be finite"),
+])
+def test_point_material_refusals(material, message):
+    from shadekit.material import point_material
+
+    with pytest.raises(sk.ValidationError, match=message):
+        point_material(material, 3)
+
+
+def test_point_material_without_value_checks_checks_shapes_only():
+    from shadekit.material import point_material
+
+    nan = sk.PointMaterial(np.full((1, 3), np.nan), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1))
+    assert np.isnan(point_material(nan, 3, check_values=False).ambient).all()
+    with pytest.raises(sk.ValidationError, match="material specular_power"):
+        point_material(sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.ones((1, 2))), 3,
+                       check_values=False)
+

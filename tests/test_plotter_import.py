@@ -177,3 +177,21 @@ def test_refuses_what_a_scene_cannot_hold() -> None:
     pl.close()
     with pytest.raises(sk.ValidationError, match="pyvista.Plotter"):
         sk.Scene.from_plotter(pv.Sphere())
+
+
+def test_plotter_parts_are_the_keywords_of_a_scene() -> None:
+    """plotter_import reads the parts; Scene.from_plotter only assembles them (no import circle)."""
+    from shadekit.plotter_import import PlotterParts, plotter_parts
+
+    pl = _plotter()
+    pl.add_mesh(pv.Sphere(), color="gold")
+    pl.set_background((0.2, 0.4, 0.6))  # PyVista stores 8-bit colours: 51, 102, 153
+    parts = plotter_parts(pl)
+    assert isinstance(parts, PlotterParts)
+    assert [type(a) for a in parts.mesh] == [sk.MeshActor] and parts.window_size == WINDOW
+    assert parts.background == pytest.approx((0.2, 0.4, 0.6))
+    scene = sk.Scene.from_plotter(pl)
+    assert (scene.lights, scene.camera, scene.window_size, scene.background) == (
+        tuple(parts.lights), parts.camera, parts.window_size, parts.background)
+    pl.close()
+

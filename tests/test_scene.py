@@ -1,4 +1,4 @@
-"""Scene and MeshActor: several meshes, framing, validation, replace, surfaces of any mesh, colouring from data."""
+"""Scene: several meshes, framing, validation, replace, and the deprecated scene_from_plotter."""
 
 from __future__ import annotations
 
@@ -101,41 +101,6 @@ def test_lights_single_or_sequence():
     assert sk.Scene(pv.Sphere(), lights=[head, sk.AmbientLight()]).lights == (head, sk.AmbientLight())
 
 
-@pytest.mark.parametrize("mesh", [pv.PolyData(), pv.PolyData(np.random.default_rng(0).random((10, 3))),
-                                  pv.Line(), pv.UnstructuredGrid()])
-def test_meshes_without_polygons_are_refused(mesh):
-    with pytest.raises(sk.MeshError, match="the mesh has no polygons to shade"):
-        sk.Scene(mesh)
-
-
-def _triangle_naming(point_id: int, strip: bool = False) -> pv.PolyData:
-    """Three points and one triangle (or strip) whose last corner is ``point_id``."""
-    from vtkmodules.vtkCommonDataModel import vtkCellArray
-
-    mesh = pv.PolyData()
-    mesh.points = np.eye(3)
-    cells = vtkCellArray()
-    cells.InsertNextCell(3)
-    for i in (0, 1, point_id):
-        cells.InsertCellPoint(i)
-    (mesh.SetStrips if strip else mesh.SetPolys)(cells)
-    return mesh
-
-
-@pytest.mark.parametrize("point_id", [7, -1])
-@pytest.mark.parametrize("strip", [False, True])
-def test_point_ids_outside_the_mesh_are_refused_before_vtk_reads_them(point_id, strip):
-    # VTK's vtkPolyDataNormals (split_sharp_edges) aborted the process on such a mesh; -1 silently
-    # took the last point in cell_normals
-    mesh = _triangle_naming(point_id, strip)
-    kind = "strip" if strip else "polygon"
-    for make in (sk.Scene, sk.cell_normals, sk.point_normals, lambda m: sk.split_sharp_edges(m, 30),
-                 lambda m: sk.MeshActor(m, feature_angle=30)):
-        with pytest.raises(sk.MeshError, match=rf"1 {kind} corners refer to point ids outside 0\.\.2"):
-            make(mesh)
-    assert sk.cell_normals(_triangle_naming(2, strip)).shape == (1, 3)
-
-
 # -- replace ---------------------------------------------------------------------------------------
 def test_replace_changes_only_what_is_asked():
     lights = (sk.Headlight(),)
@@ -172,176 +137,15 @@ def test_replace_mesh_with_material_and_refuses_unknown_keys():
         scene.replace(window_size=(0, 1))
 
 
-# -- surfaces of any mesh -----------------------------------------------------------------------------
-def test_unstructured_grid_gives_its_outer_surface():
-    grid = pv.ImageData(dimensions=(4, 3, 3)).cast_to_unstructured_grid()
-    actor = sk.MeshActor(grid)
-    assert isinstance(actor.mesh, pv.PolyData)
-    # a 3 x 2 x 2 block of voxels has 2 (3*2 + 3*2 + 2*2) = 32 boundary quads
-    assert actor.mesh.n_cells == 32
-    assert actor.mesh.bounds == grid.bounds
+# -- the deprecated alias ---------------------------------------------------------------------------
+def test_scene_from_plotter_is_a_deprecated_alias_of_scene_from_plotter_method(make_plotter):
+    pl = make_plotter(window_size=(64, 48))
+    pl.add_mesh(pv.Sphere(), color="tomato", specular=0.5)
+    with pytest.warns(DeprecationWarning, match=r"scene_from_plotter is deprecated: use shadekit\.Scene\.from_plotter"):
+        scene = sk.scene_from_plotter(pl)
+    method = sk.Scene.from_plotter(pl)
+    assert (scene.window_size, scene.lights, scene.camera, scene.background) == (
+        method.window_size, method.lights, method.camera, method.background)
+    assert scene.actors[0].material == method.actors[0].material
+    np.testing.assert_array_equal(scene.actors[0].mesh.points, method.actors[0].mesh.points)
 
-
-def test_image_data_gives_its_surface():
-    image = pv.ImageData(dimensions=(3, 3, 3), spacing=(0.5, 1, 2))
-    actor = sk.MeshActor(image)
-    assert actor.mesh.n_cells == 24 and actor.mesh.bounds == image.bounds
-    normals = sk.cell_normals(actor.mesh)
-    assert np.allclose(np.abs(normals).sum(axis=1), 1.0)  # axis-aligned faces
-
-
-def test_lines_and_vertices_are_dropped_with_cell_data_kept_aligned():
-    points = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 2, 2.0]])
-    mesh = pv.PolyData(points, faces=[3, 0, 1, 2, 4, 0, 1, 2, 3], lines=[2, 0, 4, 3, 1, 2, 3], verts=[1, 4])
-    assert (mesh.n_verts, mesh.n_lines, mesh.n_faces) == (1, 2, 2)
-    # VTK orders cells vertices, lines, polygons: tag each cell with its kind
-    mesh.cell_data["tag"] = np.array([100, 200, 201, 300, 301])
-    actor = sk.MeshActor(mesh, scalars="tag")
-    assert actor.mesh.n_cells == 2 and actor.mesh.n_lines == 0 and actor.mesh.n_verts == 0
-    np.testing.assert_array_equal(actor.mesh.cell_data["tag"], [300, 301])
-    assoc, rgb = actor.colors()
-    # colours are mapped over the whole array (range 100..301), then kept for the polygons
-    assert assoc == "cell"
-    np.testing.assert_array_equal(rgb, sk.map_scalars(mesh.cell_data["tag"])[3:])
-    assert "tag" in mesh.cell_data and mesh.n_cells == 5  # the input is untouched
-
-
-STRIP_POINTS = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.0], [2, 0, 0]])
-
-
-def test_triangle_strips_are_triangulated():
-    mixed = pv.PolyData(STRIP_POINTS, faces=[3, 1, 4, 3], strips=[4, 0, 1, 2, 3])
-    assert sk.MeshActor(mixed).mesh.n_cells == 3
-
-
-def test_a_strip_only_mesh_is_triangulated():
-    strip = pv.PolyData(STRIP_POINTS, strips=[4, 0, 1, 2, 3])
-    assert sk.MeshActor(strip).mesh.n_cells == 2
-
-
-def test_a_polygon_mesh_is_used_as_it_is():
-    sphere = pv.Sphere()
-    assert sk.MeshActor(sphere).mesh is sphere
-
-
-def test_vtk_objects_are_wrapped():
-    import vtk
-
-    source = vtk.vtkSphereSource()
-    source.Update()
-    assert sk.MeshActor(source.GetOutput()).mesh.n_cells == source.GetOutput().GetNumberOfPolys()
-
-
-# -- colouring from data --------------------------------------------------------------------------------
-@pytest.fixture
-def plane() -> pv.PolyData:
-    """A 3 x 2 quad plane: 12 points, 6 cells."""
-    plane = pv.Plane(i_resolution=3, j_resolution=2)
-    plane.point_data["height"] = np.linspace(0, 1, plane.n_points)
-    plane.cell_data["cell_id"] = np.arange(plane.n_cells, dtype=float)
-    return plane
-
-
-def test_named_point_scalars(plane):
-    actor = sk.MeshActor(plane, scalars="height", cmap="coolwarm")
-    assoc, rgb = actor.colors()
-    assert assoc == "point"
-    np.testing.assert_array_equal(rgb, sk.map_scalars(plane["height"], "coolwarm"))
-
-
-def test_named_cell_scalars_with_clim(plane):
-    actor = sk.MeshActor(plane, scalars="cell_id", cmap="gray", clim=(0, 10))
-    assoc, rgb = actor.colors()
-    assert assoc == "cell" and rgb.shape == (6, 3)
-    np.testing.assert_array_equal(rgb, sk.map_scalars(np.arange(6.0), "gray", (0, 10)))
-
-
-def test_array_scalars_choose_by_length_and_preference():
-    tet = pv.Tetrahedron()  # 4 points, 4 faces: a length-4 array matches both
-    values = np.array([0.0, 1.0, 2.0, 3.0])
-    assert sk.MeshActor(tet, scalars=values).colors()[0] == "point"
-    assert sk.MeshActor(tet, scalars=values, preference="cell").colors()[0] == "cell"
-    both = tet.copy()
-    both.point_data["x"] = values
-    both.cell_data["x"] = values[::-1]
-    np.testing.assert_array_equal(sk.MeshActor(both, scalars="x", preference="cell").colors()[1],
-                                  sk.map_scalars(values[::-1]))
-    np.testing.assert_array_equal(sk.MeshActor(both, scalars="x").colors()[1], sk.map_scalars(values))
-
-
-def test_uint8_rgb_arrays_are_colours(plane):
-    rgb = np.zeros((plane.n_cells, 4), dtype=np.uint8)
-    rgb[:, 0] = np.arange(6) * 50
-    rgb[:, 3] = 255
-    assoc, colors = sk.MeshActor(plane, scalars=rgb).colors()
-    assert assoc == "cell"
-    np.testing.assert_array_equal(colors, rgb[:, :3] / 255.0)
-    # rgb=False maps them by magnitude, as PyVista does
-    np.testing.assert_array_equal(sk.MeshActor(plane, scalars=rgb, rgb=False).colors()[1],
-                                  sk.map_scalars(np.linalg.norm(rgb, axis=1)))
-
-
-def test_float_rgb_needs_rgb_true_or_an_rgb_name(plane):
-    colours = np.random.default_rng(1).random((plane.n_points, 3))
-    np.testing.assert_array_equal(sk.MeshActor(plane, scalars=colours, rgb=True).colors()[1], colours)
-    # without rgb=True a float (N, 3) array is a vector field, coloured by magnitude
-    np.testing.assert_array_equal(sk.MeshActor(plane, scalars=colours).colors()[1],
-                                  sk.map_scalars(np.linalg.norm(colours, axis=1)))
-    plane.point_data["paint_rgb"] = colours  # PyVista's rule: a name ending in _rgb is colours
-    np.testing.assert_array_equal(sk.MeshActor(plane, scalars="paint_rgb").colors()[1], colours)
-
-
-def test_volume_point_scalars_are_carried_to_the_surface():
-    grid = pv.ImageData(dimensions=(4, 4, 4)).cast_to_unstructured_grid()
-    values = np.linalg.norm(grid.points - 1.5, axis=1)  # smallest inside, where no surface point is
-    actor = sk.MeshActor(grid, scalars=values, cmap="viridis")
-    assoc, rgb = actor.colors()
-    assert assoc == "point" and rgb.shape == (actor.mesh.n_points, 3)
-    original = actor.mesh.point_data["vtkOriginalPointIds"]
-    # mapped with the whole grid's range (as PyVista's add_mesh), then carried to the surface points
-    np.testing.assert_array_equal(rgb, sk.map_scalars(values)[original])
-    assert rgb.min() > sk.map_scalars(values).min()  # the darkest colour is inside
-
-
-def test_scalars_are_validated(plane):
-    with pytest.raises(sk.ValidationError, match=r"scalars 'nope' is not a point or cell array of the mesh; it has \[.*'cell_id', 'height'\]"):
-        sk.MeshActor(plane, scalars="nope")
-    with pytest.raises(sk.ValidationError, match=r"scalars must have one value \(or one row\) per point \(12\) or per cell \(6\) of the mesh, got an array of shape \(5,\)"):
-        sk.MeshActor(plane, scalars=np.zeros(5))
-    with pytest.raises(sk.ValidationError, match=r"got an array of shape \(12, 2, 2\)"):
-        sk.MeshActor(plane, scalars=np.zeros((12, 2, 2)))
-    with pytest.raises(sk.ValidationError, match=r"an RGB array must have shape \(N, 3\) or \(N, 4\), got shape \(12,\)"):
-        sk.MeshActor(plane, scalars="height", rgb=True)
-    with pytest.raises(sk.ValidationError, match="scalars must be finite"):
-        sk.MeshActor(plane, scalars=np.full(12, np.nan))
-    with pytest.raises(sk.ValidationError, match="cmap must be a matplotlib colormap name"):
-        sk.MeshActor(plane, scalars="height", cmap="nope")
-    with pytest.raises(sk.ValidationError, match=r"a float RGB array must hold values in \[0, 1\]"):
-        sk.MeshActor(plane, scalars=np.full((12, 3), 2.0), rgb=True)
-
-
-@pytest.mark.parametrize("kwargs, match", [
-    ({"material": "red"}, "material must be a shadekit Material, got 'red'"),
-    ({"preference": "field"}, "preference must be one of 'point', 'cell'; got 'field'"),
-    ({"normals": "vtk"}, "normals must be one of 'pymeshlab', 'mesh'; got 'vtk'"),
-    ({"weighting": "cotangent"}, "weighting must be one of 'average', 'angle', 'area', 'max'; got 'cotangent'"),
-    ({"rgb": "yes"}, "rgb must be True, False or None, got 'yes'"),
-])
-def test_mesh_actor_validation(kwargs, match):
-    with pytest.raises(sk.ValidationError, match=match):
-        sk.MeshActor(pv.Sphere(), **kwargs)
-
-
-def test_mesh_actor_leaves_the_input_untouched(plane):
-    before = {name: plane[name].copy() for name in plane.array_names}
-    actor = sk.MeshActor(plane, scalars=np.arange(12.0))
-    assert sorted(plane.array_names) == sorted(before) and sorted(actor.mesh.array_names) == sorted(before)
-    for name, values in before.items():
-        np.testing.assert_array_equal(plane[name], values)
-
-
-def test_colours_are_fixed_when_the_actor_is_made(plane):
-    actor = sk.MeshActor(plane, scalars="height", cmap="gray")
-    first = actor.colors()[1].copy()
-    plane.point_data["height"] = np.zeros(12)  # a later change to the mesh does not recolour the actor
-    np.testing.assert_array_equal(actor.colors()[1], first)
