@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
 from . import _validate as v
+from ._typing import VectorLike, WindowSize
 from .errors import ValidationError
 
 #: VTK's ``vtkRenderer`` default for ``ClippingRangeExpansion``.
@@ -103,7 +104,7 @@ class Camera:
         return (float(d[0]), float(d[1]), float(d[2]))
 
     def view_matrix(self) -> np.ndarray:
-        """The 4x4 world-to-view matrix (VTK's ``GetViewTransformMatrix``, a look-at)."""
+        """Compute the 4x4 world-to-view matrix (VTK's ``GetViewTransformMatrix``, a look-at)."""
         forward = np.asarray(self.direction_of_projection)
         right = np.cross(forward, self.view_up)
         right /= np.linalg.norm(right)
@@ -114,7 +115,7 @@ class Camera:
         return m
 
     def projection_matrix(self, aspect: float, clipping_range: tuple[float, float] | None = None) -> np.ndarray:
-        """The 4x4 view-to-clip matrix (VTK's ``GetProjectionTransformMatrix(aspect, -1, 1)``).
+        """Compute the 4x4 view-to-clip matrix (VTK's ``GetProjectionTransformMatrix(aspect, -1, 1)``).
 
         Parameters
         ----------
@@ -150,7 +151,7 @@ class Camera:
         return m
 
     def camera_light_transform(self) -> np.ndarray:
-        """The 4x4 matrix taking VTK camera-light coordinates to world coordinates.
+        """Compute the 4x4 matrix taking VTK camera-light coordinates to world coordinates.
 
         In that frame the camera sits at (0, 0, 1) looking at the origin with up (0, 1, 0),
         and one unit is the camera distance (VTK's ``GetCameraLightTransformMatrix``).
@@ -170,8 +171,8 @@ class Camera:
         return self.clipping_range
 
     # -- framing, as vtkRenderer ---------------------------------------------------
-    def reset_clipping_range(self, bounds: Any) -> "Camera":
-        """A copy whose clipping range just contains ``bounds``, as VTK's ``ResetCameraClippingRange``.
+    def reset_clipping_range(self, bounds: Sequence[float]) -> "Camera":
+        """Return a copy whose clipping range just contains ``bounds``, as VTK's ``ResetCameraClippingRange``.
 
         The steps are VTK's (``vtkRenderer::ResetCameraClippingRange``): the nearest and
         farthest box corner along the view direction; a gap of at least
@@ -225,14 +226,14 @@ class Camera:
     @classmethod
     def framing(
         cls,
-        bounds: Any,
-        window_size: tuple[int, int] = (800, 600),
-        direction: Any = (-1.0, -1.0, -1.0),
-        view_up: Any = (0.0, 0.0, 1.0),
+        bounds: Sequence[float],
+        window_size: WindowSize = (800, 600),
+        direction: VectorLike = (-1.0, -1.0, -1.0),
+        view_up: VectorLike = (0.0, 0.0, 1.0),
         view_angle: float = 30.0,
         parallel_projection: bool = False,
     ) -> "Camera":
-        """A camera that frames ``bounds`` as ``vtkRenderer.ResetCamera`` (and ``Plotter.reset_camera``) does.
+        """Build a camera that frames ``bounds`` as ``vtkRenderer.ResetCamera`` (and ``Plotter.reset_camera``) does.
 
         The default direction looks along (-1, -1, -1) with z up: PyVista's default
         isometric view. The camera looks at the centre of the box from the distance at
@@ -327,7 +328,14 @@ class Camera:
         )
 
     def to_vtk(self) -> Any:
-        """A new ``vtkCamera`` with these parameters."""
+        """Build a new ``vtkCamera`` with these parameters.
+
+        Examples
+        --------
+        >>> import shadekit as sk
+        >>> sk.Camera(position=(0, 0, 5)).to_vtk().GetPosition()
+        (0.0, 0.0, 5.0)
+        """
         import vtk
 
         cam = vtk.vtkCamera()

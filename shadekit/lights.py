@@ -129,11 +129,11 @@ class AmbientLight(Light):
         return tuple(c * self.intensity for c in self.color)  # type: ignore[return-value]
 
     def in_world(self, camera: Camera | None = None) -> "AmbientLight":
-        """Ambient light has no position: itself."""
+        """Return the light itself: ambient light has no position."""
         return self
 
     def to_vtk(self) -> Any:
-        """Refused: VTK has no ambient light.
+        """Refuse: VTK has no ambient light.
 
         VTK's OpenGL2 shader's ambient term is the property's ``ambient * ambient_color``
         alone; a light's or the renderer's ambient colour does not enter it.
@@ -176,14 +176,14 @@ class DirectionalLight(Light):
         _frame("DirectionalLight", self.frame)
 
     def in_world(self, camera: Camera | None = None) -> "DirectionalLight":
-        """This light with its direction in world coordinates."""
+        """Return this light with its direction in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
         origin, tip = _to_world(camera, "DirectionalLight", (0.0, 0.0, 0.0), self.direction)
         return replace(self, direction=tuple(tip - origin), frame="world")
 
     def to_vtk(self) -> Any:
-        """A ``vtkLight`` (scene or camera light, not positional)."""
+        """Build the ``vtkLight`` of this light (a scene or camera light, not positional)."""
         return _vtk_light(self, np.negative(self.direction), (0.0, 0.0, 0.0), positional=False)
 
 
@@ -206,13 +206,13 @@ class Headlight(Light):
         _base(self)
 
     def in_world(self, camera: Camera | None = None) -> DirectionalLight:
-        """The directional light this headlight is for ``camera``."""
+        """Return the directional light this headlight is for ``camera``."""
         if camera is None:
             raise ValidationError("a Headlight needs a Camera to know where it shines")
         return DirectionalLight(camera.direction_of_projection, self.color, self.intensity)
 
     def to_vtk(self) -> Any:
-        """A ``vtkLight`` of type Headlight."""
+        """Build the ``vtkLight`` of type Headlight."""
         light = _vtk_light(self, (0.0, 0.0, 1.0), (0.0, 0.0, 0.0), positional=False)
         light.SetLightTypeToHeadlight()
         return light
@@ -252,14 +252,14 @@ class PointLight(Light):
         _frame("PointLight", self.frame)
 
     def in_world(self, camera: Camera | None = None) -> "PointLight":
-        """This light with its position in world coordinates."""
+        """Return this light with its position in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
         (pos,) = _to_world(camera, "PointLight", self.position)
         return replace(self, position=tuple(pos), frame="world")
 
     def to_vtk(self) -> Any:
-        """A positional ``vtkLight`` with a cone angle of 180 degrees (no cone)."""
+        """Build a positional ``vtkLight`` with a cone angle of 180 degrees (no cone)."""
         light = _vtk_light(self, self.position, np.add(self.position, (0.0, 0.0, -1.0)), positional=True)
         light.SetConeAngle(180.0)
         light.SetAttenuationValues(*self.attenuation)
@@ -324,14 +324,14 @@ class SpotLight(Light):
         return v.unit_vector3("SpotLight axis", np.subtract(self.focal_point, self.position))
 
     def in_world(self, camera: Camera | None = None) -> "SpotLight":
-        """This light with its position and focal point in world coordinates."""
+        """Return this light with its position and focal point in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
         pos, fp = _to_world(camera, "SpotLight", self.position, self.focal_point)
         return replace(self, position=tuple(pos), focal_point=tuple(fp), frame="world")
 
     def to_vtk(self) -> Any:
-        """A positional ``vtkLight`` with this cone.
+        """Build a positional ``vtkLight`` with this cone.
 
         Raises
         ------
@@ -404,17 +404,17 @@ class AreaLight(Light):
         object.__setattr__(self, "attenuation", _attenuation("AreaLight", self.attenuation))
 
     def in_world(self, camera: Camera | None = None) -> "AreaLight":
-        """Area lights are always in world coordinates: itself."""
+        """Return the light itself: area lights are always in world coordinates."""
         return self
 
     def to_vtk(self) -> Any:
-        """Refused: VTK has no area light; give VTK ``[p.to_vtk() for p in self.sample()]``."""
+        """Refuse: VTK has no area light; give VTK ``[p.to_vtk() for p in self.sample()]``."""
         raise ValidationError(
             "an AreaLight has no single vtkLight: give VTK its samples, [p.to_vtk() for p in light.sample()]"
         )
 
     def sample(self) -> list[PointLight]:
-        """The stratified point lights that stand for this area light, ``edge2`` varying fastest."""
+        """Sample this area light: the stratified point lights that stand for it, ``edge2`` varying fastest."""
         nu, nv = self.samples
         each = self.intensity / (nu * nv)
         c, e1, e2 = (np.asarray(x) for x in (self.center, self.edge1, self.edge2))

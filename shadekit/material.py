@@ -27,6 +27,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from . import _validate as v
+from ._typing import ArrayLike
 from .errors import ValidationError
 
 Coefficient = float | tuple[float, float, float]
@@ -116,7 +117,7 @@ class Material:
         """The ambient colour in use: ``ambient_color``, or ``color`` when that is ``None``."""
         return self.color if self.ambient_color is None else self.ambient_color
 
-    def per_point(self, n_points: int = 1, colors: np.ndarray | None = None) -> PointMaterial:
+    def per_point(self, n_points: int = 1, colors: ArrayLike | None = None) -> PointMaterial:
         """Expand to the per-point arrays of :class:`PointMaterial`.
 
         Parameters

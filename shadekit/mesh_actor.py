@@ -9,6 +9,7 @@ import numpy as np
 import pyvista as pv
 
 from . import _validate as v
+from ._typing import ArrayLike
 from .colors import direct_rgb, map_scalars
 from .errors import ValidationError
 from .material import Material
@@ -76,9 +77,9 @@ class MeshActor:
 
     mesh: Any
     material: Material = field(default_factory=Material)
-    scalars: Any = None
+    scalars: str | ArrayLike | None = None
     cmap: str = "viridis"
-    clim: Any = None
+    clim: tuple[float, float] | None = None
     rgb: bool | None = None
     preference: str = "point"
     normals: str = "pymeshlab"
@@ -112,15 +113,15 @@ class MeshActor:
         return mesh if self.feature_angle is None else split_sharp_edges(mesh, self.feature_angle)
 
     def surface(self) -> Surface:
-        """The cached camera-independent arrays of this mesh (see :class:`shadekit.surface.Surface`)."""
+        """Return the cached camera-independent arrays of this mesh (see :class:`shadekit.surface.Surface`)."""
         return surface_of(self.mesh, self.weighting, self.normals)
 
     def colors(self) -> tuple[str, np.ndarray] | None:
-        """``(association, (N, 3) RGB in [0, 1])`` per point or cell of :attr:`mesh`, or ``None`` without scalars."""
+        """Return the colours ``(association, (N, 3) RGB in [0, 1])`` per point or cell of :attr:`mesh`, or ``None`` without scalars."""
         return self._colors
 
     def point_colors(self) -> np.ndarray | None:
-        """Base colour per point, ``(P, 3)``: cell colours are averaged over the polygons around each point.
+        """Average the colours to one base colour per point, ``(P, 3)``: cell colours are averaged over the polygons around each point.
 
         ``None`` without scalars. A point that no polygon uses keeps black.
 
@@ -144,7 +145,7 @@ class MeshActor:
         return np.divide(total, count, out=np.zeros_like(total), where=count > 0)
 
     def cell_colors(self) -> np.ndarray | None:
-        """Base colour per polygon, ``(C, 3)``: point colours are averaged over each polygon's vertices.
+        """Average the colours to one base colour per polygon, ``(C, 3)``: point colours are averaged over each polygon's vertices.
 
         ``None`` without scalars.
 

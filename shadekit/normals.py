@@ -34,6 +34,7 @@ import numpy as np
 import pyvista as pv
 
 from . import _validate as v
+from ._typing import ArrayLike, VectorLike
 from .errors import MeshError, ValidationError
 from .mesh import polygon_arrays, polygons
 
@@ -76,7 +77,7 @@ def _warn(message: str) -> None:
 def cell_normals_from_arrays(
     points: np.ndarray, connectivity: np.ndarray, offsets: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Unit geometric normals (Newell's method) and centroids of polygons.
+    """Compute the unit geometric normals (Newell's method) and centroids of polygons given as arrays.
 
     Polygon ``c`` has the point ids ``connectivity[offsets[c]:offsets[c + 1]]`` (VTK's cell arrays).
     Its normal follows the vertex order (counter-clockwise seen from the front) and is Newell's vector
@@ -140,7 +141,7 @@ def cell_normals_from_arrays(
 
 
 def point_normals_from_arrays(points: np.ndarray, triangles: np.ndarray, weighting: str = "angle") -> np.ndarray:
-    """Unit point normals of a triangle mesh from pymeshlab's ``compute_normal_per_vertex``.
+    """Compute the unit point normals of a triangle mesh with pymeshlab's ``compute_normal_per_vertex``.
 
     Parameters
     ----------
@@ -241,9 +242,9 @@ def _point_cloud(mesh: Any) -> np.ndarray | None:
 
 
 def point_cloud_normals(
-    points: Any, neighbours: int = 10, smoothing: int = 0, viewpoint: Any = None
+    points: ArrayLike, neighbours: int = 10, smoothing: int = 0, viewpoint: VectorLike | None = None
 ) -> np.ndarray:
-    """Unit normals of a point cloud from pymeshlab's ``compute_normal_for_point_clouds``.
+    """Compute the unit normals of a point cloud with pymeshlab's ``compute_normal_for_point_clouds``.
 
     vcglib fits a plane to each point's ``neighbours`` nearest points (principal component analysis)
     and then orients the normals consistently from point to point over a nearest-neighbour graph.
@@ -288,7 +289,7 @@ def point_cloud_normals(
 
 
 def cell_normals(mesh: Any) -> np.ndarray:
-    """The geometric unit normal of each polygon, from its vertex order (Newell's method).
+    """Compute the geometric unit normal of each polygon, from its vertex order (Newell's method).
 
     Parameters
     ----------
@@ -317,9 +318,9 @@ def point_normals(
     *,
     neighbours: int = 10,
     smoothing: int = 0,
-    viewpoint: Any = None,
+    viewpoint: VectorLike | None = None,
 ) -> np.ndarray:
-    """Point normals computed with pymeshlab, one unit normal per input point.
+    """Compute point normals with pymeshlab, one unit normal per input point.
 
     Parameters
     ----------
@@ -360,7 +361,7 @@ def point_normals(
 
 
 def split_sharp_edges(mesh: Any, feature_angle: float = 30.0) -> pv.PolyData:
-    """A copy of a surface with its points duplicated along sharp edges, so hard edges stay hard.
+    """Split a surface along its sharp edges: a copy with the edges' points duplicated, so hard edges stay hard.
 
     An edge is sharp when the normals of its two faces differ by more than ``feature_angle``
     (PyVista's ``split_sharp_edges``, VTK's ``vtkPolyDataNormals`` splitting). Each side of a sharp

@@ -202,7 +202,7 @@ def illuminate_reference(
     parallel: bool = False,
     clamp: bool = True,
 ) -> Illumination:
-    """:func:`illuminate` in plain numpy, light by light: the reference for the compiled kernel.
+    """Evaluate the reflection model in plain numpy, light by light: the reference for :func:`illuminate`'s kernel.
 
     Same parameters and result as :func:`illuminate`, to rounding; slower (see
     ``benchmarks/reflection.py``).

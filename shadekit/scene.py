@@ -163,7 +163,7 @@ class Scene:
         return cls(**plotter_parts(plotter)._asdict())
 
     def replace(self, **changes: Any) -> "Scene":
-        """A new scene with some of ``mesh``, ``material``, ``lights``, ``camera``, ``window_size``, ``background`` changed.
+        """Return a new scene with some of ``mesh``, ``material``, ``lights``, ``camera``, ``window_size``, ``background`` changed.
 
         The camera is the one this scene was given: when that was ``None`` (framed) or
         had no clipping range, the new scene frames or clips anew for its own meshes and
