@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from . import _validate as v
-from ._typing import VectorLike, WindowSize
+from ._typing import ArrayLike, VectorLike, WindowSize
 from .errors import ValidationError
 
 #: VTK's ``vtkRenderer`` default for ``ClippingRangeExpansion``.
@@ -171,7 +171,7 @@ class Camera:
         return self.clipping_range
 
     # -- framing, as vtkRenderer ---------------------------------------------------
-    def reset_clipping_range(self, bounds: Sequence[float]) -> "Camera":
+    def reset_clipping_range(self, bounds: ArrayLike) -> "Camera":
         """Return a copy whose clipping range just contains ``bounds``, as VTK's ``ResetCameraClippingRange``.
 
         The steps are VTK's (``vtkRenderer::ResetCameraClippingRange``): the nearest and
@@ -226,7 +226,7 @@ class Camera:
     @classmethod
     def framing(
         cls,
-        bounds: Sequence[float],
+        bounds: ArrayLike,
         window_size: WindowSize = (800, 600),
         direction: VectorLike = (-1.0, -1.0, -1.0),
         view_up: VectorLike = (0.0, 0.0, 1.0),

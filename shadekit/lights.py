@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, replace
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -471,7 +471,7 @@ def _read_vtk_light(vtk_light: Any) -> "DirectionalLight | Headlight | PointLigh
     return PointLight(pos, att, color, intensity, frame)
 
 
-def validate_lights(lights: Light | Sequence[Light]) -> tuple[Light, ...]:
+def validate_lights(lights: Any) -> tuple[Light, ...]:
     """Check ``lights`` and return them as a tuple; raise a ValidationError naming what is not a light.
 
     Examples

@@ -90,7 +90,16 @@ def _model_terms(model: str, packed: PackedLights) -> _Terms:
     )
 
 
-def _inputs(points, normals, eye, lights, material, model, parallel, check_values=True):
+def _inputs(
+    points: ArrayLike,
+    normals: ArrayLike,
+    eye: Camera | VectorLike,
+    lights: Sequence[Light] | Light | PackedLights,
+    material: Material | PointMaterial,
+    model: str,
+    parallel: bool,
+    check_values: bool = True,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, PackedLights, PointMaterial, str]:
     """Validate and convert the arguments shared by :func:`illuminate` and :func:`illuminate_reference`.
 
     With ``check_values=False`` the points, normals and material arrays are only
@@ -182,12 +191,10 @@ def illuminate(
     ([[1.0, 1.0, 1.0]], 0)
     """
     checked = _inputs(points, normals, eye, lights, material, model, parallel, check_values=False)
-    points, normals, eye_vec, parallel, packed, mat, model = checked
-    amb, dif, spe, total, overflow, bad = reflect(
-        points, normals, eye_vec, parallel, packed, _model_terms(model, packed), mat, clamp
-    )
+    pts, nrm, eye_vec, parallel, packed, mat, model = checked
+    amb, dif, spe, total, overflow, bad = reflect(pts, nrm, eye_vec, parallel, packed, _model_terms(model, packed), mat, clamp)
     if bad:  # the kernel met a bad value: check again, for the usual error
-        _inputs(points, normals, eye_vec, packed, mat, model, parallel)
+        _inputs(pts, nrm, eye_vec, packed, mat, model, parallel)
     return Illumination(amb, dif, spe, total, overflow)
 
 

@@ -160,7 +160,9 @@ class Scene:
         ((64, 48), 1, ['AmbientLight', 'Headlight', 'DirectionalLight'])
         >>> pl.close()
         """
-        return cls(**plotter_parts(plotter)._asdict())
+        parts = plotter_parts(plotter)
+        return cls(parts.mesh, lights=parts.lights, camera=parts.camera, window_size=parts.window_size,
+                   background=parts.background)
 
     def replace(self, **changes: Any) -> "Scene":
         """Return a new scene with some of ``mesh``, ``material``, ``lights``, ``camera``, ``window_size``, ``background`` changed.
