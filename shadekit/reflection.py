@@ -46,7 +46,8 @@ from .material import Material, PointMaterial, point_material
 
 #: The reflection models: the lecture's, its half-vector variant, and an exact model of VTK's shader.
 MODELS = ("phong", "blinn-phong", "vtk")
-#: VTK's floor on ``r.v`` before the specular power (``max(1e-5, dot(r, v))``).
+#: VTK's floor on ``r.v`` before the specular power (``max(1e-5, dot(r, v))``). Its floor on ``n_z`` in the
+#: single-headlight shortcut, :data:`VTK_HEADLIGHT_FLOOR`, is compiled into the kernel, which defines it.
 VTK_SPECULAR_FLOOR = 1e-5
 
 
