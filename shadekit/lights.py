@@ -18,6 +18,7 @@ ambient term is the property's ``ambient * ambient_color`` alone), and an
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -36,8 +37,17 @@ class Light:
     """Base class of every shadekit light; :meth:`from_vtk` reads any ``vtkLight``."""
 
     @staticmethod
-    def from_vtk(vtk_light: Any, camera: Any = None) -> "Light":
-        """Read a ``vtkLight`` or ``pyvista.Light``; see :func:`light_from_vtk`.
+    def from_vtk(vtk_light: Any, camera: Camera | Any = None) -> "Light":
+        """Read a ``vtkLight`` or ``pyvista.Light`` into a shadekit light.
+
+        Headlights become :class:`Headlight`; camera lights keep ``frame="camera"`` (their
+        VTK coordinates), so they follow whatever camera the scene has. A positional light
+        with a cone angle below 90 degrees is a :class:`SpotLight`, otherwise a
+        :class:`PointLight` (VTK ignores the cone from 90 degrees on); a non-positional
+        light is a :class:`DirectionalLight` travelling from its position to its focal
+        point. The light's colour is its diffuse colour, the one VTK's shader uses. A scene
+        light with a ``TransformMatrix`` is read at its transformed position and focal point,
+        where VTK renders it.
 
         Parameters
         ----------
@@ -48,14 +58,22 @@ class Light:
             (as VTK places them when it renders with that camera); without, they stay
             in their camera frame.
 
+        Raises
+        ------
+        ValidationError
+            For something that is not a ``vtkLight``, a light that is switched off (VTK
+            ignores it: leave it out), or values a shadekit light refuses.
+
         Examples
         --------
         >>> import pyvista as pv, shadekit as sk
         >>> head = pv.Light(light_type="headlight")
+        >>> sk.Light.from_vtk(head)
+        Headlight(color=(1.0, 1.0, 1.0), intensity=1.0)
         >>> sk.Light.from_vtk(head, sk.Camera(position=(0, 0, 5))).direction
         (0.0, 0.0, -1.0)
         """
-        light = light_from_vtk(vtk_light)
+        light = _read_vtk_light(vtk_light)
         if camera is None:
             return light
         if not isinstance(camera, Camera):
@@ -111,11 +129,11 @@ class AmbientLight(Light):
         return tuple(c * self.intensity for c in self.color)  # type: ignore[return-value]
 
     def in_world(self, camera: Camera | None = None) -> "AmbientLight":
-        """Ambient light has no position: itself."""
+        """Return the light itself: ambient light has no position."""
         return self
 
     def to_vtk(self) -> Any:
-        """Refused: VTK has no ambient light.
+        """Refuse: VTK has no ambient light.
 
         VTK's OpenGL2 shader's ambient term is the property's ``ambient * ambient_color``
         alone; a light's or the renderer's ambient colour does not enter it.
@@ -158,14 +176,14 @@ class DirectionalLight(Light):
         _frame("DirectionalLight", self.frame)
 
     def in_world(self, camera: Camera | None = None) -> "DirectionalLight":
-        """This light with its direction in world coordinates."""
+        """Return this light with its direction in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
         origin, tip = _to_world(camera, "DirectionalLight", (0.0, 0.0, 0.0), self.direction)
         return replace(self, direction=tuple(tip - origin), frame="world")
 
     def to_vtk(self) -> Any:
-        """A ``vtkLight`` (scene or camera light, not positional)."""
+        """Build the ``vtkLight`` of this light (a scene or camera light, not positional)."""
         return _vtk_light(self, np.negative(self.direction), (0.0, 0.0, 0.0), positional=False)
 
 
@@ -188,13 +206,13 @@ class Headlight(Light):
         _base(self)
 
     def in_world(self, camera: Camera | None = None) -> DirectionalLight:
-        """The directional light this headlight is for ``camera``."""
+        """Return the directional light this headlight is for ``camera``."""
         if camera is None:
             raise ValidationError("a Headlight needs a Camera to know where it shines")
         return DirectionalLight(camera.direction_of_projection, self.color, self.intensity)
 
     def to_vtk(self) -> Any:
-        """A ``vtkLight`` of type Headlight."""
+        """Build the ``vtkLight`` of type Headlight."""
         light = _vtk_light(self, (0.0, 0.0, 1.0), (0.0, 0.0, 0.0), positional=False)
         light.SetLightTypeToHeadlight()
         return light
@@ -234,14 +252,14 @@ class PointLight(Light):
         _frame("PointLight", self.frame)
 
     def in_world(self, camera: Camera | None = None) -> "PointLight":
-        """This light with its position in world coordinates."""
+        """Return this light with its position in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
         (pos,) = _to_world(camera, "PointLight", self.position)
         return replace(self, position=tuple(pos), frame="world")
 
     def to_vtk(self) -> Any:
-        """A positional ``vtkLight`` with a cone angle of 180 degrees (no cone)."""
+        """Build a positional ``vtkLight`` with a cone angle of 180 degrees (no cone)."""
         light = _vtk_light(self, self.position, np.add(self.position, (0.0, 0.0, -1.0)), positional=True)
         light.SetConeAngle(180.0)
         light.SetAttenuationValues(*self.attenuation)
@@ -306,14 +324,14 @@ class SpotLight(Light):
         return v.unit_vector3("SpotLight axis", np.subtract(self.focal_point, self.position))
 
     def in_world(self, camera: Camera | None = None) -> "SpotLight":
-        """This light with its position and focal point in world coordinates."""
+        """Return this light with its position and focal point in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
         pos, fp = _to_world(camera, "SpotLight", self.position, self.focal_point)
         return replace(self, position=tuple(pos), focal_point=tuple(fp), frame="world")
 
     def to_vtk(self) -> Any:
-        """A positional ``vtkLight`` with this cone.
+        """Build a positional ``vtkLight`` with this cone.
 
         Raises
         ------
@@ -386,17 +404,17 @@ class AreaLight(Light):
         object.__setattr__(self, "attenuation", _attenuation("AreaLight", self.attenuation))
 
     def in_world(self, camera: Camera | None = None) -> "AreaLight":
-        """Area lights are always in world coordinates: itself."""
+        """Return the light itself: area lights are always in world coordinates."""
         return self
 
     def to_vtk(self) -> Any:
-        """Refused: VTK has no area light; give VTK ``[p.to_vtk() for p in self.sample()]``."""
+        """Refuse: VTK has no area light; give VTK ``[p.to_vtk() for p in self.sample()]``."""
         raise ValidationError(
             "an AreaLight has no single vtkLight: give VTK its samples, [p.to_vtk() for p in light.sample()]"
         )
 
     def sample(self) -> list[PointLight]:
-        """The stratified point lights that stand for this area light, ``edge2`` varying fastest."""
+        """Sample this area light: the stratified point lights that stand for it, ``edge2`` varying fastest."""
         nu, nv = self.samples
         each = self.intensity / (nu * nv)
         c, e1, e2 = (np.asarray(x) for x in (self.center, self.edge1, self.edge2))
@@ -408,7 +426,8 @@ class AreaLight(Light):
         return lights
 
 
-LIGHT_TYPES = (AmbientLight, DirectionalLight, Headlight, PointLight, SpotLight, AreaLight)
+#: Every shadekit light class.
+LIGHT_CLASSES = (AmbientLight, DirectionalLight, Headlight, PointLight, SpotLight, AreaLight)
 
 
 def _vtk_light(light: Any, position: Any, focal_point: Any, positional: bool) -> Any:
@@ -427,30 +446,8 @@ def _vtk_light(light: Any, position: Any, focal_point: Any, positional: bool) ->
     return out
 
 
-def light_from_vtk(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight | SpotLight":
-    """Read a ``vtkLight`` or ``pyvista.Light`` into a shadekit light.
-
-    Headlights become :class:`Headlight`; camera lights keep ``frame="camera"`` (their
-    VTK coordinates), so they follow whatever camera the scene has. A positional light
-    with a cone angle below 90 degrees is a :class:`SpotLight`, otherwise a
-    :class:`PointLight` (VTK ignores the cone from 90 degrees on); a non-positional
-    light is a :class:`DirectionalLight` travelling from its position to its focal
-    point. The light's colour is its diffuse colour, the one VTK's shader uses. A scene
-    light with a ``TransformMatrix`` is read at its transformed position and focal point,
-    where VTK renders it.
-
-    Raises
-    ------
-    ValidationError
-        For something that is not a ``vtkLight``, a light that is switched off (VTK
-        ignores it: leave it out), or values a shadekit light refuses.
-
-    Examples
-    --------
-    >>> import pyvista as pv, shadekit as sk
-    >>> sk.light_from_vtk(pv.Light(position=(0, 0, 1), light_type="headlight"))
-    Headlight(color=(1.0, 1.0, 1.0), intensity=1.0)
-    """
+def _read_vtk_light(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight | SpotLight":
+    """The shadekit light of a ``vtkLight``, in its own frame (see :meth:`Light.from_vtk`)."""
     import vtk
 
     if not isinstance(vtk_light, vtk.vtkLight):
@@ -475,8 +472,19 @@ def light_from_vtk(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight
 
 
 def validate_lights(lights: Any) -> tuple[Light, ...]:
-    """A tuple of shadekit lights, or a clear error naming what is not one."""
-    if isinstance(lights, LIGHT_TYPES):
+    """Check ``lights`` and return them as a tuple; raise a ValidationError naming what is not a light.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> validate_lights(sk.Headlight())
+    (Headlight(color=(1.0, 1.0, 1.0), intensity=1.0),)
+    >>> validate_lights(["headlight"])
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.ValidationError: each light must be one of AmbientLight, DirectionalLight, Headlight, PointLight, SpotLight, AreaLight; got 'headlight'
+    """
+    if isinstance(lights, LIGHT_CLASSES):
         lights = (lights,)
     if isinstance(lights, (str, bytes)):
         raise ValidationError(f"lights must be a light or a sequence of lights, got {lights!r}")
@@ -485,7 +493,25 @@ def validate_lights(lights: Any) -> tuple[Light, ...]:
     except TypeError:
         raise ValidationError(f"lights must be a light or a sequence of lights, got {lights!r}") from None
     for light in lights:
-        if not isinstance(light, LIGHT_TYPES):
-            names = ", ".join(t.__name__ for t in LIGHT_TYPES)
+        if not isinstance(light, LIGHT_CLASSES):
+            names = ", ".join(t.__name__ for t in LIGHT_CLASSES)
             raise ValidationError(f"each light must be one of {names}; got {light!r}")
     return lights
+
+
+def light_from_vtk(vtk_light: Any) -> Light:
+    """Read a ``vtkLight`` into a shadekit light: deprecated, call :meth:`Light.from_vtk`.
+
+    .. deprecated:: 0.1.0
+       Kept one release as an alias; it warns with a ``DeprecationWarning``.
+
+    Examples
+    --------
+    >>> import warnings, pyvista as pv, shadekit as sk
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore", DeprecationWarning)
+    ...     sk.light_from_vtk(pv.Light(light_type="headlight"))
+    Headlight(color=(1.0, 1.0, 1.0), intensity=1.0)
+    """
+    warnings.warn("shadekit.light_from_vtk is deprecated: use shadekit.Light.from_vtk", DeprecationWarning, stacklevel=2)
+    return Light.from_vtk(vtk_light)
