@@ -20,6 +20,9 @@ from . import _validate as v
 from .reflection import MODELS, Illumination, illuminate, pack_lights
 from .scene import MeshActor, Scene, check_scene
 
+#: The shading algorithms, in the lecture's order: one intensity per polygon (flat), per vertex
+#: interpolated (Gouraud), or per pixel from interpolated normals (Phong).
+SHADINGS = ("flat", "gouraud", "phong")
 ARRAY_NAMES = {"total": "shade_rgb", "ambient": "shade_ambient", "diffuse": "shade_diffuse", "specular": "shade_specular"}
 
 

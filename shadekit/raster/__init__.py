@@ -5,9 +5,11 @@
 writes PNG files.
 """
 
-from .gbuffer import Fragments, GBuffer, coverage_count, rasterize
+from ..shading import SHADINGS
+from .fragments import Fragments
+from .gbuffer import GBuffer, coverage_count, rasterize
 from .image import save_image
-from .shaders import SHADINGS, RenderedImage, render, shade
+from .shaders import RenderedImage, render, shade
 
 __all__ = ["Fragments", "GBuffer", "RenderedImage", "SHADINGS", "coverage_count", "rasterize", "render",
            "save_image", "shade"]

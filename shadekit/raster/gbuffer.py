@@ -1,9 +1,10 @@
 """The G-buffer: what the rasterizer hands to shading, per pixel (and per covered pixel).
 
 :func:`rasterize` runs visibility only (which triangle of which mesh is nearest at each
-pixel centre); the attributes of the covered pixels (barycentric weights, position,
-normal) are then resolved once per pixel, so shading costs one evaluation per pixel
-whatever the depth complexity ("deferred" shading).
+pixel centre); the covered pixels' triangle, cell, barycentric weights and depth are
+then resolved once per pixel (:class:`~shadekit.raster.fragments.Fragments`), so shading
+costs one evaluation per pixel whatever the depth complexity ("deferred" shading). The
+shaders interpolate positions, normals and colours from the surfaces.
 """
 
 from __future__ import annotations
@@ -23,45 +24,8 @@ from ..errors import MeshError, ValidationError
 from ..scene import Scene, check_scene
 from ..surface import Surface
 from .clip import _PLANES, Projected, clip_matrix, clip_triangles
+from .fragments import Fragments, fragment_normals, fragment_positions
 from .scan import BAND_ROWS, bin_triangles, collect_fragments, raster_bands, resolve_fragments, setup_triangles
-
-
-class Fragments(NamedTuple):
-    """The covered pixels of a :class:`GBuffer`, in row-major order (row 0 at the top).
-
-    Attributes
-    ----------
-    index : (N,) int64
-        Flat pixel index ``row * width + column``.
-    actor : (N,) int16
-        Index of the mesh in ``scene.actors``.
-    triangle : (N,) int64
-        Triangle of that mesh's :class:`~shadekit.Surface` (``surface.triangles``).
-    cell : (N,) int64
-        The mesh's cell (polygon) the triangle belongs to.
-    barycentric : (N, 3) float64
-        Perspective-correct weights of the triangle's three points (in
-        ``surface.triangles`` order), summing to 1.
-    position : (N, 3) float64
-        Interpolated world position.
-    normal : (N, 3) float64
-        Interpolated point normal, renormalized (not flipped for back faces).
-    front_facing : (N,) bool
-        Counter-clockwise on screen, OpenGL's front face.
-    depth : (N,) float64
-        Window depth in [0, 1] at the pixel centre (what OpenGL's depth buffer holds,
-        before its rounding to 24 or 32 bits).
-    """
-
-    index: np.ndarray
-    actor: np.ndarray
-    triangle: np.ndarray
-    cell: np.ndarray
-    barycentric: np.ndarray
-    position: np.ndarray
-    normal: np.ndarray
-    front_facing: np.ndarray
-    depth: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,7 +34,8 @@ class GBuffer:
 
     Images are ``(H, W)`` or ``(H, W, 3)``, row 0 at the top (as
     ``pyvista.Plotter.screenshot``). Background pixels hold -1 ids, depth 1 and zero
-    vectors.
+    vectors. ``position`` and ``normal`` are interpolated from the surfaces when first
+    asked for (the fragments hold visibility only).
 
     Attributes
     ----------
@@ -135,15 +100,25 @@ class GBuffer:
         """(H, W, 3) float64: perspective-correct barycentric weights, zero on the background."""
         return self._image(self.fragments.barycentric, 0.0, np.float64)
 
+    def _per_surface(self, attribute: Any) -> np.ndarray:
+        """``attribute(fragments, surface)`` of every mesh's fragments, in fragment order."""
+        frag = self.fragments
+        out = np.empty((frag.index.shape[0], 3))
+        for k, surf in enumerate(self.surfaces):
+            sel = np.flatnonzero(frag.actor == k)
+            if sel.size:
+                out[sel] = attribute(frag.subset(sel), surf)
+        return out
+
     @cached_property
     def position(self) -> np.ndarray:
         """(H, W, 3) float64: interpolated world position, zero on the background."""
-        return self._image(self.fragments.position, 0.0, np.float64)
+        return self._image(self._per_surface(fragment_positions), 0.0, np.float64)
 
     @cached_property
     def normal(self) -> np.ndarray:
-        """(H, W, 3) float64: interpolated unit normal, zero on the background."""
-        return self._image(self.fragments.normal, 0.0, np.float64)
+        """(H, W, 3) float64: interpolated unit point normal (not flipped on back faces), zero on the background."""
+        return self._image(self._per_surface(fragment_normals), 0.0, np.float64)
 
     @property
     def coverage(self) -> float:
@@ -156,7 +131,6 @@ class _Packed(NamedTuple):
     """Camera-independent buffers of a surface in the layouts the kernels read."""
 
     triangles: np.ndarray  # (T, 3) int32: half the memory traffic of int64
-    vertices: np.ndarray  # (P, 6) float64: position and unit normal of a point in one row
 
 
 def _packed(surf: Surface) -> _Packed:
@@ -166,8 +140,7 @@ def _packed(surf: Surface) -> _Packed:
         if surf.triangles.shape[0] >= 2**30 or surf.points.shape[0] >= 2**31:
             raise MeshError(f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
                             f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points")
-        packed = _PACKED[surf] = _Packed(np.ascontiguousarray(surf.triangles, dtype=np.int32),
-                                         np.ascontiguousarray(np.hstack([surf.points, surf.point_normals])))
+        packed = _PACKED[surf] = _Packed(np.ascontiguousarray(surf.triangles, dtype=np.int32))
     return packed
 
 
@@ -292,8 +265,8 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     Returns
     -------
     GBuffer
-        Per-pixel actor, triangle and cell ids, barycentric weights, depth, position,
-        normal, facing and coverage.
+        Per-pixel actor, triangle and cell ids, barycentric weights, depth, facing and
+        coverage (position and normal are interpolated when asked for).
 
     Examples
     --------
@@ -310,12 +283,11 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     ensure_memory(f"the G-buffer of {covered} covered pixels", covered * FRAGMENT_BYTES)
     pixels, triangle, front, actor = collect_fragments(frame.code, frame.actor, _COLLECT_BLOCKS)
     n = pixels.size
-    cell, depth = np.empty(n, np.int64), np.empty(n)
-    bary, position, normal = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    cell, depth, bary = np.empty(n, np.int64), np.empty(n), np.empty((n, 3))
     for a, (surf, packed, proj) in enumerate(drawn):
-        resolve_fragments(a, pixels, actor, triangle, packed.triangles, proj.clip, packed.vertices, surf.cell_normals,
-                          surf.triangle_cells, width, height, cell, bary, position, normal, depth)
-    fragments = Fragments(pixels, actor, triangle, cell, bary, position, normal, front, depth)
+        resolve_fragments(a, pixels, actor, triangle, packed.triangles, proj.clip, surf.triangle_cells, width, height,
+                          cell, bary, depth)
+    fragments = Fragments(pixels, actor, triangle, cell, bary, depth, front)
     return GBuffer((width, height), fragments, tuple(d[0] for d in drawn))
 
 

@@ -228,18 +228,15 @@ def collect_fragments(code, actor_buf, n_blocks):  # pragma: no cover - compiled
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, vertices, cell_normals,
-                      triangle_cells, width, height, out_cell, out_bary, out_position, out_normal,
-                      out_depth):  # pragma: no cover - compiled
-    """Cell id, perspective-correct barycentrics, world position, unit normal and depth of the fragments of
-    actor ``which``.
+def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, triangle_cells, width, height,
+                      out_cell, out_bary, out_depth):  # pragma: no cover - compiled
+    """Cell id, perspective-correct barycentric weights and window depth of the fragments of actor ``which``.
 
-    ``vertices`` holds each point's position and unit normal in one row of 6. The
-    weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the
+    The weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the
     triangle's homogeneous clip coordinates, which is exact for clipped triangles
-    too. The normal is the interpolated point normal, renormalized (the cell normal
-    where the point normals cancel); the depth is ``(z / w) / 2 + 1/2`` of the
-    interpolated clip coordinates (OpenGL's window depth).
+    too; the depth is ``(z / w) / 2 + 1/2`` of the interpolated clip coordinates
+    (OpenGL's window depth). Surface attributes are left to the shaders
+    (:mod:`shadekit.raster.fragments`).
     """
     for f in numba.prange(pixels.shape[0]):
         if fragment_actor[f] != which:
@@ -264,20 +261,8 @@ def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, v
             w0, w1, w2 = w0 * inv, w1 * inv, w2 * inv
         else:
             w0 = w1 = w2 = 1.0 / 3.0
-        c = triangle_cells[t]
-        out_cell[f] = c
+        out_cell[f] = triangle_cells[t]
         out_bary[f, 0], out_bary[f, 1], out_bary[f, 2] = w0, w1, w2
         zc = w0 * clip[i0, 2] + w1 * clip[i1, 2] + w2 * clip[i2, 2]
         wc = w0 * aw + w1 * bw + w2 * cw
         out_depth[f] = min(max(0.5 * zc / wc + 0.5, 0.0), 1.0) if wc != 0.0 else 1.0
-        for r in range(3):
-            out_position[f, r] = w0 * vertices[i0, r] + w1 * vertices[i1, r] + w2 * vertices[i2, r]
-        nx = w0 * vertices[i0, 3] + w1 * vertices[i1, 3] + w2 * vertices[i2, 3]
-        ny = w0 * vertices[i0, 4] + w1 * vertices[i1, 4] + w2 * vertices[i2, 4]
-        nz = w0 * vertices[i0, 5] + w1 * vertices[i1, 5] + w2 * vertices[i2, 5]
-        length = np.sqrt(nx * nx + ny * ny + nz * nz)
-        if length > 1e-12:
-            inv = 1.0 / length
-            out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = nx * inv, ny * inv, nz * inv
-        else:
-            out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = cell_normals[c, 0], cell_normals[c, 1], cell_normals[c, 2]

@@ -23,7 +23,7 @@ lighting does. The total is clamped to [0, 1] as the framebuffer clamps it; the 
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numba
 import numpy as np
@@ -33,13 +33,12 @@ from ..errors import ValidationError
 from ..reflection import MODELS, PackedLights, illuminate, pack_lights
 from ..material import PointMaterial
 from ..scene import MeshActor, Scene, check_scene
-from ..shading import point_illumination
-from .gbuffer import MAX_SAMPLES_PER_SIDE, FRAME_BYTES, Fragments, GBuffer, ensure_memory, rasterize
+from ..shading import SHADINGS, point_illumination
+from .fragments import Fragments, fragment_normals, fragment_positions, interpolated
+from .gbuffer import MAX_SAMPLES_PER_SIDE, FRAME_BYTES, GBuffer, ensure_memory, rasterize
 
-SHADINGS = ("flat", "gouraud", "phong")
 #: Largest supersampling factor (n x n samples per pixel).
 MAX_SUPERSAMPLE = 8
-#: Largest sample grid side (width or height times the supersampling factor).
 #: Bytes per covered pixel that shading adds to the G-buffer (measured peak, rounded up).
 SHADING_BYTES = 96
 
@@ -84,17 +83,6 @@ class RenderedImage(np.ndarray):
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cover - compiled
-    """``out[f] = sum_i barycentric[f, i] * values[triangles[tri_ids[f], i]]`` per fragment."""
-    for f in numba.prange(tri_ids.shape[0]):
-        t = tri_ids[f]
-        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-        b0, b1, b2 = barycentric[f, 0], barycentric[f, 1], barycentric[f, 2]
-        for c in range(values.shape[1]):
-            out[f, c] = b0 * values[i0, c] + b1 * values[i1, c] + b2 * values[i2, c]
-
-
-@numba.njit(parallel=True, cache=True, nogil=True)
 def compose(index, rgb, background, out):  # pragma: no cover - compiled
     """The framebuffer: ``background`` everywhere, then each fragment's colour clamped to [0, 1]."""
     for p in numba.prange(out.shape[0]):
@@ -103,16 +91,6 @@ def compose(index, rgb, background, out):  # pragma: no cover - compiled
         p = index[f]
         for c in range(3):
             out[p, c] = min(max(rgb[f, c], 0.0), 1.0)
-
-
-def _interpolate(frag: Fragments, triangles: np.ndarray, values: np.ndarray) -> np.ndarray:
-    out = np.empty((frag.triangle.shape[0], values.shape[1]))
-    interpolate(frag.barycentric, frag.triangle, triangles, np.ascontiguousarray(values, dtype=np.float64), out)
-    return out
-
-
-def _subset(frag: Fragments, sel: np.ndarray | None) -> Fragments:
-    return frag if sel is None else Fragments(*(a[sel] for a in frag))
 
 
 def _oriented(normals: np.ndarray, frag: Fragments) -> np.ndarray:
@@ -130,23 +108,42 @@ def _pixel_colors(actor: MeshActor, frag: Fragments) -> np.ndarray | None:
     assoc, rgb = colors
     if assoc == "cell":
         return rgb[frag.cell]
-    return np.clip(_interpolate(frag, actor.surface().triangles, rgb), 0.0, 1.0)
+    return np.clip(interpolated(frag, actor.surface().triangles, rgb), 0.0, 1.0)
 
 
-def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> tuple[np.ndarray, PointMaterial]:
-    """What a per-pixel shader lights each fragment with: its normal and its material.
+class FragmentSurface(NamedTuple):
+    """What a per-pixel shader lights each fragment with."""
+
+    position: np.ndarray  #: (N, 3) interpolated world position
+    normal: np.ndarray  #: (N, 3) unit normal, flipped on back faces (two-sided lighting)
+    material: PointMaterial  #: the material with the fragment's base colour
+
+
+def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> FragmentSurface:
+    """Interpolate the surface a per-pixel shader lights at each fragment: position, normal, material.
 
     The normal is the cell normal for ``"flat"`` (VTK's flat shading) or the interpolated
     point normal, flipped on back faces (two-sided lighting); the material carries the
     fragment's base colour (point colours interpolated, cell colours looked up).
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Sphere(), window_size=(40, 30))
+    >>> frag = sk.rasterize(scene).fragments
+    >>> lit = fragment_surface(scene.actors[0], frag, "phong")
+    >>> lit.position.shape == lit.normal.shape == (frag.index.size, 3)
+    True
     """
-    normals = actor.surface().cell_normals[frag.cell] if shading == "flat" else frag.normal
-    return _oriented(normals, frag), actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag))
+    surf = actor.surface()
+    normals = surf.cell_normals[frag.cell] if shading == "flat" else fragment_normals(frag, surf)
+    return FragmentSurface(fragment_positions(frag, surf), _oriented(normals, frag),
+                           actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag)))
 
 
 def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
-    normals, material = fragment_surface(actor, frag, "phong")
-    lit = illuminate(frag.position, normals, scene.camera, lights, material, model, clamp=False)
+    at = fragment_surface(actor, frag, "phong")
+    lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False)
     return lit.total, lit.overflow
 
 
@@ -155,8 +152,8 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
     cell_rgb = actor.cell_colors()
     if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
         # (VTK interpolates point colours even with flat interpolation: tests/test_crosscheck.py, point scalars)
-        normals, material = fragment_surface(actor, frag, "flat")
-        lit = illuminate(frag.position, normals, scene.camera, lights, material, model, clamp=False)
+        at = fragment_surface(actor, frag, "flat")
+        lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False)
         return lit.total, lit.overflow
     # the lecture's flat shading (as cell_illumination): one value per polygon, at its centroid with its
     # normal, flipped when it is seen from behind; evaluated for the polygons in view only
@@ -182,10 +179,10 @@ def _shade_gouraud(actor: MeshActor, frag: Fragments, scene: Scene, lights: Pack
     overflow = 0
     for mask, vertex in groups:
         whole = bool(mask.all())
-        part = frag if whole else _subset(frag, np.flatnonzero(mask))
+        part = frag if whole else frag.subset(np.flatnonzero(mask))
         # vertex colours are clamped before OpenGL interpolates them; overflow is counted unclamped
-        overflow += int(np.count_nonzero(_interpolate(part, surf.triangles, vertex) > 1.0))
-        colours = _interpolate(part, surf.triangles, np.clip(vertex, 0.0, 1.0))
+        overflow += int(np.count_nonzero(interpolated(part, surf.triangles, vertex) > 1.0))
+        colours = interpolated(part, surf.triangles, np.clip(vertex, 0.0, 1.0))
         if whole:
             total = colours
         else:
@@ -238,7 +235,7 @@ def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "
     overflow = 0
     for a, actor in enumerate(scene.actors):
         sel = np.flatnonzero(frag.actor == a) if len(scene.actors) > 1 else None
-        part = _subset(frag, sel)
+        part = frag.subset(sel)
         if part.index.shape[0] == 0:
             continue
         total, over = shader(actor, part, scene, lights, model)
