@@ -34,13 +34,10 @@ if "NUMBA_CACHE_DIR" not in _os.environ:
 from .camera import Camera
 from .discontinuity import near_discontinuity
 from .colors import colormap_table, direct_rgb, map_scalars, rgb_to_uint8
-from .compare import (
-    Bar,
-    CrossCheckReport,
+from .crosscheck import crosscheck
+from .measurement import Measurement, Threshold, measure
+from .metrics import (
     DifferenceMetrics,
-    Measurement,
-    crosscheck,
-    measure,
     coverage_agreement,
     difference_map,
     difference_metrics,
@@ -48,6 +45,7 @@ from .compare import (
     silhouette_mask,
     to_levels,
 )
+from .report import CrossCheckReport
 from .errors import MeshError, RenderError, ShadekitError, ValidationError
 from .lights import (
     AmbientLight,
@@ -65,18 +63,28 @@ from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_cloud_norm
 from .raster import Fragments, GBuffer, RenderedImage, coverage_count, rasterize, render, save_image
 from .reflection import MODELS, Illumination, PackedLights, illuminate, illuminate_reference, pack_lights
 from .scene import MeshActor, Scene
-from .shading import cell_illumination, point_illumination, shade_cells, shade_points
+from .shading import SHADINGS, cell_illumination, point_illumination, shade_cells, shade_points
 from .surface import Surface
 from .plotter_import import scene_from_plotter
-from .vtk_bridge import SHADINGS, VTKGBuffer, VTKPipeline, gl_info, render_vtk, render_vtk_colors, vtk_gbuffer
+from .vtk_bridge import VTKGBuffer, VTKPipeline, gl_info, render_vtk, render_vtk_colors, vtk_gbuffer
 from . import testing  # noqa: F401  (sk.testing.assert_lighting_matches_vtk without a second import)
 
 __version__ = "0.1.0"
 
+
+def __getattr__(name: str):
+    """``sk.Bar``: the deprecated name of :class:`Threshold` (warns when used)."""
+    if name == "Bar":
+        import warnings
+
+        warnings.warn("shadekit.Bar is deprecated: it is now shadekit.Threshold", DeprecationWarning, stacklevel=2)
+        return Threshold
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 __all__ = [
     "DATA_DIR", "DEFAULT_SCENE", "DifferenceMetrics", "coverage_agreement", "default_scene", "difference_map",
     "difference_metrics", "id_agreement", "read_mesh", "read_scene", "scene_from_dict", "silhouette_mask",
-    "to_levels", "Bar", "CrossCheckReport", "Measurement", "crosscheck", "measure",
+    "to_levels", "Threshold", "CrossCheckReport", "Measurement", "crosscheck", "measure",
     "AmbientLight", "AreaLight", "Camera", "DirectionalLight", "GeometryWarning", "Headlight",
     "Illumination", "Light", "MODELS", "Material", "MeshActor", "MeshError", "PackedLights",
     "PointLight", "PointMaterial", "RenderError", "Scene", "ShadekitError", "SpotLight", "Surface",

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Sequence
 
 from .reflection import MODELS
-from .vtk_bridge import SHADINGS
+from .shading import SHADINGS
 
 DEFAULT_OUT = "shadekit-out"
 
@@ -116,7 +116,7 @@ def _quiet_vtk() -> None:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    from .compare import crosscheck
+    from .crosscheck import crosscheck
     from .errors import ValidationError
     from .io import DEFAULT_SCENE, read_scene
 

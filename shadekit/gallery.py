@@ -56,7 +56,8 @@ from . import _validate as v
 from .camera import Camera
 from ._files import png_path, write_atomic
 from .colors import image_to_uint8, rgb_to_uint8
-from .compare import difference_map, measure
+from .measurement import measure
+from .metrics import difference_map
 from .errors import ValidationError
 from .io import DATA_DIR, read_mesh
 from .lights import AmbientLight, AreaLight, DirectionalLight, Headlight, Light, PointLight

@@ -1,9 +1,10 @@
 """The pictures of a cross-check report: difference heat maps, pixel masks, side-by-side views.
 
-Every function takes a :class:`~shadekit.compare.Measurement` and returns PNG bytes (or
-an image array). The heat maps are drawn pixel for pixel, with matplotlib's colour
-bar (Agg backend, no display); text and layout are done with Pillow, which is much
-faster than a matplotlib figure per image.
+Every function takes a :class:`~shadekit.Measurement` and returns PNG bytes (or an
+image array). The heat maps are drawn pixel for pixel, with matplotlib's colour bar
+(Agg backend, no display); text and layout are done with Pillow. Float colours (the
+colour map's, shadekit's images) become 8-bit colours as VTK rounds them
+(:func:`shadekit.rgb_to_uint8`), as :func:`shadekit.save_image` writes them.
 """
 
 from __future__ import annotations
@@ -14,7 +15,9 @@ from typing import Any
 import numpy as np
 
 from ._arrays import frozen
-from .compare import Measurement, to_levels
+from .colors import image_to_uint8, rgb_to_uint8
+from .measurement import Measurement
+from .metrics import difference_map
 
 #: Colours of the pixel categories in the mask image.
 MASK_COLORS = {
@@ -29,7 +32,16 @@ _HEAT_CMAP = "inferno"
 
 
 def mask_image(measurement: Measurement) -> np.ndarray:
-    """The pixel categories of a measurement as a uint8 RGB image (colours of :data:`MASK_COLORS`)."""
+    """Draw the pixel categories of a measurement as a uint8 RGB image (colours of :data:`MASK_COLORS`).
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> ids = (np.array([[0, -1]]), np.array([[0, -1]]))
+    >>> m = sk.measure("flat", "gbuffer", "", np.zeros((1, 2, 3), np.uint8), np.zeros((1, 2, 3)), ids)
+    >>> mask_image(m)[0].tolist()
+    [[255, 255, 255], [0, 0, 0]]
+    """
     m = measurement
     out = np.zeros(m.compared.shape + (3,), dtype=np.uint8)
     for name, where in (
@@ -43,10 +55,9 @@ def mask_image(measurement: Measurement) -> np.ndarray:
     return out
 
 
-def _diff_levels(m: Measurement) -> tuple[np.ndarray, float]:
-    """Per pixel max-channel difference, and the top of the colour scale (at least 2 levels)."""
-    diff = np.abs(to_levels(m.vtk_image) - to_levels(m.shadekit_image)).max(axis=2)
-    return diff, max(2.0, float(np.ceil(m.metrics.max_abs)))
+def _difference(m: Measurement) -> tuple[np.ndarray, float]:
+    """Per pixel max-channel difference in levels, and the top of the colour scale (at least 2 levels)."""
+    return difference_map(m.vtk_image, m.shadekit_image), max(2.0, float(np.ceil(m.metrics.max_abs)))
 
 
 #: Colour of pixels left out of the heat map (not compared).
@@ -57,9 +68,9 @@ def _heat_rgb(m: Measurement) -> np.ndarray:
     """The heat map as a uint8 RGB image (compared pixels coloured, the others slate grey)."""
     import matplotlib
 
-    diff, vmax = _diff_levels(m)
+    diff, vmax = _difference(m)
     rgb = matplotlib.colormaps[_HEAT_CMAP](np.clip(diff / vmax, 0.0, 1.0))[..., :3]
-    out = np.round(rgb * 255).astype(np.uint8)
+    out = rgb_to_uint8(rgb.reshape(-1, 3)).reshape(rgb.shape)
     out[~m.compared] = _NOT_COMPARED
     return out
 
@@ -112,7 +123,7 @@ def heatmap_png(measurement: Measurement) -> bytes:
 
     m = measurement
     h, w = m.compared.shape
-    _, vmax = _diff_levels(m)
+    _, vmax = _difference(m)
     bar = _colour_bar(vmax, h)
     canvas = Image.new("RGB", (w + 20 + bar.shape[1], h + 40), "white")
     canvas.paste(Image.fromarray(_heat_rgb(m)), (10, 30))
@@ -155,16 +166,15 @@ def side_by_side_png(measurement: Measurement) -> bytes:
 
     m = measurement
     h, w = m.compared.shape
-    _, vmax = _diff_levels(m)
+    _, vmax = _difference(m)
     gap, top, bar_w = 6, 40, 60
     canvas = Image.new("RGB", (3 * w + 2 * gap + bar_w, h + top), "white")
     draw = ImageDraw.Draw(canvas)
     font = _font()
-    panels = (("VTK", to_levels(m.vtk_image)), ("shadekit", to_levels(m.shadekit_image)),
-              ("|difference| on compared pixels", None))
-    for k, (label, levels) in enumerate(panels):
+    panels = (("VTK", image_to_uint8(m.vtk_image)), ("shadekit", image_to_uint8(m.shadekit_image)),
+              ("|difference| on compared pixels", _heat_rgb(m)))
+    for k, (label, image) in enumerate(panels):
         x = k * (w + gap)
-        image = _heat_rgb(m) if levels is None else np.rint(levels).astype(np.uint8)
         canvas.paste(Image.fromarray(image), (x, top))
         draw.text((x + 2, top - 14), label, fill="black", font=font)
     draw.text((2, 2), _title(m), fill="black", font=font)
@@ -173,7 +183,7 @@ def side_by_side_png(measurement: Measurement) -> bytes:
 
     x0 = 3 * w + 2 * gap + 6
     ramp = matplotlib.colormaps[_HEAT_CMAP](np.linspace(1, 0, h))[:, :3]
-    column = np.repeat(np.round(ramp * 255).astype(np.uint8)[:, None, :], 10, axis=1)
+    column = np.repeat(rgb_to_uint8(ramp)[:, None, :], 10, axis=1)
     canvas.paste(Image.fromarray(column), (x0, top))
     draw.text((x0 + 13, top - 2), f"{vmax:g}", fill="black", font=font)
     draw.text((x0 + 13, top + h - 12), "0", fill="black", font=font)

@@ -47,7 +47,7 @@ def assert_lighting_matches_vtk(
     >>> report.passed
     True
     """
-    from .compare import crosscheck
+    from .crosscheck import crosscheck
 
     return assert_report_passed(crosscheck(scene_or_plotter, shadings=shadings), save_to)
 

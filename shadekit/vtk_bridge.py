@@ -6,9 +6,12 @@ This is the only module of shadekit that renders with VTK. One pipeline
 and reused by every pass:
 
 * the lit render (:func:`render_vtk`), VTK's own lighting of the scene;
-* unlit renders of given colours (:func:`render_vtk_colors`, and the cell-id pass);
-* ``vtkValuePass`` renders of point-data arrays (positions, normals, colours), one
-  float component per pass, for :func:`vtk_gbuffer`.
+* unlit renders of given colours (:meth:`VTKPipeline.vertex_colors`, and the cell-id pass);
+* ``vtkValuePass`` renders of point-data arrays (positions, normals), one float
+  component per pass, for :func:`vtk_gbuffer`.
+
+:meth:`VTKGBuffer.to_gbuffer` turns VTK's per-pixel surface into shadekit's
+:class:`~shadekit.GBuffer`, so that shadekit's shaders can light VTK's own pixels.
 
 Both sides light the same surface: the point normals of
 :meth:`MeshActor.surface() <shadekit.MeshActor.surface>` (pymeshlab's, or the mesh's own)
@@ -26,6 +29,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from typing import Any, Sequence
+
+from ._typing import ArrayLike
 
 import numpy as np
 import pyvista as pv
@@ -45,16 +50,18 @@ from . import _validate as v
 from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
 from .lights import AmbientLight, AreaLight
-from .material import Material, PointMaterial
+from .material import Material
 from ._arrays import unit_rows
+from .raster.fragments import Fragments
+from .raster.gbuffer import GBuffer
 from .scene import MeshActor, Scene, check_scene
+from .shading import SHADINGS
 
-SHADINGS = ("flat", "gouraud", "phong")
 #: Cell ids are packed into 24-bit RGB (0 is the background).
 MAX_CELLS = 2**24 - 1
 
 _POINT, _CELL = "point", "cell"
-_POSITION, _NORMAL, _COLOR, _RGB = "sk_position", "sk_normal", "sk_color", "sk_rgb"
+_POSITION, _NORMAL, _RGB = "sk_position", "sk_normal", "sk_rgb"
 _VALUE_PASS_POINT_DATA = 3  # VTK_SCALAR_MODE_USE_POINT_FIELD_DATA
 
 
@@ -166,27 +173,19 @@ class _VTKActor:
         data.points = surf.points
         data.SetPolys(actor.mesh.GetPolys())
         data.point_data[_POSITION] = surf.points
-        data.point_data[_NORMAL] = surf.point_normals
-        if shading == "flat":
+        if shading == "flat":  # flat shading never needs point normals
             data.cell_data["Normals"] = surf.cell_normals
             data.GetCellData().SetActiveNormals("Normals")
         else:
+            data.point_data[_NORMAL] = surf.point_normals
             data.point_data["Normals"] = surf.point_normals
             data.GetPointData().SetActiveNormals("Normals")
         colors = actor.colors()
         self.color_association = None if colors is None else colors[0]
-        self.cell_colors = None  # the cell colours VTK uses, as floats
         if colors is not None:
-            rgb = rgb_to_uint8(colors[1])
-            if colors[0] == _POINT:
-                data.point_data[_RGB] = rgb
-                data.point_data[_COLOR] = rgb / 255.0  # for the value pass
-            else:
-                data.cell_data[_RGB] = rgb
-                self.cell_colors = rgb / 255.0
+            (data.point_data if colors[0] == _POINT else data.cell_data)[_RGB] = rgb_to_uint8(colors[1])
         self.data = data
         self.surface = surf
-        self.material = actor.material
         self.mapper = vtkPolyDataMapper()
         self.mapper.SetInputData(data)
         self.actor = vtkActor()
@@ -230,29 +229,107 @@ class VTKGBuffer:
         Which mesh of the scene and which of its cells (polygons) each pixel shows.
     position : (H, W, 3) float64
         World position (VTK's interpolated point coordinates, float32 precision).
-    normal : (H, W, 3) float64
+    normal : (H, W, 3) float64 or None
         The unit normal VTK's shader lights the pixel with: the interpolated point normal
         (Gouraud, Phong) or the cell normal (flat), flipped on back faces as VTK's
-        two-sided lighting does.
+        two-sided lighting does; ``None`` when not read (``gbuffer(normals=False)``).
     front_facing : (H, W) bool
         Whether the pixel's polygon faces the camera (its vertex order is
         counter-clockwise on screen, as OpenGL's ``gl_FrontFacing``).
-    material : PointMaterial
-        The material of each covered pixel, in ``mask`` order (``position[mask]``), with
-        the colours VTK used (scalar colours quantised to 8 bits, interpolated per
-        pixel for point colours).
     shading : str
         The shading the normals are for.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> gb = sk.vtk_gbuffer(sk.Scene(pv.Sphere(), window_size=(64, 48)))
+    >>> gb.position.shape, bool(gb.front_facing[gb.mask].all())
+    ((48, 64, 3), True)
     """
 
     mask: np.ndarray
     actor_id: np.ndarray
     cell_id: np.ndarray
     position: np.ndarray
-    normal: np.ndarray
+    normal: np.ndarray | None
     front_facing: np.ndarray
-    material: PointMaterial
     shading: str
+
+    def to_gbuffer(self, scene: Scene) -> GBuffer:
+        """VTK's pixels as shadekit's :class:`~shadekit.GBuffer`, for shadekit's shaders to light.
+
+        Each covered pixel becomes a fragment of VTK's mesh, cell and facing; its
+        triangle (of the cell's fan in ``surface.triangles``) and barycentric weights are
+        recovered from VTK's interpolated world position. Depth plays no part in
+        shading and is left at 0.
+
+        Parameters
+        ----------
+        scene : Scene
+            The scene VTK rendered (the same meshes, in the same order).
+
+        Returns
+        -------
+        GBuffer
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> from shadekit.raster import shade
+        >>> scene = sk.Scene(pv.Sphere(), lights=sk.Headlight(), window_size=(64, 48))
+        >>> vtk_pixels = sk.vtk_gbuffer(scene).to_gbuffer(scene)
+        >>> rgb, overflow = shade(vtk_pixels, scene, "phong", model="vtk")
+        >>> rgb.shape == (int(vtk_pixels.mask.sum()), 3)
+        True
+        """
+        check_scene(scene)
+        h, w = self.mask.shape
+        if scene.window_size != (w, h) or self.actor_id.max(initial=-1) >= len(scene.actors):
+            raise ValidationError(f"this VTK G-buffer ({w}x{h}, meshes up to {int(self.actor_id.max())}) is not "
+                                  f"of this scene ({scene.window_size[0]}x{scene.window_size[1]}, "
+                                  f"{len(scene.actors)} meshes)")
+        index = np.flatnonzero(self.mask.ravel())
+        actor = self.actor_id.ravel()[index]
+        cell = self.cell_id.ravel()[index].astype(np.int64)
+        position = self.position.reshape(-1, 3)[index]
+        triangle = np.empty(index.size, dtype=np.int64)
+        bary = np.empty((index.size, 3))
+        surfaces = tuple(a.surface() for a in scene.actors)
+        for k, surf in enumerate(surfaces):
+            here = actor == k
+            triangle[here], bary[here] = _fan_triangle(surf, cell[here], position[here])
+        frags = Fragments(index=index, actor=actor.astype(np.int16), triangle=triangle, cell=cell, barycentric=bary,
+                          depth=np.zeros(index.size), front_facing=self.front_facing.ravel()[index])
+        return GBuffer(scene.window_size, frags, surfaces)
+
+
+def _fan_triangle(surf: Any, cells: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The triangle of each polygon ``cells[i]`` that holds ``points[i]``, and its barycentric weights.
+
+    Polygons are fans of ``surf.triangles`` (``surf.triangle_cells`` is sorted); the fan
+    triangle whose smallest weight is largest is the one the point lies in.
+    """
+    first = np.searchsorted(surf.triangle_cells, cells, side="left")
+    count = np.searchsorted(surf.triangle_cells, cells, side="right") - first
+    best_tri = first.copy()
+    best_bary = np.zeros((cells.size, 3))
+    best_score = np.full(cells.size, -np.inf)
+    for k in range(int(count.max(initial=1))):
+        ok = k < count
+        tri = np.where(ok, first + k, first)
+        a, b, c = (surf.points[surf.triangles[tri, i]] for i in range(3))
+        e1, e2, p = b - a, c - a, points - a
+        d11, d12, d22 = (np.einsum("ij,ij->i", x, y) for x, y in ((e1, e1), (e1, e2), (e2, e2)))
+        dp1, dp2 = np.einsum("ij,ij->i", p, e1), np.einsum("ij,ij->i", p, e2)
+        det = d11 * d22 - d12 * d12
+        safe = np.where(det > 0, det, 1.0)
+        w1 = (d22 * dp1 - d12 * dp2) / safe
+        w2 = (d11 * dp2 - d12 * dp1) / safe
+        bary = np.stack([1.0 - w1 - w2, w1, w2], axis=1)
+        score = np.where(ok & (det > 0), bary.min(axis=1), -np.inf)
+        better = score > best_score
+        best_tri[better], best_bary[better], best_score[better] = tri[better], bary[better], score[better]
+    return best_tri, best_bary
 
 
 def _front_facing(scene: Scene, normals: np.ndarray, positions: np.ndarray) -> np.ndarray:
@@ -263,24 +340,6 @@ def _front_facing(scene: Scene, normals: np.ndarray, positions: np.ndarray) -> n
     else:
         toward_eye = np.asarray(cam.position) - positions
     return np.einsum("ij,ij->i", normals, np.broadcast_to(toward_eye, positions.shape)) >= 0
-
-
-def _pixel_material(actors: Sequence[_VTKActor], actor_id: np.ndarray, cell_id: np.ndarray,
-                    point_color: np.ndarray | None) -> PointMaterial:
-    """Per covered pixel: each actor's material with the colour VTK used there."""
-    n = actor_id.size
-    parts = [np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty(n)]
-    for k, a in enumerate(actors):
-        here = actor_id == k
-        colors = None
-        if a.color_association == _POINT:
-            colors = point_color[here]
-        elif a.color_association == _CELL:
-            colors = a.cell_colors[cell_id[here]]
-        mat = a.material.per_point(int(here.sum()), colors)
-        for part, values in zip(parts, mat):
-            part[here] = values
-    return PointMaterial(*parts)
 
 
 def _scatter(mask: np.ndarray, values: np.ndarray, width: int | None) -> np.ndarray:
@@ -329,6 +388,7 @@ class VTKPipeline:
         for a in self.actors:
             self.renderer.AddActor(a.actor)
         self.window.AddRenderer(self.renderer)
+        self._gbuffer: VTKGBuffer | None = None
 
     def __enter__(self) -> "VTKPipeline":
         return self
@@ -446,47 +506,99 @@ class VTKPipeline:
         cell_id = np.where(flat == 0, -1, flat - starts[np.maximum(actor_id, 0)])
         return actor_id.astype(np.int32), cell_id
 
-    def gbuffer(self) -> "VTKGBuffer":
-        """VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass and 3 value passes per array and mesh."""
-        actor_id, cell_id = self.cell_ids()
+    def gbuffer(self, *, normals: bool = True) -> VTKGBuffer:
+        """VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass and 3 value passes per array and mesh.
+
+        Read once per pipeline; ``normals=False`` skips the normals' value passes
+        (``normal`` is then ``None``) for callers that interpolate their own.
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> with sk.VTKPipeline(sk.Scene(pv.Sphere(), window_size=(64, 48)), "flat") as pipe:
+        ...     gb = pipe.gbuffer(normals=False)
+        >>> gb.normal is None, gb.cell_id.shape
+        (True, (48, 64))
+        """
+        known = self._gbuffer
+        if known is not None and (known.normal is not None or not normals):
+            return known
+        actor_id, cell_id = (known.actor_id, known.cell_id) if known is not None else self.cell_ids()
         mask = actor_id >= 0
-        position = self.point_values(_POSITION, actor_id)
+        position = known.position if known is not None else self.point_values(_POSITION, actor_id)
         a_ids, c_ids, pos = actor_id[mask], cell_id[mask], position[mask]
         cell_n = np.empty_like(pos)
         for k, a in enumerate(self.actors):
             here = a_ids == k
             cell_n[here] = a.surface.cell_normals[c_ids[here]]
-        if self.shading == "flat":
-            nrm = cell_n
-        else:
-            nrm = unit_rows(self.point_values(_NORMAL, actor_id)[mask])
         front = _front_facing(self.scene, cell_n, pos)
-        nrm = np.where(front[:, None], nrm, -nrm)
-        point_color = None
-        point_colored = np.array([a.color_association == _POINT for a in self.actors] + [False])
-        if point_colored.any():
-            point_color = self.point_values(_COLOR, np.where(point_colored[actor_id], actor_id, -1))[mask]
-        return VTKGBuffer(
-            mask=mask,
-            actor_id=actor_id,
-            cell_id=cell_id,
-            position=_scatter(mask, pos, 3),
-            normal=_scatter(mask, nrm, 3),
-            front_facing=_scatter(mask, front, None),
-            material=_pixel_material(self.actors, a_ids, c_ids, point_color),
-            shading=self.shading,
-        )
+        normal = None
+        if normals:
+            nrm = cell_n if self.shading == "flat" else unit_rows(self.point_values(_NORMAL, actor_id)[mask])
+            normal = _scatter(mask, np.where(front[:, None], nrm, -nrm), 3)
+        self._gbuffer = VTKGBuffer(mask=mask, actor_id=actor_id, cell_id=cell_id, position=_scatter(mask, pos, 3),
+                                   normal=normal, front_facing=_scatter(mask, front, None), shading=self.shading)
+        return self._gbuffer
+
+    def vertex_colors(self, front: Sequence[ArrayLike], back: Sequence[ArrayLike] | None = None) -> np.ndarray:
+        """Render per-vertex colours with lighting off, so that VTK's rasterizer interpolates them.
+
+        The colours are handed to VTK as 8-bit RGB point scalars (:func:`shadekit.rgb_to_uint8`,
+        VTK's rounding); this is the lecture's Gouraud shading done by VTK.
+
+        Parameters
+        ----------
+        front : sequence of (N_points, 3) arrays
+            One per mesh, RGB in [0, 1].
+        back : sequence of (N_points, 3) arrays, optional
+            One per mesh: the colours of the back faces (e.g. the vertices lit with
+            flipped normals, as two-sided lighting); by default back faces show ``front``.
+
+        Returns
+        -------
+        numpy.ndarray
+            uint8 ``(H, W, 3)``, row 0 at the top, the scene's background off the surface.
+
+        Examples
+        --------
+        >>> import numpy as np, pyvista as pv, shadekit as sk
+        >>> sphere = pv.Sphere()
+        >>> with sk.VTKPipeline(sk.Scene(sphere, window_size=(64, 48)), "gouraud") as pipe:
+        ...     image = pipe.vertex_colors([np.full((sphere.n_points, 3), 0.5)])
+        >>> image[24, 32].tolist()
+        [128, 128, 128]
+        """
+        image = self.unlit([(_POINT, rgb) for rgb in self._point_rgb("front", front)], self.scene.background)
+        if back is not None:
+            behind = self._point_rgb("back", back)
+            vgb = self.gbuffer(normals=False)
+            seen_from_behind = vgb.mask & ~vgb.front_facing
+            if seen_from_behind.any():
+                back_image = self.unlit([(_POINT, rgb) for rgb in behind], self.scene.background)
+                image = np.where(seen_from_behind[..., None], back_image, image)
+        return image
+
+    def _point_rgb(self, name: str, colors: Sequence[ArrayLike]) -> list[np.ndarray]:
+        """One (N_points, 3) array of RGB floats per mesh as 8-bit colours, checked against the meshes."""
+        if len(colors) != len(self.actors):
+            raise ValidationError(f"{name} needs one array per mesh ({len(self.actors)}), got {len(colors)}")
+        out = [rgb_to_uint8(c) for c in colors]
+        for k, (rgb, a) in enumerate(zip(out, self.actors)):
+            if rgb.shape[0] != a.data.n_points:
+                raise ValidationError(f"{name}[{k}] must have {a.data.n_points} rows (one per point), "
+                                      f"got {rgb.shape[0]}")
+        return out
 
 
 def vtk_gbuffer(scene: Scene, shading: str = "phong") -> VTKGBuffer:
-    """VTK's per-pixel positions, normals, cell ids and coverage for ``scene``.
+    """Read VTK's per-pixel positions, normals, cell ids and coverage for ``scene``.
 
     Positions and normals come from ``vtkValuePass`` renders of point-data arrays (one
     float component per pass), ids from an unlit render of ids packed into 8-bit RGB
-    cell colours, which VTK returns exactly. Evaluating ``sk.illuminate(...,
-    model="vtk")`` on them isolates the lighting formula from rasterization. To get the
-    lit render from the same VTK pipeline, use :meth:`VTKPipeline.gbuffer` and
-    :meth:`VTKPipeline.lit`.
+    cell colours, which VTK returns exactly. Shading VTK's own pixels with shadekit's
+    ``model="vtk"`` (through :meth:`VTKGBuffer.to_gbuffer`) isolates the lighting
+    formula from rasterization. To get the lit render from the same VTK pipeline, use
+    :meth:`VTKPipeline.gbuffer` and :meth:`VTKPipeline.lit`.
 
     Parameters
     ----------
@@ -498,12 +610,10 @@ def vtk_gbuffer(scene: Scene, shading: str = "phong") -> VTKGBuffer:
 
     Examples
     --------
-    >>> import pyvista as pv, shadekit as sk
+    >>> import numpy as np, pyvista as pv, shadekit as sk
     >>> scene = sk.Scene(pv.Sphere(), lights=sk.DirectionalLight((0, 0, -1)), window_size=(64, 48))
     >>> gb = sk.vtk_gbuffer(scene)
-    >>> out = sk.illuminate(gb.position[gb.mask], gb.normal[gb.mask], scene.camera, scene.lights,
-    ...                     gb.material, model="vtk")
-    >>> out.total.shape == (int(gb.mask.sum()), 3)
+    >>> bool(np.allclose(np.linalg.norm(gb.normal[gb.mask], axis=1), 1.0))
     True
     """
     with VTKPipeline(scene, shading) as pipe:
@@ -538,11 +648,12 @@ def render_vtk(scene: Scene, shading: str = "phong") -> np.ndarray:
         return pipe.lit()
 
 
-def render_vtk_colors(scene: Scene, point_colors: Sequence[Any]) -> np.ndarray:
+def render_vtk_colors(scene: Scene, point_colors: Sequence[ArrayLike]) -> np.ndarray:
     """Render given per-vertex colours with lighting off, so that VTK interpolates them.
 
     This is the lecture's Gouraud shading done by VTK's rasterizer: hand it the
-    per-vertex intensities (e.g. ``sk.point_illumination(actor, scene).total``).
+    per-vertex intensities (e.g. ``sk.point_illumination(actor, scene).total``). It is
+    :meth:`VTKPipeline.vertex_colors` in a pipeline of its own.
 
     Parameters
     ----------
@@ -565,14 +676,5 @@ def render_vtk_colors(scene: Scene, point_colors: Sequence[Any]) -> np.ndarray:
     >>> image[24, 32].tolist()
     [128, 128, 128]
     """
-    if len(point_colors) != len(scene.actors):
-        raise ValidationError(f"point_colors needs one array per mesh ({len(scene.actors)}), got {len(point_colors)}")
-    colors = [
-        (_POINT, rgb_to_uint8(c))
-        for k, c in enumerate(point_colors)
-    ]
-    for k, ((_, rgb), actor) in enumerate(zip(colors, scene.actors)):
-        if rgb.shape[0] != actor.mesh.n_points:
-            raise ValidationError(f"point_colors[{k}] must have {actor.mesh.n_points} rows (one per point), got {rgb.shape[0]}")
     with VTKPipeline(scene, "gouraud") as pipe:
-        return pipe.unlit(colors, scene.background)
+        return pipe.vertex_colors(point_colors)

@@ -1,0 +1,292 @@
+"""The cross-check: a scene rendered by VTK and by shadekit, measured pixel by pixel.
+
+:func:`crosscheck` renders a scene with VTK (:mod:`shadekit.vtk_bridge`) and with
+shadekit's rasterizer (:mod:`shadekit.raster`) and returns a
+:class:`~shadekit.CrossCheckReport` of :class:`~shadekit.Measurement` s, one per check.
+The per-fragment shadings (flat, Phong) take one path: VTK's lit render against
+shadekit's shaders on VTK's own pixels and on shadekit's; Gouraud takes the other: VTK
+lights its "Gouraud" per fragment, so VTK is handed shadekit's vertex colours to
+interpolate, and its lit "Gouraud" is measured apart.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from dataclasses import asdict
+from typing import Any, Iterable, NamedTuple
+
+import numpy as np
+
+from ._arrays import frozen
+from .colors import rgb_to_uint8
+from .discontinuity import near_discontinuity
+from .errors import ValidationError
+from .measurement import Measurement, PixelMasks, measure_masked, pixel_masks
+from .metrics import to_levels
+from .raster import GBuffer, rasterize, shade
+from .raster.fragments import interpolated
+from .raster.shaders import compose, fragment_surface
+from .reflection import pack_lights
+from .report import CrossCheckReport
+from .scene import Scene
+from .shading import SHADINGS, point_illumination
+
+#: The thresholds of the checks (metric, op, limit); "textbook" and "lit_gouraud" have none.
+THRESHOLDS = {
+    "gbuffer": (("max_abs", "<=", 1.0),),
+    "raster": (("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995)),
+}
+#: What each check compares, by check or by ``"shading:check"`` where the shading changes it.
+DESCRIPTIONS = {
+    "gbuffer": "shadekit model='vtk' evaluated on VTK's own per-pixel positions, normals and cell ids "
+               "vs VTK's lit render",
+    "raster": "shadekit's rasterizer with model='vtk' vs VTK's lit render",
+    "textbook": "shadekit's rasterizer with the textbook model (model='phong') vs VTK's lit render",
+    "gouraud:gbuffer": "shadekit's interpolation, on VTK's pixels, of the 8-bit vertex colours VTK was given "
+                       "vs VTK's unlit render of them",
+    "gouraud:raster": "shadekit's Gouraud shading (model='vtk') vs VTK's unlit render of shadekit's vertex colours",
+    "gouraud:lit_gouraud": "shadekit's Gouraud shading (model='vtk', lit per vertex) vs VTK's lit 'Gouraud' "
+                           "render (VTK lights per fragment)",
+    "gouraud:textbook": "shadekit's Gouraud shading with the textbook model (model='phong') vs VTK's lit 'Gouraud' "
+                        "render",
+}
+
+
+class _Image(NamedTuple):
+    """An image of a check, frozen, and in 8-bit levels (converted once however many checks use it)."""
+
+    image: np.ndarray
+    levels: np.ndarray
+
+
+def _image(image: np.ndarray) -> _Image:
+    return _Image(frozen(image), to_levels(image))
+
+
+class _Check(NamedTuple):
+    """One comparison to measure: VTK's image, shadekit's, and the pixels compared."""
+
+    name: str
+    vtk: _Image
+    shadekit: _Image
+    masks: PixelMasks
+
+
+class _VTKPixels(NamedTuple):
+    """What VTK's G-buffer gives every shading: its pixels as shadekit fragments, and the pixel masks."""
+
+    gbuffer: GBuffer  # VTK's pixels, for shadekit's shaders
+    alone: PixelMasks  # VTK's covered pixels (the gbuffer check)
+    both: PixelMasks  # VTK's and shadekit's ids (the checks of shadekit's rasterizer)
+
+
+class _VertexColors(NamedTuple):
+    """Gouraud's per-vertex colours of every mesh: for front faces, and lit from behind for back faces."""
+
+    front: list[np.ndarray]
+    back: list[np.ndarray]
+
+
+@functools.lru_cache(maxsize=1)
+def _gl_info() -> dict[str, str]:
+    """:func:`shadekit.gl_info`, asked once per process (it opens a window of its own)."""
+    from .vtk_bridge import gl_info
+
+    return gl_info()
+
+
+def _as_scene(scene_or_plotter: Any) -> Scene:
+    if isinstance(scene_or_plotter, Scene):
+        return scene_or_plotter
+    import pyvista as pv
+
+    if isinstance(scene_or_plotter, pv.Plotter):
+        return Scene.from_plotter(scene_or_plotter)
+    raise ValidationError(
+        f"crosscheck takes a shadekit Scene or a pyvista.Plotter, got {type(scene_or_plotter).__name__}"
+    )
+
+
+def _shadings(shadings: str | Iterable[str]) -> tuple[str, ...]:
+    items = (shadings,) if isinstance(shadings, str) else tuple(shadings)
+    if not items:
+        raise ValidationError(f"shadings must name at least one of {', '.join(map(repr, SHADINGS))}")
+    for s in items:
+        if s not in SHADINGS:
+            raise ValidationError(f"each shading must be one of {', '.join(map(repr, SHADINGS))}; got {s!r}")
+    return tuple(dict.fromkeys(items))
+
+
+def _discontinuity(gbuffer: GBuffer, scene: Scene, shading: str) -> np.ndarray:
+    """(H, W) bool: fragments lit within rounding of a jump of the model (:mod:`shadekit.discontinuity`)."""
+    frag = gbuffer.fragments
+    w, h = gbuffer.window_size
+    out = np.zeros(h * w, dtype=bool)
+    lights = pack_lights(scene.lights, scene.camera)
+    for k, actor in enumerate(scene.actors):
+        part = frag.subset(frag.actor == k)
+        at = fragment_surface(actor, part, shading)  # what the shaders light it with
+        out[part.index] = near_discontinuity(at.position, at.normal, scene.camera, lights, at.material)
+    return out.reshape(h, w)
+
+
+def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> np.ndarray:
+    """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere."""
+    w, h = gbuffer.window_size
+    image = np.empty((h * w, 3))
+    compose(gbuffer.fragments.index, np.ascontiguousarray(rgb, dtype=np.float64),
+            np.asarray(background, dtype=np.float64), image)
+    return image.reshape(h, w, 3)
+
+
+def _shaded(gbuffer: GBuffer, scene: Scene, shading: str, model: str) -> _Image:
+    """shadekit's shaders on the fragments of ``gbuffer``, as an image."""
+    return _image(_image_of(gbuffer, shade(gbuffer, scene, shading, model)[0], scene.background))
+
+
+def _vertex_colors(scene: Scene, model: str) -> _VertexColors:
+    return _VertexColors([point_illumination(actor, scene, model).total for actor in scene.actors],
+                         [point_illumination(actor, scene, model, back=True).total for actor in scene.actors])
+
+
+def _interpolated(gb: GBuffer, colors: _VertexColors) -> np.ndarray:
+    """shadekit's interpolation of the 8-bit vertex colours VTK is given, over the fragments of ``gb`` (facing-aware)."""
+    frag = gb.fragments
+    out = np.empty((frag.index.size, 3))
+    for k, surf in enumerate(gb.surfaces):
+        for facing, side in ((True, colors.front[k]), (False, colors.back[k])):
+            sel = np.flatnonzero((frag.actor == k) & (frag.front_facing == facing))
+            if sel.size:
+                out[sel] = interpolated(frag.subset(sel), surf.triangles, rgb_to_uint8(side) / 255.0)
+    return out
+
+
+def _per_fragment_checks(scene: Scene, shading: str, lit: _Image, vtk: _VTKPixels, ours: GBuffer) -> list[_Check]:
+    """Flat and Phong: VTK's lit render against shadekit's shaders on VTK's pixels and on its own."""
+    vtk_disc = _discontinuity(vtk.gbuffer, scene, shading)
+    disc = vtk_disc | _discontinuity(ours, scene, shading)
+    return [_Check("gbuffer", lit, _shaded(vtk.gbuffer, scene, shading, "vtk"), vtk.alone.without(vtk_disc)),
+            _Check("raster", lit, _shaded(ours, scene, shading, "vtk"), vtk.both.without(disc)),
+            _Check("textbook", lit, _shaded(ours, scene, shading, "phong"),
+                   vtk.both.without(disc))]
+
+
+def _gouraud_checks(scene: Scene, lit: _Image, unlit: _Image, colors: _VertexColors, vtk: _VTKPixels,
+                    ours: GBuffer) -> list[_Check]:
+    """Gouraud: VTK's interpolation of shadekit's vertex colours against shadekit's, and VTK's lit "Gouraud"."""
+    on_vtk = _image(_image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background))
+    raster = _shaded(ours, scene, "gouraud", "vtk")
+    return [_Check("gbuffer", unlit, on_vtk, vtk.alone), _Check("raster", unlit, raster, vtk.both),
+            _Check("lit_gouraud", lit, raster, vtk.both),
+            _Check("textbook", lit, _shaded(ours, scene, "gouraud", "phong"), vtk.both)]
+
+
+def _scene_summary(scene: Scene) -> dict[str, Any]:
+    def plain(x: Any) -> Any:
+        if isinstance(x, (tuple, list)):
+            return [plain(i) for i in x]
+        return x
+
+    lights = [dict({"type": type(lt).__name__}, **{k: plain(val) for k, val in asdict(lt).items()})
+              for lt in scene.lights]
+    meshes = [{"points": int(a.mesh.n_points), "cells": int(a.mesh.n_cells), "scalars": a.scalars is not None,
+               "material": {k: plain(val) for k, val in asdict(a.material).items()}} for a in scene.actors]
+    return {
+        "window_size": list(scene.window_size),
+        "background": list(scene.background),
+        "camera": {k: plain(val) for k, val in asdict(scene.camera).items()},
+        "meshes": meshes,
+        "lights": lights,
+    }
+
+
+def crosscheck(scene_or_plotter: Any, shadings: str | Iterable[str] = SHADINGS) -> CrossCheckReport:
+    """Render a scene with VTK offscreen and with shadekit, and measure where and by how much they agree.
+
+    Per shading, three measurements (each with ``max_abs``, ``mean_abs``, ``within_1``
+    and ``pixels``, see :class:`~shadekit.Measurement`):
+
+    ``gbuffer``
+        shadekit's ``model="vtk"`` evaluated on VTK's own pixels (VTK's cell ids,
+        facing and positions, :meth:`VTKGBuffer.to_gbuffer
+        <shadekit.VTKGBuffer.to_gbuffer>`), against VTK's lit render: the lighting
+        formula alone. Threshold: ``max_abs <= 1`` on every covered pixel.
+    ``raster``
+        shadekit's rasterizer with ``model="vtk"`` against VTK's lit render, with
+        ``coverage_agreement`` and ``id_agreement``; pixels whose (mesh, cell) ids differ
+        are counted, not compared. Thresholds: ``within_1 >= 0.999`` of the pixels whose
+        ids agree, ``coverage_agreement >= 0.995``.
+    ``textbook``
+        shadekit's textbook model (``model="phong"``) against VTK: how far VTK departs
+        from it. No threshold.
+
+    VTK 9.7 lights its "Gouraud" per fragment (as Phong), so for ``"gouraud"`` the
+    ``gbuffer`` and ``raster`` checks hand VTK shadekit's per-vertex colours
+    (:meth:`VTKPipeline.vertex_colors <shadekit.VTKPipeline.vertex_colors>`, which VTK
+    interpolates) and compare them with shadekit's own interpolation; ``lit_gouraud``
+    gives true Gouraud against VTK's lit "Gouraud" render (no threshold).
+
+    Parameters
+    ----------
+    scene_or_plotter : Scene or pyvista.Plotter
+        A Plotter is read with :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>`.
+    shadings : sequence of {"flat", "gouraud", "phong"}
+        Which shadings to check.
+
+    Returns
+    -------
+    CrossCheckReport
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> report = sk.crosscheck(sk.default_scene(window_size=(80, 60)), shadings=("flat", "phong"))
+    >>> report.passed, [m.check for m in report.measurements][:3]
+    (True, ['gbuffer', 'raster', 'textbook'])
+    """
+    from .vtk_bridge import VTKPipeline
+
+    start = time.perf_counter()
+    scene = _as_scene(scene_or_plotter)
+    shadings = _shadings(shadings)
+    gl = _gl_info()
+    seconds = {"vtk": 0.0, "shadekit": 0.0}
+    t0 = time.perf_counter()
+    ours = rasterize(scene)  # visibility does not depend on the shading: once for all
+    seconds["shadekit"] += time.perf_counter() - t0
+    # VTK rasterizes the same pixels, cell ids and positions whatever the shading, so its G-buffer is read
+    # once; in Gouraud's pipeline when Gouraud is checked, whose vertex colours need its facing.
+    first = "gouraud" if "gouraud" in shadings else shadings[0]
+    vtk: _VTKPixels | None = None
+    measurements: list[Measurement] = []
+    for shading in (first,) + tuple(s for s in shadings if s != first):
+        if shading == "gouraud":  # the vertex colours VTK will be handed
+            t0 = time.perf_counter()
+            colors = _vertex_colors(scene, "vtk")
+            seconds["shadekit"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        with VTKPipeline(scene, shading) as pipe:
+            lit = pipe.lit()
+            vgb = pipe.gbuffer(normals=False) if vtk is None else None
+            if shading == "gouraud":
+                unlit = pipe.vertex_colors(colors.front, colors.back)
+        seconds["vtk"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        if vgb is not None:
+            vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
+            vtk = _VTKPixels(vgb.to_gbuffer(scene), pixel_masks(vtk_ids, None, shape),
+                             pixel_masks(vtk_ids, (ours.actor, ours.cell), shape))
+        if shading == "gouraud":
+            checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
+        else:
+            checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
+        for check in checks:
+            key = f"{shading}:{check.name}" if f"{shading}:{check.name}" in DESCRIPTIONS else check.name
+            measurements.append(measure_masked(shading, check.name, DESCRIPTIONS[key], check.vtk.image,
+                                               check.shadekit.image, check.masks, THRESHOLDS.get(check.name, ()),
+                                               (check.vtk.levels, check.shadekit.levels)))
+        seconds["shadekit"] += time.perf_counter() - t0
+    measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
+    seconds["total"] = time.perf_counter() - start
+    return CrossCheckReport(tuple(measurements), _scene_summary(scene), gl, seconds)
