@@ -7,6 +7,7 @@ import pytest
 import pyvista as pv
 
 import shadekit as sk
+from shadekit.raster import shade
 
 WINDOW = (200, 150)
 
@@ -100,9 +101,8 @@ def test_lone_headlight_takes_vtks_shortcut() -> None:
     pl.close()
     assert _levels(shot, sk.render_vtk(scene, "phong")).max() <= 1
     gb = sk.vtk_gbuffer(scene)
-    out = sk.illuminate(gb.position[gb.mask], gb.normal[gb.mask], scene.camera, scene.lights, gb.material,
-                        model="vtk")
-    assert np.abs(np.rint(out.total * 255) - shot[gb.mask]).max() <= 1
+    rgb, _ = shade(gb.to_gbuffer(scene), scene, "phong", "vtk")  # the cross-check's gbuffer route
+    assert np.abs(sk.rgb_to_uint8(np.clip(rgb, 0, 1)).astype(int) - shot[gb.mask]).max() <= 1
 
 
 @pytest.mark.parametrize("order", ["headlight first", "off light first", "off positional light first"])

@@ -9,7 +9,8 @@ import sys
 import pytest
 
 import shadekit as sk
-from shadekit.compare import CrossCheckReport, measure
+from shadekit.measurement import measure
+from shadekit.report import CrossCheckReport
 from shadekit.testing import assert_report_passed
 
 SIZE = (96, 72)

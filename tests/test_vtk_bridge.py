@@ -141,7 +141,44 @@ def test_gbuffer_positions_and_normals_lie_on_the_surface() -> None:
     radial = pos / np.linalg.norm(pos, axis=1, keepdims=True)
     assert np.einsum("ij,ij->i", nrm, radial).min() > 0.9999  # a sphere's normal is along its radius
     assert gb.front_facing[gb.mask].all()
-    assert gb.material.diffuse.shape == (pos.shape[0], 3)
+    assert gb.to_gbuffer(scene).fragments.index.shape == (pos.shape[0],)
+
+
+def test_to_gbuffer_recovers_vtks_cells_and_positions() -> None:
+    """VTK's pixels as shadekit fragments: VTK's ids and facing, weights that put each pixel at VTK's position."""
+    from shadekit.raster.fragments import fragment_positions
+
+    plane = pv.Plane(i_size=1.0, j_size=1.0, i_resolution=5, j_resolution=4)
+    scene = sk.Scene([sk.MeshActor(pv.Sphere(radius=0.4)), sk.MeshActor(plane.translate((0, 0, -0.5)))],
+                     lights=LIGHTS, camera=sk.Camera(position=(0.4, 0.3, 3.0)), window_size=WINDOW)
+    vgb = sk.vtk_gbuffer(scene)
+    gb = vgb.to_gbuffer(scene)
+    np.testing.assert_array_equal(gb.mask, vgb.mask)
+    np.testing.assert_array_equal(gb.cell, np.where(vgb.mask, vgb.cell_id, -1))
+    np.testing.assert_array_equal(gb.actor, np.where(vgb.mask, vgb.actor_id, -1))
+    np.testing.assert_array_equal(gb.front_facing, vgb.front_facing)
+    frag = gb.fragments
+    assert np.all(frag.barycentric >= -1e-3) and np.allclose(frag.barycentric.sum(axis=1), 1.0)
+    for k, actor in enumerate(scene.actors):
+        surf = actor.surface()
+        here = frag.actor == k
+        assert np.all(surf.triangle_cells[frag.triangle[here]] == frag.cell[here])
+        part = frag.subset(here)
+        np.testing.assert_allclose(fragment_positions(part, surf), vgb.position.reshape(-1, 3)[part.index],
+                                   atol=1e-6)
+    with pytest.raises(sk.ValidationError, match="not of this scene"):
+        vgb.to_gbuffer(sk.Scene(pv.Sphere(), window_size=(20, 10)))
+
+
+def test_gbuffer_without_normals_skips_them_and_is_read_once() -> None:
+    scene = sk.Scene(pv.Sphere(), GREY, LIGHTS, window_size=WINDOW)
+    with sk.VTKPipeline(scene, "phong") as pipe:
+        bare = pipe.gbuffer(normals=False)
+        assert bare.normal is None and pipe.gbuffer(normals=False) is bare
+        full = pipe.gbuffer()
+        assert pipe.gbuffer(normals=False) is full
+    np.testing.assert_array_equal(full.position, bare.position)
+    np.testing.assert_array_equal(full.normal, sk.vtk_gbuffer(scene, "phong").normal)
 
 
 def test_flat_gbuffer_uses_cell_normals() -> None:
@@ -169,6 +206,21 @@ def test_gouraud_colours_pass_through() -> None:
     expected = np.rint(ramp(gb.position[gb.mask]) * 255)
     assert np.abs(image[gb.mask] - expected).max() <= 1
     assert np.all(image[~gb.mask] == 0)
+
+
+def test_vertex_colors_takes_back_faces_from_back() -> None:
+    """One pipeline method hands VTK 8-bit vertex colours (VTK's rounding) and shows ``back`` on back faces."""
+    plane = pv.Plane(i_size=1.0, j_size=1.0, i_resolution=4, j_resolution=4)
+    tilted = sk.Scene(plane, camera=sk.Camera(position=(0.3, -0.4, 2.0)), window_size=WINDOW)
+    behind = sk.Scene(plane, camera=sk.Camera(position=(0.3, -0.4, -2.0)), window_size=WINDOW)
+    front = [np.full((plane.n_points, 3), 0.5 / 255)]  # half a level: VTK's floor(255 x + 0.5) gives 1
+    back = [np.tile((0.2, 0.6, 1.0), (plane.n_points, 1))]
+    for scene, expected in ((tilted, (1, 1, 1)), (behind, (51, 153, 255))):
+        with sk.VTKPipeline(scene, "gouraud") as pipe:
+            image = pipe.vertex_colors(front, back)
+            mask = pipe.gbuffer(normals=False).mask
+        assert mask.sum() > 1000 and np.all(image[mask] == expected) and np.all(image[~mask] == 0)
+        np.testing.assert_array_equal(sk.render_vtk_colors(scene, front)[mask], np.ones((int(mask.sum()), 3)))
 
 
 def test_render_vtk_colors_validates() -> None:

@@ -1,10 +1,11 @@
 """shadekit's model="vtk" predicts VTK's pixels: the G-buffer bar of the cross-check.
 
 For each scene, VTK renders the lit image and, from the same pipeline, its own per-pixel
-positions, normals, cell ids and colours (value passes and an id pass). shadekit's
-``illuminate(model="vtk")`` evaluated on those must give VTK's 8-bit pixels within one
+positions and cell ids (value passes and an id pass). shadekit's shaders with
+``model="vtk"`` on those pixels (:meth:`VTKGBuffer.to_gbuffer <shadekit.VTKGBuffer.to_gbuffer>`,
+the route of the cross-check's ``gbuffer`` check) must give VTK's 8-bit pixels within one
 level on every covered pixel. The expected values are VTK's own framebuffer; the
-framebuffer quantises, so the prediction is ``rint(clip(total) * 255)``.
+framebuffer quantises, so the prediction is ``rgb_to_uint8(clip(total))`` (VTK's rounding).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import pytest
 import pyvista as pv
 
 import shadekit as sk
+from shadekit.raster import shade
 
 WINDOW = (160, 120)
 BAR = 1  # 8-bit levels, on every covered pixel
@@ -32,9 +34,9 @@ def _gbuffer_vs_vtk(scene: sk.Scene, shading: str, model: str = "vtk") -> tuple[
     """(|prediction - VTK| per covered pixel and channel, VTK's covered pixels, mask) from one VTK pipeline."""
     with sk.VTKPipeline(scene, shading) as vtk_scene:
         image = vtk_scene.lit()
-        gb = vtk_scene.gbuffer()
-    out = sk.illuminate(gb.position[gb.mask], gb.normal[gb.mask], scene.camera, scene.lights, gb.material, model=model)
-    predicted = np.rint(out.total * 255.0)
+        gb = vtk_scene.gbuffer(normals=False)
+    rgb, _ = shade(gb.to_gbuffer(scene), scene, shading, model)  # in VTK's pixel order, gb.mask's
+    predicted = sk.rgb_to_uint8(np.clip(rgb, 0.0, 1.0)).astype(np.float64)
     vtk_pixels = image[gb.mask].astype(np.float64)
     return np.abs(predicted - vtk_pixels), vtk_pixels, gb.mask
 
