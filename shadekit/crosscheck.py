@@ -14,7 +14,7 @@ from __future__ import annotations
 import functools
 import time
 from dataclasses import asdict
-from typing import Any, Iterable, NamedTuple
+from typing import TYPE_CHECKING, Any, Iterable, NamedTuple, Union
 
 import numpy as np
 
@@ -32,6 +32,12 @@ from .report import CrossCheckReport
 from .scene import Scene
 from .shading import SHADINGS, point_illumination
 
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    import pyvista
+
+#: What :func:`crosscheck` takes: a shadekit Scene, or a pyvista.Plotter to read one from.
+SceneOrPlotter = Union[Scene, "pyvista.Plotter"]
+
 #: The thresholds of the checks (metric, op, limit); "textbook" and "lit_gouraud" have none.
 THRESHOLDS = {
     "gbuffer": (("max_abs", "<=", 1.0),),
@@ -39,7 +45,7 @@ THRESHOLDS = {
 }
 #: What each check compares, by check or by ``"shading:check"`` where the shading changes it.
 DESCRIPTIONS = {
-    "gbuffer": "shadekit model='vtk' evaluated on VTK's own per-pixel positions, normals and cell ids "
+    "gbuffer": "shadekit model='vtk' evaluated on VTK's own pixels (its cell ids, facing and positions) "
                "vs VTK's lit render",
     "raster": "shadekit's rasterizer with model='vtk' vs VTK's lit render",
     "textbook": "shadekit's rasterizer with the textbook model (model='phong') vs VTK's lit render",
@@ -96,7 +102,7 @@ def _gl_info() -> dict[str, str]:
     return gl_info()
 
 
-def _as_scene(scene_or_plotter: Any) -> Scene:
+def _as_scene(scene_or_plotter: SceneOrPlotter) -> Scene:
     if isinstance(scene_or_plotter, Scene):
         return scene_or_plotter
     import pyvista as pv
@@ -119,7 +125,7 @@ def _shadings(shadings: str | Iterable[str]) -> tuple[str, ...]:
 
 
 def _discontinuity(gbuffer: GBuffer, scene: Scene, shading: str) -> np.ndarray:
-    """(H, W) bool: fragments lit within rounding of a jump of the model (:mod:`shadekit.discontinuity`)."""
+    """(H, W) bool: fragments lit within rounding of a discontinuity of the model (:mod:`shadekit.discontinuity`)."""
     frag = gbuffer.fragments
     w, h = gbuffer.window_size
     out = np.zeros(h * w, dtype=bool)
@@ -201,7 +207,7 @@ def _scene_summary(scene: Scene) -> dict[str, Any]:
     }
 
 
-def crosscheck(scene_or_plotter: Any, shadings: str | Iterable[str] = SHADINGS) -> CrossCheckReport:
+def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] = SHADINGS) -> CrossCheckReport:
     """Render a scene with VTK offscreen and with shadekit, and measure where and by how much they agree.
 
     Per shading, three measurements (each with ``max_abs``, ``mean_abs``, ``within_1``

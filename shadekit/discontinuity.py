@@ -1,4 +1,4 @@
-"""Where the reflection model jumps: surface points within rounding of a discontinuity.
+"""Discontinuities of the reflection model: surface points within rounding of one.
 
 The reflection model is discontinuous in two places:
 
@@ -9,17 +9,18 @@ The reflection model is discontinuous in two places:
 
 VTK evaluates its shader in float32 and shadekit in float64, so a pixel whose surface point
 lies within float32 rounding of one of these can come out on the other side in VTK: both
-answers are right, and they differ by the size of the jump. The cross-check counts such
+answers are right, and they differ by the step of the discontinuity. The cross-check counts such
 pixels apart (never silently dropping them) instead of failing on them.
 """
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from . import _validate as v
+from ._typing import ArrayLike, VectorLike
 from .camera import Camera
 from .errors import ValidationError
 from .lights import Light
@@ -31,30 +32,30 @@ from .reflection import PackedLights, light_rays, pack_lights
 #: hundred float32 epsilons, well above what VTK's float32 view-space arithmetic moves a
 #: dot product of unit vectors, and far below anything a real lighting bug would hide in.
 TOLERANCE = 1e-5
-#: A jump smaller than half an 8-bit level cannot change a pixel.
+#: A step smaller than half an 8-bit level cannot change a pixel.
 _HALF_LEVEL = 0.5 / 255
 
 
 def near_discontinuity(
-    points: Any,
-    normals: Any,
-    eye: Camera | Any,
+    points: ArrayLike,
+    normals: ArrayLike,
+    eye: Camera | VectorLike,
     lights: Sequence[Light] | Light | PackedLights,
     material: Material | PointMaterial,
     tolerance: float = TOLERANCE,
 ) -> np.ndarray:
-    """Which points lie within ``tolerance`` of a jump of the reflection model worth half a level.
+    """Find the points within ``tolerance`` of a discontinuity of the reflection model whose step is worth half a level.
 
     Parameters
     ----------
     points, normals : (N, 3) arrays
         Surface positions and the (unit) normals they are lit with.
     eye : Camera or 3-vector
-        The camera or the eye position (the specular jump depends on the view).
+        The camera or the eye position (the specular step depends on the view).
     lights : lights or PackedLights
         As for :func:`shadekit.illuminate`.
     material : Material or PointMaterial
-        The jumps are weighed with the material's diffuse and specular colours.
+        The steps are weighed with the material's diffuse and specular colours.
     tolerance : float
         Distance, in cosine, from a cone edge or a terminator.
 
@@ -92,12 +93,12 @@ def near_discontinuity(
         if cone_dot is not None:
             at_edge = np.abs(cone_dot - packed.cos_cone[k]) < tolerance
             lit = np.maximum(0.0, np.sum(normals * to_light, axis=1))
-            jump = (diffuse * lit + specular) * radiance * att * max(packed.cos_cone[k], 0.0) ** packed.exponent[k]
-            near |= at_edge & (jump > _HALF_LEVEL)
+            step = (diffuse * lit + specular) * radiance * att * max(packed.cos_cone[k], 0.0) ** packed.exponent[k]
+            near |= at_edge & (step > _HALF_LEVEL)
             att = att * (cone_dot >= packed.cos_cone[k] - tolerance)
         at_terminator = np.abs(np.sum(normals * to_light, axis=1)) < tolerance
-        # at n.l = 0 the reflected ray is -l: the specular term jumps by k_s L (max(r.v, 0))^alpha
+        # at n.l = 0 the reflected ray is -l: the specular term steps by k_s L (max(r.v, 0))^alpha
         rv = np.maximum(0.0, -np.sum(to_light * view, axis=1))
-        jump = specular * radiance * att * rv ** mat.specular_power
-        near |= at_terminator & (jump > _HALF_LEVEL)
+        step = specular * radiance * att * rv ** mat.specular_power
+        near |= at_terminator & (step > _HALF_LEVEL)
     return near

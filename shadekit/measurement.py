@@ -86,7 +86,7 @@ class Measurement:
     Every pixel falls in exactly one of: ``background`` (neither side covers it),
     ``coverage_mismatch`` (one side only), ``id_mismatch`` (both cover it with a
     different mesh or cell), ``discontinuity`` (the surface point lies within float32
-    rounding of a jump of the reflection model, a spot cone's edge or a terminator, where
+    rounding of a discontinuity of the reflection model, a spot cone's edge or a terminator, where
     VTK's float32 shader may land on either side: see :mod:`shadekit.discontinuity`) and
     ``compared``; ``pixel_counts`` says how many of each, ``silhouette`` gives the metrics
     of the compared pixels on an outline apart, and ``discontinuity`` those of the

@@ -1,4 +1,4 @@
-"""Pixels within rounding of a jump of the reflection model: found by hand-placed points, counted apart by the cross-check."""
+"""Pixels within rounding of a discontinuity of the reflection model: found by hand-placed points, counted apart by the cross-check."""
 
 from __future__ import annotations
 
@@ -20,8 +20,8 @@ def test_points_at_a_cone_edge(x, expected):
     assert sk.near_discontinuity([[x, 0, 0]], UP, (0, 0, 5), spot(), sk.Material()).tolist() == [expected]
 
 
-def test_a_jump_below_half_a_level_is_no_discontinuity():
-    dim = spot(intensity=1e-3)  # the edge jump is 1e-3 * cos(30)^1 < 0.5 / 255
+def test_a_step_below_half_a_level_is_no_discontinuity():
+    dim = spot(intensity=1e-3)  # the edge step is 1e-3 * cos(30)^1 < 0.5 / 255
     assert not sk.near_discontinuity([[EDGE, 0, 0]], UP, (0, 0, 5), dim, sk.Material()).any()
 
 
@@ -52,7 +52,7 @@ def test_a_pixel_on_a_cone_edge_is_counted_apart_not_failed():
     m = report["phong", "gbuffer"]
     assert 1 <= m.discontinuity.pixels <= 100  # a thin ring of pixels, nowhere near the 20,000 compared
     assert m.metrics.max_abs <= 1 and m.metrics.pixels > 19_000
-    assert m.discontinuity.max_abs > 50  # the jump is real, and reported
+    assert m.discontinuity.max_abs > 50  # the step is real, and reported
     assert m.pixel_counts["discontinuity"] == m.discontinuity.pixels
     assert report.to_dict()["shadings"]["phong"]["gbuffer"]["discontinuity"]["pixels"] == m.discontinuity.pixels
 

@@ -182,8 +182,9 @@ MAX_PIXELS = 2**30
 MAX_SAMPLES_PER_SIDE = 65536
 #: Bytes per pixel of the frame buffers (float32 depth, int32 fragment code, int16 actor).
 FRAME_BYTES = 10
-#: Bytes per covered pixel of the fragments and their resolution (measured peak, rounded up).
-FRAGMENT_BYTES = 112
+#: Bytes per covered pixel of the fragments and their resolution (measured peak, rounded up; the
+#: interpolated position and normal, 48 bytes, are now made by the shaders: :data:`~shadekit.raster.shaders.SHADING_BYTES`).
+FRAGMENT_BYTES = 64
 
 
 def _available_memory() -> int | None:

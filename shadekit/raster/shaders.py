@@ -40,7 +40,7 @@ from .gbuffer import MAX_SAMPLES_PER_SIDE, FRAME_BYTES, GBuffer, ensure_memory, 
 #: Largest supersampling factor (n x n samples per pixel).
 MAX_SUPERSAMPLE = 8
 #: Bytes per covered pixel that shading adds to the G-buffer (measured peak, rounded up).
-SHADING_BYTES = 96
+SHADING_BYTES = 144
 
 
 class RenderedImage(np.ndarray):
