@@ -34,7 +34,7 @@ def test_a_flat_render_never_computes_point_normals():
 
 
 def test_gbuffer_position_and_normal_are_interpolated_from_the_surface_when_asked_for():
-    scene = _scene(sk.MeshActor(pv.Sphere().translate((0.6, 0, 0))).mesh)
+    scene = _scene(pv.Sphere().translate((0.6, 0, 0)))
     gb = sk.rasterize(scene)
     assert "position" not in vars(gb) and "normal" not in vars(gb)
     surf = scene.actors[0].surface()
