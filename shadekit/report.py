@@ -64,7 +64,17 @@ class CrossCheckReport:
         raise KeyError(f"no measurement {key!r}; the report has {have}")
 
     def failures(self) -> list[str]:
-        """List the failed thresholds, one line each: ``"flat raster: within_1 >= 0.999 (got 0.9912 over 31520 px)"``."""
+        """List the failed thresholds, one line each: ``"flat raster: within_1 >= 0.999 (got 0.9912 over 31520 px)"``.
+
+        Examples
+        --------
+        >>> import numpy as np, shadekit as sk
+        >>> cells = np.zeros((1, 2), int)
+        >>> m = sk.measure("flat", "gbuffer", "", np.zeros((1, 2, 3), np.uint8), np.full((1, 2, 3), 0.1),
+        ...                (cells, cells), bars=(("max_abs", "<=", 1.0),))
+        >>> sk.CrossCheckReport((m,), {}, {}, {}).failures()
+        ['flat gbuffer: max_abs <= 1 (got 25.5 over 2 px)']
+        """
         out = []
         for m in self.measurements:
             for bar in m.bars:
@@ -74,7 +84,16 @@ class CrossCheckReport:
         return out
 
     def to_dict(self) -> dict[str, Any]:
-        """Return everything but the images, as plain JSON types."""
+        """Return everything but the images, as plain JSON types.
+
+        Examples
+        --------
+        >>> import numpy as np, shadekit as sk
+        >>> cells = np.zeros((1, 2), int)
+        >>> m = sk.measure("flat", "gbuffer", "", np.zeros((1, 2, 3), np.uint8), np.zeros((1, 2, 3)), (cells, cells))
+        >>> sk.CrossCheckReport((m,), {}, {}, {}).to_dict()["shadings"]["flat"]["gbuffer"]["pixels"]
+        2
+        """
         from . import __version__
 
         shadings: dict[str, dict[str, Any]] = {}
@@ -95,6 +114,14 @@ class CrossCheckReport:
 
         ``silh.px`` counts the compared pixels on the silhouette, ``disc.px`` the pixels
         at a discontinuity of the model (not compared).
+
+        Examples
+        --------
+        >>> import numpy as np, shadekit as sk
+        >>> cells = np.zeros((1, 2), int)
+        >>> m = sk.measure("flat", "gbuffer", "", np.zeros((1, 2, 3), np.uint8), np.zeros((1, 2, 3)), (cells, cells))
+        >>> print(sk.CrossCheckReport((m,), {}, {}, {}).table().splitlines()[2])
+        flat     gbuffer     0.00     0.000    1.0000       2        0        0         -    -  (no bar)
         """
         head = ("shading", "check", "max_abs", "mean_abs", "within_1", "pixels", "silh.px", "disc.px", "coverage", "ids",
                 "bars")

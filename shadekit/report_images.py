@@ -114,10 +114,18 @@ def _colour_bar(vmax: float, height: int) -> np.ndarray:
 
 
 def heatmap_png(measurement: Measurement) -> bytes:
-    """PNG bytes: the absolute difference of the compared pixels as a heat map with a colour bar.
+    """Draw the absolute difference of the compared pixels as a heat map with a colour bar (PNG bytes).
 
     The heat map is pixel for pixel (no resampling); pixels not compared (background,
     coverage or id mismatch) are slate grey; the colour bar is matplotlib's.
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> cells = np.zeros((20, 30), int)
+    >>> m = sk.measure("flat", "gbuffer", "", np.zeros((20, 30, 3), np.uint8), np.zeros((20, 30, 3)), (cells, cells))
+    >>> heatmap_png(m)[:4]
+    b'\x89PNG'
     """
     from PIL import Image, ImageDraw
 
@@ -139,7 +147,16 @@ def _font(size: int = 11) -> Any:
 
 
 def mask_png(measurement: Measurement) -> bytes:
-    """PNG bytes: the silhouette mask with every pixel category, and a legend with their counts."""
+    """Draw the silhouette mask with every pixel category, and a legend with their counts (PNG bytes).
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> cells = np.zeros((20, 30), int)
+    >>> m = sk.measure("flat", "gbuffer", "", np.zeros((20, 30, 3), np.uint8), np.zeros((20, 30, 3)), (cells, cells))
+    >>> mask_png(m)[:4]
+    b'\x89PNG'
+    """
     from PIL import Image, ImageDraw
 
     m = measurement
@@ -161,7 +178,16 @@ def mask_png(measurement: Measurement) -> bytes:
 
 
 def side_by_side_png(measurement: Measurement) -> bytes:
-    """PNG bytes: VTK's image, shadekit's image and their difference (heat map with its scale), side by side."""
+    """Draw VTK's image, shadekit's image and their difference (heat map with its scale) side by side (PNG bytes).
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> cells = np.zeros((20, 30), int)
+    >>> m = sk.measure("flat", "gbuffer", "", np.zeros((20, 30, 3), np.uint8), np.zeros((20, 30, 3)), (cells, cells))
+    >>> side_by_side_png(m)[:4]
+    b'\x89PNG'
+    """
     from PIL import Image, ImageDraw
 
     m = measurement

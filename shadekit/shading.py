@@ -27,7 +27,7 @@ ARRAY_NAMES = {"total": "shade_rgb", "ambient": "shade_ambient", "diffuse": "sha
 
 
 def cell_illumination(actor: MeshActor, scene: Scene, model: str = "phong", clamp: bool = True) -> Illumination:
-    """Flat shading's one intensity per polygon: the model at each centroid with the cell normal.
+    """Light each polygon once, as flat shading does: the model at its centroid with its cell normal.
 
     Per-point colours are averaged over each polygon's vertices.
 
@@ -45,7 +45,7 @@ def cell_illumination(actor: MeshActor, scene: Scene, model: str = "phong", clam
 def point_illumination(
     actor: MeshActor, scene: Scene, model: str = "phong", clamp: bool = True, back: bool = False
 ) -> Illumination:
-    """Gouraud shading's per-vertex intensities: the model at each point with its point normal.
+    """Light each vertex, as Gouraud shading does: the model at each point with its point normal.
 
     Per-cell colours are averaged over the cells around each point. With ``back=True``
     the points are lit with their normals flipped: the vertex colours of the back faces
@@ -87,7 +87,7 @@ def _check(scene: Scene, model: str) -> None:
 
 
 def shade_cells(scene: Scene, model: str = "phong", clamp: bool = True) -> list[pv.PolyData]:
-    """Flat shading as cell data: one intensity per polygon, from its cell normal at its centroid.
+    """Shade meshes flat, as cell data: one intensity per polygon, from its cell normal at its centroid.
 
     Parameters
     ----------
@@ -117,7 +117,7 @@ def shade_cells(scene: Scene, model: str = "phong", clamp: bool = True) -> list[
 
 
 def shade_points(scene: Scene, model: str = "phong", clamp: bool = True) -> list[pv.PolyData]:
-    """Gouraud shading's per-vertex lighting as point data, from pymeshlab point normals.
+    """Light meshes per vertex (Gouraud), as point data, from pymeshlab point normals.
 
     A mesh made with ``MeshActor(..., normals="mesh")`` uses its own ``Normals`` instead.
     Parameters and result as :func:`shade_cells`, with point data instead of cell data.

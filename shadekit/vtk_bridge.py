@@ -82,7 +82,7 @@ def _start_window(size: tuple[int, int]) -> vtkRenderWindow:
 
 
 def gl_info() -> dict[str, str]:
-    """Which OpenGL VTK renders with here: backend, window class, vendor, renderer, version.
+    """Report which OpenGL VTK renders with here: backend, window class, vendor, renderer, version.
 
     Raises
     ------
@@ -256,7 +256,7 @@ class VTKGBuffer:
     shading: str
 
     def to_gbuffer(self, scene: Scene) -> GBuffer:
-        """VTK's pixels as shadekit's :class:`~shadekit.GBuffer`, for shadekit's shaders to light.
+        """Turn VTK's pixels into shadekit's :class:`~shadekit.GBuffer`, for shadekit's shaders to light.
 
         Each covered pixel becomes a fragment of VTK's mesh, cell and facing; its
         triangle (of the cell's fan in ``surface.triangles``) and barycentric weights are
@@ -418,7 +418,16 @@ class VTKPipeline:
         return self._grab()
 
     def lit(self) -> np.ndarray:
-        """VTK's lit render: uint8 ``(H, W, 3)``, row 0 at the top (as ``Plotter.screenshot()``)."""
+        """Render the scene with VTK's lighting: uint8 ``(H, W, 3)``, row 0 at the top (as ``Plotter.screenshot()``).
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> with sk.VTKPipeline(sk.Scene(pv.Sphere(), lights=sk.Headlight(), window_size=(64, 48))) as pipe:
+        ...     image = pipe.lit()
+        >>> image.dtype, int(image[24, 32].max()) > 0
+        (dtype('uint8'), True)
+        """
         for a in self.actors:
             a.show_colors(a.color_association, _RGB, lit=True)
         return self._render(self.scene.background)
@@ -432,6 +441,15 @@ class VTKPipeline:
             One per actor: ``"point"`` or ``"cell"`` and the RGB values.
         background : RGB
             Background colour.
+
+        Examples
+        --------
+        >>> import numpy as np, pyvista as pv, shadekit as sk
+        >>> cube = pv.Cube()
+        >>> with sk.VTKPipeline(sk.Scene(cube, window_size=(64, 48))) as pipe:
+        ...     image = pipe.unlit([("cell", np.full((cube.n_cells, 3), 200, np.uint8))])
+        >>> image[24, 32].tolist(), image[0, 0].tolist()
+        ([200, 200, 200], [0, 0, 0])
         """
         if len(colors) != len(self.actors):
             raise ValidationError(f"expected colours for {len(self.actors)} meshes, got {len(colors)}")
@@ -464,7 +482,7 @@ class VTKPipeline:
         return values.reshape(h, w)[::-1]
 
     def point_values(self, name: str, actor_id: np.ndarray) -> np.ndarray:
-        """A 3-component point-data array per pixel: ``(H, W, 3)`` float64, NaN where ``actor_id`` is -1.
+        """Read a 3-component point-data array per pixel: ``(H, W, 3)`` float64, NaN where ``actor_id`` is -1.
 
         VTK 9.7.2's value pass uploads its one buffer for the first mapper of a render
         and reuses it for the others (the upload is skipped when the next input is
@@ -491,7 +509,16 @@ class VTKPipeline:
         return out
 
     def cell_ids(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(actor_id, cell_id)`` per pixel, ``(H, W)`` int each, -1 off the surface (exact, 24-bit RGB ids)."""
+        """Read ``(actor_id, cell_id)`` per pixel, ``(H, W)`` int each, -1 off the surface (exact, 24-bit RGB ids).
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> with sk.VTKPipeline(sk.Scene(pv.Cube(), window_size=(80, 60))) as pipe:
+        ...     actor_id, cell_id = pipe.cell_ids()
+        >>> sorted(set(cell_id[actor_id == 0].tolist()))  # the three faces seen from PyVista's default view
+        [1, 3, 5]
+        """
         colors = []
         offset = 1
         for a in self.actors:
@@ -507,7 +534,7 @@ class VTKPipeline:
         return actor_id.astype(np.int32), cell_id
 
     def gbuffer(self, *, normals: bool = True) -> VTKGBuffer:
-        """VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass and 3 value passes per array and mesh.
+        """Read VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass and 3 value passes per array and mesh.
 
         Read once per pipeline; ``normals=False`` skips the normals' value passes
         (``normal`` is then ``None``) for callers that interpolate their own.

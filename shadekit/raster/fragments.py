@@ -56,7 +56,7 @@ class Fragments(NamedTuple):
     front_facing: np.ndarray
 
     def subset(self, sel: np.ndarray | None) -> "Fragments":
-        """The fragments selected by an index or boolean array (all of them for ``None``).
+        """Select fragments by an index or boolean array (all of them for ``None``).
 
         Examples
         --------
@@ -70,7 +70,7 @@ class Fragments(NamedTuple):
 
 @numba.njit(parallel=True, cache=True, nogil=True)
 def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cover - compiled
-    """``out[f] = sum_i barycentric[f, i] * values[triangles[tri_ids[f], i]]`` per fragment."""
+    """Interpolate in place: ``out[f] = sum_i barycentric[f, i] * values[triangles[tri_ids[f], i]]`` (compiled)."""
     for f in numba.prange(tri_ids.shape[0]):
         t = tri_ids[f]
         i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
@@ -80,7 +80,7 @@ def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cov
 
 
 def interpolated(frag: Fragments, triangles: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """Point values interpolated over each fragment's triangle with its barycentric weights.
+    """Interpolate point values over each fragment's triangle with its barycentric weights.
 
     Parameters
     ----------
@@ -109,7 +109,7 @@ def interpolated(frag: Fragments, triangles: np.ndarray, values: np.ndarray) -> 
 
 
 def fragment_positions(frag: Fragments, surf: Surface) -> np.ndarray:
-    """World position of each fragment: the triangle's points interpolated (perspective-correct).
+    """Interpolate the world position of each fragment from its triangle's points (perspective-correct).
 
     Examples
     --------
@@ -123,7 +123,7 @@ def fragment_positions(frag: Fragments, surf: Surface) -> np.ndarray:
 
 
 def fragment_normals(frag: Fragments, surf: Surface) -> np.ndarray:
-    """Unit normal of each fragment: the point normals interpolated and renormalized (not flipped on back faces).
+    """Interpolate the unit normal of each fragment: point normals, renormalized (not flipped on back faces).
 
     Where the interpolated point normals cancel (length below 1e-12) the cell normal is
     used.

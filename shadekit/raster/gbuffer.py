@@ -176,7 +176,7 @@ class _Frame:
 
 
 _NO_SOURCE = np.zeros(0, np.int64)
-#: Most pixels (samples) one rasterization takes (2**30: about 120 GiB of G-buffer when all are covered).
+#: Most pixels (samples) one rasterization takes.
 MAX_PIXELS = 2**30
 #: The largest side of the sample grid (a window of :data:`shadekit._validate.MAX_WINDOW_SIDE`, supersampled).
 MAX_SAMPLES_PER_SIDE = 65536
@@ -293,7 +293,7 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
 
 
 def coverage_count(scene: Scene, *, window_size: tuple[int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """How many front and back faces cover each pixel centre, with the depth test off.
+    """Count the front and back faces that cover each pixel centre, with the depth test off.
 
     A test of the fill rule: seen from outside, a closed convex surface covers every
     pixel inside its silhouette with exactly one front and one back face.

@@ -84,7 +84,7 @@ class RenderedImage(np.ndarray):
 
 @numba.njit(parallel=True, cache=True, nogil=True)
 def compose(index, rgb, background, out):  # pragma: no cover - compiled
-    """The framebuffer: ``background`` everywhere, then each fragment's colour clamped to [0, 1]."""
+    """Fill the framebuffer: ``background`` everywhere, then each fragment's colour clamped to [0, 1] (compiled)."""
     for p in numba.prange(out.shape[0]):
         out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
     for f in numba.prange(index.shape[0]):
