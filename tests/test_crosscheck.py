@@ -156,7 +156,7 @@ def test_gouraud_reports_true_gouraud_against_vtks_lit_gouraud():
 
 
 def test_the_bars_catch_a_different_lighting_formula():
-    """The lecture's Phong specular is not VTK's headlight shortcut: applied to the textbook check, the bar fails."""
+    """The textbook Phong specular (model="phong") is not VTK's headlight shortcut: under the raster bar the textbook check fails."""
     mesh = sphere()
     scene = sk.Scene(mesh, sk.Material(specular=0.8, specular_power=40), [sk.Headlight()],
                      camera=sk.Camera(position=(0.5, 0.3, 4.0)), window_size=SIZE)

@@ -133,16 +133,16 @@ def test_parallel_projection(light) -> None:
     _assert_bar(scene, "phong")
 
 
-def test_parallel_projection_departs_from_the_lecture() -> None:
+def test_parallel_projection_departs_from_the_textbook_model() -> None:
     """VTK's specular view vector points to the camera even in parallel projection:
-    the lecture's parallel v misses VTK's pixels by many levels, model="vtk" does not."""
+    the textbook model's parallel v misses VTK's pixels by many levels, model="vtk" does not."""
     camera = sk.Camera(position=(0.3, 0.2, 1.5), focal_point=(0, 0, 0), parallel_projection=True, parallel_scale=0.6)
     material = sk.Material(diffuse=0.3, specular=1.0, specular_power=40)
     scene = sk.Scene(_sphere(), material, [sk.DirectionalLight((-1, -1, -1))], camera=camera, window_size=WINDOW)
     vtk_diff, _, _ = _gbuffer_vs_vtk(scene, "phong", "vtk")
-    lecture_diff, _, _ = _gbuffer_vs_vtk(scene, "phong", "phong")
+    textbook_diff, _, _ = _gbuffer_vs_vtk(scene, "phong", "phong")
     assert vtk_diff.max() <= BAR
-    assert lecture_diff.max() >= 20
+    assert textbook_diff.max() >= 20
 
 
 @pytest.mark.parametrize("shading", ["flat", "phong"])
@@ -176,15 +176,15 @@ def test_several_meshes() -> None:
         _assert_bar(scene, shading)
 
 
-def test_headlight_shortcut_departs_from_the_lecture() -> None:
+def test_headlight_shortcut_departs_from_the_textbook_model() -> None:
     """With a headlight alone VTK's specular is ``n_z ** alpha``, not ``(r.v) ** alpha``: the
-    lecture's model misses VTK's pixels by many levels (so this check can fail), model="vtk" does not."""
+    textbook model misses VTK's pixels by many levels (so this check can fail), model="vtk" does not."""
     material = sk.Material(color=(0.3, 0.3, 0.3), diffuse=0.3, specular=0.8, specular_power=10)
     scene = sk.Scene(_sphere(), material, [sk.Headlight()], window_size=WINDOW)
-    lecture_diff, _, _ = _gbuffer_vs_vtk(scene, "phong", "phong")
+    textbook_diff, _, _ = _gbuffer_vs_vtk(scene, "phong", "phong")
     vtk_diff, _, _ = _gbuffer_vs_vtk(scene, "phong", "vtk")
     assert vtk_diff.max() <= BAR
-    assert lecture_diff.max() >= 20
+    assert textbook_diff.max() >= 20
 
 
 @pytest.mark.parametrize("shading", ["flat", "phong"])

@@ -326,6 +326,6 @@ def test_vtk_model_matches_a_lit_plotter_screenshot(make_plotter, shading):
     vcam.SetClippingRange(*camera.clipping_range)
     pl.render()
     theirs = pl.screenshot(return_img=True).astype(float)
-    levels = np.floor(np.asarray(ours) * 255 + 0.5)
-    diff = np.abs(levels - theirs).max(axis=2)[ours.gbuffer.mask]
+    ours_8bit = sk.rgb_to_uint8(np.asarray(ours).reshape(-1, 3)).reshape(ours.shape)  # VTK's rounding
+    diff = np.abs(ours_8bit - theirs).max(axis=2)[ours.gbuffer.mask]
     assert diff.size > 2000 and diff.max() <= 1
