@@ -30,8 +30,6 @@ import re
 from dataclasses import dataclass
 from typing import Any, Sequence
 
-from ._typing import ArrayLike
-
 import numpy as np
 import pyvista as pv
 from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -47,6 +45,7 @@ from vtkmodules.vtkRenderingCore import (
 from vtkmodules.vtkRenderingOpenGL2 import vtkCameraPass, vtkRenderPassCollection, vtkSequencePass, vtkValuePass
 
 from . import _validate as v
+from ._typing import ArrayLike
 from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
 from .lights import AmbientLight, AreaLight
