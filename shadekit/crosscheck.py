@@ -274,12 +274,13 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
         t0 = time.perf_counter()
         with VTKPipeline(scene, shading) as pipe:
             lit = pipe.lit()
-            vgb = pipe.gbuffer(normals=False) if vtk is None else None
+            if vtk is None:
+                vgb = pipe.gbuffer(normals=False)
             if shading == "gouraud":
                 unlit = pipe.vertex_colors(colors.front, colors.back)
         seconds["vtk"] += time.perf_counter() - t0
         t0 = time.perf_counter()
-        if vgb is not None:
+        if vtk is None:
             vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
             vtk = _VTKPixels(vgb.to_gbuffer(scene), pixel_masks(vtk_ids, None, shape),
                              pixel_masks(vtk_ids, (ours.actor, ours.cell), shape))

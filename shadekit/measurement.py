@@ -301,10 +301,11 @@ def measure_masked(shading: str, check: str, description: str, vtk_image: ArrayL
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)
     made = []
     for metric, op, limit in bars:
-        if metric not in values or values[metric] is None or op not in _OPS:
+        value = values.get(metric)
+        if value is None or op not in _OPS:
             raise ValidationError(f"cannot apply bar {metric} {op} {limit} to a {check!r} measurement")
         pixels = metrics.pixels if metric in DifferenceMetrics.__dataclass_fields__ else masks.compared.size
-        made.append(Threshold(metric, op, float(limit), float(values[metric]), int(pixels)))
+        made.append(Threshold(metric, op, float(limit), float(value), int(pixels)))
     return Measurement(
         shading=shading, check=check, description=description,
         metrics=metrics, silhouette=level_metrics(ref, cand, masks.compared & masks.silhouette),

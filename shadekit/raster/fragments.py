@@ -47,7 +47,7 @@ class Fragments(NamedTuple):
     ('index', 'actor', 'triangle', 'cell', 'barycentric', 'depth', 'front_facing')
     """
 
-    index: np.ndarray
+    index: np.ndarray  # type: ignore[assignment]  # the field shadows tuple.index, as it always has
     actor: np.ndarray
     triangle: np.ndarray
     cell: np.ndarray
