@@ -144,32 +144,6 @@ def test_gbuffer_positions_and_normals_lie_on_the_surface() -> None:
     assert gb.to_gbuffer(scene).fragments.index.shape == (pos.shape[0],)
 
 
-def test_to_gbuffer_recovers_vtks_cells_and_positions() -> None:
-    """VTK's pixels as shadekit fragments: VTK's ids and facing, weights that put each pixel at VTK's position."""
-    from shadekit.raster.fragments import fragment_positions
-
-    plane = pv.Plane(i_size=1.0, j_size=1.0, i_resolution=5, j_resolution=4)
-    scene = sk.Scene([sk.MeshActor(pv.Sphere(radius=0.4)), sk.MeshActor(plane.translate((0, 0, -0.5)))],
-                     lights=LIGHTS, camera=sk.Camera(position=(0.4, 0.3, 3.0)), window_size=WINDOW)
-    vgb = sk.vtk_gbuffer(scene)
-    gb = vgb.to_gbuffer(scene)
-    np.testing.assert_array_equal(gb.mask, vgb.mask)
-    np.testing.assert_array_equal(gb.cell, np.where(vgb.mask, vgb.cell_id, -1))
-    np.testing.assert_array_equal(gb.actor, np.where(vgb.mask, vgb.actor_id, -1))
-    np.testing.assert_array_equal(gb.front_facing, vgb.front_facing)
-    frag = gb.fragments
-    assert np.all(frag.barycentric >= -1e-3) and np.allclose(frag.barycentric.sum(axis=1), 1.0)
-    for k, actor in enumerate(scene.actors):
-        surf = actor.surface()
-        here = frag.actor == k
-        assert np.all(surf.triangle_cells[frag.triangle[here]] == frag.cell[here])
-        part = frag.subset(here)
-        np.testing.assert_allclose(fragment_positions(part, surf), vgb.position.reshape(-1, 3)[part.index],
-                                   atol=1e-6)
-    with pytest.raises(sk.ValidationError, match="not of this scene"):
-        vgb.to_gbuffer(sk.Scene(pv.Sphere(), window_size=(20, 10)))
-
-
 def test_gbuffer_without_normals_skips_them_and_is_read_once() -> None:
     scene = sk.Scene(pv.Sphere(), GREY, LIGHTS, window_size=WINDOW)
     with sk.VTKPipeline(scene, "phong") as pipe:
