@@ -79,12 +79,16 @@ def test_headlight_only_is_vtks_lone_headlight(lights, shortcut):
 
 def test_vtk_gets_the_same_lights_and_ambient_sum_as_the_kernel():
     """One expansion and one sum: VTK's pipeline is given what pack_lights packs for shadekit."""
-    from shadekit import vtk_bridge
-
     lights = [sk.AmbientLight(intensity=0.2), sk.AreaLight(center=(0, 0, 3), samples=(2, 2)), sk.Headlight(),
               sk.SpotLight(position=(1, 1, 2)), sk.AmbientLight((1, 0, 0), 0.3)]
-    scene = sk.Scene(pv.Sphere(), lights=lights)
-    vtk_lights = vtk_bridge._vtk_lights(scene)
+    material = sk.Material(ambient=0.5)
+    scene = sk.Scene(pv.Sphere(), material, lights=lights)
+    packed = sk.pack_lights(lights, scene.camera)
+    with sk.VTKPipeline(scene) as pipe:
+        vtk_lights = list(pipe.renderer.GetLights())
+        ambient_color = pipe.actors[0].lit_property.GetAmbientColor()
+        ambient = pipe.actors[0].lit_property.GetAmbient()
     assert [sk.Light.from_vtk(lt) for lt in vtk_lights] == direct_lights(lights)
-    assert len(vtk_lights) == sk.pack_lights(lights, scene.camera).positional.shape[0] == 6
-    np.testing.assert_array_equal(vtk_bridge._ambient_radiance(scene), sk.pack_lights(lights, scene.camera).ambient)
+    assert len(vtk_lights) == packed.positional.shape[0] == 6
+    # VTK's ambient term is ambient * ambient_color: k_a times the summed L_a of the ambient lights
+    np.testing.assert_allclose(np.multiply(ambient, ambient_color), 0.5 * packed.ambient, rtol=1e-12)

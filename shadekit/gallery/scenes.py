@@ -23,7 +23,7 @@ import pyvista as pv
 
 from .._typing import ArrayLike, WindowSize
 from ..camera import Camera
-from ..compare import difference_map
+from ..metrics import difference_map
 from ..datasets import bunny
 from ..lights import AmbientLight, DirectionalLight, Light
 from ..material import Material

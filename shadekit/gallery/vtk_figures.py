@@ -21,9 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._typing import ColorLike, PathLike, WindowSize
-from ..colors import rgb_to_uint8
-from ..compare import measure
+from .._typing import PathLike, WindowSize
+from ..measurement import measure
 from ..lights import AmbientLight, Headlight
 from ..material import Material
 from ..raster import render
@@ -40,14 +39,6 @@ def _vtk_label() -> str:
     from vtkmodules.vtkCommonCore import vtkVersion
 
     return f"VTK {vtkVersion.GetVTKVersion()}"
-
-
-def _vertex_colors_by_vtk(pipe: VTKPipeline, vertex: list[np.ndarray], background: ColorLike) -> np.ndarray:
-    """VTK's unlit render of shadekit's 8-bit vertex colours, one ``(N, 3)`` array per mesh, interpolated by OpenGL.
-
-    The gallery's one hand-over of vertex colours to VTK (``VTKPipeline.vertex_colors`` is to replace it).
-    """
-    return pipe.unlit([("point", rgb) for rgb in vertex], background)
 
 
 #: Material of :func:`vtk_vs_textbook`'s default scene: the bunny, shiny, under a single headlight.
@@ -138,10 +129,10 @@ def vtk_gouraud(
     'shadekit Gouraud'
     """
     scene = highlight_scene(window_size) if scene is None else scene
-    vertex = [rgb_to_uint8(point_illumination(a, scene, "vtk").total) for a in scene.actors]
+    vertex = [point_illumination(a, scene, "vtk").total for a in scene.actors]
     with VTKPipeline(scene, "gouraud") as pipe:
         lit, ids = pipe.lit(), pipe.cell_ids()
-        interpolated = _vertex_colors_by_vtk(pipe, vertex, scene.background)
+        interpolated = pipe.vertex_colors(vertex)
     ours = render(scene, "gouraud", "vtk")
     label = _vtk_label()
     shadekit_ids = (ours.gbuffer.actor, ours.gbuffer.cell)

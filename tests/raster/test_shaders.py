@@ -1,14 +1,12 @@
-"""Images: flat, Gouraud and Phong shading against hand-worked values, VTK's orientation, PNG output."""
+"""The shaders (shadekit.raster.shaders): flat, Gouraud and Phong shading against hand-worked values, VTK's orientation."""
 
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import pytest
 import pyvista as pv
-from PIL import Image
 
 import shadekit as sk
 
@@ -265,45 +263,6 @@ def test_orientation_matches_plotter_screenshot(make_plotter):
     assert np.array_equal(ours, theirs)
 
 
-# -- PNG files -------------------------------------------------------------------------------------------
-
-
-def test_save_image_round_trips_and_replaces_atomically(tmp_path):
-    image = np.zeros((6, 8, 3))
-    image[1, 2] = (1.0, 0.5, 0.25)
-    path = tmp_path / "out.png"
-    assert sk.save_image(path, image) == path
-    back = np.asarray(Image.open(path))
-    assert back.shape == (6, 8, 3) and back[1, 2].tolist() == [255, 128, 64] and back[0, 0].tolist() == [0, 0, 0]
-    sk.save_image(str(path), np.full((6, 8, 3), 255, np.uint8))
-    assert np.asarray(Image.open(path)).min() == 255
-    with pytest.raises(sk.ValidationError):
-        sk.save_image(path, np.full((6, 8, 3), np.nan))
-    assert np.asarray(Image.open(path)).min() == 255  # the old file is intact
-    assert sorted(os.listdir(tmp_path)) == ["out.png"]  # no temporary files left behind
-
-
-@pytest.mark.parametrize("image, message", [
-    (np.zeros((4, 4)), "shape"),
-    (np.zeros((4, 4, 2)), "shape"),
-    (np.zeros((0, 4, 3)), "shape"),
-    (np.full((4, 4, 3), 1.5), r"\[0, 1\]"),
-    (np.zeros((4, 4, 3), bool), "floats"),
-    (np.zeros((4, 4, 3), np.int32), "floats"),
-])
-def test_save_image_refuses_bad_arrays(tmp_path, image, message):
-    with pytest.raises(sk.ValidationError, match=message):
-        sk.save_image(tmp_path / "x.png", image)
-    assert not os.listdir(tmp_path)
-
-
-def test_save_image_refuses_bad_paths(tmp_path):
-    with pytest.raises(sk.ValidationError, match=r"\.png"):
-        sk.save_image(tmp_path / "x.jpg", np.zeros((2, 2, 3)))
-    with pytest.raises(sk.ValidationError, match="does not exist"):
-        sk.save_image(tmp_path / "missing" / "x.png", np.zeros((2, 2, 3)))
-
-
 def test_shading_a_gbuffer_of_another_scene_is_refused():
     from shadekit.raster import shade
 
@@ -367,6 +326,6 @@ def test_vtk_model_matches_a_lit_plotter_screenshot(make_plotter, shading):
     vcam.SetClippingRange(*camera.clipping_range)
     pl.render()
     theirs = pl.screenshot(return_img=True).astype(float)
-    levels = np.floor(np.asarray(ours) * 255 + 0.5)
-    diff = np.abs(levels - theirs).max(axis=2)[ours.gbuffer.mask]
+    ours_8bit = sk.rgb_to_uint8(np.asarray(ours).reshape(-1, 3)).reshape(ours.shape)  # VTK's rounding
+    diff = np.abs(ours_8bit - theirs).max(axis=2)[ours.gbuffer.mask]
     assert diff.size > 2000 and diff.max() <= 1
