@@ -2,12 +2,14 @@
 
 :func:`rasterize` gives a :class:`GBuffer` (visibility and per-pixel attributes);
 :func:`render` shades it flat, Gouraud or Phong into an image; :func:`save_image`
-writes PNG files.
+writes PNG files; :func:`rasterize_reference` is a slow rasterizer to read, equal to
+:func:`rasterize` bit for bit.
 """
 
 from .gbuffer import Fragments, GBuffer, coverage_count, rasterize
 from .image import save_image
+from .reference import ReferenceFragments, rasterize_reference
 from .shaders import SHADINGS, RenderedImage, render, shade
 
-__all__ = ["Fragments", "GBuffer", "RenderedImage", "SHADINGS", "coverage_count", "rasterize", "render",
-           "save_image", "shade"]
+__all__ = ["Fragments", "GBuffer", "ReferenceFragments", "RenderedImage", "SHADINGS", "coverage_count", "rasterize",
+           "rasterize_reference", "render", "save_image", "shade"]
