@@ -15,15 +15,21 @@ The stages follow the fixed part of the OpenGL pipeline that VTK draws through:
    (``lp_setup_tri.c``: ``subpixel_snap``, round to nearest even). Coverage is decided
    on that grid with exact integer edge functions (see :mod:`shadekit.raster.scan`).
 
-Measured against VTK 9.7.2 on Mesa 22.3 llvmpipe (unlit renders of cell ids): coverage
-agrees at every pixel; at 1920 x 1080 on a 1,000,000-triangle sphere about 1 pixel in
-100,000 (24 of 2,073,600) takes the neighbouring triangle across a shared edge, where a
-vertex lies within a float32 rounding of a subpixel tie; at 400 x 300 and below, none
-in 2.16 million pixels over 18 views of three meshes. Without the float32 emulation
-(float64 window coordinates) one more pixel of those 2.16 million differs.
+The kernels
+    :func:`project_points` projects a mesh's points into a :class:`Projected` record
+    (clip coordinates, outcode, window coordinates, snapped position);
+    :func:`clip_triangles` cuts the triangles that cross the view volume into pieces
+    inside it, with a :class:`Projected` record of the pieces' new vertices.
+    :func:`project` is the call a frame makes. :mod:`shadekit.raster.reference` says the
+    same in plain Python, one point at a time.
+
+How closely this agrees with VTK's own pixels is in ``docs/vtk_departures.md``
+("Rasterizer agreement").
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -35,15 +41,57 @@ FIXED_ONE = 1 << FIXED_ORDER
 # triangles can be that far out, and they never reach the edge functions.
 _FIXED_LIMIT = float(1 << 30)
 
-#: Columns of the per-point screen record (:class:`Projected`): snapped x, y (int32);
+#: Columns of the per-point screen record (:attr:`Projected.screen`): snapped x, y (int32);
 #: window x, y, z (float32); outcode (int32). Eight columns: two records per cache line.
 SX, SY, XW, YW, ZW, CODE = 0, 1, 2, 3, 4, 5
 SCREEN_COLUMNS = 8
-# outcode bits: x < -w, x > w, y < -w, y > w, z < -w (near), z > w (far)
+# outcode bits: x < -w, x > w, y < -w, y > w, z < -w (near), z > w (far); the planes as dot(plane, c) >= 0
 _PLANES = np.array(
     [[1.0, 0.0, 0.0, 1.0], [-1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0],
      [0.0, -1.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0], [0.0, 0.0, -1.0, 1.0]]
 )
+
+
+class Projected(NamedTuple):
+    """Camera-dependent vertex data of one mesh (or of the new vertices of its clipped pieces) for one frame.
+
+    Attributes
+    ----------
+    clip : (P, 4) float64
+        Clip coordinates (for perspective-correct interpolation).
+    screen : (P, 8) int32
+        One 32-byte record per point, what the rasterizer reads: columns ``SX, SY`` hold
+        the window position (pixels, y up) on llvmpipe's subpixel grid,
+        ``round(256 (x_w - 1/2))``, so that pixel centres are multiples of 256; columns
+        ``XW, YW, ZW`` hold the float32 window coordinates ``x_w, y_w, z_w`` as llvmpipe
+        computes them (read through :attr:`screen_f`); ``CODE`` the outcode, the bits of
+        the clip planes the point is outside. Points outside have zero positions.
+    screen_f : (P, 8) float32
+        The same memory as ``screen``, seen as float32.
+    """
+
+    clip: np.ndarray
+    screen: np.ndarray
+    screen_f: np.ndarray
+
+
+def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> Projected:
+    """Project points (world coordinates) for a window of ``width`` x ``height`` pixels.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from shadekit.raster.clip import SX, SY, CODE, project
+    >>> eye = np.diag([1.0, 1.0, -1.0, 1.0])  # orthographic: clip coordinates (x, y, -z, 1)
+    >>> p = project(np.array([[0.0, 0.0, 0.0], [0.5, -0.5, 0.0], [0.0, 0.0, 2.0]]), eye, 4, 4)
+    >>> p.screen[:, [SX, SY, CODE]].tolist()  # the centre, a pixel centre, and a point outside the near plane
+    [[384, 384, 0], [640, 128, 0], [0, 0, 16]]
+    """
+    n = points.shape[0]
+    screen = np.zeros((n, SCREEN_COLUMNS), np.int32)
+    projected = Projected(np.empty((n, 4)), screen, screen.view(np.float32))
+    project_points(points, matrix, width, height, projected)
+    return projected
 
 
 def clip_matrix(camera, aspect: float) -> np.ndarray:
@@ -85,6 +133,7 @@ def _viewport(cx, cy, cz, cw, width, height, screen, screen_f, i):  # pragma: no
 
 @numba.njit(cache=True, inline="always")
 def _outcode(cx, cy, cz, cw):  # pragma: no cover - compiled
+    """The bits of the clip planes a point (clip coordinates) lies outside."""
     code = 0
     if cx < -cw:
         code |= 1
@@ -104,9 +153,17 @@ def _outcode(cx, cy, cz, cw):  # pragma: no cover - compiled
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def project_points(points, m64, m32, width, height, out_clip, screen, screen_f):  # pragma: no cover - compiled
-    """Clip coordinates (float64 for interpolation, float32 as the shader for position) and the screen record."""
+def project_points(points, matrix, width, height, out):  # pragma: no cover - compiled
+    """Fill the :class:`Projected` record ``out`` of points (world coordinates) for a ``width`` x ``height`` window.
+
+    Clip coordinates are computed twice: in float64 with ``matrix`` (kept in
+    ``out.clip`` for interpolation), and in float32 with ``matrix`` rounded to float32,
+    as VTK's vertex shader computes the position that OpenGL rasterizes: the outcode,
+    window coordinates and snapped position of ``out.screen`` come from those.
+    """
     f32 = np.float32
+    m64, m32 = matrix, matrix.astype(np.float32)
+    out_clip, screen, screen_f = out.clip, out.screen, out.screen_f
     for i in numba.prange(points.shape[0]):
         x, y, z = points[i, 0], points[i, 1], points[i, 2]
         for r in range(4):
@@ -126,30 +183,35 @@ def project_points(points, m64, m32, width, height, out_clip, screen, screen_f):
 
 
 @numba.njit(cache=True, nogil=True)
-def clip_triangles(candidates, triangles, clip, planes, width, height):  # pragma: no cover - compiled
-    """Clip triangles against the view volume in homogeneous coordinates (Sutherland-Hodgman).
+def clip_triangles(candidates, triangles, clip, width, height):  # pragma: no cover - compiled
+    """Cut triangles that cross the view volume into pieces inside it (Sutherland-Hodgman, homogeneous coordinates).
+
+    Each triangle is clipped by the six planes in turn (float64, an edge cut from its
+    inside end so that a shared edge is cut at one point) and the polygon left is
+    emitted as a fan from its first vertex, as Mesa's draw module does.
 
     Parameters
     ----------
     candidates : (K,) int64
         Triangles that cross at least one plane.
-    triangles : (T, 3) int64
+    triangles : (T, 3) int32
         Point indices.
     clip : (P, 4) float64
         Clip coordinates of the points.
-    planes : (6, 4) float64
-        The planes ``dot(plane, c) >= 0``.
+    width, height : int
+        The window, for the new vertices' screen records.
 
     Returns
     -------
     source : (S,) int64
-        The triangle each output triangle came from.
-    sub_triangles : (S, 3) int32
-        Indices into the new vertex arrays.
-    sub_clip : (V, 4) float64, sub_screen : (V, 8) int32
-        Clip coordinates and screen records (see :class:`Projected`) of the new vertices.
+        The triangle each piece came from.
+    pieces : (S, 3) int32
+        The pieces, as indices into the new vertices.
+    vertices : Projected
+        The new vertices (screen records from their float64 clip coordinates rounded to float32).
     """
     f32 = np.float32
+    planes = _PLANES
     n_max = 9  # a triangle clipped by 6 planes has at most 9 vertices
     poly = np.empty((n_max + 1, 4))
     nxt = np.empty((n_max + 1, 4))
@@ -216,33 +278,4 @@ def clip_triangles(candidates, triangles, clip, planes, width, height):  # pragm
     for i in range(n_vert):
         _viewport(f32(sub_clip[i, 0]), f32(sub_clip[i, 1]), f32(sub_clip[i, 2]), f32(sub_clip[i, 3]),
                   width, height, sub_screen, sub_screen_f, i)
-    return src[:n_sub].copy(), sub[:n_sub].copy(), sub_clip, sub_screen
-
-
-class Projected:
-    """Camera-dependent vertex data of one mesh for one frame.
-
-    Attributes
-    ----------
-    clip : (P, 4) float64
-        Clip coordinates (for perspective-correct interpolation).
-    screen : (P, 8) int32
-        One 32-byte record per point, what the rasterizer reads: columns ``SX, SY`` hold
-        the window position (pixels, y up) on llvmpipe's subpixel grid,
-        ``round(256 (x_w - 1/2))``, so that pixel centres are multiples of 256; columns
-        ``XW, YW, ZW`` hold the float32 window coordinates ``x_w, y_w, z_w`` as llvmpipe
-        computes them (read through :attr:`screen_f`); ``CODE`` the outcode, the bits of
-        the clip planes the point is outside. Points outside have zero positions.
-    screen_f : (P, 8) float32
-        The same memory seen as float32.
-    """
-
-    __slots__ = ("clip", "screen", "screen_f")
-
-    def __init__(self, points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> None:
-        n = points.shape[0]
-        self.clip = np.empty((n, 4))
-        self.screen = np.zeros((n, SCREEN_COLUMNS), np.int32)
-        self.screen_f = self.screen.view(np.float32)
-        project_points(points, matrix, matrix.astype(np.float32), width, height, self.clip, self.screen,
-                       self.screen_f)
+    return src[:n_sub].copy(), sub[:n_sub].copy(), Projected(sub_clip, sub_screen, sub_screen_f)

@@ -8,7 +8,6 @@ whatever the depth complexity ("deferred" shading).
 
 from __future__ import annotations
 
-import math
 import os
 import weakref
 from dataclasses import dataclass
@@ -22,8 +21,9 @@ from .. import _validate as v
 from ..errors import MeshError, ValidationError
 from ..scene import Scene, check_scene
 from ..surface import Surface
-from .clip import _PLANES, Projected, clip_matrix, clip_triangles
-from .scan import BAND_ROWS, bin_triangles, collect_fragments, raster_bands, resolve_fragments, setup_triangles
+from .clip import clip_matrix, clip_triangles, project
+from .scan import (BAND_ROWS, DrawCall, Frame, bin_triangles, collect_fragments, raster_bands, resolve_fragments,
+                   setup_triangles)
 
 
 class Fragments(NamedTuple):
@@ -175,31 +175,13 @@ def _packed(surf: Surface) -> _Packed:
 _PACKED: "weakref.WeakKeyDictionary[Surface, _Packed]" = weakref.WeakKeyDictionary()
 
 
-class _Frame:
-    """Depth, fragment-code and actor buffers of one frame (flat, row 0 at the top).
-
-    The code of a pixel is ``2 * triangle + back`` (-1 on the background).
-    """
-
-    def __init__(self, width: int, height: int, count_mode: bool) -> None:
-        n = width * height
-        self.width, self.height = width, height
-        self.depth = np.ones(0 if count_mode else n, np.float32)
-        self.code = np.full(0 if count_mode else n, -1, np.int32)
-        self.actor = np.full(0 if count_mode else n, -1, np.int16)
-        self.counts = np.zeros((2, n if count_mode else 0), np.int32)
-
-    def draw(self, triangles, screen, source, actor: int) -> np.ndarray:
-        """Set up, bin and rasterize one list of triangles; returns their setup states."""
-        n_bands = math.ceil(self.height / BAND_ROWS)
-        band0 = np.empty(triangles.shape[0], np.int32)
-        band1 = np.empty(triangles.shape[0], np.int32)
-        state = setup_triangles(triangles, screen, self.width, self.height, BAND_ROWS, band0, band1)
-        offsets, items = bin_triangles(state, band0, band1, n_bands)
-        with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
-            raster_bands(triangles, screen, screen.view(np.float32), offsets, items, source, self.width, self.height,
-                         BAND_ROWS, actor, self.depth, self.code, self.actor, self.counts)
-        return state
+def _draw(frame: Frame, call: DrawCall, actor: int) -> np.ndarray:
+    """Set up, bin and rasterize one draw call into the frame; returns the triangles' setup states."""
+    setup = setup_triangles(call, frame.width, frame.height, BAND_ROWS)
+    bins = bin_triangles(setup, frame.height, BAND_ROWS)
+    with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
+        raster_bands(call, bins, frame, actor)
+    return setup.state
 
 
 _NO_SOURCE = np.zeros(0, np.int64)
@@ -250,21 +232,21 @@ def ensure_memory(what: str, need: int) -> None:
 _COLLECT_BLOCKS = 64
 
 
-def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tuple[_Frame, list]:
-    """Rasterize every mesh of the scene, in order, into one frame."""
+def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tuple[Frame, list]:
+    """Rasterize every mesh of the scene, in order, into one frame (a mesh's clipped pieces after its other triangles)."""
     matrix = clip_matrix(scene.camera, width / height)
-    frame = _Frame(width, height, count_mode)
+    frame = Frame.cleared(width, height, count_mode)
     drawn = []
     for a, actor in enumerate(scene.actors):
         surf = actor.surface()
         packed = _packed(surf)
-        proj = Projected(surf.points, matrix, width, height)
-        state = frame.draw(packed.triangles, proj.screen, _NO_SOURCE, a)
+        proj = project(surf.points, matrix, width, height)
+        state = _draw(frame, DrawCall(packed.triangles, proj, _NO_SOURCE), a)
         crossing = np.flatnonzero(state == 2)
         if crossing.size:
-            source, sub, _, sub_screen = clip_triangles(crossing, packed.triangles, proj.clip, _PLANES, width, height)
+            source, pieces, vertices = clip_triangles(crossing, packed.triangles, proj.clip, width, height)
             if source.size:
-                frame.draw(sub, sub_screen, source, a)
+                _draw(frame, DrawCall(pieces, vertices, source), a)
         drawn.append((surf, packed, proj))
     return frame, drawn
 
@@ -308,7 +290,7 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     frame, drawn = _draw_scene(scene, width, height, count_mode=False)
     covered = int(np.count_nonzero(frame.code >= 0))
     ensure_memory(f"the G-buffer of {covered} covered pixels", covered * FRAGMENT_BYTES)
-    pixels, triangle, front, actor = collect_fragments(frame.code, frame.actor, _COLLECT_BLOCKS)
+    pixels, triangle, front, actor = collect_fragments(frame, _COLLECT_BLOCKS)
     n = pixels.size
     cell, depth = np.empty(n, np.int64), np.empty(n)
     bary, position, normal = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))

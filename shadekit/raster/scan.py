@@ -11,21 +11,33 @@ Coverage
     an edge through pixel centres belongs to the triangle on its left or lower side, so
     two triangles sharing an edge cover each of its pixels exactly once.
 Depth
-    Window depth (float32, as llvmpipe's) is interpolated linearly in screen space from
-    the unsnapped window positions and tested with ``GL_LEQUAL`` (VTK's depth function) against a
-    buffer cleared to 1. Nothing is culled: back faces are drawn and flagged.
+    Window depth is a plane over the unsnapped float32 window positions (float64,
+    stepped along each row), rounded to float32 and tested with ``GL_LEQUAL`` (VTK's
+    depth function) against a buffer cleared to 1. Nothing is culled: back faces are
+    drawn and flagged.
 Order and threads
-    The screen is cut into bands of rows; each band is rasterized by one thread, and
-    sees its triangles in submission order (deterministic binning), so every pixel
-    gets the same result on any number of threads.
+    Triangles are drawn in submission order: each mesh's triangles, then the pieces of
+    its clipped ones. The screen is cut into bands of rows; each band is rasterized by
+    one thread, and sees its triangles in submission order (deterministic binning), so
+    every pixel gets the same result on any number of threads.
+
+The kernels, in the order a frame calls them
+    :func:`setup_triangles` classifies the triangles of a :class:`DrawCall` (drawn,
+    to be clipped, culled) and finds the bands each touches; :func:`bin_triangles` lists
+    each band's triangles (:class:`Bins`); :func:`raster_bands` rasterizes the bands into
+    a :class:`Frame`; :func:`collect_fragments` gathers the frame's covered pixels;
+    :func:`resolve_fragments` computes their cell ids, barycentric weights and depth.
+    :mod:`shadekit.raster.reference` says the same in plain Python, one pixel at a time.
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numba
 import numpy as np
 
-from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW
+from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW, Projected
 
 #: Rows per screen band (the unit of parallel work).
 BAND_ROWS = 16
@@ -33,6 +45,93 @@ BAND_ROWS = 16
 _CULLED, _DRAW, _CLIP = 0, 1, 2
 # Fixed chunk count for binning, independent of the thread count (determinism).
 _BIN_CHUNKS = 32
+
+
+class DrawCall(NamedTuple):
+    """Triangles to rasterize, in submission order, and the projected points they index.
+
+    Attributes
+    ----------
+    triangles : (T, 3) int32
+        Point indices.
+    points : Projected
+        The points' screen records (``points.screen``, ``points.screen_f``).
+    source : (T,) int64 or (0,) int64
+        The triangle id each triangle writes (the pieces of a clipped triangle write the
+        triangle they came from); empty: its own index.
+    """
+
+    triangles: np.ndarray
+    points: Projected
+    source: np.ndarray
+
+
+class Setup(NamedTuple):
+    """What :func:`setup_triangles` finds per triangle of a draw call.
+
+    Attributes
+    ----------
+    state : (T,) int8
+        0 culled (or off screen), 1 drawn, 2 to be clipped.
+    band0, band1 : (T,) int32
+        First and last band a drawn triangle touches (unset for the others).
+    """
+
+    state: np.ndarray
+    band0: np.ndarray
+    band1: np.ndarray
+
+
+class Bins(NamedTuple):
+    """The screen cut into bands of ``rows`` rows (window rows, from the bottom) and the triangles of each.
+
+    Band ``b`` holds the triangles ``items[offsets[b]:offsets[b + 1]]``, in submission order.
+    """
+
+    rows: int
+    offsets: np.ndarray
+    items: np.ndarray
+
+
+class Frame(NamedTuple):
+    """The buffers a frame is rasterized into: flat, ``width * height`` pixels, row 0 at the top of the image.
+
+    Attributes
+    ----------
+    width, height : int
+        The window.
+    depth : (W*H,) float32
+        Window depth, cleared to 1 (empty when counting).
+    code : (W*H,) int32
+        ``2 * triangle + back`` of the nearest fragment, -1 on the background (empty when counting).
+    actor : (W*H,) int16
+        Mesh index of the nearest fragment, -1 on the background (empty when counting).
+    counts : (2, W*H) int32 or (2, 0) int32
+        When not empty, the depth test is off and these count the front and the back faces
+        covering each pixel.
+    """
+
+    width: int
+    height: int
+    depth: np.ndarray
+    code: np.ndarray
+    actor: np.ndarray
+    counts: np.ndarray
+
+    @classmethod
+    def cleared(cls, width: int, height: int, count_mode: bool = False) -> "Frame":
+        """Buffers of a new frame: depth 1 and code -1 everywhere, or zero counts in ``count_mode``.
+
+        Examples
+        --------
+        >>> from shadekit.raster.scan import Frame
+        >>> frame = Frame.cleared(4, 3)
+        >>> frame.depth.shape, int(frame.code.min()), frame.counts.shape
+        ((12,), -1, (2, 0))
+        """
+        n = 0 if count_mode else width * height
+        return cls(width, height, np.ones(n, np.float32), np.full(n, -1, np.int32), np.full(n, -1, np.int16),
+                   np.zeros((2, width * height if count_mode else 0), np.int32))
 
 
 @numba.njit(cache=True, inline="always")
@@ -53,14 +152,19 @@ def _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1):  # pragma: no cover -
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def setup_triangles(triangles, screen, width, height, band_rows, band0, band1):  # pragma: no cover - compiled
-    """Classify triangles (drawn, clipped, culled) and find the bands each drawn one touches.
+def setup_triangles(call, width, height, band_rows):  # pragma: no cover - compiled
+    """Classify the triangles of a :class:`DrawCall` (drawn, to be clipped, culled) for a ``width`` x ``height`` window.
 
-    Returns the state per triangle (0 culled, 1 drawn, 2 to be clipped); ``band0``
-    and ``band1`` receive the first and last band of drawn triangles.
+    A triangle with a point outside a clip plane is to be clipped, unless all three are
+    outside one plane (culled); one of zero area on the subpixel grid, or off the
+    screen, is culled. Returns a :class:`Setup`, with the bands of ``band_rows`` rows
+    each drawn triangle touches.
     """
+    triangles, screen = call.triangles, call.points.screen
     n = triangles.shape[0]
     state = np.empty(n, np.int8)
+    band0 = np.empty(n, np.int32)
+    band1 = np.empty(n, np.int32)
     for t in numba.prange(n):
         i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
         state[t] = _CULLED
@@ -76,17 +180,18 @@ def setup_triangles(triangles, screen, width, height, band_rows, band0, band1): 
             band0[t] = py0 // band_rows
             band1[t] = py1 // band_rows
             state[t] = _DRAW
-    return state
+    return Setup(state, band0, band1)
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def bin_triangles(state, band0, band1, n_bands):  # pragma: no cover - compiled
-    """Lists of drawn triangles per band, each in submission order.
+def bin_triangles(setup, height, band_rows):  # pragma: no cover - compiled
+    """List the drawn triangles of each band of ``band_rows`` rows, in submission order (:class:`Bins`).
 
-    Returns ``(offsets (n_bands + 1,), items)``: band ``b`` holds
-    ``items[offsets[b]:offsets[b + 1]]``. Work is split into a fixed number of
-    chunks, so the result does not depend on the thread count.
+    Work is split into a fixed number of chunks, so the result does not depend on the
+    thread count.
     """
+    state, band0, band1 = setup.state, setup.band0, setup.band1
+    n_bands = (height + band_rows - 1) // band_rows
     n = state.shape[0]
     n_chunks = _BIN_CHUNKS
     step = (n + n_chunks - 1) // n_chunks
@@ -113,20 +218,23 @@ def bin_triangles(state, band0, band1, n_bands):  # pragma: no cover - compiled
                 for b in range(band0[t], band1[t] + 1):
                     items[pos[b]] = t
                     pos[b] += 1
-    return offsets, items
+    return Bins(band_rows, offsets, items)
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def raster_bands(triangles, screen, screen_f, offsets, items, source, width, height, band_rows, actor,
-                 depth, code, actor_buf, counts):  # pragma: no cover - compiled
-    """Rasterize the binned triangles band by band.
+def raster_bands(call, bins, frame, actor):  # pragma: no cover - compiled
+    """Rasterize the binned triangles of a :class:`DrawCall` into a :class:`Frame`, band by band.
 
     Each covered pixel centre that passes ``z <= depth`` writes its depth, the code
-    ``2 * id + back`` (``id`` is ``source[t]`` when ``source`` is not empty, else ``t``;
-    ``back`` is 1 for a back face) and the actor index. When ``counts`` is not empty
-    the depth test is off and ``counts[0]`` / ``counts[1]`` count the covering front
-    and back faces instead. Buffers are flat, row 0 at the top of the image.
+    ``2 * id + back`` (``id`` is ``call.source[t]`` when ``source`` is not empty, else
+    ``t``; ``back`` is 1 for a back face) and the mesh index ``actor``. When
+    ``frame.counts`` is not empty the depth test is off and ``counts[0]`` /
+    ``counts[1]`` count the covering front and back faces instead.
     """
+    triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
+    band_rows, offsets, items = bins.rows, bins.offsets, bins.items
+    width, height = frame.width, frame.height
+    depth, code, actor_buf, counts = frame.depth, frame.code, frame.actor, frame.counts
     n_bands = offsets.shape[0] - 1
     use_source = source.shape[0] > 0
     count_mode = counts.shape[1] > 0
@@ -193,12 +301,13 @@ def raster_bands(triangles, screen, screen_f, offsets, items, source, width, hei
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
-def collect_fragments(code, actor_buf, n_blocks):  # pragma: no cover - compiled
-    """The covered pixels of a frame in row-major order: (index, triangle, back, actor).
+def collect_fragments(frame, n_blocks):  # pragma: no cover - compiled
+    """Gather the covered pixels of a :class:`Frame` in row-major order: (index, triangle, front, actor).
 
-    Two passes over fixed blocks of the buffer (count, then write), so the order and
-    the result do not depend on the thread count.
+    Two passes over ``n_blocks`` fixed blocks of the buffers (count, then write), so the
+    order and the result do not depend on the thread count.
     """
+    code, actor_buf = frame.code, frame.actor
     n = code.shape[0]
     step = (n + n_blocks - 1) // n_blocks
     counts = np.zeros(n_blocks + 1, np.int64)
