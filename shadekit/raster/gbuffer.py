@@ -22,8 +22,16 @@ from ..errors import MeshError, ValidationError
 from ..scene import Scene, check_scene
 from ..surface import Surface
 from .clip import clip_matrix, clip_triangles, project
-from .scan import (BAND_ROWS, DrawCall, Frame, bin_triangles, collect_fragments, raster_bands, resolve_fragments,
-                   setup_triangles)
+from .scan import (
+    BAND_ROWS,
+    DrawCall,
+    Frame,
+    bin_triangles,
+    collect_fragments,
+    raster_bands,
+    resolve_fragments,
+    setup_triangles,
+)
 
 
 class Fragments(NamedTuple):
@@ -233,7 +241,7 @@ _COLLECT_BLOCKS = 64
 
 
 def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tuple[Frame, list]:
-    """Rasterize every mesh of the scene, in order, into one frame (a mesh's clipped pieces after its other triangles)."""
+    """Rasterize every mesh of the scene, in order, into one frame (each mesh's clipped pieces after its others)."""
     matrix = clip_matrix(scene.camera, width / height)
     frame = Frame.cleared(width, height, count_mode)
     drawn = []

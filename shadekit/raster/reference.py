@@ -9,7 +9,8 @@ Python and numpy, for small images. A triangle meets, in this order:
    in float32 (the position VTK's vertex shader hands to OpenGL).
 2. **Clipping** against the view volume ``-w <= x, y, z <= w``: a triangle wholly outside
    one plane is dropped; one crossing a plane is cut (Sutherland-Hodgman, float64) and its
-   pieces are drawn after the mesh's other triangles.
+   pieces are drawn after the mesh's other triangles (Mesa draws them in place: only a
+   depth tie can tell).
 3. **Viewport and snapping**: window coordinates ``x_w = (x/w) W/2 + W/2``,
    ``y_w = (y/w) H/2 + H/2`` (y up), ``z_w = (z/w)/2 + 1/2`` in float32; llvmpipe then
    puts the pixel centres on integers and rounds positions to ``1/256`` pixel.
@@ -19,6 +20,9 @@ Python and numpy, for small images. A triangle meets, in this order:
    with ``GL_LEQUAL`` against a buffer cleared to 1; of equal depths the later triangle wins.
 6. **Fragments**: at each pixel centre, the winning triangle's perspective-correct
    barycentric weights (from its clip coordinates) and the depth they give.
+
+Sums and products are written out in the fast kernels' order (not as ``@`` or
+``np.dot``, which may sum in another order), so that every float rounds as there.
 """
 
 from __future__ import annotations
@@ -56,7 +60,7 @@ class ReferenceFragments(NamedTuple):
         Counter-clockwise on screen, OpenGL's front face.
     """
 
-    index: np.ndarray
+    index: np.ndarray  # type: ignore[assignment]  # the name of Fragments' field, over tuple.index
     actor: np.ndarray
     triangle: np.ndarray
     cell: np.ndarray

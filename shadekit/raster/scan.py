@@ -119,7 +119,7 @@ class Frame(NamedTuple):
     counts: np.ndarray
 
     @classmethod
-    def cleared(cls, width: int, height: int, count_mode: bool = False) -> "Frame":
+    def cleared(cls, width: int, height: int, count_mode: bool = False) -> Frame:
         """Buffers of a new frame: depth 1 and code -1 everywhere, or zero counts in ``count_mode``.
 
         Examples

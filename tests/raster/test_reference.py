@@ -21,7 +21,7 @@ def pixel_camera(width: int, height: int) -> sk.Camera:
 
 
 def window_mesh(width: int, height: int, window_xy, faces, z=0.0) -> pv.PolyData:
-    """A mesh whose points are given in window coordinates of :func:`pixel_camera`, at world ``z`` (one or per point)."""
+    """A mesh with points given in window coordinates of :func:`pixel_camera`, at world ``z`` (one or per point)."""
     xy = np.asarray(window_xy, float) - [width / 2, height / 2]
     z = np.broadcast_to(np.asarray(z, float), len(xy))
     return pv.PolyData(np.column_stack([xy, z]), faces=np.hstack([[len(f), *f] for f in faces]))
@@ -129,7 +129,14 @@ def test_empty_scene_view_and_window_size():
 
 
 def assert_bit_identical(scene: sk.Scene, window_size: tuple[int, int]) -> None:
-    """The fast rasterizer's visibility fields equal the reference's: same pixels, ids, and float bits."""
+    """The fast rasterizer's visibility fields equal the reference's: same pixels, ids, and float bits.
+
+    Bit identity is expected, not approximate agreement: the kernels of ``raster.clip`` and
+    ``raster.scan`` are compiled without ``fastmath``, so LLVM fuses no multiply-add and
+    each float64 or float32 operation rounds as numpy's and Python's do; the reference
+    writes every sum and product in the kernels' order (llvmpipe's fused viewport
+    multiply-add is emulated explicitly by both).
+    """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sk.GeometryWarning)  # degenerate generated cells
         fast = sk.rasterize(scene, window_size=window_size).fragments
@@ -159,8 +166,11 @@ def meshes(draw) -> pv.PolyData:
     return pv.PolyData(points, faces=np.hstack([[len(f), *f] for f in faces]))
 
 
+DISTANCE = st.floats(0.2, 4.0)  # of the eye from the focal point
+
+
 @st.composite
-def cameras(draw, distance=st.floats(0.2, 4.0)) -> sk.Camera:
+def cameras(draw, distance: st.SearchStrategy[float] = DISTANCE) -> sk.Camera:
     """Perspective or parallel cameras looking at or near the meshes; close ones have triangles behind the eye
     and across the near plane; an unset clipping range is fitted to the meshes (VTK's)."""
     direction = np.array(draw(st.tuples(*[st.floats(-1, 1)] * 3)))
