@@ -150,6 +150,16 @@ def assert_bit_identical(scene: sk.Scene, window_size: tuple[int, int]) -> None:
                                  f"!= {other[rows[0]]!r} (fast), {rows.size} of {value.shape[0]} fragments")
 
 
+@pytest.mark.parametrize("camera", [
+    None,  # PyVista's default view
+    sk.Camera(position=(0.1, 0.05, 0.1), focal_point=(0.3, -0.2, -1.0)),  # inside both meshes: clipped
+    sk.Camera(position=(2, 1.5, 2.5), parallel_projection=True, parallel_scale=0.6),
+])
+def test_fast_rasterizer_equals_reference_on_a_sphere_inside_a_cube(camera):
+    meshes = [pv.Sphere(theta_resolution=12, phi_resolution=10), pv.Cube(center=(0.1, 0.0, -0.1), x_length=1.4)]
+    assert_bit_identical(sk.Scene(meshes, camera=camera, window_size=(40, 30)), (40, 30))
+
+
 # Coordinates: arbitrary floats, and multiples of 1/8 (edges through pixel centres, shared and equal depths).
 COORDINATE = st.one_of(st.floats(-1, 1, allow_nan=False), st.integers(-8, 8).map(lambda k: k / 8))
 POINT = st.tuples(COORDINATE, COORDINATE, COORDINATE)
