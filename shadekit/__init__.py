@@ -62,7 +62,8 @@ from .lights import (
 from .io import DATA_DIR, DEFAULT_SCENE, default_scene, read_mesh, read_scene, scene_from_dict
 from .material import Material, PointMaterial
 from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_cloud_normals, point_normals, split_sharp_edges
-from .raster import Fragments, GBuffer, RenderedImage, coverage_count, rasterize, render, save_image
+from .raster import (Fragments, GBuffer, RenderedImage, coverage_count, rasterize, rasterize_reference, render,
+                     save_image)
 from .reflection import MODELS, Illumination, PackedLights, illuminate, illuminate_reference, pack_lights
 from .scene import MeshActor, Scene
 from .shading import cell_illumination, point_illumination, shade_cells, shade_points
@@ -84,7 +85,8 @@ __all__ = [
     "illuminate_reference", "light_from_vtk", "map_scalars", "pack_lights", "point_normals",
     "point_cloud_normals", "split_sharp_edges",
     "cell_illumination", "point_illumination", "shade_cells", "shade_points", "rgb_to_uint8", "near_discontinuity",
-    "Fragments", "GBuffer", "RenderedImage", "coverage_count", "rasterize", "render", "save_image",
+    "Fragments", "GBuffer", "RenderedImage", "coverage_count", "rasterize", "rasterize_reference", "render",
+    "save_image",
     "SHADINGS", "VTKGBuffer", "VTKPipeline", "gl_info", "render_vtk", "render_vtk_colors", "vtk_gbuffer",
     "scene_from_plotter",
 ]
