@@ -192,11 +192,11 @@ def _draw(vertices: list, ident: tuple[int, int], depth: np.ndarray, nearest: di
         snapped[0], snapped[1] = snapped[1], snapped[0]
     edges = [(snapped[i], snapped[(i + 1) % 3]) for i in range(3)]
     z0, bx, by, dzdx, dzdy = _depth_plane([window for _, _, window in vertices])
-    xs, ys = [x for x, _ in snapped], [y for _, y in snapped]
+    xs, ys = [x for x, _ in snapped], [y for _, y in snapped]  # the pixel centres of the bounding box:
     left, right = max(_ceil_pixel(min(xs)), 0), min(max(xs) >> FIXED_ORDER, width - 1)
     bottom, top = max(_ceil_pixel(min(ys)), 0), min(max(ys) >> FIXED_ORDER, height - 1)
     for py in range(bottom, top + 1):
-        z = z0 + dzdx * (left - bx) + dzdy * (py - by)  # the depth plane, stepped along the row
+        z = z0 + dzdx * (left - bx) + dzdy * (py - by)  # the depth plane, stepped along the row as the kernel
         for px in range(left, right + 1):
             centre = (px << FIXED_ORDER, py << FIXED_ORDER)
             if all(_covers(edge, centre) for edge in edges):

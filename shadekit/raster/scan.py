@@ -136,6 +136,7 @@ class Frame(NamedTuple):
 
 @numba.njit(cache=True, inline="always")
 def _vertices(triangles, screen, t):  # pragma: no cover - compiled
+    """The point indices and snapped window positions of triangle ``t``."""
     i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
     return (i0, i1, i2, np.int64(screen[i0, SX]), np.int64(screen[i0, SY]), np.int64(screen[i1, SX]),
             np.int64(screen[i1, SY]), np.int64(screen[i2, SX]), np.int64(screen[i2, SY]))
