@@ -35,7 +35,16 @@ from .metrics import (
     to_levels,
 )
 from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_cloud_normals, point_normals, split_sharp_edges
-from .raster import Fragments, GBuffer, RenderedImage, coverage_count, rasterize, render, save_image
+from .raster import (
+    Fragments,
+    GBuffer,
+    RenderedImage,
+    coverage_count,
+    rasterize,
+    rasterize_reference,
+    render,
+    save_image,
+)
 from .reflection import MODELS, Illumination, illuminate, illuminate_reference
 from .report import CrossCheckReport
 from .scene import Scene, scene_from_plotter
@@ -62,7 +71,8 @@ __all__ = [
     # colours
     "map_scalars", "colormap_table", "direct_rgb", "rgb_to_uint8",
     # images: shadekit's rasterizer
-    "render", "RenderedImage", "rasterize", "GBuffer", "Fragments", "coverage_count", "save_image", "SHADINGS",
+    "render", "RenderedImage", "rasterize", "GBuffer", "Fragments", "coverage_count", "rasterize_reference",
+    "save_image", "SHADINGS",
     # VTK
     "render_vtk", "render_vtk_colors", "vtk_gbuffer", "VTKGBuffer", "VTKPipeline", "gl_info",
     # comparing with VTK

@@ -14,6 +14,8 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from .._jit import jit
+
 from ..surface import Surface
 
 
@@ -68,7 +70,7 @@ class Fragments(NamedTuple):
         return self if sel is None else Fragments(*(a[sel] for a in self))
 
 
-@numba.njit(parallel=True, cache=True, nogil=True)
+@jit(parallel=True, nogil=True)
 def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cover - compiled
     """Interpolate in place: ``out[f] = sum_i barycentric[f, i] * values[triangles[tri_ids[f], i]]`` (compiled)."""
     for f in numba.prange(tri_ids.shape[0]):

@@ -28,6 +28,8 @@ from typing import Any, NamedTuple
 import numba
 import numpy as np
 
+from .._jit import jit
+
 from .. import _validate as v
 from ..errors import ValidationError
 from ..light_packing import PackedLights, pack_lights
@@ -83,7 +85,7 @@ class RenderedImage(np.ndarray):
         return (np.array, (np.asarray(self),))
 
 
-@numba.njit(parallel=True, cache=True, nogil=True)
+@jit(parallel=True, nogil=True)
 def compose(index, rgb, background, out):  # pragma: no cover - compiled
     """Fill the framebuffer: ``background`` everywhere, then each fragment's colour clamped to [0, 1] (compiled)."""
     for p in numba.prange(out.shape[0]):
