@@ -9,6 +9,9 @@ changes nothing that other code in the process sees:
   leftover folder into a namespace package that shadows a later (editable) install. A cache
   locator that answers only for shadekit's own source files does this; numba's global
   ``CACHE_DIR`` is left alone, and a user's ``NUMBA_CACHE_DIR`` wins.
+- **A corrupt cache.** A cache file that cannot be read back (truncated, overwritten, from a
+  crashed writer) is a cache miss: the kernel is compiled again and the entry written anew,
+  instead of numba's ``UnpicklingError`` (see :class:`_TolerantCacheFile`).
 - **The threads.** numba starts its worker threads once per process. When shadekit is the first
   to start them (and the user chose no threading layer), it starts them with OpenMP, passively
   waiting: pymeshlab bundles a TBB too old for numba (a warning on every parallel start), and
@@ -63,6 +66,41 @@ class _ShadekitCacheLocator(_UserProvidedCacheLocator):
         return super(_UserProvidedCacheLocator, cls).from_function(py_func, py_file)
 
 
+class _TolerantCacheFile(caching.IndexDataCacheFile):
+    """numba's index and data files of one kernel, where a file that cannot be unpickled is a miss.
+
+    numba reads a missing or stale file as a miss but lets any other failure of
+    ``pickle.loads`` through. Here an unreadable index reads as empty (the next save writes a
+    fresh one over it) and an unreadable data file as absent (it is compiled and written again).
+    """
+
+    def _load_index(self) -> dict:
+        try:
+            return super()._load_index()
+        except Exception:  # a corrupt pickle can raise almost anything: UnpicklingError, EOFError, ValueError...
+            return {}
+
+    def _load_data(self, name: str) -> Any:
+        try:
+            return super()._load_data(name)
+        except OSError:
+            raise  # numba's own handling: the file was removed under the index
+        except Exception:
+            return None
+
+
+class _TolerantFunctionCache(caching.FunctionCache):
+    """numba's cache of a compiled function, reading its files with :class:`_TolerantCacheFile`."""
+
+    def __init__(self, py_func: Any) -> None:
+        super().__init__(py_func)
+        self._cache_file = _TolerantCacheFile(
+            cache_path=self._cache_path,
+            filename_base=self._impl.filename_base,
+            source_stamp=self._impl.locator.get_source_stamp(),
+        )
+
+
 if _ShadekitCacheLocator not in _CacheImpl._locator_classes:
     _CacheImpl._locator_classes.insert(0, _ShadekitCacheLocator)
 
@@ -90,7 +128,9 @@ _start_threads()
 def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
     """``numba.njit`` with shadekit's on-disk cache: the decorator of every shadekit kernel.
 
-    Kernels must live in shadekit's own source files (the cache is keyed by them).
+    Kernels must live in shadekit's own source files (the cache is keyed by them). The cache
+    is numba's, reading its files with :class:`_TolerantCacheFile` (set where numba's
+    ``Dispatcher.enable_caching`` sets its own, the dispatcher's one cache attribute).
 
     Examples
     --------
@@ -98,4 +138,10 @@ def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
     >>> callable(decorate)
     True
     """
-    return numba.njit(cache=True, **options)
+
+    def decorate(func: Callable[..., Any]) -> Any:
+        dispatcher = numba.njit(**options)(func)
+        dispatcher._cache = _TolerantFunctionCache(dispatcher.py_func)
+        return dispatcher
+
+    return decorate

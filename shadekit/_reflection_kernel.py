@@ -20,14 +20,18 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from ._jit import jit
 from .light_packing import NO_CONE, PackedLights
 from .material import PointMaterial
 
 #: VTK's floor on ``n_z`` in its single-headlight shortcut (``max(0.000001, normal.z)``).
 VTK_HEADLIGHT_FLOOR = 1e-6
 
+#: The largest float64: where sums of lights overflow, the terms and total saturate here (counted as overflow).
+FLOAT_MAX = float(np.finfo(np.float64).max)
+
 BLOCK = 128  # 37 rows x 128 points x 8 bytes: the scratch array fits the 48 KiB L1 cache
-_JIT = dict(nogil=True, cache=True, error_model="numpy", fastmath={"contract"})
+_JIT = dict(nogil=True, error_model="numpy", fastmath={"contract"})
 #: Exponents up to this that are whole numbers go by repeated squaring.
 _MAX_SQUARING_EXPONENT = 2.0**31
 
@@ -45,7 +49,7 @@ _KA, _KD, _KS = 28, 31, 34  # 3 rows each: the material
 _ROWS = 37
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _power(s, src, dst, exponent, m):  # pragma: no cover - compiled
     """``s[dst] = s[src] ** exponent`` over the block (``s[src] >= 0``; it is used up).
 
@@ -69,7 +73,7 @@ def _power(s, src, dst, exponent, m):  # pragma: no cover - compiled
             s[dst, j] = s[src, j] ** exponent
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _load_geometry(s, points, normals, m):  # pragma: no cover - compiled
     """Points and normals into their rows; true if any value is NaN or inf."""
     probe = 0.0
@@ -86,7 +90,7 @@ def _load_geometry(s, points, normals, m):  # pragma: no cover - compiled
     return probe != 0.0
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _view_rays(s, m, eye, parallel):  # pragma: no cover - compiled
     """``v``: towards the eye position, or against the view direction ``eye`` in parallel projection."""
     if parallel:
@@ -107,7 +111,7 @@ def _view_rays(s, m, eye, parallel):  # pragma: no cover - compiled
         s[_VZ, j] = z * inv
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _directional_rays(s, m, dx, dy, dz):  # pragma: no cover - compiled
     """``l = -direction`` everywhere, no attenuation."""
     for j in range(m):
@@ -117,7 +121,7 @@ def _directional_rays(s, m, dx, dy, dz):  # pragma: no cover - compiled
         s[_ATT, j] = 1.0
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _positional_rays(s, m, qx, qy, qz, constant, linear, quadratic):  # pragma: no cover - compiled
     """``l`` towards the light at ``(qx, qy, qz)`` and the attenuation ``1 / (c + l d + q d^2)``."""
     for j in range(m):
@@ -132,7 +136,7 @@ def _positional_rays(s, m, qx, qy, qz, constant, linear, quadratic):  # pragma: 
         s[_ATT, j] = 1.0 / (constant + linear * dist + quadratic * dist * dist)
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _spot_cone(s, m, ax, ay, az, cos_cone, exponent):  # pragma: no cover - compiled
     """Multiply the attenuation by ``(cos)^exponent`` inside the cone around the axis, 0 outside."""
     for j in range(m):
@@ -144,7 +148,7 @@ def _spot_cone(s, m, ax, ay, az, cos_cone, exponent):  # pragma: no cover - comp
         s[_ATT, j] = s[_ATT, j] * s[_SF, j] if s[_DF, j] >= cos_cone else 0.0
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _phong_factors(s, m, floor):  # pragma: no cover - compiled
     """``df = max(0, l.n)`` and the base ``max(floor, r.v)`` with ``r = 2 (l.n) n - l``.
 
@@ -161,7 +165,7 @@ def _phong_factors(s, m, floor):  # pragma: no cover - compiled
         s[_BASE, j] = min(1.0, max(floor, rv))
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _blinn_factors(s, m):  # pragma: no cover - compiled
     """``df = max(0, l.n)`` and the base ``max(0, n.h)`` (capped at 1) with ``h`` the unit half-vector of ``l`` and ``v``."""
     for j in range(m):
@@ -173,7 +177,7 @@ def _blinn_factors(s, m):  # pragma: no cover - compiled
         s[_BASE, j] = min(1.0, max(0.0, (nx * hx + ny * hy + nz * hz) / length))
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _headlight_factors(s, m, dx, dy, dz):  # pragma: no cover - compiled
     """VTK's single-headlight shortcut: ``df = max(1e-6, n_z)`` with ``n_z = -n.direction``, base ``df`` (capped at 1)."""
     for j in range(m):
@@ -182,7 +186,7 @@ def _headlight_factors(s, m, dx, dy, dz):  # pragma: no cover - compiled
         s[_BASE, j] = min(1.0, df)
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _add_light(s, m, r, g, b):  # pragma: no cover - compiled
     """Add this light's ``df * att * L`` and ``sf * att * L`` to the sums; nothing where ``df = 0``."""
     for j in range(m):
@@ -198,7 +202,7 @@ def _add_light(s, m, r, g, b):  # pragma: no cover - compiled
         s[_SPE + 2, j] += ws * b
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _load_rgb(s, row, values, per_point, m):  # pragma: no cover - compiled
     """Three rows from ``values``: its first ``m`` rows, or its one row repeated; true if any is NaN, inf or < 0."""
     probe = 0.0
@@ -219,7 +223,7 @@ def _load_rgb(s, row, values, per_point, m):  # pragma: no cover - compiled
     return probe != 0.0 or negative > 0
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _bad_powers(powers, m):  # pragma: no cover - compiled
     """True if any specular power is NaN, inf or <= 0."""
     probe = 0.0
@@ -230,17 +234,27 @@ def _bad_powers(powers, m):  # pragma: no cover - compiled
     return probe != 0.0 or not_positive > 0
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
+def _term(k, light):  # pragma: no cover - compiled
+    """``k * light`` for ``k, light >= 0``: 0 where ``k = 0`` (even for an infinite sum), at most :data:`FLOAT_MAX`."""
+    return min(k * light, FLOAT_MAX) if k > 0.0 else 0.0
+
+
+@jit(**_JIT)
 def _combine(s, m, ambient, clamp):  # pragma: no cover - compiled
-    """The terms ``I_a = k_a L_a``, ``I_d = k_d sum``, ``I_s = k_s sum`` and their total; returns the overflow count."""
+    """The terms ``I_a = k_a L_a``, ``I_d = k_d sum``, ``I_s = k_s sum`` and their total; returns the overflow count.
+
+    Sums of lights that overflow float64 (to inf) give terms of :data:`FLOAT_MAX`, and
+    totals above 1, so they count as overflows; no output is NaN or inf.
+    """
     overflow = 0
     for c in range(3):
         la = ambient[c]
         for j in range(m):
-            a = s[_KA + c, j] * la
-            d = s[_KD + c, j] * s[_DIF + c, j]
-            e = s[_KS + c, j] * s[_SPE + c, j]
-            total = a + d + e
+            a = _term(s[_KA + c, j], la)
+            d = _term(s[_KD + c, j], s[_DIF + c, j])
+            e = _term(s[_KS + c, j], s[_SPE + c, j])
+            total = min(a + d + e, FLOAT_MAX)
             overflow += total > 1.0
             s[_AMB + c, j] = a
             s[_DIF + c, j] = d
@@ -249,7 +263,7 @@ def _combine(s, m, ambient, clamp):  # pragma: no cover - compiled
     return overflow
 
 
-@numba.njit(**_JIT)
+@jit(**_JIT)
 def _store_rgb(s, row, out, m):  # pragma: no cover - compiled
     """Three rows into the ``(m, 3)`` output block."""
     for j in range(m):
@@ -257,7 +271,7 @@ def _store_rgb(s, row, out, m):  # pragma: no cover - compiled
             out[j, c] = s[row + c, j]
 
 
-@numba.njit(parallel=True, **_JIT)
+@jit(parallel=True, **_JIT)
 def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, lcos, lexp, ambient,
             half_vector, specular_floor, headlight_shortcut, unlit, m_amb, m_dif, m_spe, m_pow, clamp,
             out_amb, out_dif, out_spe, out_tot, counts):  # pragma: no cover - compiled

@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from ._arrays import power_of_two_scale
 from .errors import ValidationError
 
 
@@ -48,15 +49,46 @@ def unit_vector3(name: str, value: Any) -> tuple[float, float, float]:
     """A finite 3-vector of length > 1e-12, normalised to unit length.
 
     A vector already of unit length (to within rounding) is kept bit for bit, so that
-    normalising is idempotent and round trips through VTK are exact.
+    normalising is idempotent and round trips through VTK are exact. The length is taken
+    of the vector scaled by a power of two (see :func:`power_of_two_scale`), so that
+    components up to the largest float do not overflow it (nor underflow) and ordinary
+    vectors give the same bits as without scaling.
+
+    >>> unit_vector3("direction", (1e200, 0, 0)), unit_vector3("direction", (3, 4, 0))
+    ((1.0, 0.0, 0.0), (0.6, 0.8, 0.0))
     """
     arr = finite_array(name, value, (3,))
-    length = float(np.linalg.norm(arr))
-    if not length > 1e-12:
+    scale = float(power_of_two_scale(arr))
+    scaled = arr / scale
+    length = float(np.linalg.norm(scaled))
+    if not length * scale > 1e-12:
         raise ValidationError(f"{name} must be a non-zero 3-vector (length > 1e-12), got {short(value)}")
-    if abs(length - 1.0) > 4 * np.finfo(np.float64).eps:
-        arr = arr / length
+    if abs(length * scale - 1.0) > 4 * np.finfo(np.float64).eps:
+        arr = scaled / length
     return (float(arr[0]), float(arr[1]), float(arr[2]))
+
+
+def distinct_points(owner: str, position: tuple[float, float, float], focal_point: tuple[float, float, float]) -> None:
+    """Refuse a ``position`` and ``focal_point`` of ``owner`` that differ by no more than rounding.
+
+    The test is relative to the coordinates: a tiny scene (a mesh of size 1e-13) keeps its
+    directions, points that differ only in their last bits have none.
+
+    >>> distinct_points("Camera", (0, 0, 1e-13), (0, 0, 0))
+    >>> distinct_points("Camera", (1e6, 0, 0), (1e6 + 1e-10, 0, 0))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.ValidationError: Camera position and focal_point must differ by more than rounding, ...
+    """
+    gap = np.abs(np.subtract(position, focal_point)).max()
+    if gap > 8 * np.finfo(np.float64).eps * np.abs([position, focal_point]).max():
+        return
+    if gap == 0:
+        raise ValidationError(f"{owner} position and focal_point must differ, both are {short(position)}")
+    raise ValidationError(
+        f"{owner} position and focal_point must differ by more than rounding, "
+        f"got position {short(position)} and focal_point {short(focal_point)}"
+    )
 
 
 def rgb(name: str, value: Any) -> tuple[float, float, float]:
@@ -108,7 +140,7 @@ def positive(name: str, value: Any) -> float:
     except (TypeError, ValueError):
         raise ValidationError(f"{name} must be a finite number > 0, got {short(value)}") from None
     if not (np.isfinite(v) and v > 0):
-        raise ValidationError(f"{name} must be a finite number > 0, got {value!r}")
+        raise ValidationError(f"{name} must be a finite number > 0, got {short(value)}")
     return v
 
 
@@ -119,7 +151,7 @@ def non_negative(name: str, value: Any) -> float:
     except (TypeError, ValueError):
         raise ValidationError(f"{name} must be a finite number >= 0, got {short(value)}") from None
     if not (np.isfinite(v) and v >= 0):
-        raise ValidationError(f"{name} must be a finite number >= 0, got {value!r}")
+        raise ValidationError(f"{name} must be a finite number >= 0, got {short(value)}")
     return v
 
 
@@ -158,7 +190,7 @@ def window_size(name: str, value: Any, max_side: int = MAX_WINDOW_SIDE) -> tuple
 def choice(name: str, value: Any, options: Any) -> str:
     """One of a fixed set of strings (``options``: any iterable of them, a dict's keys included)."""
     if not isinstance(value, str) or value not in options:
-        raise ValidationError(f"{name} must be one of {', '.join(map(repr, options))}; got {value!r}")
+        raise ValidationError(f"{name} must be one of {', '.join(map(repr, options))}; got {short(value)}")
     return value
 
 

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
+from ._arrays import unit_rows
 from ._typing import ArrayLike, VectorLike, WindowSize
 from .errors import ValidationError
 
@@ -65,11 +66,12 @@ class Camera:
         set_(self, "focal_point", v.vector3("Camera focal_point", self.focal_point))
         set_(self, "view_up", v.unit_vector3("Camera view_up", self.view_up))
         d = np.subtract(self.focal_point, self.position)
-        if not np.linalg.norm(d) > 1e-12:
+        v.distinct_points("Camera", self.position, self.focal_point)
+        if not np.all(np.isfinite(d)):
             raise ValidationError(
-                f"Camera position and focal_point must differ, both are {self.position}"
+                f"Camera position {self.position} and focal_point {self.focal_point} are too far apart for float64"
             )
-        d = d / np.linalg.norm(d)
+        d = unit_rows(d[None])[0]
         if abs(float(np.dot(d, self.view_up))) > 0.999:
             raise ValidationError(
                 f"Camera view_up {self.view_up} must not be parallel to the view direction {tuple(d)}"
@@ -78,7 +80,7 @@ class Camera:
         if angle > MAX_VIEW_ANGLE:
             raise ValidationError(
                 f"Camera view_angle must be in (0, {MAX_VIEW_ANGLE:g}] degrees (vtkCamera clamps wider angles), "
-                f"got {self.view_angle!r}"
+                f"got {v.short(self.view_angle)}"
             )
         set_(self, "view_angle", angle)
         set_(self, "parallel_projection", bool(self.parallel_projection))
@@ -87,7 +89,7 @@ class Camera:
             near, far = v.finite_array("Camera clipping_range", self.clipping_range, (2,))
             if not 0 < near < far:
                 raise ValidationError(
-                    f"Camera clipping_range must be (near, far) with 0 < near < far, got {self.clipping_range!r}"
+                    f"Camera clipping_range must be (near, far) with 0 < near < far, got {v.short(self.clipping_range)}"
                 )
             set_(self, "clipping_range", (float(near), float(far)))
 

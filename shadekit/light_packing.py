@@ -51,10 +51,11 @@ def ambient_radiance(lights: Sequence[Light] | Light) -> np.ndarray:
     array([0.75, 0.25, 0.25])
     """
     total = np.zeros(3)
-    for light in validate_lights(lights):
-        if isinstance(light, AmbientLight):
-            total += light.radiance
-    return total
+    with np.errstate(over="ignore"):  # a sum beyond float64 saturates at its largest value
+        for light in validate_lights(lights):
+            if isinstance(light, AmbientLight):
+                total += light.radiance
+    return np.minimum(total, np.finfo(np.float64).max)
 
 
 def direct_lights(lights: Sequence[Light] | Light) -> list[Light]:

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
+from ._arrays import unit_rows
 from .camera import Camera
 from .errors import ValidationError
 
@@ -90,7 +91,7 @@ def _attenuation(name: str, value: Any) -> tuple[float, float, float]:
     att = v.vector3(f"{name} attenuation", value)
     if min(att) < 0 or max(att) == 0:
         raise ValidationError(
-            f"{name} attenuation must be (constant, linear, quadratic), each >= 0 and not all zero; got {value!r}"
+            f"{name} attenuation must be (constant, linear, quadratic), each >= 0 and not all zero; got {v.short(value)}"
         )
     return att
 
@@ -305,12 +306,11 @@ class SpotLight(Light):
         _base(self)
         object.__setattr__(self, "position", v.vector3("SpotLight position", self.position))
         object.__setattr__(self, "focal_point", v.vector3("SpotLight focal_point", self.focal_point))
-        if not np.linalg.norm(np.subtract(self.focal_point, self.position)) > 1e-12:
-            raise ValidationError(f"SpotLight position and focal_point must differ, both are {self.position}")
+        v.distinct_points("SpotLight", self.position, self.focal_point)
         angle = v.positive("SpotLight cone_angle", self.cone_angle)
         if not angle < 90:
             raise ValidationError(
-                f"SpotLight cone_angle must be in (0, 90) degrees, got {self.cone_angle!r}; "
+                f"SpotLight cone_angle must be in (0, 90) degrees, got {v.short(self.cone_angle)}; "
                 "VTK treats 90 and more as no cone: use PointLight"
             )
         object.__setattr__(self, "cone_angle", angle)
@@ -321,7 +321,8 @@ class SpotLight(Light):
     @property
     def direction(self) -> tuple[float, float, float]:
         """Unit axis of the cone, from ``position`` towards ``focal_point``."""
-        return v.unit_vector3("SpotLight axis", np.subtract(self.focal_point, self.position))
+        axis = unit_rows(np.subtract(self.focal_point, self.position)[None])[0]
+        return (float(axis[0]), float(axis[1]), float(axis[2]))
 
     def in_world(self, camera: Camera | None = None) -> "SpotLight":
         """Return this light with its position and focal point in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
@@ -340,7 +341,7 @@ class SpotLight(Light):
         """
         if self.exponent > VTK_MAX_EXPONENT:
             raise ValidationError(
-                f"SpotLight exponent={self.exponent!r} cannot go to VTK: vtkLight clamps it to [0, {VTK_MAX_EXPONENT:g}]"
+                f"SpotLight exponent={v.short(self.exponent)} cannot go to VTK: vtkLight clamps it to [0, {VTK_MAX_EXPONENT:g}]"
             )
         light = _vtk_light(self, self.position, self.focal_point, positional=True)
         light.SetConeAngle(self.cone_angle)
@@ -399,7 +400,7 @@ class AreaLight(Light):
             )
         s = tuple(self.samples) if isinstance(self.samples, (tuple, list, np.ndarray)) else ()
         if len(s) != 2 or not all(v.is_integer(n) and n >= 1 for n in s):
-            raise ValidationError(f"AreaLight samples must be two integers >= 1, such as (4, 4); got {self.samples!r}")
+            raise ValidationError(f"AreaLight samples must be two integers >= 1, such as (4, 4); got {v.short(self.samples)}")
         object.__setattr__(self, "samples", (int(s[0]), int(s[1])))
         object.__setattr__(self, "attenuation", _attenuation("AreaLight", self.attenuation))
 

@@ -52,6 +52,11 @@ def polygons(mesh: Any) -> pv.PolyData:
     6
     """
     mesh = dataset(mesh)
+    if isinstance(mesh, pv.PointSet):
+        raise MeshError(
+            f"a PointSet ({mesh.n_points} points) has no cells, so no polygons to shade; shadekit shades "
+            "surfaces only (pyvista.PolyData, or any mesh with cells)"
+        )
     if not isinstance(mesh, pv.PolyData):
         try:
             mesh = mesh.extract_surface(algorithm="dataset_surface")
@@ -76,15 +81,16 @@ def polygons(mesh: Any) -> pv.PolyData:
 
 
 def check_point_ids(mesh: pv.PolyData) -> None:
-    """Refuse polygons or strips that name points the mesh does not have.
+    """Refuse polygons or strips that name points the mesh does not have, or corrupt cell offsets.
 
     VTK filters read such ids out of bounds (``vtkPolyDataNormals`` corrupts the heap), and
-    numpy or the compiled kernels would index past the point array.
+    numpy or the compiled kernels would index past the point array. The offsets (where
+    each cell's ids start) must start at 0, never decrease and end at the number of ids.
 
     Raises
     ------
     MeshError
-        Naming how many corners refer to missing points.
+        Naming how many corners refer to missing points, or what is wrong with the offsets.
 
     Examples
     --------
@@ -97,6 +103,13 @@ def check_point_ids(mesh: pv.PolyData) -> None:
     n = mesh.n_points
     for kind, cells in (("polygon", mesh.GetPolys()), ("strip", mesh.GetStrips())):
         conn = np.asarray(cells.GetConnectivityArray())
+        offsets = np.asarray(cells.GetOffsetsArray())
+        if offsets.size and (offsets[0] != 0 or offsets[-1] != conn.size or np.any(np.diff(offsets) < 0)):
+            raise MeshError(
+                f"the {kind} offsets are corrupt: they must start at 0, never decrease and end at the "
+                f"{conn.size} point ids, got {offsets.size} offsets from {int(offsets[0])} to {int(offsets[-1])}"
+                f"{' that decrease' if np.any(np.diff(offsets) < 0) else ''}"
+            )
         if conn.size and (conn.min() < 0 or conn.max() >= n):
             bad = int(np.count_nonzero((conn < 0) | (conn >= n)))
             raise MeshError(f"{bad} {kind} corners refer to point ids outside 0..{n - 1} (the mesh has {n} points)")

@@ -15,7 +15,7 @@ from .errors import ValidationError
 from .material import Material
 from .mesh import dataset, polygon_corners, polygons
 from .normals import WEIGHTINGS, split_sharp_edges
-from .surface import Surface, surface_of
+from .surface import Surface, check_surface, surface_of
 
 NORMAL_SOURCES = ("pymeshlab", "mesh")
 
@@ -89,14 +89,15 @@ class MeshActor:
 
     def __post_init__(self) -> None:
         if not isinstance(self.material, Material):
-            raise ValidationError(f"material must be a shadekit Material, got {self.material!r}")
+            raise ValidationError(f"material must be a shadekit Material, got {v.short(self.material)}")
         v.choice("preference", self.preference, ("point", "cell"))
         v.choice("normals", self.normals, NORMAL_SOURCES)
         v.choice("weighting", self.weighting, WEIGHTINGS)
         if self.rgb not in (None, True, False):
-            raise ValidationError(f"rgb must be True, False or None, got {self.rgb!r}")
+            raise ValidationError(f"rgb must be True, False or None, got {v.short(self.rgb)}")
         if self.scalars is None:
             object.__setattr__(self, "mesh", self._split(polygons(self.mesh)))
+            check_surface(self.mesh, self.normals)
             return
         given = dataset(self.mesh)
         assoc, rgb = self._resolve_colors(given)
@@ -107,6 +108,7 @@ class MeshActor:
         rgb = np.asarray(data.pop(_CARRIED), dtype=np.float64)
         object.__setattr__(self, "mesh", mesh)
         object.__setattr__(self, "_colors", (assoc, rgb))
+        check_surface(mesh, self.normals)
 
     def _split(self, mesh: pv.PolyData) -> pv.PolyData:
         """The polygons, split along sharp edges when a ``feature_angle`` is given."""

@@ -37,7 +37,7 @@ import numpy as np
 
 from . import _validate as v
 from ._arrays import unit_rows
-from ._reflection_kernel import VTK_HEADLIGHT_FLOOR, reflect
+from ._reflection_kernel import FLOAT_MAX, VTK_HEADLIGHT_FLOOR, reflect
 from ._typing import ArrayLike, VectorLike
 from .camera import Camera
 from .light_packing import NO_CONE, PackedLights, pack_lights
@@ -229,8 +229,8 @@ def illuminate_reference(
         view = np.broadcast_to(-eye_vec, p.shape)
     else:
         view = unit_rows(eye_vec - p)
-    amb = np.broadcast_to(mat.ambient * packed.ambient, (n, 3)).copy()
-    dif = np.broadcast_to(mat.diffuse, (n, 3)).copy() if terms.unlit else np.zeros((n, 3))
+    amb = np.broadcast_to(_term(mat.ambient, packed.ambient), (n, 3)).copy()
+    dif = np.broadcast_to(1.0, (n, 3)).copy() if terms.unlit else np.zeros((n, 3))
     spe = np.zeros((n, 3))
     power = mat.specular_power[:, None]
     for k in range(packed.positional.shape[0]):
@@ -252,13 +252,22 @@ def illuminate_reference(
                 reflected = 2.0 * ndotl * nrm - to_light
                 base = np.clip(np.sum(reflected * view, axis=1, keepdims=True), terms.specular_floor, 1.0)
         light = packed.radiance[k] * np.where(df > 0, att, 0.0)  # nothing from behind the surface
-        dif += mat.diffuse * df * light
-        spe += mat.specular * base**power * light
-    total = amb + dif + spe
+        with np.errstate(over="ignore"):  # sums beyond float64 become inf, then FLOAT_MAX in _term
+            dif += df * light
+            spe += base**power * light
+    dif, spe = _term(mat.diffuse, dif), _term(mat.specular, spe)
+    with np.errstate(over="ignore"):
+        total = np.minimum(amb + dif + spe, FLOAT_MAX)
     overflow = int(np.count_nonzero(total > 1.0))
     if clamp:
         np.clip(total, 0.0, 1.0, out=total)
     return Illumination(amb, dif, spe, total, overflow)
+
+
+def _term(k: np.ndarray, light: np.ndarray) -> np.ndarray:
+    """``k * light`` (both >= 0) as the kernel takes it: 0 where ``k = 0`` (even for an inf sum), <= ``FLOAT_MAX``."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.where(k > 0, np.minimum(k * light, FLOAT_MAX), 0.0)
 
 
 def light_rays(points: np.ndarray, packed: PackedLights, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:

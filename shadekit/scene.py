@@ -11,7 +11,7 @@ import pyvista as pv
 from . import _validate as v
 from ._typing import ColorLike, WindowSize
 from .camera import Camera
-from .errors import ValidationError
+from .errors import ShadekitError, ValidationError
 from .lights import Light, validate_lights
 from .material import Material
 from .mesh_actor import MeshActor
@@ -34,20 +34,34 @@ def check_scene(scene: Any) -> "Scene":
 
 
 def _actors(mesh: Any, material: Material | None) -> tuple[MeshActor, ...]:
-    """The meshes of a Scene as MeshActors: bare meshes get ``material`` (or the default Material)."""
+    """The meshes of a Scene as MeshActors: bare meshes get ``material`` (or the default Material).
+
+    A mesh refused on the way is named in the error by its index, its name (a MultiBlock's
+    block name) and its cell count: ``mesh 1 ('floor', 2 cells): ...``.
+    """
     if isinstance(mesh, pv.MultiBlock):
-        items = [block for block in mesh.recursive_iterator() if block is not None]
+        items = [(name, block) for name, block in mesh.recursive_iterator("items") if block is not None]
     else:
-        items = list(mesh) if isinstance(mesh, (list, tuple)) else [mesh]
+        items = [(None, item) for item in (list(mesh) if isinstance(mesh, (list, tuple)) else [mesh])]
     if not items:
         raise ValidationError("a Scene needs at least one mesh")
     out = []
-    for item in items:
+    for index, (name, item) in enumerate(items):
         if isinstance(item, MeshActor):
             out.append(item)
-        else:
+            continue
+        try:
             out.append(MeshActor(item, material if material is not None else Material()))
+        except ShadekitError as error:
+            raise type(error)(f"{_describe(index, name, item)}: {error}") from None
     return tuple(out)
+
+
+def _describe(index: int, name: str | None, mesh: Any) -> str:
+    """``mesh 0 ('bunny', 10000 cells)``: a mesh of a Scene, for its error messages."""
+    cells = getattr(mesh, "n_cells", None)
+    parts = ([repr(name)] if name else []) + ([f"{cells} cells"] if isinstance(cells, int) else [])
+    return f"mesh {index}" + (f" ({', '.join(parts)})" if parts else "")
 
 
 class Scene:
@@ -94,9 +108,9 @@ class Scene:
         background: ColorLike = (0.0, 0.0, 0.0),
     ) -> None:
         if material is not None and not isinstance(material, Material):
-            raise ValidationError(f"material must be a shadekit Material, got {material!r}")
+            raise ValidationError(f"material must be a shadekit Material, got {v.short(material)}")
         if camera is not None and not isinstance(camera, Camera):
-            raise ValidationError(f"camera must be a shadekit Camera or None, got {camera!r}")
+            raise ValidationError(f"camera must be a shadekit Camera or None, got {v.short(camera)}")
         self._window_size = v.window_size("window_size", window_size)
         self._background = v.rgb("background", background)
         self._lights = validate_lights(lights)

@@ -85,14 +85,11 @@ def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pyme
     hit = _CACHE.get(id(mesh))
     if hit is not None and hit[0]() is mesh and hit[1] == key:
         return hit[2]
-    points = np.asarray(mesh.points, dtype=np.float64)
+    points = check_points(mesh)
     triangles, triangle_cells, offsets = polygon_arrays(mesh)
     cell_n, centers = cell_normals_from_arrays(points, np.asarray(mesh.GetPolys().GetConnectivityArray()), offsets)
     if normals == "mesh":
-        own = mesh.point_data.get("Normals")
-        if own is None:
-            raise MeshError("normals='mesh' asks for the mesh's own point normals, but it has no 'Normals' point array")
-        own_normals = unit_rows(np.array(own, dtype=np.float64))
+        own_normals = own_point_normals(mesh)
         point_n = lambda: own_normals  # noqa: E731
     else:  # the closure holds arrays, not the mesh, so the cache never keeps a mesh alive
         point_n = functools.partial(point_normals_from_arrays, points, triangles, weighting)
@@ -101,3 +98,112 @@ def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pyme
         weakref.finalize(mesh, _CACHE.pop, id(mesh), None)
     _CACHE[id(mesh)] = (weakref.ref(mesh), key, surf)
     return surf
+
+
+def check_surface(mesh: pv.PolyData, normals: str = "pymeshlab") -> None:
+    """Check up front what :func:`surface_of` and VTK would refuse later: points, polygon sizes, own normals.
+
+    So that a bad mesh is refused when its :class:`~shadekit.MeshActor` (or Scene) is made,
+    not in the middle of a render. See :func:`check_points` and :func:`own_point_normals`.
+
+    Raises
+    ------
+    MeshError
+        For points VTK cannot draw, polygons with fewer than 3 vertices, or a missing or
+        malformed ``Normals`` array with ``normals="mesh"``.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> check_surface(pv.PolyData([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]], faces=[3, 0, 1, 2, 2, 0, 1]))
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.MeshError: the mesh has 1 polygons with fewer than 3 vertices
+    """
+    check_points(mesh)
+    sizes = np.diff(np.asarray(mesh.GetPolys().GetOffsetsArray()))
+    if sizes.size and sizes.min() < 3:
+        raise MeshError(f"the mesh has {int(np.sum(sizes < 3))} polygons with fewer than 3 vertices")
+    if normals == "mesh":
+        own_point_normals(mesh)
+
+
+#: The largest coordinate VTK's float32 pipeline draws: beyond it its transforms overflow (black or partial images).
+MAX_VTK_COORDINATE = 1e37
+
+
+def check_points(mesh: pv.PolyData) -> np.ndarray:
+    """The points of a polygon mesh as float64 ``(P, 3)``, refused unless VTK's float32 pipeline can draw them.
+
+    Every point must be finite and within :data:`MAX_VTK_COORDINATE`, and the mesh must
+    span at least two float32 steps where it lies: a mesh of size 1 at 1e7 collapses to a
+    point in float32, which VTK renders in.
+
+    Raises
+    ------
+    MeshError
+        Naming how many points are not finite, the largest coordinate, or the mesh's size
+        and the float32 step where it lies.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> check_points(pv.Sphere(center=(1e7, 0, 0), radius=0.5))
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.MeshError: the mesh spans 1 at coordinates up to 1e+07, where float32 (VTK's points) steps by 1: ...
+    """
+    points = np.asarray(mesh.points, dtype=np.float64)
+    finite = np.isfinite(points).all(axis=1)
+    if not finite.all():
+        raise MeshError(f"the mesh has {int(np.count_nonzero(~finite))} points with NaN or inf coordinates")
+    if points.size == 0:
+        return points
+    largest = float(np.abs(points).max())
+    if largest > MAX_VTK_COORDINATE:
+        raise MeshError(
+            f"the mesh has coordinates up to {largest:.3g}, beyond the {MAX_VTK_COORDINATE:g} that VTK's float32 "
+            "pipeline can draw; scale or translate it nearer the origin"
+        )
+    extent = float((points.max(axis=0) - points.min(axis=0)).max())
+    step = float(np.spacing(np.float32(largest)))
+    if 0 < extent < 2 * step:
+        raise MeshError(
+            f"the mesh spans {extent:.3g} at coordinates up to {largest:.3g}, where float32 (VTK's points) steps by "
+            f"{step:.3g}: it collapses in VTK; translate it nearer the origin"
+        )
+    return points
+
+
+def own_point_normals(mesh: pv.PolyData) -> np.ndarray:
+    """The mesh's own ``Normals`` point array (``normals="mesh"``), checked and of unit length, ``(P, 3)`` float64.
+
+    Raises
+    ------
+    MeshError
+        When the array is missing, not numeric, not one 3-vector per point, or holds NaN or inf.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> sphere = pv.Sphere()
+    >>> sphere.point_data["Normals"] = sphere.points[:, :2]
+    >>> own_point_normals(sphere)
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.MeshError: normals='mesh': the 'Normals' point array must have shape (842, 3), got shape (842, 2)
+    """
+    own = mesh.point_data.get("Normals")
+    if own is None:
+        raise MeshError("normals='mesh' asks for the mesh's own point normals, but it has no 'Normals' point array")
+    what = "normals='mesh': the 'Normals' point array"
+    try:
+        own = np.asarray(own, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise MeshError(f"{what} must be numeric, got dtype {np.asarray(own).dtype}") from None
+    if own.shape != (mesh.n_points, 3):
+        raise MeshError(f"{what} must have shape ({mesh.n_points}, 3), got shape {own.shape}")
+    finite = np.isfinite(own).all(axis=1)
+    if not finite.all():
+        raise MeshError(f"{what} has {int(np.count_nonzero(~finite))} rows with NaN or inf")
+    return unit_rows(own)
