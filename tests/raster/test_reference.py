@@ -161,7 +161,8 @@ def test_fast_rasterizer_equals_reference_on_a_sphere_inside_a_cube(camera):
 
 
 # Coordinates: arbitrary floats, and multiples of 1/8 (edges through pixel centres, shared and equal depths).
-COORDINATE = st.one_of(st.floats(-1, 1, allow_nan=False), st.integers(-8, 8).map(lambda k: k / 8))
+# float32 values, as a mesh VTK can draw holds (a Scene refuses a mesh that collapses in float32)
+COORDINATE = st.one_of(st.floats(-1, 1, width=32), st.integers(-8, 8).map(lambda k: k / 8))
 POINT = st.tuples(COORDINATE, COORDINATE, COORDINATE)
 WINDOW = st.tuples(st.integers(16, 40), st.integers(12, 30))
 
