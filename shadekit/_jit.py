@@ -32,9 +32,12 @@ from numba.core import caching
 from numba.np.ufunc import parallel as _parallel
 
 PACKAGE_DIR = Path(__file__).resolve().parent
+_config: Any = numba.config  # numba's settings are set from the environment at import: untyped
 # numba 0.61 made these two names public; older releases have them with a leading underscore
-_CacheImpl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
-_UserProvidedCacheLocator = getattr(caching, "UserProvidedCacheLocator", None) or caching._UserProvidedCacheLocator
+_CacheImpl: Any = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl")
+_UserProvidedCacheLocator: Any = getattr(caching, "UserProvidedCacheLocator", None) or getattr(
+    caching, "_UserProvidedCacheLocator"
+)
 
 
 def cache_dir() -> Path:
@@ -45,8 +48,8 @@ def cache_dir() -> Path:
     >>> cache_dir().is_absolute()
     True
     """
-    if numba.config.CACHE_DIR:
-        return Path(numba.config.CACHE_DIR)
+    if _config.CACHE_DIR:
+        return Path(_config.CACHE_DIR)
     return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "shadekit" / "numba"
 
 
@@ -60,7 +63,7 @@ class _ShadekitCacheLocator(_UserProvidedCacheLocator):
 
     @classmethod
     def from_function(cls, py_func: Any, py_file: str) -> Any:
-        if numba.config.CACHE_DIR or not Path(py_file).resolve().is_relative_to(PACKAGE_DIR):
+        if _config.CACHE_DIR or not Path(py_file).resolve().is_relative_to(PACKAGE_DIR):
             return None  # the user's NUMBA_CACHE_DIR, or not shadekit's code: numba's own locators decide
         # numba's check that the folder can be made and written (None when not: numba falls back)
         return super(_UserProvidedCacheLocator, cls).from_function(py_func, py_file)
@@ -109,15 +112,15 @@ def _start_threads() -> None:
     """Start numba's thread pool with passive OpenMP threads, unless the user or other code chose first."""
     if _parallel._is_initialized or {"NUMBA_THREADING_LAYER", "NUMBA_THREADING_LAYER_PRIORITY"} & set(os.environ):
         return
-    saved_priority = numba.config.THREADING_LAYER_PRIORITY
+    saved_priority = _config.THREADING_LAYER_PRIORITY
     saved_policy = os.environ.get("OMP_WAIT_POLICY")
-    numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
+    _config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
     if saved_policy is None:
         os.environ["OMP_WAIT_POLICY"] = "PASSIVE"  # libgomp reads it once, when numba's OpenMP layer loads it
     try:
         _parallel._launch_threads()
     finally:
-        numba.config.THREADING_LAYER_PRIORITY = saved_priority
+        _config.THREADING_LAYER_PRIORITY = saved_priority
         if saved_policy is None:
             del os.environ["OMP_WAIT_POLICY"]
 

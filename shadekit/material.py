@@ -238,7 +238,7 @@ class Material:
             (self.specular, self.specular_color, prop.SetSpecular, prop.SetSpecularColor),
         ):
             if isinstance(coeff, tuple):  # fold: VTK coefficient 1, colour k * c
-                coeff, colour = 1.0, tuple(k * c for k, c in zip(coeff, colour))
+                coeff, colour = 1.0, tuple(k * c for k, c in zip(coeff, colour))  # type: ignore[call-overload]
             set_coeff(coeff)
             set_colour(*colour)
         prop.SetSpecularPower(self.specular_power)

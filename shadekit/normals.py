@@ -68,7 +68,8 @@ def _finite_points(points: Any) -> np.ndarray:
 
 def _warn(message: str) -> None:
     """Issue a :class:`GeometryWarning` attributed to the first caller outside shadekit."""
-    frame, level = sys._getframe(1), 2
+    frame: Any = sys._getframe(1)
+    level = 2
     while frame is not None and frame.f_globals.get("__name__", "").startswith("shadekit."):
         frame, level = frame.f_back, level + 1
     warnings.warn(message, GeometryWarning, stacklevel=level)

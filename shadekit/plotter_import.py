@@ -91,7 +91,7 @@ def _vertex_colors(mapper: Any, data: Any) -> tuple[str, np.ndarray] | None:
     vertex_mapper.ShallowCopy(mapper)  # the same lookup table, range, scalar mode and array
     vertex_mapper.SetInterpolateScalarsBeforeMapping(False)  # colours, not texture coordinates
     cell_flag = reference(0)
-    colors = vertex_mapper.MapScalars(data, 1.0, cell_flag)
+    colors = vertex_mapper.MapScalars(data, 1.0, cell_flag)  # type: ignore[call-overload]  # VTK's stub lacks it
     if colors is None:
         return None
     if int(cell_flag) not in (0, 1):

@@ -39,13 +39,14 @@ def _actors(mesh: Any, material: Material | None) -> tuple[MeshActor, ...]:
     A mesh refused on the way is named in the error by its index, its name (a MultiBlock's
     block name) and its cell count: ``mesh 1 ('floor', 2 cells): ...``.
     """
+    items: list[tuple[str | None, Any]]
     if isinstance(mesh, pv.MultiBlock):
         items = [(name, block) for name, block in mesh.recursive_iterator("items") if block is not None]
     else:
         items = [(None, item) for item in (list(mesh) if isinstance(mesh, (list, tuple)) else [mesh])]
     if not items:
         raise ValidationError("a Scene needs at least one mesh")
-    out = []
+    out: list[MeshActor] = []
     for index, (name, item) in enumerate(items):
         if isinstance(item, MeshActor):
             out.append(item)
@@ -197,7 +198,7 @@ class Scene:
         unknown = set(changes) - allowed
         if unknown:
             raise ValidationError(f"Scene.replace accepts {sorted(allowed)}, got {sorted(unknown)}")
-        args = {
+        args: dict[str, Any] = {
             "mesh": self._actors,
             "material": None,
             "lights": self._lights,
