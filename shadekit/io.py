@@ -1,8 +1,9 @@
 """Reading meshes and scene files.
 
-Meshes are read with pymeshlab first (OBJ, PLY, STL, OFF, 3DS, ...), since VTK's PLY
-reader crashes on some valid PLY files, and with :func:`pyvista.read` for the formats
-pymeshlab does not know (VTK's own ``.vtk``, ``.vtp``, ``.vtu``, ...).
+Meshes are read with pymeshlab (OBJ, PLY, STL, OFF, 3DS, ...), since VTK's PLY reader
+crashes on some valid PLY files, and with :func:`pyvista.read` only for the formats
+pymeshlab does not know (VTK's own ``.vtk``, ``.vtp``, ``.vtu``, ...), both in a child
+process (:mod:`shadekit.mesh_files`).
 
 Scene files
 -----------
@@ -47,7 +48,6 @@ import tomllib
 from pathlib import Path
 from typing import Any, Mapping
 
-import numpy as np
 import pyvista as pv
 
 from .camera import Camera
@@ -56,6 +56,7 @@ from .lights import AmbientLight, AreaLight, DirectionalLight, Headlight, PointL
 from .material import Material
 from .scene import MeshActor, Scene
 from .mesh import polygons
+from .mesh_files import MAX_MESH_FILE_BYTES, MAX_SCENE_FILE_BYTES, read_mesh_file, regular_file
 
 #: Scene files' light type names: the ``type`` value of a ``[[lights]]`` table -> light class.
 SCENE_FILE_LIGHT_TYPES = {
@@ -75,23 +76,27 @@ _FRAMING_KEYS = ("direction", "view_up", "view_angle", "parallel_projection")
 
 
 def read_mesh(path: str | Path) -> pv.PolyData:
-    """Read a mesh file into a polygon ``pyvista.PolyData``: pymeshlab first, then ``pyvista.read``.
+    """Read a mesh file into a polygon ``pyvista.PolyData``: pymeshlab's formats with pymeshlab, the others with VTK.
 
-    pymeshlab's per-vertex colours, where the file has them, come back as a uint8
-    ``"RGB"`` point array (usable as ``MeshActor(mesh, scalars="RGB")``). A file that
-    only VTK reads keeps its point and cell data and gives its polygons (a volumetric
-    mesh its outer surface; lines and vertices are dropped, see :func:`shadekit.mesh.polygons`).
+    The file is read in a child process (see :mod:`shadekit.mesh_files`), so that no corrupt
+    file can crash the interpreter. pymeshlab's per-vertex colours, where the file has them,
+    come back as a uint8 ``"RGB"`` point array (usable as ``MeshActor(mesh, scalars="RGB")``).
+    A file that only VTK reads keeps its numeric point and cell data and gives its polygons
+    (a volumetric mesh its outer surface; lines and vertices are dropped, see
+    :func:`shadekit.mesh.polygons`).
 
     Parameters
     ----------
     path : str or Path
-        Any format pymeshlab or VTK reads.
+        A regular file of at most :data:`~shadekit.mesh_files.MAX_MESH_FILE_BYTES`, in any
+        format pymeshlab (OBJ, PLY, STL, OFF, 3DS, ...) or VTK (``.vtk``, ``.vtp``, ``.vtu``, ...) reads.
 
     Raises
     ------
     MeshError
-        The file does not exist, neither reader can read it (both messages are given),
-        or it holds no polygons.
+        The file does not exist, is not a regular file or is too big; its reader refuses it
+        (pymeshlab's or VTK's message is given) or crashes on it; a PLY face has fewer than 3
+        vertices; cells name points the file does not have; or it holds no polygons.
 
     Examples
     --------
@@ -100,50 +105,18 @@ def read_mesh(path: str | Path) -> pv.PolyData:
     >>> bunny.n_cells
     10000
     """
-    path = Path(path)
-    if not path.is_file():
-        raise MeshError(f"mesh file {str(path)!r} does not exist")
-    try:
-        return _read_pymeshlab(path)
-    except Exception as err:  # pymeshlab raises its own exception type (and RuntimeError)
-        meshlab_error = f"{type(err).__name__}: {err}".strip()
-    try:
-        mesh = pv.read(path)
-    except Exception as err:
-        raise MeshError(
-            f"cannot read mesh file {str(path)!r}: pymeshlab said {meshlab_error!r}; "
-            f"pyvista.read said {type(err).__name__}: {err}"
-        ) from None
-    if isinstance(mesh, pv.MultiBlock):
-        mesh = mesh.combine()
-    if not isinstance(mesh, pv.DataSet):
-        raise MeshError(f"mesh file {str(path)!r} holds a {type(mesh).__name__}, not a mesh")
+    path = regular_file(path, "mesh file", MAX_MESH_FILE_BYTES, MeshError)
+    mesh = read_mesh_file(path)
     try:
         return polygons(mesh)
     except MeshError as err:
         raise MeshError(f"mesh file {str(path)!r}: {err}") from None
 
 
-def _read_pymeshlab(path: Path) -> pv.PolyData:
-    import pymeshlab
-
-    ms = pymeshlab.MeshSet()
-    ms.load_new_mesh(str(path))
-    m = ms.current_mesh()
-    points = np.asarray(m.vertex_matrix(), dtype=np.float64)
-    faces = np.asarray(m.face_matrix(), dtype=np.int64)
-    if faces.shape[0] == 0:
-        raise MeshError(f"mesh file {str(path)!r} has no faces ({points.shape[0]} points); shadekit shades surfaces only")
-    cells = np.hstack([np.full((faces.shape[0], 1), 3, dtype=np.int64), faces]).ravel()
-    mesh = pv.PolyData(points, cells)
-    if m.has_vertex_color():
-        rgba = np.asarray(m.vertex_color_matrix())
-        mesh.point_data["RGB"] = np.round(rgba[:, :3] * 255).astype(np.uint8)
-    return mesh
-
-
 def read_scene(path: str | Path) -> Scene:
     """Read a TOML scene file (format in :mod:`shadekit.io`) into a :class:`~shadekit.Scene`.
+
+    The path must name a regular file of at most :data:`~shadekit.mesh_files.MAX_SCENE_FILE_BYTES`.
 
     Examples
     --------
@@ -152,17 +125,21 @@ def read_scene(path: str | Path) -> Scene:
     >>> [type(light).__name__ for light in scene.lights]
     ['SpotLight', 'DirectionalLight', 'AmbientLight']
     """
-    path = Path(path)
+    path = regular_file(path, "scene file", MAX_SCENE_FILE_BYTES, ValidationError)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ValidationError(f"scene file {str(path)!r} does not exist") from None
+        with open(path, "rb") as handle:
+            raw = handle.read(MAX_SCENE_FILE_BYTES + 1)
+        if len(raw) > MAX_SCENE_FILE_BYTES:  # it grew since it was checked
+            raise ValidationError(f"scene file {str(path)!r} is over shadekit's limit of {MAX_SCENE_FILE_BYTES} bytes")
+        text = raw.decode("utf-8")
     except (OSError, UnicodeDecodeError) as err:
         raise ValidationError(f"cannot read scene file {str(path)!r}: {err}") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ValidationError(f"scene file {str(path)!r} is not valid TOML: {err}") from None
+    except RecursionError:
+        raise ValidationError(f"scene file {str(path)!r} nests arrays or tables too deeply to parse") from None
     return scene_from_dict(data, path.parent, source=str(path))
 
 

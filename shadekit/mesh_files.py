@@ -1,0 +1,115 @@
+"""Opening user files safely: regular files under a size limit, meshes read in a child process.
+
+A scene or mesh path must name a regular file (not a directory, FIFO, device or socket:
+``/dev/zero`` would grow without limit, a FIFO block forever) of at most
+:data:`MAX_SCENE_FILE_BYTES` or :data:`MAX_MESH_FILE_BYTES`.
+
+pymeshlab's and VTK's mesh readers can crash the interpreter on a corrupt file, so
+:func:`read_mesh_file` runs them in a child process (``shadekit/_mesh_reader.py``, about
+half a second per file) that hands the arrays back through a temporary ``.npz`` file; a
+reader that crashes there or refuses the file gives a :class:`~shadekit.MeshError` here.
+"""
+
+from __future__ import annotations
+
+import signal
+import stat
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pyvista as pv
+
+from .errors import MeshError
+
+#: The largest scene file (TOML) that :func:`shadekit.read_scene` reads: 16 MiB.
+MAX_SCENE_FILE_BYTES = 16 << 20
+#: The largest mesh file that :func:`shadekit.read_mesh` reads: 4 GiB.
+MAX_MESH_FILE_BYTES = 4 << 30
+
+_READER = Path(__file__).with_name("_mesh_reader.py")
+_KINDS = {stat.S_IFDIR: "a directory", stat.S_IFIFO: "a FIFO (named pipe)", stat.S_IFCHR: "a character device",
+          stat.S_IFBLK: "a block device", stat.S_IFSOCK: "a socket"}
+
+
+def regular_file(path: str | Path, what: str, limit: int, error: type[Exception]) -> Path:
+    """``path`` if it names a readable regular file of at most ``limit`` bytes, else ``error`` saying why.
+
+    ``what`` names the file in the message ("scene file", "mesh file").
+
+    Examples
+    --------
+    >>> regular_file("/dev/zero", "mesh file", MAX_MESH_FILE_BYTES, MeshError)
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.MeshError: mesh file '/dev/zero' is a character device, not a regular file
+    """
+    path = Path(path)
+    try:
+        info = path.stat()
+    except FileNotFoundError:
+        raise error(f"{what} {str(path)!r} does not exist") from None
+    except OSError as err:
+        raise error(f"cannot read {what} {str(path)!r}: {err.strerror or err}") from None
+    if not stat.S_ISREG(info.st_mode):
+        kind = _KINDS.get(stat.S_IFMT(info.st_mode), "not a file")
+        raise error(f"{what} {str(path)!r} is {kind}, not a regular file")
+    if info.st_size > limit:
+        raise error(f"{what} {str(path)!r} is {info.st_size} bytes ({_gib(info.st_size)}), over shadekit's limit of "
+                    f"{limit} bytes ({_gib(limit)}) for a {what}")
+    try:
+        with open(path, "rb"):
+            pass
+    except OSError as err:
+        raise error(f"cannot read {what} {str(path)!r}: {err.strerror or err}") from None
+    return path
+
+
+def _gib(n: int) -> str:
+    return f"{n / 2**30:.3g} GiB" if n >= 2**30 else f"{n / 2**20:.3g} MiB"
+
+
+def read_mesh_file(path: Path) -> pv.PolyData:
+    """Read a mesh file (a checked :func:`regular_file`) in a child process into a ``PolyData``.
+
+    The result has the file's points, its verts, lines, polygons and strips (cell offsets
+    and point ids checked) and its numeric point and cell data arrays.
+
+    Raises
+    ------
+    MeshError
+        ``cannot read mesh file PATH: REASON``: the reader's own message, or that it crashed.
+    """
+    with tempfile.TemporaryDirectory(prefix="shadekit-mesh-") as tmp:
+        out = Path(tmp) / "mesh.npz"
+        done = subprocess.run([sys.executable, "-P", str(_READER), str(path.resolve()), str(out)],
+                              stdin=subprocess.DEVNULL, capture_output=True, text=True, errors="replace")
+        if done.returncode != 0 or not out.is_file():
+            raise MeshError(f"cannot read mesh file {str(path)!r}: {_reason(done)}")
+        with np.load(out, allow_pickle=False) as data:
+            arrays = dict(data)
+    mesh = pv.PolyData()
+    mesh.points = arrays.pop("points")
+    for kind in ("verts", "lines", "polys", "strips"):
+        if f"{kind}_offsets" in arrays:
+            cells = pv.CellArray.from_arrays(arrays.pop(f"{kind}_offsets"), arrays.pop(f"{kind}_connectivity"))
+            setattr(mesh, kind, cells)
+    for key, values in arrays.items():
+        prefix, name = key.split(":", 1)
+        (mesh.point_data if prefix == "point" else mesh.cell_data)[name] = values
+    return mesh
+
+
+def _reason(done: subprocess.CompletedProcess) -> str:
+    """Why the child failed: its message, or the signal that killed it."""
+    if done.returncode < 0:
+        try:
+            name = signal.Signals(-done.returncode).name
+        except ValueError:
+            name = f"signal {-done.returncode}"
+        return f"the reader crashed ({name}) on it: the file is corrupt, or not in a format shadekit reads"
+    lines = (done.stdout.strip() or done.stderr.strip()).splitlines()
+    return lines[-1] if lines else f"the reader exited with status {done.returncode}"
+
