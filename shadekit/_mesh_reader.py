@@ -54,14 +54,14 @@ def check_cells(kind: str, offsets: np.ndarray, connectivity: np.ndarray, n_poin
     >>> check_cells("polys", np.array([0, 3, 2]), np.array([0, 1, 2]), 3)
     Traceback (most recent call last):
     ...
-    shadekit._mesh_reader.Refused: polys: the cell offsets must rise from 0 to 3 (the connectivity's length), got 0 ... 2 (1 decreasing)
+    shadekit._mesh_reader.Refused: polys: cell offsets must rise from 0 to 3 (the number of ids), got 0 ... 2, 1 down
     """
     if offsets.size == 0:
         return
     steps = np.diff(offsets)
     if offsets[0] != 0 or offsets[-1] != connectivity.size or (steps < 0).any():
-        raise Refused(f"{kind}: the cell offsets must rise from 0 to {connectivity.size} (the connectivity's length), "
-                      f"got {offsets[0]} ... {offsets[-1]} ({int(np.count_nonzero(steps < 0))} decreasing)")
+        raise Refused(f"{kind}: cell offsets must rise from 0 to {connectivity.size} (the number of ids), got "
+                      f"{offsets[0]} ... {offsets[-1]}, {int(np.count_nonzero(steps < 0))} down")
     bad = np.count_nonzero((connectivity < 0) | (connectivity >= n_points))
     if bad:
         raise Refused(f"{kind}: {bad} of {connectivity.size} cell corners name point ids outside 0..{n_points - 1}")
@@ -292,7 +292,7 @@ def _limit_memory(file_bytes: int) -> None:
     except ImportError:  # not on Windows
         return
     limit = MEMORY_BASE + MEMORY_PER_FILE_BYTE * file_bytes
-    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    _soft, hard = resource.getrlimit(resource.RLIMIT_AS)
     if hard != resource.RLIM_INFINITY:  # never above a limit set from outside
         limit = min(limit, hard)
     resource.setrlimit(resource.RLIMIT_AS, (limit, hard))

@@ -54,9 +54,9 @@ from .camera import Camera
 from .errors import MeshError, ShadekitError, ValidationError
 from .lights import AmbientLight, AreaLight, DirectionalLight, Headlight, PointLight, SpotLight
 from .material import Material
-from .scene import MeshActor, Scene
 from .mesh import polygons
 from .mesh_files import MAX_MESH_FILE_BYTES, MAX_SCENE_FILE_BYTES, read_mesh_file, regular_file
+from .scene import MeshActor, Scene
 
 #: Scene files' light type names: the ``type`` value of a ``[[lights]]`` table -> light class.
 SCENE_FILE_LIGHT_TYPES = {

@@ -63,7 +63,7 @@ def test_missing_file_is_a_mesh_error(tmp_path):
 def test_unknown_format_names_both_readers(tmp_path):
     path = tmp_path / "garbage.xyz123"
     path.write_bytes(b"\x00\x01 not a mesh")
-    with pytest.raises(sk.MeshError, match="cannot read mesh file .*pymeshlab does not know .* pyvista.read says"):
+    with pytest.raises(sk.MeshError, match=r"cannot read mesh file .*pymeshlab does not know .* pyvista\.read says"):
         sk.read_mesh(path)
 
 
