@@ -166,19 +166,18 @@ def _check_binary_ply(data: bytes, pos: int, endian: str, elements: list) -> Non
             continue
         # The common case: every list as long as in the first row (a triangle mesh), checked at once.
         sizes = _first_list_sizes(data, pos, endian, props)
-        fields = []
-        for i, p in enumerate(props):
-            fields.append((f"p{i}", endian + p[1]))
-            if len(p) == 3:
-                fields.append((f"v{i}", endian + p[2], (sizes[i],)))
-        uniform = np.dtype(fields)
-        if sizes and pos + count * uniform.itemsize <= len(data):
-            table = np.frombuffer(data, uniform, count, pos)
-            if all((table[f"p{i}"] == sizes[i]).all() for i in lists):
-                for i in lists:
-                    _check_face(name, 0, sizes[i])
-                pos += count * uniform.itemsize
-                continue
+        if sizes and min(sizes.values()) >= 0:
+            fields = []
+            for i, p in enumerate(props):
+                fields += [(f"p{i}", endian + p[1])] + ([(f"v{i}", endian + p[2], (sizes[i],))] if i in sizes else [])
+            uniform = np.dtype(fields)
+            if pos + count * uniform.itemsize <= len(data):
+                table = np.frombuffer(data, uniform, count, pos)
+                if all((table[f"p{i}"] == sizes[i]).all() for i in lists):
+                    for i in lists:
+                        _check_face(name, 0, sizes[i])
+                    pos += count * uniform.itemsize
+                    continue
         for row in range(count):  # mixed polygon sizes: row by row
             for p in props:
                 pos = _skip_binary(data, pos, endian, p, name, row, count)
@@ -209,6 +208,8 @@ def _skip_binary(data: bytes, pos: int, endian: str, prop: tuple, name: str, row
         return pos + width
     size = struct.unpack_from(endian + np.dtype(prop[1]).char, data, pos)[0]
     _check_face(name, row, size)
+    if size < 0:
+        raise Refused(f"PLY {name} row {row} has a list of {size} values")
     return pos + width + size * np.dtype(prop[2]).itemsize
 
 
