@@ -84,8 +84,12 @@ def read_mesh_file(path: Path) -> pv.PolyData:
     """
     with tempfile.TemporaryDirectory(prefix="shadekit-mesh-") as tmp:
         out = Path(tmp) / "mesh.npz"
-        done = subprocess.run([sys.executable, "-P", str(_READER), str(path.resolve()), str(out)],
-                              stdin=subprocess.DEVNULL, capture_output=True, text=True, errors="replace")
+        try:
+            done = subprocess.run([sys.executable, "-P", str(_READER), str(path.resolve()), str(out)],
+                                  stdin=subprocess.DEVNULL, capture_output=True, text=True, errors="replace")
+        except OSError as err:
+            raise MeshError(f"cannot read mesh file {str(path)!r}: the reader process ({sys.executable!r}) "
+                            f"did not start: {err}") from None
         if done.returncode != 0 or not out.is_file():
             raise MeshError(f"cannot read mesh file {str(path)!r}: {_reason(done)}")
         with np.load(out, allow_pickle=False) as data:

@@ -67,6 +67,32 @@ def test_unknown_format_names_both_readers(tmp_path):
         sk.read_mesh(path)
 
 
+@pytest.mark.parametrize("binary", [True, False], ids=["binary", "ascii"])
+def test_ply_of_mixed_polygons_passes_the_structure_check(tmp_path, binary):
+    quad_and_triangle = pv.PolyData(np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0.0]]),
+                                    faces=[4, 0, 1, 2, 3, 3, 1, 4, 2])
+    quad_and_triangle.save(tmp_path / "mixed.ply", binary=binary)  # VTK writes the quad as one face of 4
+    mesh = sk.read_mesh(tmp_path / "mixed.ply")
+    assert (mesh.n_points, mesh.n_cells) == (5, 3) and mesh.area == pytest.approx(1.5)
+
+
+def test_vtk_reader_log_stays_off_the_terminal(tmp_path, capfd):
+    pv.Sphere().save(tmp_path / "whole.vtp")
+    data = (tmp_path / "whole.vtp").read_bytes()
+    (tmp_path / "cut.vtp").write_bytes(data[: len(data) // 2])
+    with pytest.raises(sk.MeshError, match=r"cut\.vtp': VTK's reader says 'Error parsing XML"):
+        sk.read_mesh(tmp_path / "cut.vtp")
+    assert capfd.readouterr() == ("", "")
+
+
+def test_mesh_cell_data_survive_the_child_process(tmp_path):
+    cube = pv.Cube().triangulate()
+    cube.cell_data["id"] = np.arange(cube.n_cells, dtype=np.int32)
+    cube.save(tmp_path / "cube.vtk")
+    mesh = sk.read_mesh(tmp_path / "cube.vtk")
+    assert mesh.cell_data["id"].tolist() == list(range(12)) and mesh.cell_data["id"].dtype == np.int32
+
+
 def test_points_without_faces_are_refused(tmp_path):
     path = tmp_path / "cloud.vtp"
     pv.PolyData(np.random.default_rng(0).random((10, 3))).save(path)
