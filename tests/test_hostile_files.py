@@ -1,7 +1,8 @@
 """Hostile files (issue 9): nothing a scene or mesh file holds crashes the process or gives a wrong mesh.
 
-Every case runs in a child process (:func:`read_in_children`, a few cases per process),
-since before the hardening most of them killed the interpreter. "before" is the code
+Every case runs in a child process (:func:`read_in_children`: one child for all the cases,
+and a new one after each that dies), since before the hardening most of them killed the
+interpreter. "before" is the code
 before issue 9 (pymeshlab, then VTK's readers, in the process).
 
 =============================  ======================================  ==============================================
