@@ -724,11 +724,9 @@ def test_closed_mesh_covers_each_pixel_once_from_each_side(case):
 
 #: A failing regime shows its first failing case and stops (shrinking a case of arrays would take minutes).
 EXTREME = settings(PROPERTY, phases=[Phase.explicit, Phase.generate])
-NAN_1E308 = ("two lights of intensity ~1e308 sum to inf, and inf x (k_s = 0) or inf x (specular factor 0) "
-             "gives NaN (issue 9; another helper is fixing it)")
-NAN_ATTENUATION = ("an attenuation constant below ~1e-308 (a subnormal) makes 1 / (c + l d + q d^2) overflow to inf, "
-                   "and inf x (specular factor 0) gives NaN, even with one light of intensity 1 and clamp=True")
-INF_TERMS = "intensities or coefficients near 1e308 give inf terms (issue 9: outputs never hold infinity)"
+NAN_ATTENUATION = ("c + l d + q d^2 below 1 / FLOAT_MAX (a subnormal attenuation constant, or attenuation (0, 0, 1) "
+                   "within 1e-154 of the light) makes the attenuation inf, and inf x a specular factor of exactly 0 "
+                   "(a lit point with r.v <= 0) gives NaN in the specular term and the total, clamped too")
 #: numpy's overflow warnings are expected at the ends of float64 (the results are what is tested).
 OVERFLOW_WARNINGS = pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
 #: The regimes of finite but extreme input.
@@ -764,6 +762,8 @@ def extreme_cases(draw: Any, regime: str) -> Case:
         lights = [replace(lt, attenuation=(float(rng.choice([5e-324, 10 ** rng.uniform(-323, -300)])), 0.0, 0.0))
                   if hasattr(lt, "attenuation") else lt for lt in lights]
         lights.append(sk.PointLight((0.0, 0.0, 2.0), (5e-324, 0.0, 0.0)))
+        near = points[0] + 10 ** rng.uniform(-170, -155) * np.asarray(_direction(rng))  # pure quadratic, 1e-160 away
+        lights.append(sk.PointLight(tuple(near), (0.0, 0.0, 1.0)))
     elif regime == "extreme exponents":
         material = replace(material, specular_power=float(rng.choice([10 ** rng.uniform(-300, -3),
                                                                       10 ** rng.uniform(3, 300), 2.0**31 + 1])))
@@ -783,7 +783,7 @@ def _regimes(failing: dict[str, str]) -> list[Any]:
 
 
 @OVERFLOW_WARNINGS
-@pytest.mark.parametrize("regime", _regimes({"huge intensities": NAN_1E308, "tiny attenuation": NAN_ATTENUATION}))
+@pytest.mark.parametrize("regime", _regimes({"tiny attenuation": NAN_ATTENUATION}))
 @EXTREME
 @given(data=st.data())
 def test_no_nan_for_finite_input(regime, data):
@@ -798,12 +798,11 @@ def test_no_nan_for_finite_input(regime, data):
 
 
 @OVERFLOW_WARNINGS
-@pytest.mark.parametrize("regime", _regimes({"huge intensities": INF_TERMS, "huge coefficients": INF_TERMS,
-                                             "tiny attenuation": NAN_ATTENUATION}))
+@pytest.mark.parametrize("regime", _regimes({"tiny attenuation": NAN_ATTENUATION}))
 @EXTREME
 @given(data=st.data())
 def test_no_infinity_for_finite_input(regime, data):
-    """Finite input never gives infinity either (issue 9: "outputs never hold NaN or infinity")."""
+    """Finite input never gives infinity either (issue 9: "outputs never hold NaN or infinity"; overflow saturates)."""
     out = data.draw(extreme_cases(regime)).run()
     for name in TERMS:
         assert np.isfinite(getattr(out, name)).all(), name
