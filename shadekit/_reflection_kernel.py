@@ -123,7 +123,11 @@ def _directional_rays(s, m, dx, dy, dz):  # pragma: no cover - compiled
 
 @jit(**_JIT)
 def _positional_rays(s, m, qx, qy, qz, constant, linear, quadratic):  # pragma: no cover - compiled
-    """``l`` towards the light at ``(qx, qy, qz)`` and the attenuation ``1 / (c + l d + q d^2)``."""
+    """``l`` towards the light at ``(qx, qy, qz)`` and the attenuation ``1 / (c + l d + q d^2)``, at most FLOAT_MAX.
+
+    A denominator below ``1 / FLOAT_MAX`` (or 0, on the light with ``c = 0``) would make the
+    attenuation infinite, and infinity times a factor of exactly 0 NaN: it saturates instead.
+    """
     for j in range(m):
         x = qx - s[_PX, j]
         y = qy - s[_PY, j]
@@ -133,7 +137,7 @@ def _positional_rays(s, m, qx, qy, qz, constant, linear, quadratic):  # pragma: 
         s[_LX, j] = x * inv
         s[_LY, j] = y * inv
         s[_LZ, j] = z * inv
-        s[_ATT, j] = 1.0 / (constant + linear * dist + quadratic * dist * dist)
+        s[_ATT, j] = min(1.0 / (constant + linear * dist + quadratic * dist * dist), FLOAT_MAX)
 
 
 @jit(**_JIT)

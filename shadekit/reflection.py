@@ -293,5 +293,6 @@ def light_rays(points: np.ndarray, packed: PackedLights, k: int) -> tuple[np.nda
     to_light = unit_rows(to_light, dist)
     with np.errstate(divide="ignore"):  # a point on a light with c = 0: l = 0 there, so it adds no light
         att = 1.0 / (packed.attenuation[k, 0] + packed.attenuation[k, 1] * dist + packed.attenuation[k, 2] * dist * dist)
+    att = np.minimum(att, FLOAT_MAX)  # as the kernel: an infinite attenuation times a factor of 0 would be NaN
     cone_dot = None if packed.cos_cone[k] == NO_CONE else -to_light @ packed.direction[k]
     return to_light, att, cone_dot

@@ -724,9 +724,6 @@ def test_closed_mesh_covers_each_pixel_once_from_each_side(case):
 
 #: A failing regime shows its first failing case and stops (shrinking a case of arrays would take minutes).
 EXTREME = settings(PROPERTY, phases=[Phase.explicit, Phase.generate])
-NAN_ATTENUATION = ("c + l d + q d^2 below 1 / FLOAT_MAX (a subnormal attenuation constant, or attenuation (0, 0, 1) "
-                   "within 1e-154 of the light) makes the attenuation inf, and inf x a specular factor of exactly 0 "
-                   "(a lit point with r.v <= 0) gives NaN in the specular term and the total, clamped too")
 #: numpy's overflow warnings are expected at the ends of float64 (the results are what is tested).
 OVERFLOW_WARNINGS = pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
 #: The regimes of finite but extreme input.
@@ -776,14 +773,8 @@ def extreme_cases(draw: Any, regime: str) -> Case:
     return Case(points, normals, eye, False, lights, material, model)
 
 
-def _regimes(failing: dict[str, str]) -> list[Any]:
-    """:data:`REGIMES`, those in ``failing`` marked as strict expected failures with their reason."""
-    return [pytest.param(r, marks=pytest.mark.xfail(strict=True, reason=failing[r])) if r in failing else r
-            for r in REGIMES]
-
-
 @OVERFLOW_WARNINGS
-@pytest.mark.parametrize("regime", _regimes({"tiny attenuation": NAN_ATTENUATION}))
+@pytest.mark.parametrize("regime", REGIMES)
 @EXTREME
 @given(data=st.data())
 def test_no_nan_for_finite_input(regime, data):
@@ -798,7 +789,7 @@ def test_no_nan_for_finite_input(regime, data):
 
 
 @OVERFLOW_WARNINGS
-@pytest.mark.parametrize("regime", _regimes({"tiny attenuation": NAN_ATTENUATION}))
+@pytest.mark.parametrize("regime", REGIMES)
 @EXTREME
 @given(data=st.data())
 def test_no_infinity_for_finite_input(regime, data):
