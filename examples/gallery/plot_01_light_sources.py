@@ -17,7 +17,6 @@ Below, the scanned bunny on a matte floor under each light alone, with Phong sha
 shadekit's model is *local*: nothing casts a shadow.
 """
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 import shadekit as sk
@@ -46,4 +45,4 @@ for label in lights:
     floor = np.asarray(image)[image.gbuffer.actor == 0].max(axis=1)
     print(f"{label:12s} floor intensity {floor.min():.3f} .. {floor.max():.3f}")
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

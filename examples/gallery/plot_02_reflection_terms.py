@@ -16,7 +16,6 @@ Each panel is a real render with the other two coefficients set to zero; the las
 the full material: "Ambient + Diffuse + Specular = Phong Reflection".
 """
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 import shadekit as sk
@@ -39,4 +38,4 @@ print("ambient colours on the bunny:", np.unique(ambient[covered].round(6), axis
 fine = covered & (total < 1).all(axis=2)
 print("largest |I_a + I_d + I_s - I| where I < 1:", np.abs(ambient + diffuse + specular - total)[fine].max())
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

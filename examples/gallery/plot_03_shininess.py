@@ -10,7 +10,6 @@ and PyVista's name) controls how fast it decays: the larger, the smaller and sha
 the highlight.
 """
 
-import matplotlib.pyplot as plt
 
 from shadekit import gallery
 
@@ -23,4 +22,4 @@ fig = gallery.specular_power_sweep(powers=(4, 16, 64, 256), show=True)
 for panel in fig.panels[:-1]:
     print(f"{panel.label:12s} {panel.note}")
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

@@ -13,8 +13,6 @@ Here an orange sphere (``color=(1, 0.75, 0.3)``) is lit head-on by a light of in
 is :math:`0.05 + 1.44\\cos\\theta` and exceeds 1 where :math:`\\cos\\theta > 0.66`.
 """
 
-import matplotlib.pyplot as plt
-
 import shadekit as sk
 from shadekit import gallery
 
@@ -38,4 +36,4 @@ for c, (name, color) in enumerate(zip("RGB", (1.0, 0.75, 0.3))):
     print(f"{name}: {above[..., c][covered].mean():.3f} of the disc overflows; by hand {max(0.0, 1 - t * t):.3f}")
 print("values clamped:", fig["clamped to [0, 1]"].image.overflow)
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

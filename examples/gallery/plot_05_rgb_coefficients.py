@@ -10,7 +10,6 @@ colour from the coefficients alone: ``diffuse=(0.9, 0.5, 0.2)`` is orange, and a
 three channels of the last image, each its own Phong model.
 """
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 import shadekit as sk
@@ -30,4 +29,4 @@ orange = np.asarray(fig["k_d = (0.9, 0.5, 0.2)"].image)
 lit = orange[..., 0] > 0.2
 print("R : G : B =", (orange[lit] / orange[lit][:, [0]] * 0.9).mean(axis=0).round(6))
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

@@ -14,7 +14,6 @@ Given the lights and materials, how is the colour of a point inside a triangle f
 The bunny is decimated to 1,500 triangles here so that its polygons show.
 """
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from shadekit import gallery
@@ -31,4 +30,4 @@ for panel in fig.panels:
     colours = np.unique(np.asarray(image)[image.gbuffer.mask].round(6), axis=0).shape[0]
     print(f"{panel.label:8s} {np.unique(cells).size} polygons visible, {colours} colours")
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

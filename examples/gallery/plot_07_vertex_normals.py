@@ -15,7 +15,6 @@ and where a corner has two triangles on one face and one on another, the plain a
 and the area weighting lean its normal to one side.
 """
 
-import matplotlib.pyplot as plt
 import pyvista as pv
 
 import shadekit as sk
@@ -33,4 +32,4 @@ print("corner", cube.points[corner])
 for weighting in sk.WEIGHTINGS:
     print(f"{weighting:8s}", sk.point_normals(cube, weighting=weighting)[corner].round(3))
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

@@ -9,7 +9,6 @@ on the bright side and a dark band on the dark side that are not in the image.
 Gouraud shading of the same facets is continuous; only its slope breaks at the edges.
 """
 
-import matplotlib.pyplot as plt
 
 from shadekit import gallery
 
@@ -25,4 +24,4 @@ for col, value in zip(columns[1:], values[1:]):
         steps.append((int(col), round(float(value), 3)))
 print("flat: (first column, intensity) of each step:", steps)
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

@@ -13,7 +13,6 @@ of the view about the normal at the centre of one large triangle points at it
 (:func:`shadekit.gallery.highlight_scene`).
 """
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from shadekit import gallery
@@ -28,4 +27,4 @@ for label in ("Gouraud", "Phong"):
     image = np.asarray(fig[label].image)
     print(f"{label:8s} peak {image.max():.3f}, brightest white (min of R, G, B) {image.min(axis=2).max():.3f}")
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

@@ -1,10 +1,10 @@
 """
-shadekit vs VTK lighting
-========================
+Three renders of one bunny: the lecture, shadekit's model of VTK, and VTK
+=========================================================================
 
 VTK's OpenGL shader is a Phong model with a few departures from the lecture (listed on
-the page "shadekit vs VTK lighting"). shadekit has both: ``model="phong"``, the lecture,
-and ``model="vtk"``, an exact model of VTK 9.7's shader. Here the bunny is lit by a
+the page "VTK's lighting vs the lecture: every departure, measured"). shadekit has both:
+``model="phong"``, the lecture, and ``model="vtk"``, an exact model of VTK 9.7's shader. Here the bunny is lit by a
 single headlight, where VTK takes a shortcut: its specular term is
 :math:`(n_z)^\\alpha`, with :math:`n_z` the normal's component towards the viewer,
 instead of :math:`(\\mathbf{r}\\cdot\\mathbf{v})^\\alpha`, so its highlights are broader.
@@ -13,8 +13,6 @@ Top: shadekit's rasterizer with each model, and VTK's own offscreen render. Bott
 far each shadekit image is from VTK's, in 8-bit levels, on the pixels where both show
 the same cell of the mesh, and the pixel categories of that comparison.
 """
-
-import matplotlib.pyplot as plt
 
 import shadekit as sk
 from shadekit import gallery
@@ -32,4 +30,4 @@ for label in ("|lecture - VTK|", "|vtk model - VTK|"):
     print(f"{label:18s} {fig[label].note}")
 print("OpenGL:", sk.gl_info()["renderer"])
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

@@ -13,7 +13,6 @@ colours (within one 8-bit level of it), VTK's lit "Gouraud", and how far that is
 the lecture's. All use ``model="vtk"``, so only the interpolation differs.
 """
 
-import matplotlib.pyplot as plt
 
 from shadekit import gallery
 
@@ -24,4 +23,4 @@ fig = gallery.vtk_gouraud(gallery.highlight_scene(), show=True)
 for panel in fig.panels:
     print(f"{panel.label:28s} {panel.note}")
 
-plt.show()
+fig.show()  # run as a script, it also writes the figure next to the script

@@ -19,6 +19,7 @@ Examples
 from __future__ import annotations
 
 import io
+import sys
 import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -39,9 +40,22 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 _DPI = 100
 _PAD = 8  # around each panel
 _HEAD = 44  # above each panel: its label and its note
-_FOOT = 46  # below each panel of a row with a colour bar
+_FOOT = 46  # below each panel of a row with a colour bar or a colour key
+_FRAME = "0.6"  # the 1 px line around each image: panels stay apart on any background
 _TITLE = 36  # above the grid
 _FONT = "DejaVu Sans"
+
+
+def _colour(what: str, colour: Any) -> tuple[float, float, float]:
+    """An RGB colour as floats in [0, 1], from floats in [0, 1] or uint8 levels (integers up to 255)."""
+    rgb = np.asarray(colour)
+    if rgb.shape != (3,) or not np.issubdtype(rgb.dtype, np.number):
+        raise ValidationError(f"{what} must be 3 numbers (R, G, B), got {v.short(colour)}")
+    scale = 255.0 if np.issubdtype(rgb.dtype, np.integer) else 1.0
+    rgb = rgb / scale
+    if not np.all((rgb >= 0) & (rgb <= 1)):
+        raise ValidationError(f"{what} must be floats in [0, 1] or levels in 0..255, got {v.short(colour)}")
+    return (float(rgb[0]), float(rgb[1]), float(rgb[2]))
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,8 +76,13 @@ class Panel:
         Colormap and range of an ``(H, W)`` map.
     colorbar : str, optional
         Label of the colour bar drawn under an ``(H, W)`` map.
+    key : sequence of (name, colour)
+        The meaning of an image's colours (such as a mask's categories), drawn under it
+        as a row of swatches; colours as RGB floats in [0, 1] or uint8 levels.
     curves : sequence of (name, x, y)
         Draw a line plot instead of an image.
+    marks : sequence of (text, x, y)
+        Points of the line plot marked with a dot and their text (such as a curve's peak).
     xlabel, ylabel : str
         Axis labels of the line plot.
     row : int, optional
@@ -78,7 +97,9 @@ class Panel:
     vmin: float | None = None
     vmax: float | None = None
     colorbar: str | None = None
+    key: Sequence[tuple[str, Sequence[float]]] = ()
     curves: Sequence[tuple[str, ArrayLike, ArrayLike]] = ()
+    marks: Sequence[tuple[str, float, float]] = ()
     xlabel: str = ""
     ylabel: str = ""
     row: int | None = None
@@ -91,6 +112,19 @@ class Panel:
             if not (len(shape) == 2 or (len(shape) == 3 and shape[2] == 3)) or 0 in shape:
                 raise ValidationError(f"panel {self.label!r}: the image must be (H, W) or (H, W, 3), got {shape}")
         object.__setattr__(self, "curves", tuple(self.curves))
+        object.__setattr__(self, "marks", tuple(self.marks))
+        key = tuple((str(name), _colour(f"panel {self.label!r}: the colour of {name!r}", colour))
+                    for name, colour in self.key)
+        object.__setattr__(self, "key", key)
+        if key and self.image is None:
+            raise ValidationError(f"panel {self.label!r}: a colour key needs an image")
+        if self.marks and not self.curves:
+            raise ValidationError(f"panel {self.label!r}: marks need curves to mark")
+
+    @property
+    def foot(self) -> bool:
+        """Whether the panel draws a colour bar or a colour key under its image."""
+        return self.colorbar is not None or bool(self.key)
 
     @property
     def levels(self) -> np.ndarray | None:
@@ -144,6 +178,42 @@ class GalleryFigure:
         """
         return self.boxes[self.panels.index(self[label])]
 
+    def show(self) -> Path | None:
+        """Show the figure; run as a script, also write it as a PNG file next to the script.
+
+        The last line of every gallery example: ``python examples/gallery/plot_03_shininess.py``
+        writes ``examples/gallery/plot_03_shininess.png`` (atomically) and prints its path,
+        so that a headless run leaves the figure, then calls ``matplotlib.pyplot.show()``,
+        which opens a window on an interactive backend. Under sphinx-gallery, in a notebook
+        or at the prompt there is no script (the ``__main__`` module has no ``.py`` file):
+        nothing is written, and sphinx-gallery's scraper captures the figure drawn with
+        ``show=True``.
+
+        Returns
+        -------
+        pathlib.Path or None
+            The PNG file written, if any.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from shadekit import gallery
+        >>> fig = gallery.figure_grid([gallery.Panel("grey", np.full((8, 8, 3), 0.5))], "t")
+        >>> fig.show() is None  # doctests run in no script
+        True
+        """
+        import matplotlib.pyplot as plt
+
+        main = sys.modules.get("__main__")
+        script = getattr(main, "__file__", None)
+        written = None
+        if script is not None and getattr(main, "__spec__", None) is None and Path(script).suffix == ".py":
+            written = Path(script).with_suffix(".png")
+            write_atomic(written, _png_bytes(self.figure))
+            print(f"{self.title}: {written}")
+        plt.show()
+        return written
+
 
 def _layout(panels: Sequence[Panel], ncols: int, panel_size: WindowSize) -> tuple[WindowSize, list]:
     """Figure size and the image box of each panel; a row with a colour bar is taller by its foot."""
@@ -155,7 +225,7 @@ def _layout(panels: Sequence[Panel], ncols: int, panel_size: WindowSize) -> tupl
         for c in range(len(row)):
             left = c * cell_w + _PAD
             boxes.append((left, top + _PAD + _HEAD, left + pw, top + _PAD + _HEAD + ph))
-        top += _HEAD + ph + 2 * _PAD + (_FOOT if any(p.colorbar is not None for p in row) else 0)
+        top += _HEAD + ph + 2 * _PAD + (_FOOT if any(p.foot for p in row) else 0)
     return (ncols * cell_w, top), boxes
 
 
@@ -175,17 +245,54 @@ def _axes(fig: Any, size: tuple[int, int], box: tuple[float, float, float, float
     return fig.add_axes((left / w, 1 - bottom / h, (right - left) / w, (bottom - top) / h))
 
 
+def _frame(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int]) -> None:
+    """A 1 px grey line just outside ``box``: the image's own pixels stay as rendered."""
+    import matplotlib
+
+    w, h = size
+    left, top, right, bottom = box
+    # on column left - 1 and right, row top - 1 and bottom: Agg snaps a 1 px line at x.5 to the pixel after
+    fig.patches.append(matplotlib.patches.Rectangle(
+        ((left - 1.5) / w, 1 - (bottom - 0.5) / h), (right - left + 1) / w, (bottom - top + 1) / h,
+        transform=fig.transFigure, fill=False, edgecolor=_FRAME, linewidth=72 / _DPI, antialiased=False))
+
+
+def _draw_key(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int], panel: Panel,
+              renderer: Any) -> None:
+    """The panel's colour key under its image: a swatch and its name per colour, wrapped into lines."""
+    import matplotlib
+
+    w, h = size
+    left, _, right, bottom = box
+    x, y = left + 4, bottom + 8
+    for name, colour in panel.key:
+        text = fig.text((x + 14) / w, 1 - (y + 5) / h, name, ha="left", va="center", fontsize=8, family=_FONT)
+        width = text.get_window_extent(renderer=renderer).width
+        if x + 14 + width > right and x > left + 4:  # next line
+            x, y = left + 4, y + 14
+            text.set_position(((x + 14) / w, 1 - (y + 5) / h))
+        fig.patches.append(matplotlib.patches.Rectangle((x / w, 1 - (y + 10) / h), 10 / w, 10 / h,
+                                                        transform=fig.transFigure, facecolor=colour,
+                                                        edgecolor=_FRAME, linewidth=72 / _DPI))
+        x += 14 + width + 10
+
+
 def _draw_panel(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int], panel: Panel,
                 renderer: Any) -> None:
-    """Draw one panel's image, map (with its colour bar) or curves into its box of the figure."""
+    """Draw one panel's image, map (with its colour bar or key) or curves into its box of the figure."""
     import matplotlib
 
     left, top, right, bottom = box
     if panel.curves:
-        plot_box = (left + 44, top + 4, right - 6, bottom - 34)
+        # room for the tick labels and axis labels, less in a small panel
+        plot_box = (left + min(44, (right - left) // 3), top + 4, right - 6, bottom - min(34, (bottom - top) // 3))
         ax = _axes(fig, size, plot_box)
         for name, x, y in panel.curves:
             ax.plot(x, y, label=name, linewidth=1.4)
+        for text, x, y in panel.marks:
+            ax.plot([x], [y], "o", color="crimson", markersize=4)
+            ax.annotate(text, (x, y), xytext=(6, -2), textcoords="offset points", fontsize=7, color="crimson",
+                        ha="left", va="top")
         # the axis labels are centred on the plot, which is off the cell's centre: keep them inside the cell
         centre = (plot_box[0] + plot_box[2]) / 2
         _fit(ax.set_xlabel(panel.xlabel, fontsize=8), 2 * min(centre - left, right - centre), renderer)
@@ -200,17 +307,21 @@ def _draw_panel(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int],
         return
     ax = _axes(fig, size, box)
     ax.set_axis_off()
+    _frame(fig, size, box)
     if panel.row is not None:
         y = 1 - (top + panel.row + 0.5) / size[1]
         fig.lines.append(matplotlib.lines.Line2D([(left - 5) / size[0]], [y], marker=">", markersize=5,
                                                  color="crimson", transform=fig.transFigure))
+    if panel.key:
+        _draw_key(fig, size, box, panel, renderer)
     if np.ndim(panel.image) == 3:
         ax.imshow(panel.levels, interpolation="nearest")
         return
     cmap = matplotlib.colormaps[panel.cmap].with_extremes(bad=(0.8, 0.8, 0.8))
     image = ax.imshow(panel.image, cmap=cmap, vmin=panel.vmin, vmax=panel.vmax, interpolation="nearest")
     if panel.colorbar is not None:
-        cax = _axes(fig, size, (left + 10, bottom + 6, right - 10, bottom + 16))
+        inset = min(10, (right - left) // 4)  # a narrow panel's bar takes its whole width
+        cax = _axes(fig, size, (left + inset, bottom + 6, right - inset, bottom + 16))
         bar = fig.colorbar(image, cax=cax, orientation="horizontal")
         bar.ax.tick_params(labelsize=7)
         bar.set_label(panel.colorbar, fontsize=8)
@@ -296,13 +407,16 @@ def figure_grid(
         _draw_panel(fig, size, box, panel, measure_with)
     result = GalleryFigure(title, panels, ncols, (pw, ph), size, fig, None, tuple(boxes))
     if target is not None:
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=_DPI, facecolor="white")
-        write_atomic(target, buffer.getvalue())
+        write_atomic(target, _png_bytes(fig))
         result = replace(result, path=target)
     return result
 
 
+def _png_bytes(fig: Any) -> bytes:
+    """The drawn figure as the bytes of a PNG file, one figure pixel per PNG pixel."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=_DPI, facecolor="white")
+    return buffer.getvalue()
 
 
 def compose(

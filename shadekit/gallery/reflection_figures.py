@@ -228,6 +228,17 @@ OVERFLOW_MATERIAL = Material(color=(1.0, 0.75, 0.3), ambient=0.1, diffuse=0.9)
 OVERFLOW_LIGHTS = (AmbientLight(intensity=0.5), Headlight(intensity=1.6))
 
 
+def _overflow_key(above: np.ndarray) -> list[tuple[str, tuple[float, float, float]]]:
+    """The colour key of the overflow mask: each combination of channels above 1 that it shows."""
+    shown = np.unique(above.reshape(-1, 3), axis=0)
+    key = []
+    for combination in sorted(map(tuple, shown.tolist()), key=lambda c: (sum(c), c[::-1])):
+        names = [name for name, on in zip("RGB", combination) if on]
+        label = "no channel > 1" if not names else f"{' and '.join(names)} > 1"
+        key.append((label, tuple(float(c) for c in combination)))
+    return key
+
+
 def overflow(
     scene: Scene | None = None,
     *,
@@ -242,7 +253,8 @@ def overflow(
     "Beware of overflows": nothing keeps the sum of the terms below 1. Panels: the
     clamped image (what the screen shows: the hue shifts where a channel saturates),
     the raw sum (its largest channel, as a map with a colour bar) and, per channel,
-    where it exceeds 1 (red, green and blue masks added: yellow = R and G).
+    where it exceeds 1 (red, green and blue masks added: yellow = R and G; a key
+    under it names each colour).
 
     With the default scene (parallel projection, a headlight, diffuse only) the red
     channel is ``0.05 + 1.44 cos(theta)``: it overflows where ``cos(theta) > 0.66``,
@@ -267,7 +279,7 @@ def overflow(
         Panel("raw sum", np.ma.masked_array(raw.max(axis=2), mask=~covered), f"max(R, G, B) up to {raw.max():.2f}",
               cmap="magma", vmin=0.0, vmax=max(1.0, float(raw.max())), colorbar=r"$I = I_a + I_d + I_s$, unclamped"),
         Panel("channels above 1", above.astype(np.float64),
-              f"R {counts[0]} px, G {counts[1]} px, B {counts[2]} px"),
+              f"R {counts[0]} px, G {counts[1]} px, B {counts[2]} px", key=_overflow_key(above)),
     ]
     return figure_grid(panels, "Total illumination: beware of overflows", out=out, show=show)
 

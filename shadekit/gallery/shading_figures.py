@@ -205,7 +205,8 @@ def gouraud_highlight(
     lights the vertices only, and they lie far from the highlight: it is lost. Phong
     shading lights every pixel with its interpolated normal and keeps it. Panels: both
     images, their difference, and the intensity along the row through the highlight
-    (marked in red).
+    (marked in red), with each curve's peak marked where it lies (the images' notes
+    give the same peaks).
 
     Parameters
     ----------
@@ -228,13 +229,19 @@ def gouraud_highlight(
     diff = masked_difference(phong, gouraud, phong.gbuffer.mask)
     row = int(np.unravel_index(np.argmax(np.asarray(phong).sum(axis=2)), phong.shape[:2])[0])
     columns = np.flatnonzero(phong.gbuffer.mask[row])
+    curves, marks, notes = [], [], {}
+    for name, img, fate in (("Gouraud", gouraud, "lost"), ("Phong", phong, "kept")):
+        profile = _profile(img, row)[columns]
+        peak = int(np.argmax(profile))  # the peak of the curve plotted, where it is
+        curves.append((name, columns, profile))
+        marks.append((f"{profile[peak]:.2f}", int(columns[peak]), float(profile[peak])))
+        notes[name] = f"row peak {profile[peak]:.2f} at x = {columns[peak]}: highlight {fate}"
     panels = [
-        Panel("Gouraud", gouraud, f"peak {np.asarray(gouraud).max():.2f}: the highlight is lost", row=row),
-        Panel("Phong", phong, f"peak {np.asarray(phong).max():.2f}: the highlight is kept", row=row),
+        Panel("Gouraud", gouraud, notes["Gouraud"], row=row),
+        Panel("Phong", phong, notes["Phong"], row=row),
         Panel("|Phong - Gouraud|", diff, f"up to {diff.max():.0f} levels", vmin=0.0, vmax=255.0,
               colorbar="8-bit levels (max of R, G, B)"),
-        Panel("intensity along the row", curves=[(name, columns, _profile(img, row)[columns])
-                                                 for name, img in (("Gouraud", gouraud), ("Phong", phong))],
-              note="through the highlight", xlabel="pixel column", ylabel="mean of R, G, B"),
+        Panel("intensity along the row", curves=curves, marks=marks, note="through the highlight: peaks marked",
+              xlabel="pixel column", ylabel="mean of R, G, B"),
     ]
     return figure_grid(panels, "Gouraud vs Phong shading: a highlight inside a large triangle", out=out, show=show)

@@ -26,7 +26,7 @@ from ..measurement import measure
 from ..lights import AmbientLight, Headlight
 from ..material import Material
 from ..raster import render
-from ..report_images import mask_image
+from ..report_images import MASK_COLORS, mask_image
 from ..scene import Scene
 from ..shading import point_illumination
 from ..vtk_bridge import VTKPipeline
@@ -100,9 +100,12 @@ def vtk_vs_textbook(
                             f"{100 * m.metrics.within_1:.1f} % within 1",
                             vmin=0.0, vmax=vmax, colorbar="8-bit levels (max of R, G, B)"))
     counts = found["vtk"].pixel_counts
-    panels.append(Panel("pixels compared", mask_image(found["vtk"]),
+    mask = mask_image(found["vtk"])
+    shown = {tuple(c) for c in np.unique(mask.reshape(-1, 3), axis=0).tolist()}
+    panels.append(Panel("pixels compared", mask,
                         f"{counts['compared']} compared ({counts['silhouette']} on the outline), "
-                        f"{counts['coverage_mismatch'] + counts['id_mismatch']} mismatched"))
+                        f"{counts['coverage_mismatch'] + counts['id_mismatch']} mismatched",
+                        key=[(name, colour) for name, colour in MASK_COLORS.items() if colour in shown]))
     return figure_grid(panels, f"The lecture's Phong model, shadekit's model of VTK, and {label} ({shading} shading)",
                        ncols=3, out=out, show=show)
 
@@ -139,10 +142,10 @@ def vtk_gouraud(
     same = measure("gouraud", "interpolation", "", interpolated, ours, ids, shadekit_ids)
     lit_vs = measure("gouraud", "lit", "", lit, ours, ids, shadekit_ids)
     panels = [
-        Panel("shadekit Gouraud", ours, f"peak {np.asarray(ours).max():.2f}"),
+        Panel("shadekit Gouraud", ours, f"brightest channel {np.asarray(ours).max():.2f}"),
         Panel(f"{label}: vertex colours", interpolated,
               f"{100 * same.metrics.within_1:.2f} % within 1 level of shadekit"),
-        Panel(f"{label}: lit 'Gouraud'", lit, f"peak {lit.max() / 255:.2f}: lit per fragment"),
+        Panel(f"{label}: lit 'Gouraud'", lit, f"brightest channel {lit.max() / 255:.2f}: lit per fragment"),
         Panel("|lit 'Gouraud' - Gouraud|", masked_difference(lit, ours, lit_vs.compared),
               f"up to {lit_vs.metrics.max_abs:.0f} levels", vmin=0.0, vmax=255.0,
               colorbar="8-bit levels (max of R, G, B)"),

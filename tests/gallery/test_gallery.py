@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+import os
 import runpy
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 import pytest
+from PIL import Image
 
 import shadekit as sk
 from shadekit import gallery
@@ -26,7 +32,7 @@ OLD_NAMES = (
 
 def test_the_old_modules_names_stay():
     assert [name for name in OLD_NAMES if not hasattr(gallery, name)] == []
-    assert sorted(gallery.__all__) == sorted(OLD_NAMES + ("figure_grid",))
+    assert sorted(gallery.__all__) == sorted((*OLD_NAMES, "figure_grid", "INDEX", "caption", "write_index"))
     assert gallery.bunny is sk.bunny
 
 
@@ -44,7 +50,7 @@ def test_build_all_writes_every_figure(tmp_path, check_png):
     out = tmp_path / "gallery"
     figures = gallery.build_all(out, window_size=(64, 64), vtk=False)
     assert sorted(figures) == sorted(set(gallery.FIGURES) - set(gallery.VTK_FIGURES))
-    assert sorted(p.name for p in out.iterdir()) == sorted(f"{name}.png" for name in figures)
+    assert sorted(p.name for p in out.iterdir()) == sorted([f"{name}.png" for name in figures] + [gallery.INDEX])
     for fig in figures.values():
         check_png(fig)
     (tmp_path / "file").write_text("")
@@ -54,16 +60,38 @@ def test_build_all_writes_every_figure(tmp_path, check_png):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("script", EXAMPLES, ids=[p.stem for p in EXAMPLES])
-def test_gallery_example_runs(script, monkeypatch):
+def test_gallery_example_runs_and_writes_its_figure_next_to_it(script, tmp_path, monkeypatch):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    monkeypatch.chdir(script.parent)
+    copy = tmp_path / script.name  # run a copy: the figure goes next to it, not into the source tree
+    shutil.copy(script, copy)
+    monkeypatch.chdir(tmp_path)
     try:
-        runpy.run_path(str(script), run_name="__main__")
+        example = runpy.run_path(str(copy), run_name="__main__")
         assert plt.get_fignums(), f"{script.name} shows no figure"
     finally:
         plt.close("all")
+    written = tmp_path / f"{script.stem}.png"
+    with Image.open(written) as im:
+        assert im.format == "PNG" and im.size == example["fig"].size
+        assert len(np.unique(np.asarray(im.convert("RGB")).reshape(-1, 3), axis=0)) > 100  # not blank
+
+
+@pytest.mark.slow
+def test_an_example_run_as_a_script_writes_its_figure(tmp_path):
+    """``python plot_03_shininess.py``, headless, in a child process: the PNG lies next to the script."""
+    script = tmp_path / "plot_03_shininess.py"
+    shutil.copy(EXAMPLES[0].parent / script.name, script)
+    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(Path(gallery.__file__).parents[2])}
+    done = subprocess.run([sys.executable, script.name], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=600)
+    assert done.returncode == 0, done.stderr
+    written = tmp_path / "plot_03_shininess.png"
+    assert f": {written}" in done.stdout
+    with Image.open(written) as im:
+        assert im.format == "PNG" and im.size[0] > 1000
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plot_03_shininess.png", "plot_03_shininess.py"]
 
 
 def test_there_is_an_example_per_concept():

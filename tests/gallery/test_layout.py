@@ -73,3 +73,61 @@ def test_compose_is_a_deprecated_alias_of_figure_grid(tmp_path):
     new = gallery.figure_grid(panels, "t", ncols=1, out=tmp_path / "new.png")
     assert (old.size, old.boxes, old.ncols) == (new.size, new.boxes, new.ncols)
     assert old.path.read_bytes() == new.path.read_bytes()
+
+
+def test_every_image_has_a_grey_frame_around_it_outside_its_pixels(tmp_path, check_png):
+    white = np.ones((30, 40, 3))  # a white render on the white figure: only the frame keeps the panels apart
+    panels = [gallery.Panel("a", white), gallery.Panel("b", white),
+              gallery.Panel("c", white[..., 0], cmap="gray", vmin=0, vmax=1)]
+    fig = gallery.figure_grid(panels, "t", out=tmp_path / "white.png")
+    png = check_png(fig).astype(int)
+    for label in "abc":
+        left, top, right, bottom = fig.box(label)
+        assert (png[top:bottom, left:right] == 255).all()
+        ring = np.concatenate([png[top - 1, left - 1 : right + 1], png[bottom, left - 1 : right + 1],
+                               png[top - 1 : bottom + 1, left - 1], png[top - 1 : bottom + 1, right]])
+        assert (ring == 153).all(), label  # 1 px of 60 % grey
+        assert (png[top - 2, left - 2 : right + 2] == 255).all() and (png[top:bottom, right + 1] == 255).all()
+
+
+def test_a_colour_key_draws_its_swatches_under_the_image(tmp_path):
+    key = [("red", (1.0, 0.0, 0.0)), ("blue", (0, 0, 255))]
+    fig = gallery.figure_grid([gallery.Panel("mask", np.zeros((40, 120, 3)), key=key)], "t", out=tmp_path / "k.png")
+    assert fig.size[1] == 36 + 44 + 40 + 16 + 46  # the key's row is taller by the foot
+    assert fig["mask"].key == (("red", (1.0, 0.0, 0.0)), ("blue", (0.0, 0.0, 1.0)))
+    from PIL import Image
+
+    png = np.asarray(Image.open(fig.path).convert("RGB")).astype(int)
+    left, _, right, bottom = fig.box("mask")
+    foot = png[bottom + 1 :, left:right]
+    for colour in ((255, 0, 0), (0, 0, 255)):
+        assert (foot == colour).all(axis=2).sum() >= 64, colour  # at least an 8 x 8 swatch
+    with pytest.raises(sk.ValidationError, match=r"'red' must be 3 numbers"):
+        gallery.Panel("m", np.zeros((4, 4, 3)), key=[("red", (1, 0))])
+    with pytest.raises(sk.ValidationError, match=r"in \[0, 1\] or levels in 0..255"):
+        gallery.Panel("m", np.zeros((4, 4, 3)), key=[("red", (2.0, 0, 0))])
+    with pytest.raises(sk.ValidationError, match="marks need curves"):
+        gallery.Panel("m", np.zeros((4, 4, 3)), marks=[("peak", 1, 1)])
+
+
+def test_small_panels_still_draw_their_colour_bars_and_curves(tmp_path):
+    panels = [gallery.Panel("map", np.zeros((20, 17)), colorbar="x"),
+              gallery.Panel("plot", curves=[("c", [0, 1], [0, 1])], marks=[("top", 1, 1)])]
+    fig = gallery.figure_grid(panels, "t", out=tmp_path / "small.png")
+    assert fig.path.stat().st_size > 0
+
+
+def test_show_writes_next_to_a_script_and_nothing_under_sphinx_gallery(tmp_path, monkeypatch):
+    import importlib.util
+    import sys
+
+    fig = gallery.figure_grid([gallery.Panel("grey", np.full((8, 8, 3), 0.5))], "t")
+    # sphinx-gallery runs an example in a fresh "__main__" module without __file__ (it captures the figure)
+    fake_main = importlib.util.module_from_spec(importlib.util.spec_from_loader("__main__", None))
+    monkeypatch.setitem(sys.modules, "__main__", fake_main)
+    assert fig.show() is None
+    # a script: python plot_x.py runs it as "__main__" with its file and no module spec
+    script = tmp_path / "plot_x.py"
+    fake_main.__file__, fake_main.__spec__ = str(script), None
+    assert fig.show() == tmp_path / "plot_x.png"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plot_x.png"]

@@ -77,6 +77,18 @@ def test_overflow_matches_the_analytic_caps(tmp_path, check_png):
     assert image.overflow == int(mask.sum())
     raw = fig["raw sum"].image
     assert raw.max() == pytest.approx(0.05 + 1.44, abs=0.01)
+    # the mask's colours have their key under it, drawn in the PNG: a swatch of each colour the mask shows
+    assert fig["channels above 1"].key == (("no channel > 1", (0.0, 0.0, 0.0)), ("R > 1", (1.0, 0.0, 0.0)),
+                                           ("R and G > 1", (1.0, 1.0, 0.0)))
+    from PIL import Image
+
+    png = np.asarray(Image.open(fig.path).convert("RGB")).astype(int)
+    left, _, right, bottom = fig.box("channels above 1")
+    foot = png[bottom + 1 :, left:right]
+    for _, colour in fig["channels above 1"].key:
+        assert (foot == np.multiply(colour, 255)).all(axis=2).sum() >= 64, colour
+    left, _, right, bottom = fig.box("raw sum")  # and the raw sum's colour bar: a gradient of the colour map
+    assert len(np.unique(png[bottom + 1 :, left:right].reshape(-1, 3), axis=0)) > 50
 
 
 def test_rgb_coefficients_scale_each_channel(tmp_path, check_png):

@@ -5,6 +5,7 @@ pixel, and the lecture's claim holds on them.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from shadekit import gallery
 
@@ -66,3 +67,12 @@ def test_gouraud_loses_the_highlight_phong_keeps(tmp_path, check_png):
     assert phong.min(axis=2).max() > 0.9  # a white highlight
     assert gouraud.max() < 0.6 and gouraud.min(axis=2).max() < 0.2  # no highlight at all
     assert fig["|Phong - Gouraud|"].image.max() > 150
+    # each curve's peak is marked where it is, and the image's note gives the same peak
+    plot = fig["intensity along the row"]
+    for (name, columns, values), (text, x, y) in zip(plot.curves, plot.marks):
+        peak = int(np.argmax(values))
+        assert (x, y) == (columns[peak], values[peak]) and text == f"{values[peak]:.2f}"
+        assert fig[name].note.startswith(f"row peak {text} at x = {x}:")
+        row = np.asarray(fig[name].image)[fig[name].row].mean(axis=1)
+        assert row.max() == pytest.approx(y)  # the plotted profile is the marked image row's
+    assert plot.marks[0][1] != plot.marks[1][1]  # Gouraud's row peaks elsewhere than the highlight
