@@ -2,9 +2,10 @@
 
 A figure is a grid of :class:`Panel` objects: RGB images drawn unresampled (one image
 pixel per PNG pixel, so a figure shows exactly the pixels a renderer made), maps of
-values with a colour bar, or line plots. :func:`figure_grid` lays them out, row by row
-under a title, and returns a :class:`GalleryFigure` that knows where each panel's image
-lies in the PNG. Nothing here renders: the figure modules make the panels.
+values with a colour bar, images with a colour key, or line plots. Every image has a
+1 px grey frame just outside its pixels, so that panels stay apart on any background.
+:func:`figure_grid` lays them out, row by row under a title, and returns a
+:class:`GalleryFigure` that knows where each panel's image lies in the PNG. Nothing here renders: the figure modules make the panels.
 
 Examples
 --------
