@@ -1,13 +1,21 @@
-"""Writing output files: PNG paths checked before the work, bytes written atomically (not public API)."""
+"""Writing output files: paths checked before the work, files and folders written atomically (not public API)."""
 
 from __future__ import annotations
 
+import errno
+import glob
 import os
+import re
 import secrets
+import shutil
+import stat
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from .errors import ValidationError
+
+T = TypeVar("T")
 
 
 def png_path(path: Any, what: str) -> Path:
@@ -48,3 +56,122 @@ def write_atomic(path: Any, data: bytes) -> None:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+#: How a folder being written (``.tmp``) or being replaced (``.old``) is named beside its target.
+_STAGING = re.compile(r"^\.(?P<name>.+)\.shadekit-(?P<pid>\d+)-[0-9a-f]+\.(?:tmp|old)$")
+
+
+def _staging_name(target: Path, suffix: str) -> Path:
+    return target.with_name(f".{target.name}.shadekit-{os.getpid()}-{secrets.token_hex(4)}.{suffix}")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
+def output_folder(path: Any, what: str, owned: Callable[[str], bool]) -> Path:
+    """Check, before any work, that ``path`` can become an output folder that :func:`replace_folder` writes.
+
+    The folder may be missing (its parents are created) or hold only files for which
+    ``owned(name)`` is true (an earlier run's outputs, replaced as a whole); it must not
+    be write-protected (no write bit, even for root, or on a read-only file system), and
+    its parent must take the new folder written beside it. ``what`` names the folder in
+    messages (``"--out"``, ``"the report folder"``). Returns the resolved path.
+
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp()) / "out"
+    >>> output_folder(folder, "the report folder", lambda name: False) == folder.resolve()
+    True
+    """
+    target = Path(path).expanduser().resolve()
+    shown = f"{what} {str(path)!r}"
+    if target.exists() and not target.is_dir():
+        raise ValidationError(f"{shown} is not a folder")
+    if target.is_dir():
+        mode = target.stat().st_mode
+        if not os.access(target, os.W_OK | os.X_OK) or not mode & 0o222:
+            raise ValidationError(f"{shown} is read-only (mode {stat.filemode(mode)}): give a writable folder")
+        foreign = sorted(p.name + ("/" if p.is_dir() else "") for p in target.iterdir() if not owned(p.name))
+        if foreign:
+            listed = ", ".join(foreign[:5]) + (f" and {len(foreign) - 5} more" if len(foreign) > 5 else "")
+            raise ValidationError(
+                f"{shown} holds files shadekit did not write ({listed}); shadekit replaces its output folder "
+                f"as a whole, so give an empty or new folder")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise ValidationError(f"{shown} cannot be created as a folder: {err.strerror or err}") from None
+    parent = target.parent
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ValidationError(f"{shown}: its parent folder {str(parent)!r} is read-only, and shadekit writes the "
+                              f"new folder beside it before moving it into place")
+    if target.is_dir() and target.stat().st_dev != parent.stat().st_dev:
+        raise ValidationError(f"{shown} is a mount point: shadekit writes a new folder beside it and moves it "
+                              f"into place; give a folder inside it, such as {str(target / 'shadekit-out')!r}")
+    return target
+
+
+def replace_folder(target: Path, write: Callable[[Path], T], owned: Callable[[str], bool]) -> T:
+    """Write a folder as one unit: ``write(tmp)`` fills a new folder beside ``target``, which then replaces it.
+
+    At every moment ``target`` is either the complete earlier folder, absent (for the
+    instant between two renames), or the complete new one: a failure or an interrupt
+    inside ``write`` leaves the earlier folder as it was. Two processes replacing the
+    same folder at once each put a complete folder in place; the last one stays.
+    Folders left beside ``target`` by a process that was killed are removed. The
+    earlier folder must hold only files for which ``owned(name)`` is true (checked
+    again here, just before it is replaced). Returns what ``write`` returns.
+
+    >>> import pathlib, tempfile
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "out"
+    >>> replace_folder(target, lambda tmp: (tmp / "a.txt").write_bytes(b"new"), lambda name: True)
+    3
+    >>> sorted(p.name for p in target.iterdir())
+    ['a.txt']
+    """
+    for stale in target.parent.glob(f".{glob.escape(target.name)}.shadekit-*"):
+        found = _STAGING.match(stale.name)
+        if found and found["name"] == target.name and not _alive(int(found["pid"])):
+            shutil.rmtree(stale, ignore_errors=True)
+    tmp = _staging_name(target, "tmp")
+    os.mkdir(tmp)
+    replaced: list[Path] = []
+    try:
+        result = write(tmp)
+        for _ in range(100):  # another process may put its folder in place between our two renames
+            try:
+                os.rename(tmp, target)  # atomic where target is absent or an empty folder
+                break
+            except OSError as err:
+                if err.errno not in (errno.ENOTEMPTY, errno.EEXIST):
+                    raise
+            try:
+                foreign = [p.name for p in target.iterdir() if not owned(p.name)]
+            except FileNotFoundError:
+                continue
+            if foreign:
+                raise ValidationError(f"{str(target)!r} now holds files shadekit did not write ({', '.join(foreign)})")
+            old = _staging_name(target, "old")
+            try:
+                os.rename(target, old)
+            except FileNotFoundError:
+                continue
+            replaced.append(old)
+        else:  # pragma: no cover - 100 lost races in a row
+            raise OSError(errno.EBUSY, f"{str(target)!r} is being replaced by other processes")
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if replaced and not target.exists():  # put the earlier folder back
+            os.rename(replaced.pop(), target)
+        raise
+    finally:
+        for old in replaced:
+            shutil.rmtree(old, ignore_errors=True)
+    return result

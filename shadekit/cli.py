@@ -61,7 +61,8 @@ def _parser() -> argparse.ArgumentParser:
                          help=f"shadings to check, any of {', '.join(SHADINGS)} (default: all three)")
     compare.add_argument("--json", action="store_true", help="print the report as JSON instead of a table")
     compare.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
-                         help=f"folder for the images and report.json (default: ./{DEFAULT_OUT})")
+                         help=f"folder for index.html, the images and report.json, replaced as a whole "
+                              f"(default: ./{DEFAULT_OUT})")
     render = commands.add_parser(
         "render",
         help="render a scene with shadekit's own rasterizer (no OpenGL) and write a PNG",
@@ -118,17 +119,14 @@ def _quiet_vtk() -> None:
 
 def _compare(args: argparse.Namespace) -> int:
     from .crosscheck import crosscheck
-    from .errors import ValidationError
     from .datasets import DEFAULT_SCENE
     from .io import read_scene
+    from .report import prepare_output
 
     path = Path(args.scene) if args.scene else DEFAULT_SCENE
     scene = read_scene(path)
     out = Path(args.out)
-    try:  # before the renders: a bad --out fails at once
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise ValidationError(f"--out {str(out)!r} cannot be created as a folder: {err.strerror or err}") from None
+    prepare_output(out, "--out")  # before the renders: a bad --out fails at once
     _quiet_vtk()
     report = crosscheck(scene, shadings=tuple(dict.fromkeys(args.shading)))
     files = report.save(out)
@@ -144,7 +142,7 @@ def _compare(args: argparse.Namespace) -> int:
     print()
     print(report.table())
     print()
-    print(f"images and report.json: {out} ({len(files)} files)")
+    print(f"report: {files['index']} (images and report.json beside it, {len(files)} files)")
     failures = report.failures()
     n_bars = sum(len(m.bars) for m in report.measurements)
     if failures:

@@ -6,16 +6,95 @@ writes ``report.json`` and the pictures of :mod:`shadekit.report_images`.
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ._files import write_atomic
+from ._files import output_folder, replace_folder
 from ._typing import PathLike
-from .errors import ValidationError
 from .measurement import Measurement
-from .report_images import MASK_COLORS, heatmap_png, mask_png, side_by_side_png
+from .report_images import MASK_COLORS, PICTURES, measurement_pngs
+
+#: The files of a report folder besides its pictures.
+REPORT_JSON, INDEX_HTML = "report.json", "index.html"
+_PICTURE = re.compile(r"^[a-z]+-[a-z_]+-(?:" + "|".join(re.escape(k) for k in PICTURES) + r")\.png$")
+#: Why a check without a threshold is only informative.
+_INFORMATIVE = {
+    "textbook": "informative only, no threshold: how far VTK departs from the textbook Phong model is "
+                "measured, not bounded",
+    "lit_gouraud": "informative only, no threshold: VTK lights its \"Gouraud\" per fragment, so true Gouraud "
+                   "is expected to differ",
+}
+
+
+def _owned(folder: Path) -> Any:
+    """Whether a name in ``folder`` is a report's file: its JSON, its page, a picture, or a file its JSON lists."""
+    listed: set[str] = set()
+    try:
+        data = json.loads((folder / REPORT_JSON).read_text())
+        listed = set(data.get("files", {})) | set(data.get("images", {}).values())
+    except (OSError, ValueError, AttributeError, TypeError):
+        pass
+    return lambda name: name in (REPORT_JSON, INDEX_HTML) or name in listed or bool(_PICTURE.match(name))
+
+
+def prepare_output(folder: PathLike, what: str = "the report folder") -> Path:
+    """Check, before any work, that :meth:`CrossCheckReport.save` can write ``folder``; returns it resolved.
+
+    The folder may be missing (its parents are made now), or an earlier report's folder
+    (whose files the next save replaces, all of them); it must not be write-protected,
+    nor hold files that are not a report's. ``what`` names it in messages (``"--out"``).
+
+    Raises
+    ------
+    ValidationError
+        Naming the folder and why it cannot be used.
+
+    Examples
+    --------
+    >>> import os, pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "notes.txt").write_text("mine")
+    >>> prepare_output(folder)
+    Traceback (most recent call last):
+    ...
+    shadekit.errors.ValidationError: the report folder '...' holds files shadekit did not write (notes.txt); ...
+    """
+    return output_folder(folder, what, _owned(Path(folder).expanduser().resolve()))
+
+
+@functools.lru_cache(maxsize=1)
+def _library_versions() -> tuple[tuple[str, str], ...]:
+    import platform
+    from importlib import metadata
+
+    from . import __version__
+
+    out = [("shadekit", __version__), ("python", platform.python_version())]
+    for name in ("vtk", "pyvista", "numpy", "numba", "pymeshlab", "pillow", "matplotlib"):
+        try:
+            out.append((name, metadata.version(name)))
+        except metadata.PackageNotFoundError:
+            out.append((name, "not installed"))
+    return tuple(out)
+
+
+def versions(gl: dict | None = None) -> dict[str, str]:
+    """Return the versions of shadekit, Python and the libraries a report depends on (VTK's from ``gl`` when given).
+
+    Examples
+    --------
+    >>> sorted(versions())[:3]
+    ['matplotlib', 'numba', 'numpy']
+    """
+    out = dict(_library_versions())
+    if gl and gl.get("vtk_version"):
+        out["vtk"] = gl["vtk_version"]
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,6 +111,9 @@ class CrossCheckReport:
         The OpenGL that rendered VTK's side (:func:`shadekit.gl_info`).
     seconds : dict
         Wall time of the VTK renders, of shadekit's renders and of the whole cross-check.
+    not_checked : tuple of (str, str)
+        What this cross-check did not check, and why, as ``(what, why)``; :meth:`caveats`
+        adds what follows from the measurements themselves.
 
     Examples
     --------
@@ -45,6 +127,7 @@ class CrossCheckReport:
     scene: dict
     gl: dict
     seconds: dict
+    not_checked: tuple[tuple[str, str], ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -83,6 +166,48 @@ class CrossCheckReport:
                     out.append(f"{m.shading} {m.check}: {bar} ({got})")
         return out
 
+    def caveats(self) -> list[tuple[str, str]]:
+        """List what was not checked and why, as ``(what, why)``: :attr:`not_checked`, then what the measurements imply.
+
+        A check without a threshold is informative only; pixels where the two sides
+        cover different meshes or cells, or at a discontinuity of the model, are counted
+        and shown in the masks but not compared; shadings not asked for were not checked.
+
+        Examples
+        --------
+        >>> import numpy as np, shadekit as sk
+        >>> cells = np.zeros((1, 2), int)
+        >>> m = sk.measure("phong", "textbook", "", np.zeros((1, 2, 3), np.uint8), np.zeros((1, 2, 3)), (cells, cells))
+        >>> what, why = sk.CrossCheckReport((m,), {}, {}, {}).caveats()[0]
+        >>> what, why[:30]
+        ('phong textbook', 'informative only, no threshold')
+        """
+        from .shading import SHADINGS
+
+        out = list(self.not_checked)
+        grouped: dict[str, list[str]] = {}
+        for m in self.measurements:
+            if not m.bars:
+                grouped.setdefault(_INFORMATIVE.get(m.check, "informative only, no threshold"), []).append(
+                    f"{m.shading} {m.check}")
+        out += [(", ".join(whats), why) for why, whats in grouped.items()]
+        left_out = []
+        for m in self.measurements:
+            counts = m.pixel_counts
+            left = {"coverage mismatch": counts["coverage_mismatch"], "id mismatch": counts["id_mismatch"],
+                    "discontinuity": counts["discontinuity"]}
+            if m.bars and any(left.values()):
+                left_out.append(f"{m.shading} {m.check}: " + ", ".join(f"{n} {k}" for k, n in left.items() if n))
+        if left_out:
+            out.append((f"pixels counted, not compared ({'; '.join(left_out)})",
+                        "shown in the masks: there the two sides cover different meshes or cells, or the pixel lies "
+                        "within float32 rounding of a jump of the model (a spot cone's edge, a light's horizon), "
+                        "where VTK may land on either side"))
+        for shading in SHADINGS:
+            if shading not in self.shadings:
+                out.append((f"{shading} shading", "not asked for in this run"))
+        return out
+
     def to_dict(self) -> dict[str, Any]:
         """Return everything but the images, as plain JSON types.
 
@@ -103,9 +228,11 @@ class CrossCheckReport:
             "passed": self.passed,
             "failures": self.failures(),
             "shadekit_version": __version__,
+            "versions": versions(self.gl),
             "gl": dict(self.gl),
             "scene": self.scene,
             "shadings": shadings,
+            "not_checked": [{"what": what, "why": why} for what, why in self.caveats()],
             "seconds": dict(self.seconds),
         }
 
@@ -141,34 +268,49 @@ class CrossCheckReport:
         return "\n".join(lines)
 
     def save(self, folder: PathLike) -> dict[str, str]:
-        """Write ``report.json`` and, per measurement, a heat map, a mask and a side-by-side PNG.
+        """Write the report's folder: the pictures of each measurement, ``index.html`` and ``report.json``.
 
-        Every file is written atomically (a temporary file, then a rename), and
-        ``report.json`` last, listing the images. Returns ``{name: path}`` of the files.
+        The pictures are a heat map, a mask and a side-by-side PNG per measurement.
+
+        The folder is written as one unit: into a new folder beside it, which then takes
+        its place, so that it holds this report's files and no earlier one's (an earlier
+        report's folder is replaced as a whole; a folder holding other files, or a
+        write-protected one, is refused first: :func:`prepare_output`). A failure
+        leaves the earlier folder as it was. ``report.json`` lists every other file
+        with its SHA-256 (``"files"``). Returns ``{name: path}`` of the files.
 
         Examples
         --------
         >>> import tempfile, shadekit as sk
         >>> report = sk.crosscheck(sk.default_scene(window_size=(80, 60)), shadings=("flat",))
         >>> files = report.save(tempfile.mkdtemp())
-        >>> sorted(files)[:3]
-        ['flat-gbuffer-heatmap', 'flat-gbuffer-mask', 'flat-gbuffer-side-by-side']
+        >>> sorted(files)[:4]
+        ['flat-gbuffer-heatmap', 'flat-gbuffer-mask', 'flat-gbuffer-side-by-side', 'flat-raster-heatmap']
         """
-        folder = Path(folder)
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError as err:
-            raise ValidationError(f"cannot create the output folder {str(folder)!r}: {err}") from None
-        files: dict[str, str] = {}
-        for m in self.measurements:
-            for kind, make in (("heatmap", heatmap_png), ("mask", mask_png), ("side-by-side", side_by_side_png)):
-                name = f"{m.shading}-{m.check}-{kind}"
-                path = folder / f"{name}.png"
-                write_atomic(path, make(m))
-                files[name] = str(path)
-        data = self.to_dict()
-        data["images"] = {name: Path(p).name for name, p in files.items()}
-        data["mask_colors"] = {name: list(c) for name, c in MASK_COLORS.items()}
-        write_atomic(folder / "report.json", (json.dumps(data, indent=2) + "\n").encode())
-        files["report"] = str(folder / "report.json")
+        from .report_html import report_page
+
+        target = prepare_output(folder)
+        names = {f"{m.shading}-{m.check}-{kind}": f"{m.shading}-{m.check}-{kind}.png"
+                 for m in self.measurements for kind in PICTURES}
+
+        def write(tmp: Path) -> None:
+            sha256: dict[str, str] = {}
+
+            def put(name: str, data: bytes) -> None:
+                (tmp / name).write_bytes(data)
+                sha256[name] = hashlib.sha256(data).hexdigest()
+
+            for m in self.measurements:
+                for kind, png in measurement_pngs(m).items():
+                    put(names[f"{m.shading}-{m.check}-{kind}"], png)
+            put(INDEX_HTML, report_page(self, names, json_file=REPORT_JSON).encode())
+            data = self.to_dict()
+            data["images"] = names
+            data["mask_colors"] = {name: list(c) for name, c in MASK_COLORS.items()}
+            data["files"] = sha256
+            (tmp / REPORT_JSON).write_bytes((json.dumps(data, indent=2) + "\n").encode())
+
+        replace_folder(target, write, _owned(target))
+        files = {name: str(target / file) for name, file in names.items()}
+        files.update(index=str(target / INDEX_HTML), report=str(target / REPORT_JSON))
         return files

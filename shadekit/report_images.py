@@ -1,10 +1,13 @@
 """The pictures of a cross-check report: difference heat maps, pixel masks, side-by-side views.
 
 Every function takes a :class:`~shadekit.Measurement` and returns PNG bytes (or an
-image array). The heat maps are drawn pixel for pixel, with matplotlib's colour bar
-(Agg backend, no display); text and layout are done with Pillow. Float colours (the
-colour map's, shadekit's images) become 8-bit colours as VTK rounds them
-(:func:`shadekit.rgb_to_uint8`), as :func:`shadekit.save_image` writes them.
+image array); :func:`measurement_pngs` draws the three pictures of a measurement with
+its difference computed once. The heat maps are drawn pixel for pixel in matplotlib's
+``inferno`` colours, with a labelled colour bar drawn once per scale and reused; text
+and layout are done with Pillow, each image in a thin grey frame so that panels stay
+apart on a white background. Float colours (the colour map's, shadekit's images)
+become 8-bit colours as VTK rounds them (:func:`shadekit.rgb_to_uint8`), as
+:func:`shadekit.save_image` writes them. PNGs are encoded unfiltered at a fast zlib level.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import numpy as np
 from ._arrays import frozen
 from .colors import image_to_uint8, rgb_to_uint8
 from .measurement import Measurement
-from .metrics import difference_map
+from .metrics import LEVELS
 
 #: Colours of the pixel categories in the mask image.
 MASK_COLORS = {
@@ -43,7 +46,8 @@ def mask_image(measurement: Measurement) -> np.ndarray:
     [[255, 255, 255], [0, 0, 0]]
     """
     m = measurement
-    out = np.zeros(m.compared.shape + (3,), dtype=np.uint8)
+    names = list(MASK_COLORS)
+    category = np.zeros(m.compared.shape, dtype=np.uint8)  # index into MASK_COLORS; later categories win
     for name, where in (
         ("compared", m.compared),
         ("silhouette (compared)", m.compared & m.silhouette_mask),
@@ -51,26 +55,48 @@ def mask_image(measurement: Measurement) -> np.ndarray:
         ("coverage mismatch", m.coverage_mismatch),
         ("discontinuity", m.discontinuity_mask),
     ):
-        out[where] = MASK_COLORS[name]
-    return out
-
-
-def _difference(m: Measurement) -> tuple[np.ndarray, float]:
-    """Per pixel max-channel difference in levels, and the top of the colour scale (at least 2 levels)."""
-    return difference_map(m.vtk_image, m.shadekit_image), max(2.0, float(np.ceil(m.metrics.max_abs)))
+        category[where] = names.index(name)
+    return np.take(np.array(list(MASK_COLORS.values()), dtype=np.uint8), category, axis=0)
 
 
 #: Colour of pixels left out of the heat map (not compared).
 _NOT_COMPARED = (89, 115, 140)
+#: Colour of the frame around each panel, margin and gap between panels, in pixels.
+_FRAME, _MARGIN, _GAP = (150, 150, 150), 8, 14
+#: zlib level of the PNGs (1: the fastest that still compresses; these pictures lose little by it).
+_PNG_LEVEL = 1
+_BAR_LABEL = "|VTK - shadekit|, 8-bit levels (max of R, G, B)"
+
+
+@functools.lru_cache(maxsize=1)
+def _heat_lut() -> np.ndarray:
+    """The colour map as 256 uint8 colours: ``lut[min(int(256 x), 255)]`` is matplotlib's ``cmap(x)`` rounded."""
+    import matplotlib
+
+    return frozen(rgb_to_uint8(matplotlib.colormaps[_HEAT_CMAP](np.arange(256))[:, :3]))
+
+
+def _heat_index(fraction: np.ndarray) -> np.ndarray:
+    """Index of :func:`_heat_lut` for values in [0, 1], as matplotlib's colour map picks its entry."""
+    return np.minimum((np.clip(fraction, 0.0, 1.0) * 256).astype(np.intp), 255)
+
+
+def _vmax(m: Measurement) -> float:
+    """The top of the heat map's scale: the largest difference, rounded up to a level (at least 2)."""
+    return max(2.0, float(np.ceil(m.metrics.max_abs)))
+
+
+def _levels(image: np.ndarray) -> np.ndarray:
+    """An image of a measurement in 8-bit levels, as :func:`shadekit.to_levels` gives it (``measure`` checked it)."""
+    rgb = image[:, :, :3]
+    return rgb.astype(np.float64) if rgb.dtype == np.uint8 else rgb.astype(np.float64) * LEVELS
 
 
 def _heat_rgb(m: Measurement) -> np.ndarray:
     """The heat map as a uint8 RGB image (compared pixels coloured, the others slate grey)."""
-    import matplotlib
-
-    diff, vmax = _difference(m)
-    rgb = matplotlib.colormaps[_HEAT_CMAP](np.clip(diff / vmax, 0.0, 1.0))[..., :3]
-    out = rgb_to_uint8(rgb.reshape(-1, 3)).reshape(rgb.shape)
+    d = np.abs(_levels(m.vtk_image) - _levels(m.shadekit_image))
+    diff = np.maximum(np.maximum(d[:, :, 0], d[:, :, 1]), d[:, :, 2])  # shadekit.difference_map, without a slow reduce
+    out = np.take(_heat_lut(), np.minimum((diff * (256 / _vmax(m))).astype(np.intp), 255), axis=0)  # _heat_index
     out[~m.compared] = _NOT_COMPARED
     return out
 
@@ -82,42 +108,115 @@ def _title(m: Measurement) -> str:
 
 
 def _png_of(image: Any) -> bytes:
-    import io
+    """Encode a Pillow RGB image as PNG: every row unfiltered, zlib at level :data:`_PNG_LEVEL`.
 
-    buffer = io.BytesIO()
-    image.save(buffer, format="PNG")
-    return buffer.getvalue()
+    Pillow's encoder tries every PNG filter on every row, which costs three times
+    the compression itself; these pictures (flat backgrounds, frames, text) come out
+    about as small without filters.
+    """
+    import struct
+    import zlib
+
+    if image.mode != "RGB":
+        image = image.convert("RGB")
+    w, h = image.size
+    rows = np.empty((h, 1 + 3 * w), dtype=np.uint8)
+    rows[:, 0] = 0  # filter type None
+    rows[:, 1:] = np.frombuffer(image.tobytes(), dtype=np.uint8).reshape(h, 3 * w)
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(rows, _PNG_LEVEL)) + chunk(b"IEND", b""))
+
+
+@functools.lru_cache(maxsize=4)
+def _font(size: int = 11) -> Any:
+    from PIL import ImageFont
+
+    return ImageFont.load_default(size=size)
+
+
+@functools.lru_cache(maxsize=256)
+def _text(text: str) -> Any:
+    """``text`` in black on white, drawn once and reused (the same labels and titles recur in every picture)."""
+    from PIL import Image, ImageDraw
+
+    font = _font()
+    _, _, right, bottom = font.getbbox(text)
+    image = Image.new("RGB", (max(1, right), max(1, bottom)), "white")
+    ImageDraw.Draw(image).text((0, 0), text, fill="black", font=font)
+    return image
+
+
+def _label(canvas: Any, xy: tuple[int, int], text: str) -> None:
+    """Put ``text`` at ``xy`` (its top left) on a white part of ``canvas``."""
+    canvas.paste(_text(text), xy)
+
+
+def _framed(canvas: Any, image: np.ndarray, xy: tuple[int, int]) -> None:
+    """Paste ``image`` at ``xy`` on ``canvas`` inside a one-pixel grey frame (drawn just outside it)."""
+    from PIL import Image, ImageDraw
+
+    x, y = xy
+    h, w = image.shape[:2]
+    ImageDraw.Draw(canvas).rectangle((x - 1, y - 1, x + w, y + h), outline=_FRAME)
+    canvas.paste(Image.fromarray(np.ascontiguousarray(image)), (x, y))
 
 
 @functools.lru_cache(maxsize=32)
-def _colour_bar(vmax: float, height: int) -> np.ndarray:
-    """The heat map's colour bar, drawn by matplotlib (Agg), as a read-only uint8 RGB image.
+def _colour_bar(vmax: float, height: int) -> Any:
+    """The heat map's colour bar for the scale ``0 .. vmax`` over ``height`` pixels, drawn once and reused.
 
-    The bar itself spans rows 10 to ``10 + height``; one drawing serves every heat map
-    with the same scale.
+    A Pillow image (white background): the colour ramp (``vmax`` at the top) in a grey
+    frame, ticks with their values, and the label along the bar.
     """
-    import matplotlib
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.cm import ScalarMappable
-    from matplotlib.colors import Normalize
-    from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
+    from PIL import Image, ImageDraw
 
-    W, H = 130, height + 20
-    fig = Figure(figsize=(W / 100, H / 100), dpi=100)
-    canvas = FigureCanvasAgg(fig)
-    cax = fig.add_axes((4 / W, 10 / H, 12 / W, height / H))
-    bar = fig.colorbar(ScalarMappable(Normalize(0.0, vmax), matplotlib.colormaps[_HEAT_CMAP]), cax=cax)
-    bar.set_label("|VTK - shadekit| (8-bit levels,\nmax of R, G, B)", fontsize=7)
-    bar.ax.tick_params(labelsize=7)
-    canvas.draw()
-    return frozen(np.asarray(canvas.buffer_rgba())[..., :3])
+    font = _font()
+    ticks = [t for t in MaxNLocator(nbins=5).tick_values(0.0, vmax) if 0.0 <= t <= vmax]
+    labels = [f"{t:g}" for t in ticks]
+    probe = ImageDraw.Draw(Image.new("RGB", (1, 1)))
+    label_w = max(int(probe.textlength(text, font=font)) for text in labels)
+    label = _BAR_LABEL if probe.textlength(_BAR_LABEL, font=font) <= height else "levels"
+    ramp_w, pad = 14, 6
+    bar = Image.new("RGB", (1 + ramp_w + 4 + label_w + 6 + 14, height + 2 * pad), "white")
+    column = _heat_lut()[_heat_index(np.linspace(1.0, 0.0, height))]
+    _framed(bar, np.repeat(column[:, None, :], ramp_w, axis=1), (1, pad))
+    draw = ImageDraw.Draw(bar)
+    for tick, text in zip(ticks, labels):
+        y = pad + round((1 - tick / vmax) * (height - 1))
+        draw.line((ramp_w + 1, y, ramp_w + 4, y), fill="black")
+        draw.text((ramp_w + 6, y), text, fill="black", font=font, anchor="lm")
+    along = Image.new("RGB", (int(probe.textlength(label, font=font)) + 2, 14), "white")
+    ImageDraw.Draw(along).text((1, 7), label, fill="black", font=font, anchor="lm")
+    along = along.rotate(90, expand=True)
+    bar.paste(along, (bar.width - along.width, pad + (height - along.height) // 2))
+    return bar
+
+
+def _heatmap(m: Measurement, heat: np.ndarray) -> Any:
+    from PIL import Image
+
+    h, w = heat.shape[:2]
+    bar = _colour_bar(_vmax(m), h)
+    title = _text(_title(m))
+    top = 28
+    width = max(_MARGIN + w + _GAP + bar.width + _MARGIN, 2 * _MARGIN + title.width)
+    canvas = Image.new("RGB", (width, top + max(h, bar.height) + _MARGIN), "white")
+    _framed(canvas, heat, (_MARGIN, top))
+    canvas.paste(bar, (_MARGIN + w + _GAP, top - 6))
+    canvas.paste(title, (_MARGIN, 8))
+    return canvas
 
 
 def heatmap_png(measurement: Measurement) -> bytes:
     """Draw the absolute difference of the compared pixels as a heat map with a colour bar (PNG bytes).
 
     The heat map is pixel for pixel (no resampling); pixels not compared (background,
-    coverage or id mismatch) are slate grey; the colour bar is matplotlib's.
+    coverage or id mismatch) are slate grey; the colour bar is labelled in 8-bit levels.
 
     Examples
     --------
@@ -127,23 +226,29 @@ def heatmap_png(measurement: Measurement) -> bytes:
     >>> heatmap_png(m)[:4]
     b'\x89PNG'
     """
+    return _png_of(_heatmap(measurement, _heat_rgb(measurement)))
+
+
+def _mask(m: Measurement) -> Any:
     from PIL import Image, ImageDraw
 
-    m = measurement
     h, w = m.compared.shape
-    _, vmax = _difference(m)
-    bar = _colour_bar(vmax, h)
-    canvas = Image.new("RGB", (w + 20 + bar.shape[1], h + 40), "white")
-    canvas.paste(Image.fromarray(_heat_rgb(m)), (10, 30))
-    canvas.paste(Image.fromarray(np.ascontiguousarray(bar)), (w + 15, 20))
-    ImageDraw.Draw(canvas).text((10, 8), _title(m), fill="black", font=_font())
-    return _png_of(canvas)
-
-
-def _font(size: int = 11) -> Any:
-    from PIL import ImageFont
-
-    return ImageFont.load_default(size=size)
+    counts = m.pixel_counts
+    n_of = {"background": counts["background"], "compared": counts["compared"] - counts["silhouette"],
+            "silhouette (compared)": counts["silhouette"], "id mismatch": counts["id_mismatch"],
+            "coverage mismatch": counts["coverage_mismatch"], "discontinuity": counts["discontinuity"]}
+    top = 26
+    canvas = Image.new("RGB", (_MARGIN + w + 230, top + max(h, 20 * len(MASK_COLORS)) + _MARGIN), "white")
+    _framed(canvas, mask_image(m), (_MARGIN, top))
+    draw = ImageDraw.Draw(canvas)
+    _label(canvas, (_MARGIN, 7), f"{m.shading} / {m.check}: pixels by category")
+    x = _MARGIN + w + _GAP
+    for k, (name, colour) in enumerate(MASK_COLORS.items()):
+        y = top + 4 + 20 * k
+        draw.rectangle((x, y, x + 14, y + 12), fill=colour, outline=(128, 128, 128))
+        _label(canvas, (x + 20, y), f"{name}:")
+        _label(canvas, (x + 24 + _text(f"{name}:").width, y), str(n_of[name]))
+    return canvas
 
 
 def mask_png(measurement: Measurement) -> bytes:
@@ -157,28 +262,34 @@ def mask_png(measurement: Measurement) -> bytes:
     >>> mask_png(m)[:4]
     b'\x89PNG'
     """
-    from PIL import Image, ImageDraw
+    return _png_of(_mask(measurement))
 
-    m = measurement
-    h, w = m.compared.shape
-    counts = m.pixel_counts
-    n_of = {"background": counts["background"], "compared": counts["compared"] - counts["silhouette"],
-            "silhouette (compared)": counts["silhouette"], "id mismatch": counts["id_mismatch"],
-            "coverage mismatch": counts["coverage_mismatch"], "discontinuity": counts["discontinuity"]}
-    canvas = Image.new("RGB", (w + 230, max(h, 20 * len(MASK_COLORS) + 20) + 24), "white")
-    canvas.paste(Image.fromarray(mask_image(m)), (0, 24))
-    draw = ImageDraw.Draw(canvas)
-    font = _font()
-    draw.text((4, 5), f"{m.shading} / {m.check}: pixels by category", fill="black", font=font)
-    for k, (name, colour) in enumerate(MASK_COLORS.items()):
-        y = 34 + 20 * k
-        draw.rectangle((w + 10, y, w + 24, y + 12), fill=colour, outline=(128, 128, 128))
-        draw.text((w + 30, y - 1), f"{name}: {n_of[name]}", fill="black", font=font)
-    return _png_of(canvas)
+
+#: Where the side-by-side view puts its first panel (x, y); the next panels follow every ``width + _GAP``.
+SIDE_BY_SIDE_ORIGIN = (_MARGIN, 44)
+
+
+def _side_by_side(m: Measurement, heat: np.ndarray) -> Any:
+    from PIL import Image
+
+    h, w = heat.shape[:2]
+    bar = _colour_bar(_vmax(m), h)
+    x0, top = SIDE_BY_SIDE_ORIGIN
+    canvas = Image.new("RGB", (x0 + 3 * (w + _GAP) + bar.width + _MARGIN, top + max(h, bar.height) + _MARGIN),
+                       "white")
+    panels = (("VTK", image_to_uint8(m.vtk_image)), ("shadekit", image_to_uint8(m.shadekit_image)),
+              ("|difference| on compared pixels", heat))
+    for k, (label, image) in enumerate(panels):
+        x = x0 + k * (w + _GAP)
+        _framed(canvas, image, (x, top))
+        _label(canvas, (x, top - 16), label)
+    _label(canvas, (x0, 6), _title(m))
+    canvas.paste(bar, (x0 + 3 * (w + _GAP), top - 6))
+    return canvas
 
 
 def side_by_side_png(measurement: Measurement) -> bytes:
-    """Draw VTK's image, shadekit's image and their difference (heat map with its scale) side by side (PNG bytes).
+    """Draw VTK's image, shadekit's image and their difference (heat map with its colour bar) side by side (PNG bytes).
 
     Examples
     --------
@@ -188,30 +299,27 @@ def side_by_side_png(measurement: Measurement) -> bytes:
     >>> side_by_side_png(m)[:4]
     b'\x89PNG'
     """
-    from PIL import Image, ImageDraw
+    return _png_of(_side_by_side(measurement, _heat_rgb(measurement)))
 
-    m = measurement
-    h, w = m.compared.shape
-    _, vmax = _difference(m)
-    gap, top, bar_w = 6, 40, 60
-    canvas = Image.new("RGB", (3 * w + 2 * gap + bar_w, h + top), "white")
-    draw = ImageDraw.Draw(canvas)
-    font = _font()
-    panels = (("VTK", image_to_uint8(m.vtk_image)), ("shadekit", image_to_uint8(m.shadekit_image)),
-              ("|difference| on compared pixels", _heat_rgb(m)))
-    for k, (label, image) in enumerate(panels):
-        x = k * (w + gap)
-        canvas.paste(Image.fromarray(image), (x, top))
-        draw.text((x + 2, top - 14), label, fill="black", font=font)
-    draw.text((2, 2), _title(m), fill="black", font=font)
-    # the heat map's colour scale
-    import matplotlib
 
-    x0 = 3 * w + 2 * gap + 6
-    ramp = matplotlib.colormaps[_HEAT_CMAP](np.linspace(1, 0, h))[:, :3]
-    column = np.repeat(rgb_to_uint8(ramp)[:, None, :], 10, axis=1)
-    canvas.paste(Image.fromarray(column), (x0, top))
-    draw.text((x0 + 13, top - 2), f"{vmax:g}", fill="black", font=font)
-    draw.text((x0 + 13, top + h - 12), "0", fill="black", font=font)
-    draw.text((x0 + 13, top + h // 2 - 6), "levels", fill="black", font=font)
-    return _png_of(canvas)
+#: The pictures of a measurement, in the order :func:`measurement_pngs` gives them.
+PICTURES = ("heatmap", "mask", "side-by-side")
+
+
+def measurement_pngs(measurement: Measurement) -> dict[str, bytes]:
+    """Draw the heat map, the mask and the side-by-side view of a measurement, its difference computed once.
+
+    Returns ``{kind: PNG bytes}`` for the kinds of :data:`PICTURES`, the same bytes as
+    :func:`heatmap_png`, :func:`mask_png` and :func:`side_by_side_png`.
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> cells = np.zeros((20, 30), int)
+    >>> m = sk.measure("flat", "gbuffer", "", np.zeros((20, 30, 3), np.uint8), np.zeros((20, 30, 3)), (cells, cells))
+    >>> sorted(measurement_pngs(m))
+    ['heatmap', 'mask', 'side-by-side']
+    """
+    heat = _heat_rgb(measurement)
+    return {"heatmap": _png_of(_heatmap(measurement, heat)), "mask": _png_of(_mask(measurement)),
+            "side-by-side": _png_of(_side_by_side(measurement, heat))}

@@ -174,7 +174,7 @@ def test_report_to_dict_and_save(tmp_path):
     assert data["passed"] and data["gl"]["vtk_version"].startswith("9.")
     assert set(data["shadings"]["flat"]) == {"gbuffer", "raster", "textbook"}
     files = report.save(tmp_path)
-    assert len(files) == 3 * 3 + 1
+    assert len(files) == 3 * 3 + 2  # the pictures, index.html and report.json
 
 
 def test_bad_arguments():

@@ -9,7 +9,15 @@ from PIL import Image
 
 import shadekit as sk
 from shadekit.measurement import measure
-from shadekit.report_images import MASK_COLORS, heatmap_png, mask_image, mask_png, side_by_side_png
+from shadekit.report_images import (
+    MASK_COLORS,
+    SIDE_BY_SIDE_ORIGIN,
+    heatmap_png,
+    mask_image,
+    mask_png,
+    measurement_pngs,
+    side_by_side_png,
+)
 
 
 def _measurement():
@@ -42,6 +50,49 @@ def test_side_by_side_shows_shadekit_rounded_as_vtk_rounds():
     ours = np.full((2, 2, 3), 0.5 / 255)  # exactly half a level: VTK rounds it up
     cells = np.zeros((2, 2), int)
     m = measure("flat", "gbuffer", "", vtk, ours, (cells, cells))
+    x0, top = SIDE_BY_SIDE_ORIGIN
     with Image.open(io.BytesIO(side_by_side_png(m))) as im:
-        panel = np.asarray(im.convert("RGB"))[40:42, 2 + 6:4 + 6]
+        x = x0 + 2 + 14  # the second panel: after the first (2 pixels wide) and the gap
+        panel = np.asarray(im.convert("RGB"))[top:top + 2, x:x + 2]
     assert panel.tolist() == sk.rgb_to_uint8(ours.reshape(-1, 3)).reshape(2, 2, 3).tolist()
+
+
+def test_panels_are_framed_apart_on_a_white_background():
+    """On white images, each panel keeps a grey frame: panels do not run together."""
+    white = np.full((20, 30, 3), 255, np.uint8)
+    cells = np.zeros((20, 30), int)
+    m = measure("flat", "gbuffer", "", white, white / 255.0, (cells, cells))
+    x0, top = SIDE_BY_SIDE_ORIGIN
+    with Image.open(io.BytesIO(side_by_side_png(m))) as im:
+        rgb = np.asarray(im.convert("RGB"))
+    row = rgb[top + 10]
+    for k in range(2):  # the frames on both sides of the gap between panel k and k + 1
+        right, left = x0 + k * 44 + 30, x0 + (k + 1) * 44 - 1
+        assert tuple(row[right]) == tuple(row[left]) == (150, 150, 150)
+        assert (row[right + 1:left] == 255).all()
+
+
+def test_measurement_pngs_are_the_single_pictures():
+    m = _measurement()
+    assert measurement_pngs(m) == {"heatmap": heatmap_png(m), "mask": mask_png(m), "side-by-side": side_by_side_png(m)}
+
+
+def test_heat_colours_are_matplotlibs():
+    import matplotlib
+
+    from shadekit.report_images import _heat_index, _heat_lut
+
+    x = np.linspace(0, 1, 1001)
+    expected = sk.rgb_to_uint8(matplotlib.colormaps["inferno"](x)[:, :3])
+    assert np.array_equal(_heat_lut()[_heat_index(x)], expected)
+
+
+def test_heat_map_is_the_difference_map_in_colour():
+    from shadekit.report_images import _heat_index, _heat_lut, _heat_rgb
+
+    m = _measurement()
+    off = measure("phong", "raster", "", m.vtk_image, np.clip(m.shadekit_image + 0.013, 0, 1),
+                  (np.zeros((30, 40), int), np.zeros((30, 40), int)))
+    vmax = max(2.0, float(np.ceil(off.metrics.max_abs)))
+    expected = _heat_lut()[_heat_index(sk.difference_map(off.vtk_image, off.shadekit_image) / vmax)]
+    assert np.array_equal(_heat_rgb(off), expected)
