@@ -123,7 +123,8 @@ def replace_folder(target: Path, write: Callable[[Path], T], owned: Callable[[st
 
     At every moment ``target`` is either the complete earlier folder, absent (for the
     instant between two renames), or the complete new one: a failure or an interrupt
-    inside ``write`` leaves the earlier folder as it was. Two processes replacing the
+    inside ``write`` leaves the earlier folder as it was (an ``OSError`` of ``write``
+    is raised again naming ``target``). Two processes replacing the
     same folder at once each put a complete folder in place; the last one stays.
     Folders left beside ``target`` by a process that was killed are removed. The
     earlier folder must hold only files for which ``owned(name)`` is true (checked
@@ -144,7 +145,12 @@ def replace_folder(target: Path, write: Callable[[Path], T], owned: Callable[[st
     os.mkdir(tmp)
     replaced: list[Path] = []
     try:
-        result = write(tmp)
+        try:
+            result = write(tmp)
+            if target.is_dir():  # the new folder keeps the earlier one's permissions
+                os.chmod(tmp, stat.S_IMODE(target.stat().st_mode))
+        except OSError as err:  # name the folder, not the hidden one being written
+            raise OSError(f"cannot write {str(target)!r}: {err.strerror or err}") from err
         for _ in range(100):  # another process may put its folder in place between our two renames
             try:
                 os.rename(tmp, target)  # atomic where target is absent or an empty folder

@@ -180,7 +180,8 @@ def _colour_bar(vmax: float, height: int) -> Any:
     labels = [f"{t:g}" for t in ticks]
     probe = ImageDraw.Draw(Image.new("RGB", (1, 1)))
     label_w = max(int(probe.textlength(text, font=font)) for text in labels)
-    label = _BAR_LABEL if probe.textlength(_BAR_LABEL, font=font) <= height else "levels"
+    label = next(text for text in (_BAR_LABEL, "|VTK - shadekit|, levels", "levels")
+                 if probe.textlength(text, font=font) <= height or text == "levels")
     ramp_w, pad = 14, 6
     bar = Image.new("RGB", (1 + ramp_w + 4 + label_w + 6 + 14, height + 2 * pad), "white")
     column = _heat_lut()[_heat_index(np.linspace(1.0, 0.0, height))]

@@ -111,7 +111,9 @@ def small_report(shading="phong"):
 def test_a_second_save_leaves_only_its_own_files(report, tmp_path):
     out = tmp_path / "out"
     report.save(out)
+    out.chmod(0o700)
     small_report("flat").save(out)
+    assert out.stat().st_mode & 0o777 == 0o700  # the folder's permissions are kept
     assert sorted(p.name for p in out.iterdir()) == ["flat-raster-heatmap.png", "flat-raster-mask.png",
                                                      "flat-raster-side-by-side.png", "index.html", "report.json"]
     assert assert_consistent(out)["shadings"].keys() == {"flat"}
@@ -163,7 +165,7 @@ def test_an_interrupted_save_leaves_the_earlier_folder(tmp_path, handler):
     code = CHILD.format(tests=str(Path(__file__).parent), handler=handler, limit=sizes[-1] - 1, out=str(out))
     run = subprocess.run([sys.executable, "-B", "-c", code], capture_output=True, text=True, timeout=120)
     if handler == "SIG_IGN":
-        assert run.returncode == 1 and "File too large" in run.stderr, run.stderr
+        assert run.returncode == 1 and f"OSError: cannot write {str(out)!r}: File too large" in run.stderr, run.stderr
         assert [p.name for p in tmp_path.iterdir()] == ["out"]  # the new folder is removed
     else:
         assert run.returncode == -signal.SIGXFSZ, run.stderr
