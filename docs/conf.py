@@ -6,7 +6,9 @@ Build (from the repository root)::
     sphinx-build -b html docs docs/_build/html
 
 The gallery (``examples/gallery/plot_*.py``) is run by sphinx-gallery during the build,
-headless: shadekit renders with its own rasterizer, and the VTK examples offscreen.
+headless: shadekit renders with its own rasterizer, and the VTK examples offscreen. For
+each PyVista plotter an example leaves open, shadekit's own scraper (:mod:`shadekit.scraper`)
+embeds its cross-check against VTK, before PyVista's scraper embeds (and closes) the plotter.
 """
 
 import os
@@ -14,7 +16,11 @@ import os
 os.environ.setdefault("MPLBACKEND", "Agg")
 os.environ.setdefault("PYVISTA_OFF_SCREEN", "true")
 
-import shadekit  # noqa: E402
+import pyvista
+
+import shadekit
+
+pyvista.BUILDING_GALLERY = True  # PyVista's scraper asks for it
 
 project = "shadekit"
 author = "the shadekit authors"
@@ -51,7 +57,7 @@ sphinx_gallery_conf = {
     "gallery_dirs": "auto_examples",
     "filename_pattern": r"/plot_",
     "within_subsection_order": "FileNameSortKey",
-    "image_scrapers": ("matplotlib",),
+    "image_scrapers": ("matplotlib", "shadekit", "pyvista"),  # shadekit's before PyVista's, which closes plotters
     "reset_modules": ("matplotlib",),
     "download_all_examples": False,
     "write_computation_times": False,

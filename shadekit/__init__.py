@@ -97,3 +97,19 @@ def __getattr__(name: str) -> Any:
         warnings.warn("shadekit.Bar is deprecated: it is now shadekit.Threshold", DeprecationWarning, stacklevel=2)
         return Threshold
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _get_sg_image_scraper() -> Any:
+    """Return sphinx-gallery's scraper for ``"shadekit"`` in ``image_scrapers``: :class:`shadekit.scraper.Scraper`.
+
+    sphinx-gallery resolves a scraper's name by importing that module and calling this.
+
+    Examples
+    --------
+    >>> import shadekit
+    >>> shadekit._get_sg_image_scraper()
+    <shadekit.scraper.Scraper check='raster' max_width=400>
+    """
+    from .scraper import Scraper
+
+    return Scraper()
