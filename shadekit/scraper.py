@@ -69,7 +69,7 @@ def plotter_shadings(plotter: Any) -> tuple[str, ...]:
 
 def _numbers(report: CrossCheckReport, shading: str) -> list[tuple[str, ...]]:
     """The table under a row: a header, then one row per check of ``shading`` (its metrics and thresholds)."""
-    rows = [("check", "max_abs", "mean_abs", "within 1 level", "pixels", "thresholds")]
+    rows: list[tuple[str, ...]] = [("check", "max_abs", "mean_abs", "within 1 level", "pixels", "thresholds")]
     for m in (m for m in report.measurements if m.shading == shading):
         d = m.metrics
         bars = ", ".join(f"{b} {'ok' if b.passed else 'FAILED'}" for b in m.bars) or "none"
@@ -142,6 +142,13 @@ def comparison_png(report: CrossCheckReport, check: str = "raster") -> bytes:
     return _png_of(out)
 
 
+def _open_plotters() -> list[Any]:
+    """PyVista's open plotters, as its own scraper finds them (with BUILDING_GALLERY, closed ones stay listed)."""
+    import pyvista as pv
+
+    return [plotter for plotter in list(pv.plotting.plotter._ALL_PLOTTERS.values()) if not plotter._closed]
+
+
 def _position(entries: Iterable[Any], ours: Any) -> tuple[int | None, int | None]:
     """Where shadekit's scraper and PyVista's stand in ``image_scrapers`` (None where absent)."""
     mine = theirs = None
@@ -199,7 +206,7 @@ class Scraper:
                 "PyVista's closes every plotter, after which shadekit has nothing to read; "
                 "write (\"shadekit\", \"pyvista\")"
             )
-        plotters = [p for p in list(pv.plotting.plotter._ALL_PLOTTERS.values()) if not getattr(p, "_closed", False)]
+        plotters = _open_plotters()
         rst = "".join(self._one(plotter, block_vars, gallery_conf) for plotter in plotters)
         if theirs is None and plotters:  # no PyVista scraper after us to close them
             pv.close_all()

@@ -35,6 +35,12 @@ def _varies(path: Path) -> bool:
     return len(np.unique(pixels, axis=0)) > 50 and pixels.std() > 10
 
 
+@pytest.fixture(autouse=True)
+def _no_plotter_left_open():
+    """The scraper takes every open plotter: close those other tests of this process left open."""
+    pv.close_all()
+
+
 @pytest.fixture
 def sphinx_gallery():
     return pytest.importorskip("sphinx_gallery.scrapers", reason="the docs requirements (docs/requirements.txt) "
