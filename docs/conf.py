@@ -15,12 +15,9 @@ import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 os.environ.setdefault("PYVISTA_OFF_SCREEN", "true")
-
-import pyvista
+os.environ.setdefault("PYVISTA_BUILDING_GALLERY", "true")  # PyVista's scraper asks for it (parallel workers too)
 
 import shadekit
-
-pyvista.BUILDING_GALLERY = True  # PyVista's scraper asks for it
 
 project = "shadekit"
 author = "the shadekit authors"

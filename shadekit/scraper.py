@@ -2,7 +2,7 @@
 
 In a user's ``conf.py``, next to PyVista's own scraper, and *before* it::
 
-    pyvista.BUILDING_GALLERY = True  # PyVista's scraper asks for it
+    os.environ["PYVISTA_BUILDING_GALLERY"] = "true"  # before importing pyvista: PyVista's scraper asks for it
     sphinx_gallery_conf["image_scrapers"] = ("shadekit", "pyvista")
 
 (or ``shadekit.scraper.Scraper(...)`` in place of ``"shadekit"``, to change its options).
@@ -24,7 +24,9 @@ A plotter the cross-check cannot represent (edges shown, opacity, textures, subp
 ...; see :mod:`shadekit.plotter_import`) gets a note saying why in place of the figure;
 a plotter without a mesh (a chart) is passed over. Images are named by sphinx-gallery's
 ``image_path_iterator`` (unique per example and figure), and the scraper keeps no state
-between calls, so sphinx-gallery's parallel build (``"parallel": N``) works as it does.
+between calls, so sphinx-gallery's parallel build (``"parallel": N``) works as it does;
+its worker processes do not run ``conf.py``, which is why PyVista's setting goes through
+the environment (``PYVISTA_OFF_SCREEN`` too, where there is no display).
 """
 
 from __future__ import annotations

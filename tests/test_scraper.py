@@ -29,10 +29,10 @@ def _plotter(**mesh_kwargs) -> pv.Plotter:
     return pl
 
 
-def _varies(path: Path) -> bool:
-    """Whether a PNG is a picture: many distinct colours, not one flat fill."""
+def _varies(path: Path, colours: int = 50) -> bool:
+    """Whether a PNG is a picture: more than ``colours`` distinct colours, not one flat fill."""
     pixels = np.asarray(Image.open(path).convert("RGB")).reshape(-1, 3)
-    return len(np.unique(pixels, axis=0)) > 50 and pixels.std() > 10
+    return len(np.unique(pixels, axis=0)) > colours and pixels.std() > 10
 
 
 @pytest.fixture(autouse=True)
@@ -138,46 +138,68 @@ pl.add_mesh(pv.Cube(center=(1.2, 0, 0), x_length=0.6, y_length=0.6, z_length=0.6
 '''
 
 
-def _project(tmp_path: Path, scrapers: str) -> Path:
+_SECOND = '''\
+"""
+A flat cube
+===========
+
+A second example, so that the parallel build scrapes in two processes.
+"""
+
+import pyvista as pv
+
+pl = pv.Plotter(window_size=(100, 80))
+pl.add_mesh(pv.Cube(), color="olive", specular=0.3)
+'''
+
+
+def _project(tmp_path: Path, scrapers: str, parallel: int = 1) -> Path:
     src = tmp_path / "src"
     (src / "examples").mkdir(parents=True)
     (src / "conf.py").write_text(textwrap.dedent(f"""\
-        import pyvista
-        pyvista.OFF_SCREEN = True
-        pyvista.BUILDING_GALLERY = True
+        import os
+        os.environ["PYVISTA_OFF_SCREEN"] = "true"  # in the parallel build's workers too
+        os.environ["PYVISTA_BUILDING_GALLERY"] = "true"
         project = "scraped"
         extensions = ["sphinx_gallery.gen_gallery"]
         exclude_patterns = ["_build", "examples"]
         sphinx_gallery_conf = {{"examples_dirs": "examples", "gallery_dirs": "auto_examples",
                                "image_scrapers": {scrapers}, "download_all_examples": False,
-                               "write_computation_times": False}}
+                               "write_computation_times": False, "parallel": {parallel}}}
         """))
     (src / "index.rst").write_text("Scraped\n=======\n\n.. toctree::\n\n   auto_examples/index\n")
     (src / "examples" / "README.rst").write_text("Examples\n========\n")
     (src / "examples" / "plot_sphere.py").write_text(_EXAMPLE)
+    (src / "examples" / "plot_cube.py").write_text(_SECOND)
     return src
 
 
 def _build(src: Path, out: Path) -> subprocess.CompletedProcess:
-    pytest.importorskip("sphinx_gallery", reason="the docs requirements (docs/requirements.txt) are not installed: "
-                        "pip install -r docs/requirements.txt")
+    for module in ("sphinx_gallery", "joblib"):
+        pytest.importorskip(module, reason="the docs requirements (docs/requirements.txt) are not installed: "
+                            "pip install -r docs/requirements.txt")
     return subprocess.run([sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", str(src), str(out)],
                           capture_output=True, text=True, timeout=600)
 
 
 @pytest.mark.slow
 def test_a_sphinx_build_embeds_the_comparison_and_pyvistas_picture(tmp_path):
-    src, out = _project(tmp_path, '("shadekit", "pyvista")'), tmp_path / "html"
+    """In sphinx-gallery's parallel build (two worker processes), with warnings as errors."""
+    src, out = _project(tmp_path, '("shadekit", "pyvista")', parallel=2), tmp_path / "html"
     done = _build(src, out)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    html = (out / "auto_examples" / "plot_sphere.html").read_text()
-    images = re.findall(r'<img[^>]+src="([^"]+\.png)"', html)
-    assert len(images) == 2, images  # shadekit's comparison, then PyVista's own picture
-    assert "shadekit vs VTK at 120x90 px (each shading renders every mesh): every threshold passed" in html
-    assert re.search(r"<td><p>phong</p></td>\s*<td><p>raster</p></td>", html)  # the numbers, under the figure
-    shadekit_png, pyvista_png = ((out / "auto_examples" / i).resolve() for i in images)
-    assert _varies(shadekit_png) and _varies(pyvista_png)
-    assert Image.open(shadekit_png).width > 3 * 120  # VTK | shadekit | heat map
+    pages = {name: (out / "auto_examples" / f"{name}.html").read_text() for name in ("plot_sphere", "plot_cube")}
+    sphere, cube = pages["plot_sphere"], pages["plot_cube"]
+    assert "shadekit vs VTK at 120x90 px (each shading renders every mesh): every threshold passed" in sphere
+    assert re.search(r"<td><p>phong</p></td>\s*<td><p>raster</p></td>", sphere)  # the numbers
+    assert "shadekit vs VTK at 100x80 px: every threshold passed" in cube
+    for name, html in pages.items():
+        images = re.findall(r'<img[^>]+src="([^"]+\.png)"', html)
+        # shadekit's comparison, then PyVista's own picture, named per example and figure
+        assert [Path(i).name for i in images] == [f"sphx_glr_{name}_001.png", f"sphx_glr_{name}_002.png"]
+        shadekit_png, pyvista_png = ((out / "auto_examples" / i).resolve() for i in images)
+        assert _varies(shadekit_png) and _varies(pyvista_png, colours=3)  # a flat cube has few colours
+        assert Image.open(shadekit_png).width > 3 * Image.open(pyvista_png).width  # VTK | shadekit | heat map
 
 
 @pytest.mark.slow

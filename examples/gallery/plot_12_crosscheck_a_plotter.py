@@ -10,7 +10,7 @@ check under it, for the shading the plotter uses (here ``smooth_shading=True``, 
 ``"phong"``). PyVista's own scraper embeds the second, the plotter's picture. The two
 lines of ``conf.py`` that do it::
 
-    pyvista.BUILDING_GALLERY = True
+    os.environ["PYVISTA_BUILDING_GALLERY"] = "true"  # before importing pyvista
     sphinx_gallery_conf["image_scrapers"] = ("shadekit", "pyvista")
 
 shadekit's scraper comes first: PyVista's closes the plotters.
