@@ -207,3 +207,21 @@ def test_a_sphinx_build_with_pyvista_first_fails_saying_why(tmp_path):
     done = _build(_project(tmp_path, '("pyvista", "shadekit")'), tmp_path / "html")
     assert done.returncode != 0
     assert "shadekit's scraper must come before PyVista's" in done.stdout + done.stderr
+
+
+@pytest.mark.slow
+def test_the_plotter_example_run_as_a_script_writes_its_comparison_figure(tmp_path):
+    """``python plot_12_crosscheck_a_plotter.py`` outside sphinx-gallery writes the scraper's figure next to it."""
+    import os
+    import shutil
+
+    source = Path(__file__).parents[1] / "examples" / "gallery" / "plot_12_crosscheck_a_plotter.py"
+    script = tmp_path / source.name
+    shutil.copy(source, script)
+    env = {k: v for k, v in os.environ.items() if k != "PYVISTA_BUILDING_GALLERY"}
+    done = subprocess.run([sys.executable, script.name], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    with Image.open(script.with_suffix(".png")) as im:
+        pixels = np.asarray(im.convert("RGB")).reshape(-1, 3)
+    assert len(np.unique(pixels, axis=0)) > 100  # VTK | shadekit | heat map, not a blank image

@@ -40,17 +40,14 @@ pl.camera.azimuth = 20
 # %%
 # Run as a script (outside a docs build), the example shows the figure the scraper embeds.
 if not pv.BUILDING_GALLERY:
-    import io
-
-    import matplotlib.pyplot as plt
-    from PIL import Image
+    # run as a script: the same comparison figure, written next to this file (as the scraper writes it)
+    from pathlib import Path
 
     from shadekit.scraper import comparison_png, plotter_shadings
 
     report = sk.crosscheck(pl, shadings=plotter_shadings(pl))
     print(report.table())
-    plt.figure(figsize=(12, 5))
-    plt.imshow(Image.open(io.BytesIO(comparison_png(report))))
-    plt.axis("off")
+    figure = Path(__file__).with_suffix(".png")
+    figure.write_bytes(comparison_png(report))
+    print(f"wrote {figure}")
     pl.close()
-    plt.show()

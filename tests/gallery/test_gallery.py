@@ -17,7 +17,10 @@ from PIL import Image
 import shadekit as sk
 from shadekit import gallery
 
-EXAMPLES = sorted((Path(__file__).parents[2] / "examples" / "gallery").glob("plot_*.py"))
+#: The examples of the teaching figures (the plotter example for the scraper is tested in tests/test_scraper.py).
+PLOTTER_EXAMPLE = "plot_12_crosscheck_a_plotter"
+EXAMPLES = sorted(p for p in (Path(__file__).parents[2] / "examples" / "gallery").glob("plot_*.py")
+                  if p.stem != PLOTTER_EXAMPLE)
 
 #: The public names of ``shadekit/gallery.py`` before it became a package: users call them, they stay.
 OLD_NAMES = (
