@@ -11,6 +11,10 @@ Run it headless (a few seconds)::
     python examples/bake_lighting.py --out baked/
     python examples/bake_lighting.py --out baked/ --mesh my_mesh.ply --model blinn-phong
 
+A mesh given with ``--mesh`` is lit by shadekit's default rig (:func:`shadekit.default_lights`),
+placed relative to the mesh's size, so a mesh of any scale bakes as bright as the bunny.
+``shadekit bake MESH --out FILE`` does the same from the command line.
+
 It writes, for ``flat`` and ``gouraud``:
 
 ``bunny_<shading>.png``
@@ -26,48 +30,26 @@ It writes, for ``flat`` and ``gouraud``:
 To bake your own scene::
 
     import shadekit as sk
-    baked = sk.shade_cells(scene)[0]                      # or sk.shade_points(scene)
-    baked.cell_data["shade_rgb_uint8"] = sk.rgb_to_uint8(baked.cell_data["shade_rgb"])
+    from shadekit.rig import bake, save_baked
+    baked = bake(scene, "flat")                           # sk.shade_cells + 8-bit colours
     baked.plot(scalars="shade_rgb", rgb=True, lighting=False)
-    baked.save("baked.ply", texture="shade_rgb_uint8")
+    save_baked(baked, "baked.ply")                        # or .vtp, .gltf
 """
 
 from __future__ import annotations
 
 import argparse
-import os
-import secrets
+import io
 import sys
 import time
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import pyvista as pv
 
 import shadekit as sk
-
-#: name of the 8-bit colour array that the PLY export writes
-UINT8_NAME = "shade_rgb_uint8"
-
-
-def bake(scene: sk.Scene, shading: str = "flat", model: str = "phong") -> pv.PolyData:
-    """The first mesh of ``scene`` with its lighting baked in, as float and 8-bit colours.
-
-    Parameters
-    ----------
-    scene : shadekit.Scene
-        Meshes, lights and camera (the eye).
-    shading : {"flat", "gouraud"}
-        One colour per polygon (cell data) or per vertex (point data).
-    model : {"phong", "blinn-phong", "vtk"}
-        Reflection model.
-    """
-    shade = {"flat": sk.shade_cells, "gouraud": sk.shade_points}[shading]
-    baked = shade(scene, model=model)[0]
-    data = baked.cell_data if shading == "flat" else baked.point_data
-    data[UINT8_NAME] = sk.rgb_to_uint8(data["shade_rgb"])
-    return baked
+from shadekit._files import write_atomic
+from shadekit.rig import UINT8_NAME, bake, mesh_scene, save_baked  # noqa: F401 (UINT8_NAME: the tests)
 
 
 def show_unlit(baked: pv.PolyData, scene: sk.Scene, scalars: str = "shade_rgb") -> np.ndarray:
@@ -91,17 +73,16 @@ def show_unlit(baked: pv.PolyData, scene: sk.Scene, scalars: str = "shade_rgb") 
 
 def export(baked: pv.PolyData, stem: Path) -> list[Path]:
     """Write ``stem.ply`` (8-bit colours) and ``stem.vtp`` (all arrays), each atomically."""
-    ply, vtp = stem.with_suffix(".ply"), stem.with_suffix(".vtp")
-    _write_atomic(ply, lambda tmp: baked.save(tmp, texture=UINT8_NAME))
-    _write_atomic(vtp, lambda tmp: baked.save(tmp))
-    return [ply, vtp]
+    return [save_baked(baked, stem.with_suffix(".ply")), save_baked(baked, stem.with_suffix(".vtp"))]
 
 
 def save_png(image: np.ndarray, path: Path) -> Path:
     """Write an (H, W, 3) uint8 image as a PNG, atomically."""
     from PIL import Image
 
-    _write_atomic(path, lambda tmp: Image.fromarray(image).save(tmp, format="PNG"))
+    buffer = io.BytesIO()
+    Image.fromarray(image).save(buffer, format="PNG")
+    write_atomic(path, buffer.getvalue())
     return path
 
 
@@ -109,21 +90,11 @@ def _association(mesh: pv.PolyData, name: str) -> str:
     return "cell" if name in mesh.cell_data else "point"
 
 
-def _write_atomic(path: Path, write: Callable[[str], object]) -> None:
-    """``write`` to a temporary file beside ``path`` (same suffix), then rename it into place."""
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}-{secrets.token_hex(4)}{path.suffix}")
-    try:
-        write(str(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, required=True, help="folder for the PNG, PLY and VTP files")
-    parser.add_argument("--mesh", type=Path, help="bake this mesh file instead of the bunny (framed anew)")
+    parser.add_argument("--mesh", type=Path,
+                        help="bake this mesh file instead of the bunny (framed anew, lit by the default rig)")
     parser.add_argument("--model", choices=sk.MODELS, default="phong", help="reflection model (default phong)")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
@@ -131,8 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     scene = sk.default_scene()
     name = "bunny"
     if args.mesh is not None:
-        mesh = sk.read_mesh(args.mesh)
-        scene = scene.replace(mesh=mesh, material=scene.actors[0].material, camera=None)
+        scene = mesh_scene(sk.read_mesh(args.mesh), window_size=scene.window_size)
         name = args.mesh.stem
 
     for shading in ("flat", "gouraud"):

@@ -13,6 +13,7 @@ of the process (see :mod:`shadekit._jit` for numba's).
 from typing import Any
 
 from . import testing as testing  # sk.testing.assert_lighting_matches_vtk without a second import
+from .batch import crosscheck_many
 from .camera import Camera
 from .colors import colormap_table, direct_rgb, map_scalars, rgb_to_uint8
 from .crosscheck import crosscheck
@@ -47,6 +48,7 @@ from .raster import (
 )
 from .reflection import MODELS, Illumination, illuminate, illuminate_reference
 from .report import CrossCheckReport
+from .rig import default_lights
 from .scene import Scene, scene_from_plotter
 from .shading import SHADINGS, cell_illumination, point_illumination, shade_cells, shade_points
 from .surface import Surface
@@ -60,6 +62,7 @@ __all__ = [
     "Scene", "MeshActor", "Material", "PointMaterial", "Camera",
     # lights
     "Light", "AmbientLight", "DirectionalLight", "Headlight", "PointLight", "SpotLight", "AreaLight",
+    "default_lights",
     # the reflection model
     "illuminate", "illuminate_reference", "Illumination", "pack_lights", "PackedLights", "MODELS",
     "near_discontinuity",
@@ -76,7 +79,7 @@ __all__ = [
     # VTK
     "render_vtk", "render_vtk_colors", "vtk_gbuffer", "VTKGBuffer", "VTKPipeline", "gl_info",
     # comparing with VTK
-    "crosscheck", "CrossCheckReport", "Measurement", "Threshold", "measure", "DifferenceMetrics",
+    "crosscheck", "crosscheck_many", "CrossCheckReport", "Measurement", "Threshold", "measure", "DifferenceMetrics",
     "difference_metrics", "difference_map", "to_levels", "silhouette_mask", "coverage_agreement", "id_agreement",
     # files
     "read_mesh", "read_scene", "scene_from_dict",

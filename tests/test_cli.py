@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import pyvista as pv
 
 import shadekit as sk
 from shadekit.cli import main
@@ -142,3 +143,177 @@ def test_gallery_writes_every_figure_without_vtk(tmp_path, capsys):
     written = sorted(p.name for p in tmp_path.glob("*.png"))
     assert len(written) == 9 and "gouraud_highlight.png" in written
     assert all(line.split(": ")[1].endswith(".png") for line in capsys.readouterr().out.splitlines())
+
+
+def _shadekit(args, env=None, timeout=600, **kwargs):
+    """The command in a child process, as a shell script runs it."""
+    import os
+
+    full = dict(os.environ, **(env or {}))
+    if "stderr" not in kwargs:
+        kwargs["capture_output"] = True
+    return subprocess.run([sys.executable, "-m", "shadekit.cli", *args], text=True, timeout=timeout, env=full,
+                          **kwargs)
+
+
+def test_info_json_names_versions_opengl_threads_and_the_cache(capsys):
+    from shadekit import _jit
+
+    assert main(["info", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert set(data["versions"]) >= {"shadekit", "vtk", "pyvista", "pymeshlab", "numpy", "numba"}
+    assert data["versions"]["shadekit"] == sk.__version__
+    assert "renderer" in data["opengl"] or "error" in data["opengl"]
+    assert data["numba"]["threads"] >= 1 and data["numba"]["threading_layer"]
+    cache = data["kernel_cache"]
+    assert cache["folder"] == str(_jit.cache_dir()) and cache["kernels"] > 10
+    assert cache["warm"] == (cache["cold"] == [])
+
+
+def test_info_says_an_empty_cache_is_cold(tmp_path):
+    run = _shadekit(["info"], env={"NUMBA_CACHE_DIR": str(tmp_path)})
+    assert run.returncode == 0, run.stderr
+    line = next(x for x in run.stdout.splitlines() if x.startswith("kernel cache:"))
+    assert str(tmp_path) in line and "cold" in line and "shadekit warmup" in line
+
+
+@pytest.mark.slow
+def test_warmup_announces_compiling_and_leaves_the_cache_warm(tmp_path):
+    env = {"NUMBA_CACHE_DIR": str(tmp_path)}
+    run = _shadekit(["warmup"], env=env)
+    assert run.returncode == 0, run.stderr
+    assert run.stderr.strip() == "compiling shadekit's kernels (first run, about 20 s)"
+    info = json.loads(_shadekit(["info", "--json"], env=env).stdout)
+    assert info["kernel_cache"]["warm"] is True
+    again = _shadekit(["render", "--window-size", "40", "30", "--out", str(tmp_path / "r.png")], env=env)
+    assert again.returncode == 0 and again.stderr == ""  # warm: no message
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud"])
+def test_bake_a_bare_mesh_with_the_default_rig(tmp_path, capsys, shading):
+    from shadekit.rig import UINT8_NAME, bake, mesh_scene
+
+    out = tmp_path / "bunny.vtp"
+    assert main(["bake", str(sk.DATA_DIR / "bunny.ply"), "--out", str(out), "--shading", shading]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith(f"{out}: ") and "the default rig" in text and "every shade_* array" in text
+    written = pv.read(out)
+    expected = bake(mesh_scene(sk.bunny()), shading)
+    data, want = ((written.cell_data, expected.cell_data) if shading == "flat"
+                  else (written.point_data, expected.point_data))
+    assert np.array_equal(data[UINT8_NAME], want[UINT8_NAME])
+    assert np.allclose(data["shade_specular"], want["shade_specular"])
+
+
+def test_bake_a_scene_file_to_gltf_with_its_lights(small_scene, tmp_path, capsys):
+    out = tmp_path / "small.gltf"
+    assert main(["bake", str(small_scene), "--out", str(out)]) == 0
+    assert "the scene's lights" in capsys.readouterr().out
+    doc = json.loads(out.read_text())
+    assert "COLOR_0" in doc["meshes"][0]["primitives"][0]["attributes"]
+
+
+@pytest.mark.parametrize("args, message", [
+    (["{bunny}", "--out", "{tmp}/b.obj"], "bake writes .ply, .vtp, .gltf"),
+    (["{bunny}", "--out", "{tmp}/no-folder/b.ply"], "is not an existing folder"),
+    (["{tmp}/missing.ply", "--out", "{tmp}/b.ply"], "missing.ply"),
+    (["{tmp}/missing.toml", "--out", "{tmp}/b.ply"], "missing.toml"),
+    (["{bunny}", "--out", "{tmp}/b.ply", "--model", "toon"], "invalid choice: 'toon'"),
+])
+def test_bake_errors_exit_2_in_one_line_and_write_nothing(tmp_path, args, message):
+    args = [a.format(bunny=sk.DATA_DIR / "bunny.ply", tmp=tmp_path) for a in args]
+    run = _shadekit(["bake", *args])
+    assert run.returncode == 2 and message in run.stderr, run.stderr
+    assert "Traceback" not in run.stderr and list(tmp_path.iterdir()) == []
+    if "invalid choice" not in message:
+        assert run.stderr.startswith("shadekit: error: ") and run.stderr.count("\n") == 1
+
+
+def test_an_os_error_is_one_line_without_errno_and_debug_shows_the_traceback(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    run = _shadekit(["gallery", "--no-vtk", "--out", str(blocker / "out")])
+    assert run.returncode == 2
+    assert run.stderr == f"shadekit: error: not a directory: {str(blocker / 'out')!r}\n"
+    debug = _shadekit(["gallery", "--no-vtk", "--out", str(blocker / "out"), "--debug"])
+    assert debug.returncode == 2 and "Traceback (most recent call last)" in debug.stderr
+    assert debug.stderr.rstrip().endswith(f"shadekit: error: not a directory: {str(blocker / 'out')!r}")
+
+
+@pytest.mark.parametrize("args", [["compare", "--jobs", "0"], ["gallery", "--jobs", "65"],
+                                  ["render", "--window-size", "0", "10"]])
+def test_out_of_range_options_exit_2(tmp_path, capsys, args):
+    assert main([*args, "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("shadekit: error: ") and err.count("\n") == 1
+    assert ("--jobs" in err and "1..64" in err) or "window_size" in err or "--window-size" in err
+
+
+def test_help_gives_the_ranges(capsys):
+    for command, texts in (("render", ["1..8", "1..16384"]), ("compare", ["1..64", "1..16384"]),
+                           ("gallery", ["1..64"]), ("bake", [".ply, .vtp, .gltf"])):
+        with pytest.raises(SystemExit):
+            main([command, "--help"])
+        out = " ".join(capsys.readouterr().out.split())
+        assert all(t in out for t in texts), (command, out)
+
+
+def test_compare_several_scenes_prints_one_summary_and_a_folder_each(small_scene, tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["compare", str(small_scene), str(small_scene), "--shading", "flat", "--out", str(out)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    rows = [line.split() for line in lines if line.startswith("small")]
+    assert [r[0] for r in rows] == ["small", "small-2"] and all(r[-1] == "PASS" and r[2] == "3/3" for r in rows)
+    assert lines[-1] == "PASS: all 2 scenes passed every bar"
+    for name in ("small", "small-2"):
+        assert json.loads((out / name / "report.json").read_text())["passed"] is True
+
+
+@pytest.mark.slow
+def test_compare_jobs_2_gives_the_numbers_of_jobs_1(small_scene, tmp_path, capsys):
+    runs = {}
+    for jobs in ("1", "2"):
+        assert main(["compare", str(small_scene), sk.DEFAULT_SCENE.as_posix(), "--shading", "flat", "phong",
+                     "--window-size", "80", "60", "--jobs", jobs, "--json", "--out", str(tmp_path / jobs)]) == 0
+        runs[jobs] = json.loads(capsys.readouterr().out)
+    strip = lambda run: [(s["name"], s["shadings"]) for s in run["scenes"]]  # noqa: E731
+    assert strip(runs["1"]) == strip(runs["2"]) and runs["2"]["passed"] is True
+    assert [s["name"] for s in runs["2"]["scenes"]] == ["small", "default_scene"]
+
+
+@pytest.mark.slow
+def test_gallery_in_two_workers_writes_every_figure(tmp_path, capsys):
+    assert main(["gallery", "--out", str(tmp_path), "--no-vtk", "--jobs", "2", "--window-size", "64", "64"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split(": ")[0] for line in lines][:3] == ["light_types", "reflection_terms", "specular_power_sweep"]
+    assert len(list(tmp_path.glob("*.png"))) == 9
+
+
+def test_a_progress_bar_only_on_a_terminal(tmp_path):
+    """bake on a pseudo-terminal's stderr draws a bar (erased at the end); on a pipe, stderr stays empty."""
+    import os
+    import pty
+
+    args = ["bake", str(sk.DATA_DIR / "bunny.ply"), "--out", str(tmp_path / "b.ply"), "--shading", "flat"]
+    main_fd, child_fd = pty.openpty()
+    try:
+        run = _shadekit(args, stderr=child_fd, stdout=subprocess.PIPE)
+        os.close(child_fd)
+        child_fd = -1
+        seen = b""
+        while True:
+            try:
+                chunk = os.read(main_fd, 65536)
+            except OSError:
+                break
+            if not chunk:
+                break
+            seen += chunk
+    finally:
+        os.close(main_fd)
+        if child_fd >= 0:
+            os.close(child_fd)
+    assert run.returncode == 0 and "b.ply" in run.stdout
+    assert b"baking" in seen and b"\x1b[" in seen  # the bar, drawn with terminal escapes
+    piped = _shadekit(args)
+    assert piped.returncode == 0 and piped.stderr == ""
