@@ -36,6 +36,7 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing
+import os
 import sys
 import traceback
 from collections.abc import Callable, Sequence
@@ -246,6 +247,15 @@ def _gallery(args: argparse.Namespace) -> int:
     return 0
 
 
+def _worker_start(threads: int) -> None:
+    """A worker process of ``--jobs``: VTK's log quiet, and ``threads`` threads for numba and for llvmpipe."""
+    import numba
+
+    _quiet_vtk()
+    os.environ.setdefault("LP_NUM_THREADS", str(threads))  # Mesa's llvmpipe reads it when VTK's context starts
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+
+
 def _quiet_vtk() -> None:
     """Keep VTK's log (such as the harmless warning when it falls back from X to EGL) off the terminal."""
     from vtkmodules.vtkCommonCore import vtkLogger
@@ -260,8 +270,10 @@ class _executor:
         self.pool: ProcessPoolExecutor | None = None
         if jobs > 1 and tasks > 1:
             # spawned, not forked: a fork of a process whose OpenMP threads or VTK context started can hang
-            self.pool = ProcessPoolExecutor(min(jobs, tasks), mp_context=multiprocessing.get_context("spawn"),
-                                            initializer=_quiet_vtk)
+            workers = min(jobs, tasks)
+            threads = max(1, (os.cpu_count() or 1) // workers)  # the cores shared out, not each worker on all
+            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                                            initializer=_worker_start, initargs=(threads,))
 
     def __enter__(self) -> Executor | None:
         return self.pool
@@ -393,13 +405,14 @@ def kernel_cache(modules: Sequence[str] | None = None) -> dict[str, Any]:
 
     from . import _jit, raster, reflection  # noqa: F401 (every kernel module loaded)
 
-    kernels = sorted(
+    kernels: list[tuple[str, Any]] = sorted((
         (f"{obj.py_func.__module__}.{obj.py_func.__qualname__}", obj)
-        for name, module in list(sys.modules.items()) if name.startswith("shadekit") and module is not None
+        for name, module in list(sys.modules.items())
+        if (name == "shadekit" or name.startswith("shadekit.")) and module is not None
         for obj in vars(module).values()
         if isinstance(obj, CPUDispatcher) and obj.py_func.__module__ == name
         and obj.targetoptions.get("inline") != "always" and (modules is None or name in modules)
-    )
+    ), key=lambda item: item[0])
     cold = [name for name, kernel in kernels if not kernel._cache._cache_file._load_index()]
     return {"folder": str(_jit.cache_dir()), "kernels": len(kernels), "cold": cold, "warm": not cold}
 
@@ -509,7 +522,8 @@ class _Progress:
     """A progress bar on stderr (rich), only when stderr is a terminal and there is more than one step."""
 
     def __init__(self, what: str, total: int) -> None:
-        self.what, self.total, self.bar = what, total, None
+        self.what, self.total = what, total
+        self.bar: Any = None  # a rich Progress while shown
 
     def __enter__(self) -> _Progress:
         if self.total > 1 and sys.stderr.isatty():
