@@ -316,6 +316,9 @@ def _worst(report: Any, check: str, metric: str, pick: Callable[[list[float]], f
 
 def _summary(reports: list[Any], paths: list[Path], out: Path, as_json: bool) -> int:
     """Several scenes: each report saved in its own subfolder of ``out``, one summary table (or JSON)."""
+    from ._files import write_atomic
+    from .report_html import summary_page
+
     names = _scene_names(paths)
     rows = [("scene", "shadings", "bars", "gbuffer max_abs", "raster within_1", "seconds", "result")]
     data = []
@@ -327,6 +330,7 @@ def _summary(reports: list[Any], paths: list[Path], out: Path, as_json: bool) ->
                      f"{_worst(report, 'raster', 'within_1', min):.4f}",
                      f"{report.seconds.get('total', 0.0):.2f}", "PASS" if report.passed else "FAIL"))
         data.append(dict(report.to_dict(), name=name, out=str(out / name)))
+    write_atomic(out / "index.html", summary_page(dict(zip(names, reports))).encode())
     passed = all(r.passed for r in reports)
     if as_json:
         print(json.dumps({"passed": passed, "scenes": data}, indent=2))
@@ -339,7 +343,7 @@ def _summary(reports: list[Any], paths: list[Path], out: Path, as_json: bool) ->
         if k == 0:
             print("  ".join("-" * w for w in widths))
     print()
-    print(f"images and report.json per scene: {out}/<scene>/")
+    print(f"report: {out / 'index.html'} (one page per scene: {out}/<scene>/index.html)")
     failed = [name for name, r in zip(names, reports) if not r.passed]
     if failed:
         print(f"FAIL: {len(failed)} of {len(reports)} scenes failed a bar: {', '.join(failed)}")

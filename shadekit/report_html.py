@@ -244,7 +244,39 @@ def report_page(report: CrossCheckReport, images: Mapping[str, str], json_file: 
     True
     """
     verdict = "PASS" if report.passed else "FAIL"
+    return _page(f"{title}: {verdict}", report_section(report, images, json_file, title, level=1))
+
+
+def summary_page(reports: Mapping[str, CrossCheckReport], title: str = "shadekit vs VTK: several scenes") -> str:
+    """Return an HTML page that lists several reports, each linked to its own page ``<name>/index.html``.
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> cells = np.zeros((1, 2), int)
+    >>> m = sk.measure("flat", "gbuffer", "demo", np.zeros((1, 2, 3), np.uint8), np.zeros((1, 2, 3)), (cells, cells))
+    >>> 'href="bunny/index.html"' in summary_page({"bunny": sk.CrossCheckReport((m,), {}, {}, {})})
+    True
+    """
+    rows, classes = [], []
+    for name, report in reports.items():
+        bars = [b for m in report.measurements for b in m.bars]
+        verdict = "PASS" if report.passed else "FAIL"
+        rows.append([f'<td><a href="{_e(quote(name))}/index.html">{_e(name)}</a></td>',
+                     f"<td>{_e(' '.join(report.shadings))}</td>",
+                     f'<td class="num">{sum(b.passed for b in bars)}/{len(bars)}</td>',
+                     f'<td class="{"ok" if report.passed else "bad"}">{verdict}</td>'])
+        classes.append("" if report.passed else "failed")
+    passed = sum(r.passed for r in reports.values())
+    body = (f"<h1>{_e(title)}</h1>\n<p>{passed} of {len(reports)} scenes passed every threshold; each scene's "
+            f"report (metrics, images, scene) is on its own page.</p>\n"
+            + _table(("scene", "shadings", "thresholds passed", "result"), rows, classes))
+    return _page(title, body)
+
+
+def _page(title: str, body: str) -> str:
+    """A whole self-contained HTML page: ``body`` with the inline :data:`STYLE`."""
     return (f'<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
             f'<meta name="viewport" content="width=device-width, initial-scale=1">\n'
-            f"<title>{_e(title)}: {verdict}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<main>\n"
-            f"{report_section(report, images, json_file, title, level=1)}\n</main>\n</body>\n</html>\n")
+            f"<title>{_e(title)}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<main>\n"
+            f"{body}\n</main>\n</body>\n</html>\n")

@@ -271,6 +271,10 @@ def test_compare_several_scenes_prints_one_summary_and_a_folder_each(small_scene
     assert lines[-1] == "PASS: all 2 scenes passed every bar"
     for name in ("small", "small-2"):
         assert json.loads((out / name / "report.json").read_text())["passed"] is True
+    page = (out / "index.html").read_text()  # one page for all: each scene linked to its own report page
+    assert all(f'href="{name}/index.html"' in page and (out / name / "index.html").is_file()
+               for name in ("small", "small-2"))
+    assert "2 of 2 scenes passed" in page and "http" not in page
 
 
 @pytest.mark.slow
