@@ -34,9 +34,11 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = [ROOT / "examples" / "scenes" / "bunny_all_lights.toml",
-           ROOT / "examples" / "scenes" / "bunny_parallel_headlight.toml",
-           ROOT / "shadekit" / "data" / "default_scene.toml"]
+SOURCES = [
+    ROOT / "examples" / "scenes" / "bunny_all_lights.toml",
+    ROOT / "examples" / "scenes" / "bunny_parallel_headlight.toml",
+    ROOT / "shadekit" / "data" / "default_scene.toml",
+]
 WINDOW_SIZES = [(160, 120), (200, 150), (120, 160), (240, 180)]
 
 
@@ -59,8 +61,13 @@ def write_scenes(folder: Path, count: int = 8) -> list[Path]:
 def timed(args: list[str], env: dict[str, str] | None = None) -> float:
     """Wall time of ``shadekit ARGS`` in a child process (which must succeed)."""
     t0 = time.perf_counter()
-    run = subprocess.run([sys.executable, "-m", "shadekit.cli", *args], capture_output=True, text=True,
-                         env=dict(os.environ, **(env or {})), cwd=ROOT)
+    run = subprocess.run(
+        [sys.executable, "-m", "shadekit.cli", *args],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, **(env or {})),
+        cwd=ROOT,
+    )
     seconds = time.perf_counter() - t0
     if run.returncode != 0:
         raise SystemExit(f"shadekit {' '.join(args)} failed ({run.returncode}):\n{run.stdout}\n{run.stderr}")
@@ -75,8 +82,12 @@ def main() -> None:
     args = parser.parse_args()
 
     load_before = os.getloadavg()
-    times: dict[str, list[float]] = {"gallery cold": [], "gallery warm": [], "compare --jobs 1": [],
-                                     "compare --jobs 2": []}
+    times: dict[str, list[float]] = {
+        "gallery cold": [],
+        "gallery warm": [],
+        "compare --jobs 1": [],
+        "compare --jobs 2": [],
+    }
     with tempfile.TemporaryDirectory(prefix="shadekit-cli-cost-") as tmp:
         folder = Path(tmp)
         scenes = [str(p) for p in write_scenes(folder)]
@@ -88,7 +99,8 @@ def main() -> None:
             times["gallery warm"].append(timed(gallery, cache))
             for jobs in ("1", "2"):
                 times[f"compare --jobs {jobs}"].append(
-                    timed(["compare", *scenes, "--jobs", jobs, "--out", str(folder / f"compare{jobs}")]))
+                    timed(["compare", *scenes, "--jobs", jobs, "--out", str(folder / f"compare{jobs}")])
+                )
     medians = {name: statistics.median(t) for name, t in times.items()}
     result = {
         "medians_s": medians,
@@ -108,8 +120,11 @@ def main() -> None:
         print(f"  {name:18s} median {medians[name]:7.2f} s   ({', '.join(f'{x:.2f}' for x in t)})")
     print(f"  gallery cold / warm:            {result['gallery_cold_over_warm']:.2f}x")
     print(f"  compare --jobs 2 / --jobs 1:    {result['compare_jobs2_over_jobs1']:.2f}x  ({len(scenes)} scenes)")
-    print("  load average before: {:.2f} {:.2f} {:.2f}, after: {:.2f} {:.2f} {:.2f}".format(
-        *load_before, *result["load_average_after"]))
+    print(
+        "  load average before: {:.2f} {:.2f} {:.2f}, after: {:.2f} {:.2f} {:.2f}".format(
+            *load_before, *result["load_average_after"]
+        )
+    )
 
 
 if __name__ == "__main__":

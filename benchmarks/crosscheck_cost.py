@@ -75,8 +75,9 @@ def main() -> None:
     vtk_renders()
     vtk_rerenders()
     splits = []
-    t_vtk, t_rerender, t_check = interleaved([vtk_renders, vtk_rerenders, lambda: splits.append(check().seconds)],
-                                             args.repeats)
+    t_vtk, t_rerender, t_check = interleaved(
+        [vtk_renders, vtk_rerenders, lambda: splits.append(check().seconds)], args.repeats
+    )
     with tempfile.TemporaryDirectory() as folder:
         (t_save,) = interleaved([lambda: report.save(folder)], max(1, args.repeats // 2))
     for pipe in pipes:
@@ -101,12 +102,18 @@ def main() -> None:
         print(json.dumps(result, indent=2))
         return
     print(f"{result['scene']}, VTK on {result['renderer']}, median of {args.repeats}, warm")
-    print(f"  crosscheck (3 shadings)                  {t_check * 1000:8.1f} ms   (VTK's passes "
-          f"{result['crosscheck_vtk_s'] * 1000:.0f} ms, shadekit and metrics {result['crosscheck_shadekit_s'] * 1000:.0f} ms)")
-    print(f"  VTK: 3 lit renders with sk.render_vtk    {t_vtk * 1000:8.1f} ms   ratio {result['ratio']:.2f}x "
-          f"(goal <= {GOAL:g}x: {'met' if result['ratio'] <= GOAL else 'NOT met'})")
-    print(f"  VTK: 3 lit re-renders of open windows    {t_rerender * 1000:8.1f} ms   ratio "
-          f"{result['ratio_to_rerender']:.2f}x")
+    print(
+        f"  crosscheck (3 shadings)                  {t_check * 1000:8.1f} ms   (VTK's passes "
+        f"{result['crosscheck_vtk_s'] * 1000:.0f} ms, shadekit and metrics {result['crosscheck_shadekit_s'] * 1000:.0f} ms)"
+    )
+    print(
+        f"  VTK: 3 lit renders with sk.render_vtk    {t_vtk * 1000:8.1f} ms   ratio {result['ratio']:.2f}x "
+        f"(goal <= {GOAL:g}x: {'met' if result['ratio'] <= GOAL else 'NOT met'})"
+    )
+    print(
+        f"  VTK: 3 lit re-renders of open windows    {t_rerender * 1000:8.1f} ms   ratio "
+        f"{result['ratio_to_rerender']:.2f}x"
+    )
     print(f"  report.save (PNGs + report.json, apart)  {t_save * 1000:8.1f} ms")
     print(f"  bars {'passed' if report.passed else 'FAILED'}")
 

@@ -81,8 +81,9 @@ def main() -> None:
     triangles = np.asarray(mesh.regular_faces, dtype=np.int32)
     print(f"mesh: {mesh.n_points:,} points, {mesh.n_cells:,} triangles ({mesh.points.dtype} points)")
     warnings.simplefilter("error", sk.GeometryWarning)  # the sphere has no unused points or flat faces
-    print("one plain round trip, by stage: "
-          + ", ".join(f"{k} {v:.3f} s" for k, v in stages(points, triangles).items()))
+    print(
+        "one plain round trip, by stage: " + ", ".join(f"{k} {v:.3f} s" for k, v in stages(points, triangles).items())
+    )
 
     goal_met = True
     for weighting in args.weightings:

@@ -81,7 +81,8 @@ def orbit(mesh: pv.PolyData, size: tuple[int, int], k: int, zoom: float = 1.0) -
     centre = np.asarray(cam.focal_point)
     closer = centre + (np.asarray(cam.position) - centre) / zoom
     return sk.Camera(position=tuple(closer), focal_point=cam.focal_point, view_up=cam.view_up).reset_clipping_range(
-        mesh.bounds)
+        mesh.bounds
+    )
 
 
 def vtk_plotter(mesh: pv.PolyData, scene: sk.Scene, shading: str) -> pv.Plotter:
@@ -137,8 +138,17 @@ def time_both(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shad
 def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict:
     """Peak memory of one render (tracemalloc traces numpy's allocations) against the mesh arrays + G-buffer."""
     surf = scene.actors[0].surface()
-    mesh_bytes = sum(a.nbytes for a in (surf.points, surf.triangles, surf.triangle_cells, surf.cell_normals,
-                                        surf.cell_centers, surf.point_normals))
+    mesh_bytes = sum(
+        a.nbytes
+        for a in (
+            surf.points,
+            surf.triangles,
+            surf.triangle_cells,
+            surf.cell_normals,
+            surf.cell_centers,
+            surf.point_normals,
+        )
+    )
     packed_bytes = sum(a.nbytes for a in sk.raster.gbuffer._packed(surf))  # int32 triangles, point rows
     frame = scene.replace(camera=camera)
     rss_before, _ = rss_mb()
@@ -184,8 +194,9 @@ print(t1 - t0, t3 - t2)
 
 
 def cold_start(args) -> dict:
-    code = textwrap.dedent(COLD.format(r0=args.resolution[0], r1=args.resolution[1], w=args.size[0], h=args.size[1],
-                                       shading=args.shading))
+    code = textwrap.dedent(
+        COLD.format(r0=args.resolution[0], r1=args.resolution[1], w=args.size[0], h=args.size[1], shading=args.shading)
+    )
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)  # fills numba's cache if cold
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
     import_s, first_render_s = map(float, out.stdout.split())
@@ -195,11 +206,21 @@ def cold_start(args) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", default="1920x1080", help="window WIDTHxHEIGHT")
-    parser.add_argument("--resolution", type=int, nargs=2, default=(1000, 502), metavar=("THETA", "PHI"),
-                        help="pv.Sphere theta and phi resolution (default: 1,000,000 triangles)")
+    parser.add_argument(
+        "--resolution",
+        type=int,
+        nargs=2,
+        default=(1000, 502),
+        metavar=("THETA", "PHI"),
+        help="pv.Sphere theta and phi resolution (default: 1,000,000 triangles)",
+    )
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--zoom", type=float, default=1.0,
-                        help="camera this many times closer than Plotter.reset_camera() (more pixels to shade)")
+    parser.add_argument(
+        "--zoom",
+        type=float,
+        default=1.0,
+        help="camera this many times closer than Plotter.reset_camera() (more pixels to shade)",
+    )
     parser.add_argument("--shading", default="phong", choices=("flat", "gouraud", "phong"))
     parser.add_argument("--model", default="phong", choices=sk.MODELS, help="shadekit's reflection model")
     parser.add_argument("--cold", action="store_true", help="also time a cold first call in a new process")
@@ -242,28 +263,40 @@ def main() -> None:
     if args.json:
         print(json.dumps(result))
         return
-    print(f"{result['triangles']:,} triangles, {args.size[0]}x{args.size[1]}, {args.shading} shading "
-          f"(model {args.model!r}), 3 lights + ambient, "
-          f"{result['covered_pixels']:,} pixels covered, {result['threads']} numba threads, VTK on "
-          f"{result['gl_renderer']}")
+    print(
+        f"{result['triangles']:,} triangles, {args.size[0]}x{args.size[1]}, {args.shading} shading "
+        f"(model {args.model!r}), 3 lights + ambient, "
+        f"{result['covered_pixels']:,} pixels covered, {result['threads']} numba threads, VTK on "
+        f"{result['gl_renderer']}"
+    )
     print(f"{'':24}{'best s':>10}{'median s':>10}{'CPU s':>10}")
-    print(f"{'shadekit sk.render':24}{result['shadekit_s']:10.3f}{result['shadekit_median_s']:10.3f}"
-          f"{result['shadekit_cpu_s']:10.3f}")
-    print(f"{'VTK render+screenshot':24}{result['vtk_s']:10.3f}{result['vtk_median_s']:10.3f}{result['vtk_cpu_s']:10.3f}")
-    print(f"{'ratio shadekit / VTK':24}{result['ratio']:10.3f}{result['median_ratio']:10.3f}{result['cpu_ratio']:10.3f}"
-          "   (goal <= 0.5 in wall time)")
+    print(
+        f"{'shadekit sk.render':24}{result['shadekit_s']:10.3f}{result['shadekit_median_s']:10.3f}"
+        f"{result['shadekit_cpu_s']:10.3f}"
+    )
+    print(
+        f"{'VTK render+screenshot':24}{result['vtk_s']:10.3f}{result['vtk_median_s']:10.3f}{result['vtk_cpu_s']:10.3f}"
+    )
+    print(
+        f"{'ratio shadekit / VTK':24}{result['ratio']:10.3f}{result['median_ratio']:10.3f}{result['cpu_ratio']:10.3f}"
+        "   (goal <= 0.5 in wall time)"
+    )
     print(f"load average at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     print(f"surface cache fill (once per mesh): {surface_s:.3f} s")
-    print(f"memory: mesh arrays {result['mesh_array_mb']:.1f} MiB (+ {result['packed_cache_mb']:.1f} MiB of the "
-          f"rasterizer's cached packed copies), G-buffer {result['gbuffer_mb']:.1f} MiB "
-          f"({result['gbuffer_as_images_mb']:.1f} MiB as full images); render peak (tracemalloc) "
-          f"{result['render_peak_mb']:.1f} MiB, + mesh + packed {result['peak_with_mesh_mb']:.1f} MiB = "
-          f"{result['peak_over_budget']:.2f} x the budget 3 x (mesh + G-buffer) = {result['budget_mb']:.1f} MiB; "
-          f"RSS {result['rss_before_mb']:.0f} -> {result['rss_after_mb']:.0f} MiB (process peak "
-          f"{result['rss_peak_process_mb']:.0f} MiB, VTK included)")
+    print(
+        f"memory: mesh arrays {result['mesh_array_mb']:.1f} MiB (+ {result['packed_cache_mb']:.1f} MiB of the "
+        f"rasterizer's cached packed copies), G-buffer {result['gbuffer_mb']:.1f} MiB "
+        f"({result['gbuffer_as_images_mb']:.1f} MiB as full images); render peak (tracemalloc) "
+        f"{result['render_peak_mb']:.1f} MiB, + mesh + packed {result['peak_with_mesh_mb']:.1f} MiB = "
+        f"{result['peak_over_budget']:.2f} x the budget 3 x (mesh + G-buffer) = {result['budget_mb']:.1f} MiB; "
+        f"RSS {result['rss_before_mb']:.0f} -> {result['rss_after_mb']:.0f} MiB (process peak "
+        f"{result['rss_peak_process_mb']:.0f} MiB, VTK included)"
+    )
     if args.cold:
-        print(f"cold first call (new process, numba cache warm): import {result['import_s']:.2f} s + first render "
-              f"{result['first_render_s']:.2f} s = {result['cold_total_s']:.2f} s   (goal < 3 s)")
+        print(
+            f"cold first call (new process, numba cache warm): import {result['import_s']:.2f} s + first render "
+            f"{result['first_render_s']:.2f} s = {result['cold_total_s']:.2f} s   (goal < 3 s)"
+        )
 
 
 if __name__ == "__main__":

@@ -74,9 +74,13 @@ def main() -> None:
     numba.set_num_threads(threads)
     t_numpy = best_time(reference, max(2, args.repeats // 2))
     rate = {name: evaluations / t / 1e6 for name, t in (("kernel", t_kernel), ("single", t_single), ("numpy", t_numpy))}
-    print(f"{args.points:,} points x {len(lights)} lights, model={args.model!r}, "
-          f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
-    print(f"sk.illuminate, {threads} threads          : {t_kernel * 1e3:8.1f} ms  {rate['kernel']:8.1f} M point-lights/s")
+    print(
+        f"{args.points:,} points x {len(lights)} lights, model={args.model!r}, "
+        f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs"
+    )
+    print(
+        f"sk.illuminate, {threads} threads          : {t_kernel * 1e3:8.1f} ms  {rate['kernel']:8.1f} M point-lights/s"
+    )
     print(f"sk.illuminate, 1 thread           : {t_single * 1e3:8.1f} ms  {rate['single']:8.1f} M point-lights/s")
     print(f"sk.illuminate_reference (numpy)   : {t_numpy * 1e3:8.1f} ms  {rate['numpy']:8.1f} M point-lights/s")
     print(f"ratio kernel / numpy              : {rate['kernel'] / rate['numpy']:8.1f} x")

@@ -52,9 +52,11 @@ def _module(name: str, source: str) -> types.ModuleType:
 
 def report_class_at(rev: str) -> type:
     """``CrossCheckReport`` as the revision ``rev`` defines it, on the shadekit of this checkout."""
+
     def show(path: str) -> str:
-        return subprocess.run(["git", "show", f"{rev}:{path}"], cwd=ROOT, check=True, capture_output=True,
-                              text=True).stdout
+        return subprocess.run(
+            ["git", "show", f"{rev}:{path}"], cwd=ROOT, check=True, capture_output=True, text=True
+        ).stdout
 
     _module("_before_report_images", show("shadekit/report_images.py"))
     report = show("shadekit/report.py").replace("from .report_images import", "from ._before_report_images import")
@@ -87,7 +89,7 @@ def main() -> None:
     w, h = scene.window_size
     result = {
         "scene": f"default scene ({scene.actors[0].mesh.n_cells} triangles, {w}x{h}), {len(report.measurements)} "
-                 f"measurements",
+        f"measurements",
         "repeats": args.repeats,
         "load_average_1min": [load[0], load_after[0]],
         "cpus": os.cpu_count(),
@@ -98,19 +100,28 @@ def main() -> None:
         "folder_bytes": size,
     }
     if args.before:
-        result.update(before=args.before, save_before_s=timed["save_before"],
-                      ratio_before=timed["save_before"] / timed["crosscheck"])
+        result.update(
+            before=args.before,
+            save_before_s=timed["save_before"],
+            ratio_before=timed["save_before"] / timed["crosscheck"],
+        )
     if args.json:
         print(json.dumps(result, indent=2))
         return
-    print(f"{result['scene']}, median of {args.repeats}, warm; load average {load[0]:.2f} -> {load_after[0]:.2f} "
-          f"on {os.cpu_count()} CPUs")
+    print(
+        f"{result['scene']}, median of {args.repeats}, warm; load average {load[0]:.2f} -> {load_after[0]:.2f} "
+        f"on {os.cpu_count()} CPUs"
+    )
     print(f"  crosscheck (3 shadings)          {timed['crosscheck'] * 1000:8.1f} ms")
     if args.before:
-        print(f"  report.save at {args.before:<17} {timed['save_before'] * 1000:8.1f} ms   ratio "
-              f"{result['ratio_before']:.2f}x")
-    print(f"  report.save now                  {timed['save'] * 1000:8.1f} ms   ratio {result['ratio']:.2f}x "
-          f"(goal <= {GOAL:g}x: {'met' if result['ratio'] <= GOAL else 'NOT met'}); {size / 1e6:.1f} MB written")
+        print(
+            f"  report.save at {args.before:<17} {timed['save_before'] * 1000:8.1f} ms   ratio "
+            f"{result['ratio_before']:.2f}x"
+        )
+    print(
+        f"  report.save now                  {timed['save'] * 1000:8.1f} ms   ratio {result['ratio']:.2f}x "
+        f"(goal <= {GOAL:g}x: {'met' if result['ratio'] <= GOAL else 'NOT met'}); {size / 1e6:.1f} MB written"
+    )
 
 
 if __name__ == "__main__":

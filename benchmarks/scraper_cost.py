@@ -92,13 +92,19 @@ def main() -> None:
             times = [one_round(build, folder, f"r{k}") for k in range(args.repeats)]
             example, ours = (statistics.median(t[i] for t in times) for i in (0, 1))
             results[name] = {"example_and_pyvista_s": example, "shadekit_scraper_s": ours, "ratio": ours / example}
-    out = {"repeats": args.repeats, "load_average_before": load_before, "load_average_after": os.getloadavg(),
-           "cases": results}
+    out = {
+        "repeats": args.repeats,
+        "load_average_before": load_before,
+        "load_average_after": os.getloadavg(),
+        "cases": results,
+    }
     if args.json:
         print(json.dumps(out, indent=2))
         return
-    print(f"load average before {load_before[0]:.2f}, after {out['load_average_after'][0]:.2f} "
-          f"(1 min); medians of {args.repeats}")
+    print(
+        f"load average before {load_before[0]:.2f}, after {out['load_average_after'][0]:.2f} "
+        f"(1 min); medians of {args.repeats}"
+    )
     print(f"{'plotter':16s} {'example + PyVista':>18s} {'shadekit scraper':>17s} {'ratio':>6s}")
     for name, r in results.items():
         print(f"{name:16s} {r['example_and_pyvista_s']:17.3f}s {r['shadekit_scraper_s']:16.3f}s {r['ratio']:6.1f}")

@@ -93,8 +93,9 @@ def _association(mesh: pv.PolyData, name: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, required=True, help="folder for the PNG, PLY and VTP files")
-    parser.add_argument("--mesh", type=Path,
-                        help="bake this mesh file instead of the bunny (framed anew, lit by the default rig)")
+    parser.add_argument(
+        "--mesh", type=Path, help="bake this mesh file instead of the bunny (framed anew, lit by the default rig)"
+    )
     parser.add_argument("--model", choices=sk.MODELS, default="phong", help="reflection model (default phong)")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
@@ -114,8 +115,10 @@ def main(argv: list[str] | None = None) -> int:
         where = "cells" if shading == "flat" else "points"
         count = baked.n_cells if shading == "flat" else baked.n_points
         overflow = int(baked.field_data["shade_overflow"][0])
-        print(f"{shading:8s} {count} {where} baked in {seconds:.2f} s ({overflow} channel values above 1 clamped): "
-              + ", ".join(str(p) for p in written))
+        print(
+            f"{shading:8s} {count} {where} baked in {seconds:.2f} s ({overflow} channel values above 1 clamped): "
+            + ", ".join(str(p) for p in written)
+        )
     return 0
 
 

@@ -103,18 +103,23 @@ def output_folder(path: Any, what: str, owned: Callable[[str], bool]) -> Path:
             listed = ", ".join(foreign[:5]) + (f" and {len(foreign) - 5} more" if len(foreign) > 5 else "")
             raise ValidationError(
                 f"{shown} holds files shadekit did not write ({listed}); shadekit replaces its output folder "
-                f"as a whole, so give an empty or new folder")
+                f"as a whole, so give an empty or new folder"
+            )
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise ValidationError(f"{shown} cannot be created as a folder: {err.strerror or err}") from None
     parent = target.parent
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise ValidationError(f"{shown}: its parent folder {str(parent)!r} is read-only, and shadekit writes the "
-                              f"new folder beside it before moving it into place")
+        raise ValidationError(
+            f"{shown}: its parent folder {str(parent)!r} is read-only, and shadekit writes the "
+            f"new folder beside it before moving it into place"
+        )
     if target.is_dir() and target.stat().st_dev != parent.stat().st_dev:
-        raise ValidationError(f"{shown} is a mount point: shadekit writes a new folder beside it and moves it "
-                              f"into place; give a folder inside it, such as {str(target / 'shadekit-out')!r}")
+        raise ValidationError(
+            f"{shown} is a mount point: shadekit writes a new folder beside it and moves it "
+            f"into place; give a folder inside it, such as {str(target / 'shadekit-out')!r}"
+        )
     return target
 
 

@@ -24,8 +24,9 @@ changes nothing that other code in the process sees:
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numba
 from numba.core import caching
@@ -34,10 +35,8 @@ from numba.np.ufunc import parallel as _parallel
 PACKAGE_DIR = Path(__file__).resolve().parent
 _config: Any = numba.config  # numba's settings are set from the environment at import: untyped
 # numba 0.61 made these two names public; older releases have them with a leading underscore
-_CacheImpl: Any = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl")
-_UserProvidedCacheLocator: Any = getattr(caching, "UserProvidedCacheLocator", None) or getattr(
-    caching, "_UserProvidedCacheLocator"
-)
+_CacheImpl: Any = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+_UserProvidedCacheLocator: Any = getattr(caching, "UserProvidedCacheLocator", None) or caching._UserProvidedCacheLocator
 
 
 def cache_dir() -> Path:

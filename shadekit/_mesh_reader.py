@@ -39,9 +39,24 @@ MEMORY_PER_FILE_BYTE = 64
 #: Exit status of a file refused with a reason on stdout.
 REFUSED = 3
 
-_PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2", "int16": "i2",
-              "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
-              "float": "f4", "float32": "f4", "double": "f8", "float64": "f8"}
+_PLY_TYPES = {
+    "char": "i1",
+    "int8": "i1",
+    "uchar": "u1",
+    "uint8": "u1",
+    "short": "i2",
+    "int16": "i2",
+    "ushort": "u2",
+    "uint16": "u2",
+    "int": "i4",
+    "int32": "i4",
+    "uint": "u4",
+    "uint32": "u4",
+    "float": "f4",
+    "float32": "f4",
+    "double": "f8",
+    "float64": "f8",
+}
 
 
 class Refused(Exception):
@@ -60,8 +75,10 @@ def check_cells(kind: str, offsets: np.ndarray, connectivity: np.ndarray, n_poin
         return
     steps = np.diff(offsets)
     if offsets[0] != 0 or offsets[-1] != connectivity.size or (steps < 0).any():
-        raise Refused(f"{kind}: cell offsets must rise from 0 to {connectivity.size} (the number of ids), got "
-                      f"{offsets[0]} ... {offsets[-1]}, {int(np.count_nonzero(steps < 0))} down")
+        raise Refused(
+            f"{kind}: cell offsets must rise from 0 to {connectivity.size} (the number of ids), got "
+            f"{offsets[0]} ... {offsets[-1]}, {int(np.count_nonzero(steps < 0))} down"
+        )
     bad = np.count_nonzero((connectivity < 0) | (connectivity >= n_points))
     if bad:
         raise Refused(f"{kind}: {bad} of {connectivity.size} cell corners name point ids outside 0..{n_points - 1}")
@@ -230,9 +247,11 @@ def read_pymeshlab(path: str) -> dict[str, np.ndarray] | None:
         raise Refused(" ".join(str(err).split("Error details:")[-1].split())) from None
     m = ms.current_mesh()
     faces = np.asarray(m.face_matrix(), dtype=np.int64)
-    arrays = {"points": np.asarray(m.vertex_matrix(), dtype=np.float64),
-              "polys_offsets": np.arange(0, faces.size + 1, 3, dtype=np.int64),
-              "polys_connectivity": faces.ravel()}
+    arrays = {
+        "points": np.asarray(m.vertex_matrix(), dtype=np.float64),
+        "polys_offsets": np.arange(0, faces.size + 1, 3, dtype=np.int64),
+        "polys_connectivity": faces.ravel(),
+    }
     if m.has_vertex_color():
         arrays["point:RGB"] = np.round(np.asarray(m.vertex_color_matrix())[:, :3] * 255).astype(np.uint8)
     return arrays
@@ -262,8 +281,12 @@ def read_vtk(path: str) -> dict[str, np.ndarray]:
     if not isinstance(mesh, pv.PolyData):
         mesh = mesh.extract_surface()
     arrays = {"points": np.asarray(mesh.points, dtype=np.float64)}
-    for kind, cells in (("verts", mesh.GetVerts()), ("lines", mesh.GetLines()), ("polys", mesh.GetPolys()),
-                        ("strips", mesh.GetStrips())):
+    for kind, cells in (
+        ("verts", mesh.GetVerts()),
+        ("lines", mesh.GetLines()),
+        ("polys", mesh.GetPolys()),
+        ("strips", mesh.GetStrips()),
+    ):
         offsets = np.asarray(cells.GetOffsetsArray(), dtype=np.int64)
         if offsets.size > 1:
             arrays[f"{kind}_offsets"] = offsets

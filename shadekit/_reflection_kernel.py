@@ -85,8 +85,14 @@ def _load_geometry(s, points, normals, m):  # pragma: no cover - compiled
         s[_NY, j] = normals[j, 1]
         s[_NZ, j] = normals[j, 2]
         # 0 * x is 0 for finite x and NaN for NaN or inf, so probe stays 0 exactly when all are finite
-        probe += (points[j, 0] * 0.0 + points[j, 1] * 0.0 + points[j, 2] * 0.0
-                  + normals[j, 0] * 0.0 + normals[j, 1] * 0.0 + normals[j, 2] * 0.0)
+        probe += (
+            points[j, 0] * 0.0
+            + points[j, 1] * 0.0
+            + points[j, 2] * 0.0
+            + normals[j, 0] * 0.0
+            + normals[j, 1] * 0.0
+            + normals[j, 2] * 0.0
+        )
     return probe != 0.0
 
 
@@ -276,9 +282,34 @@ def _store_rgb(s, row, out, m):  # pragma: no cover - compiled
 
 
 @jit(parallel=True, **_JIT)
-def _kernel(points, normals, eye, parallel, positional, lpos, ldir, lrad, latt, lcos, lexp, ambient,
-            half_vector, specular_floor, headlight_shortcut, unlit, m_amb, m_dif, m_spe, m_pow, clamp,
-            out_amb, out_dif, out_spe, out_tot, counts):  # pragma: no cover - compiled
+def _kernel(
+    points,
+    normals,
+    eye,
+    parallel,
+    positional,
+    lpos,
+    ldir,
+    lrad,
+    latt,
+    lcos,
+    lexp,
+    ambient,
+    half_vector,
+    specular_floor,
+    headlight_shortcut,
+    unlit,
+    m_amb,
+    m_dif,
+    m_spe,
+    m_pow,
+    clamp,
+    out_amb,
+    out_dif,
+    out_spe,
+    out_tot,
+    counts,
+):  # pragma: no cover - compiled
     """Fill the four outputs; ``counts[b]`` = (overflows, any bad input value) of block ``b``."""
     n = points.shape[0]
     per_a, per_d, per_s, per_p = m_amb.shape[0] > 1, m_dif.shape[0] > 1, m_spe.shape[0] > 1, m_pow.shape[0] > 1
@@ -358,9 +389,25 @@ def reflect(
     amb, dif, spe, total = (np.empty((n, 3)) for _ in range(4))
     counts = np.zeros((-(-n // BLOCK), 2), dtype=np.int64)
     _kernel(
-        points, normals, eye, parallel,
-        packed.positional, packed.position, packed.direction, packed.radiance, packed.attenuation,
-        packed.cos_cone, packed.exponent, packed.ambient, *terms, *material, bool(clamp),
-        amb, dif, spe, total, counts,
+        points,
+        normals,
+        eye,
+        parallel,
+        packed.positional,
+        packed.position,
+        packed.direction,
+        packed.radiance,
+        packed.attenuation,
+        packed.cos_cone,
+        packed.exponent,
+        packed.ambient,
+        *terms,
+        *material,
+        bool(clamp),
+        amb,
+        dif,
+        spe,
+        total,
+        counts,
     )
     return amb, dif, spe, total, int(counts[:, 0].sum()), bool(counts[:, 1].any())

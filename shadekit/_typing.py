@@ -6,7 +6,8 @@ They say what a parameter accepts; the validators in :mod:`shadekit._validate` c
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING, Sequence, Union
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -15,14 +16,14 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
     import pyvista
 
 #: A colour: a name or hex string PyVista knows, an RGB triple of floats in [0, 1], or a ``pyvista.Color``.
-ColorLike = Union[str, Sequence[float], npt.NDArray[np.floating], "pyvista.Color"]
+ColorLike = Union[str, Sequence[float], npt.NDArray[np.floating], "pyvista.Color"]  # Union: a forward reference cannot take | at run time
 #: A 3-vector: three numbers (a tuple, list or numpy array).
-VectorLike = Union[Sequence[float], npt.NDArray[np.floating]]
+VectorLike = Sequence[float] | npt.NDArray[np.floating]
 #: A reflection coefficient: one number, or one per RGB channel.
-CoefficientLike = Union[float, Sequence[float], npt.NDArray[np.floating]]
+CoefficientLike = float | Sequence[float] | npt.NDArray[np.floating]
 #: Any array-like of numbers (points, normals, images).
 ArrayLike = npt.ArrayLike
 #: A file path.
-PathLike = Union[str, "os.PathLike[str]"]
+PathLike = str | os.PathLike[str]
 #: ``(width, height)`` in pixels.
 WindowSize = tuple[int, int]

@@ -173,7 +173,7 @@ class Camera:
         return self.clipping_range
 
     # -- framing, as vtkRenderer ---------------------------------------------------
-    def reset_clipping_range(self, bounds: ArrayLike) -> "Camera":
+    def reset_clipping_range(self, bounds: ArrayLike) -> Camera:
         """Return a copy whose clipping range just contains ``bounds``, as VTK's ``ResetCameraClippingRange``.
 
         The steps are VTK's (``vtkRenderer::ResetCameraClippingRange``): the nearest and
@@ -198,7 +198,9 @@ class Camera:
         """
         b = v.finite_array("bounds", bounds, (6,))
         if np.any(b[0::2] > b[1::2]):
-            raise ValidationError(f"bounds must be (xmin, xmax, ymin, ymax, zmin, zmax) with min <= max, got {b.tolist()}")
+            raise ValidationError(
+                f"bounds must be (xmin, xmax, ymin, ymax, zmin, zmax) with min <= max, got {b.tolist()}"
+            )
         a = self.direction_of_projection  # -(view plane normal)
         pos = self.position
         d = -(a[0] * pos[0] + a[1] * pos[1] + a[2] * pos[2])
@@ -234,7 +236,7 @@ class Camera:
         view_up: VectorLike = (0.0, 0.0, 1.0),
         view_angle: float = 30.0,
         parallel_projection: bool = False,
-    ) -> "Camera":
+    ) -> Camera:
         """Build a camera that frames ``bounds`` as ``vtkRenderer.ResetCamera`` (and ``Plotter.reset_camera``) does.
 
         The default direction looks along (-1, -1, -1) with z up: PyVista's default
@@ -294,7 +296,7 @@ class Camera:
 
     # -- VTK -------------------------------------------------------------------------
     @classmethod
-    def from_vtk(cls, cam: Any) -> "Camera":
+    def from_vtk(cls, cam: Any) -> Camera:
         """Read a ``vtkCamera`` (or ``pyvista.Camera``), clipping range included.
 
         Examples

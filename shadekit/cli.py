@@ -56,27 +56,43 @@ COMPILING = "compiling shadekit's kernels (first run, about 20 s)"
 
 
 def _scene_argument(command: argparse.ArgumentParser, many: bool = False) -> None:
-    command.add_argument("scene", nargs="*" if many else "?", metavar="SCENE_FILE",
-                         help="TOML scene file(s) (default: the built-in bunny scene)" if many else
-                         "a TOML scene file (default: the built-in bunny scene)")
+    command.add_argument(
+        "scene",
+        nargs="*" if many else "?",
+        metavar="SCENE_FILE",
+        help="TOML scene file(s) (default: the built-in bunny scene)"
+        if many
+        else "a TOML scene file (default: the built-in bunny scene)",
+    )
 
 
 def _window_argument(command: argparse.ArgumentParser, what: str) -> None:
-    command.add_argument("--window-size", nargs=2, type=int, metavar=("W", "H"),
-                         help=f"{what}, 1..{MAX_WINDOW_SIDE} pixels each (default: the scene's)")
+    command.add_argument(
+        "--window-size",
+        nargs=2,
+        type=int,
+        metavar=("W", "H"),
+        help=f"{what}, 1..{MAX_WINDOW_SIDE} pixels each (default: the scene's)",
+    )
 
 
 def _jobs_argument(command: argparse.ArgumentParser, what: str) -> None:
-    command.add_argument("--jobs", type=int, default=1, metavar="N",
-                         help=f"run the {what} in N worker processes, 1..{MAX_JOBS} (default: 1, in this process)")
+    command.add_argument(
+        "--jobs",
+        type=int,
+        default=1,
+        metavar="N",
+        help=f"run the {what} in N worker processes, 1..{MAX_JOBS} (default: 1, in this process)",
+    )
 
 
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
 
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
-                        help="show the traceback of an error")
+    common.add_argument(
+        "--debug", action="store_true", default=argparse.SUPPRESS, help="show the traceback of an error"
+    )
     parser = argparse.ArgumentParser(
         prog="shadekit",
         description="Phong illumination and flat/Gouraud/Phong shading, cross-checked against VTK's own lighting.",
@@ -85,7 +101,8 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show the traceback of an error")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     compare = commands.add_parser(
-        "compare", parents=[common],
+        "compare",
+        parents=[common],
         help="render scenes with VTK and with shadekit and measure how far they agree",
         description=(
             "Render scenes with VTK offscreen and with shadekit, print the metrics per shading and check "
@@ -93,30 +110,48 @@ def _parser() -> argparse.ArgumentParser:
         ),
     )
     _scene_argument(compare, many=True)
-    compare.add_argument("--shading", nargs="+", choices=SHADINGS, default=list(SHADINGS), metavar="SHADING",
-                         help=f"shadings to check, any of {', '.join(SHADINGS)} (default: all three)")
+    compare.add_argument(
+        "--shading",
+        nargs="+",
+        choices=SHADINGS,
+        default=list(SHADINGS),
+        metavar="SHADING",
+        help=f"shadings to check, any of {', '.join(SHADINGS)} (default: all three)",
+    )
     _window_argument(compare, "render every scene at this window size")
     _jobs_argument(compare, "scenes")
     compare.add_argument("--json", action="store_true", help="print the report as JSON instead of a table")
-    compare.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
-                         help=f"folder for index.html, the images and report.json, replaced as a whole; one "
-                              f"subfolder per scene for several "
-                              f"(default: ./{DEFAULT_OUT})")
+    compare.add_argument(
+        "--out",
+        default=DEFAULT_OUT,
+        metavar="DIR",
+        help=f"folder for index.html, the images and report.json, replaced as a whole; one "
+        f"subfolder per scene for several "
+        f"(default: ./{DEFAULT_OUT})",
+    )
     render = commands.add_parser(
-        "render", parents=[common],
+        "render",
+        parents=[common],
         help="render a scene with shadekit's own rasterizer (no OpenGL) and write a PNG",
         description="Render a scene with shadekit's software rasterizer and write it as PNG.",
     )
     _scene_argument(render)
     render.add_argument("--shading", choices=SHADINGS, default="phong", help="shading algorithm (default: phong)")
     render.add_argument("--model", choices=MODELS, default="phong", help="reflection model (default: phong)")
-    render.add_argument("--supersample", type=int, default=1, metavar="N",
-                        help=f"N x N samples per pixel, box-filtered, 1..{MAX_SUPERSAMPLE} (default: 1)")
+    render.add_argument(
+        "--supersample",
+        type=int,
+        default=1,
+        metavar="N",
+        help=f"N x N samples per pixel, box-filtered, 1..{MAX_SUPERSAMPLE} (default: 1)",
+    )
     _window_argument(render, "the image size")
-    render.add_argument("--out", default="shadekit-render.png", metavar="PNG",
-                        help="the PNG to write (default: ./shadekit-render.png)")
+    render.add_argument(
+        "--out", default="shadekit-render.png", metavar="PNG", help="the PNG to write (default: ./shadekit-render.png)"
+    )
     bake = commands.add_parser(
-        "bake", parents=[common],
+        "bake",
+        parents=[common],
         help="bake the lighting into a mesh's colours and write PLY, VTP or glTF",
         description=(
             "Bake a scene's lighting into cell colours (flat) or point colours (gouraud) and write the mesh: "
@@ -124,35 +159,50 @@ def _parser() -> argparse.ArgumentParser:
             "is lit by the default rig, placed relative to the mesh's size (shadekit.default_lights)."
         ),
     )
-    bake.add_argument("source", metavar="MESH_OR_SCENE",
-                      help="a mesh file (any format pymeshlab or VTK reads) or a TOML scene file (.toml)")
-    bake.add_argument("--out", required=True, metavar="FILE",
-                      help=f"the file to write; its suffix picks the format: {', '.join(BAKE_SUFFIXES)}")
-    bake.add_argument("--shading", choices=("flat", "gouraud"), default="gouraud",
-                      help="one colour per cell (flat) or per point (gouraud, the default)")
+    bake.add_argument(
+        "source",
+        metavar="MESH_OR_SCENE",
+        help="a mesh file (any format pymeshlab or VTK reads) or a TOML scene file (.toml)",
+    )
+    bake.add_argument(
+        "--out",
+        required=True,
+        metavar="FILE",
+        help=f"the file to write; its suffix picks the format: {', '.join(BAKE_SUFFIXES)}",
+    )
+    bake.add_argument(
+        "--shading",
+        choices=("flat", "gouraud"),
+        default="gouraud",
+        help="one colour per cell (flat) or per point (gouraud, the default)",
+    )
     bake.add_argument("--model", choices=MODELS, default="phong", help="reflection model (default: phong)")
     gallery = commands.add_parser(
-        "gallery", parents=[common],
+        "gallery",
+        parents=[common],
         help="write the gallery's comparison figures (one PNG per lecture concept)",
         description="Write every figure of shadekit.gallery as PNG.",
     )
-    gallery.add_argument("--out", default="shadekit-gallery", metavar="DIR",
-                         help="folder for the figures (default: ./shadekit-gallery)")
+    gallery.add_argument(
+        "--out", default="shadekit-gallery", metavar="DIR", help="folder for the figures (default: ./shadekit-gallery)"
+    )
     gallery.add_argument("--no-vtk", action="store_true", help="skip the two figures that render with VTK")
     _window_argument(gallery, "the size of every panel")
     _jobs_argument(gallery, "figures")
     info = commands.add_parser(
-        "info", parents=[common],
+        "info",
+        parents=[common],
         help="print the versions, VTK's OpenGL, numba's threads and the kernel cache",
         description="Print what shadekit runs on: versions, VTK's OpenGL backend, numba's threading layer and "
-                    "thread count, and the compiled-kernel cache (its folder and whether it is warm).",
+        "thread count, and the compiled-kernel cache (its folder and whether it is warm).",
     )
     info.add_argument("--json", action="store_true", help="print it as JSON")
     commands.add_parser(
-        "warmup", parents=[common],
+        "warmup",
+        parents=[common],
         help="compile shadekit's kernels into the cache (ahead of a test run)",
         description="Compile every kernel of shadekit into its on-disk cache by rendering and shading tiny scenes "
-                    "(keep the folder `shadekit info` names between CI runs).",
+        "(keep the folder `shadekit info` names between CI runs).",
     )
     return parser
 
@@ -177,8 +227,10 @@ def _render(args: argparse.Namespace) -> int:
     _announce_compiling()
     image = render(scene, shading=args.shading, model=args.model, supersample=args.supersample)
     save_image(args.out, image)
-    print(f"{args.out}: {scene.window_size[0]}x{scene.window_size[1]}, {args.shading} shading, "
-          f"model={args.model!r}, {image.overflow} channel values clamped")
+    print(
+        f"{args.out}: {scene.window_size[0]}x{scene.window_size[1]}, {args.shading} shading, "
+        f"model={args.model!r}, {image.overflow} channel values clamped"
+    )
     return 0
 
 
@@ -207,9 +259,11 @@ def _bake(args: argparse.Namespace) -> int:
     where, count = ("cells", baked.n_cells) if args.shading == "flat" else ("points", baked.n_points)
     rgb = baked.cell_data["shade_rgb"] if args.shading == "flat" else baked.point_data["shade_rgb"]
     lights = "the scene's lights" if is_scene else "the default rig"
-    print(f"{out}: {count} {where} baked ({args.shading}, model={args.model!r}, {lights}), "
-          f"mean shade {float(np.mean(rgb)):.3f}, {int(baked.field_data['shade_overflow'][0])} channel values "
-          f"clamped; {BAKE_FORMATS[out.suffix.lower()]}")
+    print(
+        f"{out}: {count} {where} baked ({args.shading}, model={args.model!r}, {lights}), "
+        f"mean shade {float(np.mean(rgb)):.3f}, {int(baked.field_data['shade_overflow'][0])} channel values "
+        f"clamped; {BAKE_FORMATS[out.suffix.lower()]}"
+    )
     return 0
 
 
@@ -276,8 +330,9 @@ class _executor:
             # spawned, not forked: a fork of a process whose OpenMP threads or VTK context started can hang
             workers = min(jobs, tasks)
             threads = max(1, (os.cpu_count() or 1) // workers)  # the cores shared out, not each worker on all
-            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                                            initializer=_worker_start, initargs=(threads,))
+            self.pool = ProcessPoolExecutor(
+                workers, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_start, initargs=(threads,)
+            )
 
     def __enter__(self) -> Executor | None:
         return self.pool
@@ -325,10 +380,17 @@ def _summary(reports: list[Any], paths: list[Path], out: Path, as_json: bool) ->
     for name, report in zip(names, reports):
         report.save(out / name)
         bars = [b for m in report.measurements for b in m.bars]
-        rows.append((name, " ".join(report.shadings), f"{sum(b.passed for b in bars)}/{len(bars)}",
-                     f"{_worst(report, 'gbuffer', 'max_abs', max):.2f}",
-                     f"{_worst(report, 'raster', 'within_1', min):.4f}",
-                     f"{report.seconds.get('total', 0.0):.2f}", "PASS" if report.passed else "FAIL"))
+        rows.append(
+            (
+                name,
+                " ".join(report.shadings),
+                f"{sum(b.passed for b in bars)}/{len(bars)}",
+                f"{_worst(report, 'gbuffer', 'max_abs', max):.2f}",
+                f"{_worst(report, 'raster', 'within_1', min):.4f}",
+                f"{report.seconds.get('total', 0.0):.2f}",
+                "PASS" if report.passed else "FAIL",
+            )
+        )
         data.append(dict(report.to_dict(), name=name, out=str(out / name)))
     write_atomic(out / "index.html", summary_page(dict(zip(names, reports))).encode())
     passed = all(r.passed for r in reports)
@@ -354,7 +416,6 @@ def _summary(reports: list[Any], paths: list[Path], out: Path, as_json: bool) ->
 
 def _compare(args: argparse.Namespace) -> int:
     from .datasets import DEFAULT_SCENE
-    from .errors import ValidationError
     from .io import read_scene
     from .report import prepare_output
 
@@ -375,8 +436,10 @@ def _compare(args: argparse.Namespace) -> int:
     source = "built-in scene" if not args.scene else str(path)
     meshes = ", ".join(f"{m['cells']} cells" for m in report.scene["meshes"])
     print(f"shadekit vs VTK {gl.get('vtk_version', '?')} ({gl.get('window', '?')}, {gl.get('renderer', '?')})")
-    print(f"scene: {source}: {len(report.scene['meshes'])} mesh(es) ({meshes}), "
-          f"{len(report.scene['lights'])} light(s), {report.scene['window_size'][0]}x{report.scene['window_size'][1]}")
+    print(
+        f"scene: {source}: {len(report.scene['meshes'])} mesh(es) ({meshes}), "
+        f"{len(report.scene['lights'])} light(s), {report.scene['window_size'][0]}x{report.scene['window_size'][1]}"
+    )
     print()
     print(report.table())
     print()
@@ -390,7 +453,6 @@ def _compare(args: argparse.Namespace) -> int:
         return 1
     print(f"PASS: all {n_bars} bars passed")
     return 0
-
 
 
 def kernel_cache(modules: Sequence[str] | None = None) -> dict[str, Any]:
@@ -411,14 +473,19 @@ def kernel_cache(modules: Sequence[str] | None = None) -> dict[str, Any]:
 
     from . import _jit, raster, reflection  # noqa: F401 (every kernel module loaded)
 
-    kernels: list[tuple[str, Any]] = sorted((
-        (f"{obj.py_func.__module__}.{obj.py_func.__qualname__}", obj)
-        for name, module in list(sys.modules.items())
-        if (name == "shadekit" or name.startswith("shadekit.")) and module is not None
-        for obj in vars(module).values()
-        if isinstance(obj, CPUDispatcher) and obj.py_func.__module__ == name
-        and obj.targetoptions.get("inline") != "always" and (modules is None or name in modules)
-    ), key=lambda item: item[0])
+    kernels: list[tuple[str, Any]] = sorted(
+        (
+            (f"{obj.py_func.__module__}.{obj.py_func.__qualname__}", obj)
+            for name, module in list(sys.modules.items())
+            if (name == "shadekit" or name.startswith("shadekit.")) and module is not None
+            for obj in vars(module).values()
+            if isinstance(obj, CPUDispatcher)
+            and obj.py_func.__module__ == name
+            and obj.targetoptions.get("inline") != "always"
+            and (modules is None or name in modules)
+        ),
+        key=lambda item: item[0],
+    )
     cold = [name for name, kernel in kernels if not kernel._cache._cache_file._load_index()]
     return {"folder": str(_jit.cache_dir()), "kernels": len(kernels), "cold": cold, "warm": not cold}
 
@@ -447,9 +514,15 @@ def _info_data() -> dict[str, Any]:
         gl = {"error": str(err)}
     cache = kernel_cache()
     return {
-        "versions": {"shadekit": __version__, "vtk": vtkVersion.GetVTKVersion(), "pyvista": pyvista.__version__,
-                     "pymeshlab": version("pymeshlab"), "numpy": numpy.__version__, "numba": numba.__version__,
-                     "python": sys.version.split()[0]},
+        "versions": {
+            "shadekit": __version__,
+            "vtk": vtkVersion.GetVTKVersion(),
+            "pyvista": pyvista.__version__,
+            "pymeshlab": version("pymeshlab"),
+            "numpy": numpy.__version__,
+            "numba": numba.__version__,
+            "python": sys.version.split()[0],
+        },
         "opengl": gl,
         "numba": {"threading_layer": numba.threading_layer(), "threads": numba.get_num_threads()},
         "kernel_cache": cache,
@@ -470,8 +543,14 @@ def _info(args: argparse.Namespace) -> int:
     else:
         print(f"OpenGL:       {gl['backend']} via {gl['window']}: {gl['renderer']} ({gl['vendor']}, {gl['version']})")
     print(f"numba:        {threads['threading_layer']} threading layer, {threads['threads']} threads")
-    state = "warm" if cache["warm"] else (f"cold: {len(cache['cold'])} of {cache['kernels']} kernels not compiled "
-                                          "yet (`shadekit warmup` compiles them)")
+    state = (
+        "warm"
+        if cache["warm"]
+        else (
+            f"cold: {len(cache['cold'])} of {cache['kernels']} kernels not compiled "
+            "yet (`shadekit warmup` compiles them)"
+        )
+    )
     print(f"kernel cache: {cache['folder']} ({state})")
     return 0
 
@@ -496,12 +575,20 @@ def warmup() -> dict[str, Any]:
     from .scene import Scene
     from .shading import shade_cells, shade_points
 
-    lights = [AmbientLight(intensity=0.2), DirectionalLight(direction=(1, -1, -1)), Headlight(intensity=0.3),
-              PointLight(position=(1, 1, 2), attenuation=(1, 0.1, 0.1)),
-              SpotLight(position=(0, 2, 2), focal_point=(0, 0, 0), cone_angle=30, exponent=2),
-              AreaLight(center=(0, 2, 0), edge1=(0.5, 0, 0), edge2=(0, 0, 0.5), samples=(2, 2))]
-    scene = Scene(pv.Sphere(theta_resolution=8, phi_resolution=8), Material(specular=0.5, specular_power=10),
-                  lights, window_size=(16, 12))
+    lights = [
+        AmbientLight(intensity=0.2),
+        DirectionalLight(direction=(1, -1, -1)),
+        Headlight(intensity=0.3),
+        PointLight(position=(1, 1, 2), attenuation=(1, 0.1, 0.1)),
+        SpotLight(position=(0, 2, 2), focal_point=(0, 0, 0), cone_angle=30, exponent=2),
+        AreaLight(center=(0, 2, 0), edge1=(0.5, 0, 0), edge2=(0, 0, 0.5), samples=(2, 2)),
+    ]
+    scene = Scene(
+        pv.Sphere(theta_resolution=8, phi_resolution=8),
+        Material(specular=0.5, specular_power=10),
+        lights,
+        window_size=(16, 12),
+    )
     inside = Camera(position=(0, 0, 0.3), focal_point=(0, 0, 0), clipping_range=(0.1, 2))  # clips triangles
     rasterize(scene.replace(camera=inside))
     for shading in SHADINGS:
@@ -518,9 +605,11 @@ def _warmup(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     _announce_compiling()
     cache = warmup()
-    print(f"kernel cache: {cache['folder']} ({cache['kernels']} kernels, "
-          f"{'warm' if cache['warm'] else 'still cold: ' + ', '.join(cache['cold'])}) in "
-          f"{time.perf_counter() - start:.1f} s")
+    print(
+        f"kernel cache: {cache['folder']} ({cache['kernels']} kernels, "
+        f"{'warm' if cache['warm'] else 'still cold: ' + ', '.join(cache['cold'])}) in "
+        f"{time.perf_counter() - start:.1f} s"
+    )
     return 0 if cache["warm"] else 1
 
 
@@ -536,8 +625,14 @@ class _Progress:
             from rich.console import Console
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-            self.bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                                TimeElapsedColumn(), console=Console(stderr=True), transient=True)
+            self.bar = Progress(
+                TextColumn("{task.description}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeElapsedColumn(),
+                console=Console(stderr=True),
+                transient=True,
+            )
             self.bar.start()
             self.task = self.bar.add_task(self.what, total=self.total)
         return self
@@ -566,7 +661,12 @@ def _one_line(err: BaseException) -> str:
 
 
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
-    "compare": _compare, "render": _render, "bake": _bake, "gallery": _gallery, "info": _info, "warmup": _warmup,
+    "compare": _compare,
+    "render": _render,
+    "bake": _bake,
+    "gallery": _gallery,
+    "info": _info,
+    "warmup": _warmup,
 }
 
 

@@ -146,7 +146,9 @@ def direct_rgb(values: Any) -> np.ndarray:
         raise ValidationError(f"an RGB array must have shape (N, 3) or (N, 4), got shape {arr.shape}")
     rgb = arr[:, :3]
     if arr.dtype == np.bool_ or not np.issubdtype(arr.dtype, np.number):
-        raise ValidationError(f"an RGB array must hold numbers (uint8 0..255 or floats in [0, 1]), got dtype {arr.dtype}")
+        raise ValidationError(
+            f"an RGB array must hold numbers (uint8 0..255 or floats in [0, 1]), got dtype {arr.dtype}"
+        )
     if np.issubdtype(arr.dtype, np.integer):
         if rgb.size and (rgb.min() < 0 or rgb.max() > 255):
             raise ValidationError(

@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import functools
 import time
+from collections.abc import Iterable
 from dataclasses import asdict
-from typing import TYPE_CHECKING, Any, Iterable, NamedTuple, Union
+from typing import TYPE_CHECKING, Any, NamedTuple, Union
 
 import numpy as np
 
@@ -22,12 +23,12 @@ from ._arrays import frozen
 from .colors import rgb_to_uint8
 from .discontinuity import near_discontinuity
 from .errors import ValidationError
+from .light_packing import pack_lights
 from .measurement import Measurement, PixelMasks, measure_masked, pixel_masks
 from .metrics import to_levels
 from .raster import GBuffer, rasterize, shade
 from .raster.fragments import interpolated
 from .raster.shaders import compose, fragment_surface
-from .light_packing import pack_lights
 from .report import CrossCheckReport
 from .scene import Scene
 from .shading import SHADINGS, point_illumination
@@ -46,16 +47,16 @@ THRESHOLDS = {
 #: What each check compares, by check or by ``"shading:check"`` where the shading changes it.
 DESCRIPTIONS = {
     "gbuffer": "shadekit model='vtk' evaluated on VTK's own pixels (its cell ids, facing and positions) "
-               "vs VTK's lit render",
+    "vs VTK's lit render",
     "raster": "shadekit's rasterizer with model='vtk' vs VTK's lit render",
     "textbook": "shadekit's rasterizer with the textbook model (model='phong') vs VTK's lit render",
     "gouraud:gbuffer": "shadekit's interpolation, on VTK's pixels, of the 8-bit vertex colours VTK was given "
-                       "vs VTK's unlit render of them",
+    "vs VTK's unlit render of them",
     "gouraud:raster": "shadekit's Gouraud shading (model='vtk') vs VTK's unlit render of shadekit's vertex colours",
     "gouraud:lit_gouraud": "shadekit's Gouraud shading (model='vtk', lit per vertex) vs VTK's lit 'Gouraud' "
-                           "render (VTK lights per fragment)",
+    "render (VTK lights per fragment)",
     "gouraud:textbook": "shadekit's Gouraud shading with the textbook model (model='phong') vs VTK's lit 'Gouraud' "
-                        "render",
+    "render",
 }
 
 
@@ -141,8 +142,12 @@ def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> np.ndarray:
     """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere."""
     w, h = gbuffer.window_size
     image = np.empty((h * w, 3))
-    compose(gbuffer.fragments.index, np.ascontiguousarray(rgb, dtype=np.float64),
-            np.asarray(background, dtype=np.float64), image)
+    compose(
+        gbuffer.fragments.index,
+        np.ascontiguousarray(rgb, dtype=np.float64),
+        np.asarray(background, dtype=np.float64),
+        image,
+    )
     return image.reshape(h, w, 3)
 
 
@@ -152,8 +157,10 @@ def _shaded(gbuffer: GBuffer, scene: Scene, shading: str, model: str) -> _Image:
 
 
 def _vertex_colors(scene: Scene, model: str) -> _VertexColors:
-    return _VertexColors([point_illumination(actor, scene, model).total for actor in scene.actors],
-                         [point_illumination(actor, scene, model, back=True).total for actor in scene.actors])
+    return _VertexColors(
+        [point_illumination(actor, scene, model).total for actor in scene.actors],
+        [point_illumination(actor, scene, model, back=True).total for actor in scene.actors],
+    )
 
 
 def _interpolated(gb: GBuffer, colors: _VertexColors) -> np.ndarray:
@@ -172,20 +179,25 @@ def _per_fragment_checks(scene: Scene, shading: str, lit: _Image, vtk: _VTKPixel
     """Flat and Phong: VTK's lit render against shadekit's shaders on VTK's pixels and on its own."""
     vtk_disc = _discontinuity(vtk.gbuffer, scene, shading)
     disc = vtk_disc | _discontinuity(ours, scene, shading)
-    return [_Check("gbuffer", lit, _shaded(vtk.gbuffer, scene, shading, "vtk"), vtk.alone.without(vtk_disc)),
-            _Check("raster", lit, _shaded(ours, scene, shading, "vtk"), vtk.both.without(disc)),
-            _Check("textbook", lit, _shaded(ours, scene, shading, "phong"),
-                   vtk.both.without(disc))]
+    return [
+        _Check("gbuffer", lit, _shaded(vtk.gbuffer, scene, shading, "vtk"), vtk.alone.without(vtk_disc)),
+        _Check("raster", lit, _shaded(ours, scene, shading, "vtk"), vtk.both.without(disc)),
+        _Check("textbook", lit, _shaded(ours, scene, shading, "phong"), vtk.both.without(disc)),
+    ]
 
 
-def _gouraud_checks(scene: Scene, lit: _Image, unlit: _Image, colors: _VertexColors, vtk: _VTKPixels,
-                    ours: GBuffer) -> list[_Check]:
+def _gouraud_checks(
+    scene: Scene, lit: _Image, unlit: _Image, colors: _VertexColors, vtk: _VTKPixels, ours: GBuffer
+) -> list[_Check]:
     """Gouraud: VTK's interpolation of shadekit's vertex colours against shadekit's, and VTK's lit "Gouraud"."""
     on_vtk = _image(_image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background))
     raster = _shaded(ours, scene, "gouraud", "vtk")
-    return [_Check("gbuffer", unlit, on_vtk, vtk.alone), _Check("raster", unlit, raster, vtk.both),
-            _Check("lit_gouraud", lit, raster, vtk.both),
-            _Check("textbook", lit, _shaded(ours, scene, "gouraud", "phong"), vtk.both)]
+    return [
+        _Check("gbuffer", unlit, on_vtk, vtk.alone),
+        _Check("raster", unlit, raster, vtk.both),
+        _Check("lit_gouraud", lit, raster, vtk.both),
+        _Check("textbook", lit, _shaded(ours, scene, "gouraud", "phong"), vtk.both),
+    ]
 
 
 def _scene_summary(scene: Scene) -> dict[str, Any]:
@@ -194,10 +206,18 @@ def _scene_summary(scene: Scene) -> dict[str, Any]:
             return [plain(i) for i in x]
         return x
 
-    lights = [dict({"type": type(lt).__name__}, **{k: plain(val) for k, val in asdict(lt).items()})
-              for lt in scene.lights]
-    meshes = [{"points": int(a.mesh.n_points), "cells": int(a.mesh.n_cells), "scalars": a.scalars is not None,
-               "material": {k: plain(val) for k, val in asdict(a.material).items()}} for a in scene.actors]
+    lights = [
+        dict({"type": type(lt).__name__}, **{k: plain(val) for k, val in asdict(lt).items()}) for lt in scene.lights
+    ]
+    meshes = [
+        {
+            "points": int(a.mesh.n_points),
+            "cells": int(a.mesh.n_cells),
+            "scalars": a.scalars is not None,
+            "material": {k: plain(val) for k, val in asdict(a.material).items()},
+        }
+        for a in scene.actors
+    ]
     return {
         "window_size": list(scene.window_size),
         "background": list(scene.background),
@@ -266,7 +286,7 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     first = "gouraud" if "gouraud" in shadings else shadings[0]
     vtk: _VTKPixels | None = None
     measurements: list[Measurement] = []
-    for shading in (first,) + tuple(s for s in shadings if s != first):
+    for shading in (first, *tuple(s for s in shadings if s != first)):
         if shading == "gouraud":  # the vertex colours VTK will be handed
             t0 = time.perf_counter()
             colors = _vertex_colors(scene, "vtk")
@@ -282,17 +302,29 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
         t0 = time.perf_counter()
         if vtk is None:
             vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
-            vtk = _VTKPixels(vgb.to_gbuffer(scene), pixel_masks(vtk_ids, None, shape),
-                             pixel_masks(vtk_ids, (ours.actor, ours.cell), shape))
+            vtk = _VTKPixels(
+                vgb.to_gbuffer(scene),
+                pixel_masks(vtk_ids, None, shape),
+                pixel_masks(vtk_ids, (ours.actor, ours.cell), shape),
+            )
         if shading == "gouraud":
             checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
         else:
             checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
         for check in checks:
             key = f"{shading}:{check.name}" if f"{shading}:{check.name}" in DESCRIPTIONS else check.name
-            measurements.append(measure_masked(shading, check.name, DESCRIPTIONS[key], check.vtk.image,
-                                               check.shadekit.image, check.masks, THRESHOLDS.get(check.name, ()),
-                                               (check.vtk.levels, check.shadekit.levels)))
+            measurements.append(
+                measure_masked(
+                    shading,
+                    check.name,
+                    DESCRIPTIONS[key],
+                    check.vtk.image,
+                    check.shadekit.image,
+                    check.masks,
+                    THRESHOLDS.get(check.name, ()),
+                    (check.vtk.levels, check.shadekit.levels),
+                )
+            )
         seconds["shadekit"] += time.perf_counter() - t0
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start

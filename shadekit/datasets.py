@@ -83,9 +83,11 @@ def bunny(faces: int | None = None) -> pv.PolyData:
 
     v.integer("faces", faces, 4, mesh.n_cells)
     ms = pymeshlab.MeshSet()
-    ms.add_mesh(pymeshlab.Mesh(np.asarray(mesh.points, dtype=np.float64),
-                               np.asarray(mesh.regular_faces, dtype=np.int32)))
-    ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(faces), qualitythr=0.3, preservenormal=True,
-                                                preservetopology=True)
+    ms.add_mesh(
+        pymeshlab.Mesh(np.asarray(mesh.points, dtype=np.float64), np.asarray(mesh.regular_faces, dtype=np.int32))
+    )
+    ms.meshing_decimation_quadric_edge_collapse(
+        targetfacenum=int(faces), qualitythr=0.3, preservenormal=True, preservetopology=True
+    )
     m = ms.current_mesh()
     return pv.PolyData.from_regular_faces(m.vertex_matrix(), m.face_matrix())

@@ -15,18 +15,18 @@ pixels apart (never silently dropping them) instead of failing on them.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
 from . import _validate as v
+from ._arrays import unit_rows
 from ._typing import ArrayLike, VectorLike
 from .camera import Camera
 from .errors import ValidationError
+from .light_packing import PackedLights, pack_lights
 from .lights import Light
 from .material import Material, PointMaterial
-from ._arrays import unit_rows
-from .light_packing import PackedLights, pack_lights
 from .reflection import light_rays
 
 #: How close (in cosine) to a discontinuity a point must be to count as "at" it: some
@@ -100,6 +100,6 @@ def near_discontinuity(
         at_terminator = np.abs(np.sum(normals * to_light, axis=1)) < tolerance
         # at n.l = 0 the reflected ray is -l: the specular term steps by k_s L (max(r.v, 0))^alpha
         rv = np.maximum(0.0, -np.sum(to_light * view, axis=1))
-        step = specular * radiance * att * rv ** mat.specular_power
+        step = specular * radiance * att * rv**mat.specular_power
         near |= at_terminator & (step > _HALF_LEVEL)
     return near

@@ -45,8 +45,9 @@ bad values, :class:`~shadekit.MeshError` for unreadable meshes).
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import pyvista as pv
 
@@ -68,8 +69,18 @@ SCENE_FILE_LIGHT_TYPES = {
     "headlight": Headlight,
 }
 _SCENE_KEYS = ("window_size", "background", "mesh", "lights", "camera")
-_MESH_KEYS = ("file", "material", "scalars", "cmap", "clim", "rgb", "preference", "normals", "weighting",
-              "feature_angle")
+_MESH_KEYS = (
+    "file",
+    "material",
+    "scalars",
+    "cmap",
+    "clim",
+    "rgb",
+    "preference",
+    "normals",
+    "weighting",
+    "feature_angle",
+)
 _MATERIAL_KEYS = tuple(Material.__dataclass_fields__)
 _CAMERA_KEYS = tuple(Camera.__dataclass_fields__)
 _FRAMING_KEYS = ("direction", "view_up", "view_angle", "parallel_projection")
@@ -190,7 +201,9 @@ def scene_from_dict(data: Mapping[str, Any], base_dir: str | Path = ".", source:
 def _mesh_actor(item: Mapping[str, Any], base_dir: Path, where: str) -> MeshActor:
     _known(item, _MESH_KEYS, where, "key")
     if "file" not in item or not isinstance(item["file"], str):
-        raise ValidationError(f"{where} needs 'file', a mesh path (relative to the scene file), got {item.get('file')!r}")
+        raise ValidationError(
+            f"{where} needs 'file', a mesh path (relative to the scene file), got {item.get('file')!r}"
+        )
     path = Path(item["file"])
     path = path if path.is_absolute() else base_dir / path
     try:
@@ -209,7 +222,9 @@ def _mesh_actor(item: Mapping[str, Any], base_dir: Path, where: str) -> MeshActo
 def _light(item: Mapping[str, Any], where: str) -> Any:
     kind = item.get("type")
     if kind not in SCENE_FILE_LIGHT_TYPES:
-        raise ValidationError(f"{where} 'type' must be one of {', '.join(map(repr, SCENE_FILE_LIGHT_TYPES))}; got {kind!r}")
+        raise ValidationError(
+            f"{where} 'type' must be one of {', '.join(map(repr, SCENE_FILE_LIGHT_TYPES))}; got {kind!r}"
+        )
     cls = SCENE_FILE_LIGHT_TYPES[kind]
     options = {k: val for k, val in item.items() if k != "type"}
     _known(options, tuple(cls.__dataclass_fields__), f"{where} ({kind})", "key")

@@ -145,8 +145,7 @@ class Material:
             colors = v.finite_array("per-point colors", colors, (n_points, 3))
             if np.any(colors < 0) or np.any(colors > 1):
                 raise ValidationError(
-                    f"per-point colors must be RGB values in [0, 1], got values in "
-                    f"[{colors.min():g}, {colors.max():g}]"
+                    f"per-point colors must be RGB values in [0, 1], got values in [{colors.min():g}, {colors.max():g}]"
                 )
             ambient = ka * colors
             diffuse = kd * colors
@@ -155,7 +154,7 @@ class Material:
         return PointMaterial(ambient, diffuse, specular, power)
 
     @classmethod
-    def from_vtk(cls, prop: Any) -> "Material":
+    def from_vtk(cls, prop: Any) -> Material:
         """Read a ``vtkProperty`` (or ``pyvista.Property``, e.g. ``actor.prop``) into a Material.
 
         The property's ambient, diffuse and specular colours and coefficients and its
@@ -180,7 +179,9 @@ class Material:
         import vtk
 
         if not isinstance(prop, vtk.vtkProperty):
-            raise ValidationError(f"Material.from_vtk needs a vtkProperty or pyvista.Property, got {type(prop).__name__}")
+            raise ValidationError(
+                f"Material.from_vtk needs a vtkProperty or pyvista.Property, got {type(prop).__name__}"
+            )
         if prop.GetInterpolation() == vtk.VTK_PBR:
             raise ValidationError(
                 "Material.from_vtk reads Phong-model properties; this vtkProperty uses PBR interpolation"
@@ -280,9 +281,7 @@ def point_material(material: Material | PointMaterial, n_points: int, check_valu
         as_array = v.finite_array if check_values else v.float_array
         arr = as_array(f"material {name}", arr, (None,) if power else (None, 3))
         if arr.shape[0] not in (1, n_points):
-            raise ValidationError(
-                f"material {name} must have 1 or {n_points} rows (one per point), got {arr.shape[0]}"
-            )
+            raise ValidationError(f"material {name} must have 1 or {n_points} rows (one per point), got {arr.shape[0]}")
         if check_values and ((power and not np.all(arr > 0)) or np.any(arr < 0)):
             raise ValidationError(f"material {name} must be {'> 0' if power else '>= 0'}, got {v.short(arr)}")
         arrays.append(np.ascontiguousarray(arr))

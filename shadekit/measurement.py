@@ -67,8 +67,14 @@ class Threshold:
         >>> sk.Threshold("max_abs", "<=", 1.0, 0.5, 10).to_dict()["passed"]
         True
         """
-        return {"metric": self.metric, "op": self.op, "limit": self.limit, "value": self.value,
-                "pixels": self.pixels, "passed": self.passed}
+        return {
+            "metric": self.metric,
+            "op": self.op,
+            "limit": self.limit,
+            "value": self.value,
+            "pixels": self.pixels,
+            "passed": self.passed,
+        }
 
 
 def __getattr__(name: str) -> Any:
@@ -148,8 +154,9 @@ class Measurement:
     def pixel_counts(self) -> dict[str, int]:
         """How many pixels are compared (and of those, on the silhouette), mismatched, or background."""
         total = self.compared.size
-        cov, ids, cmp_, disc = (int(m.sum()) for m in (self.coverage_mismatch, self.id_mismatch, self.compared,
-                                                        self.discontinuity_mask))
+        cov, ids, cmp_, disc = (
+            int(m.sum()) for m in (self.coverage_mismatch, self.id_mismatch, self.compared, self.discontinuity_mask)
+        )
         return {
             "total": total,
             "compared": cmp_,
@@ -212,8 +219,9 @@ def measure(
     (True, 4, 0.4)
     """
     shape = np.asarray(vtk_image).shape[:2]
-    return measure_masked(shading, check, description, vtk_image, shadekit_image,
-                          pixel_masks(vtk_ids, shadekit_ids, shape), bars)
+    return measure_masked(
+        shading, check, description, vtk_image, shadekit_image, pixel_masks(vtk_ids, shadekit_ids, shape), bars
+    )
 
 
 class PixelMasks(NamedTuple):
@@ -227,7 +235,7 @@ class PixelMasks(NamedTuple):
     id_agreement: float | None
     discontinuity: np.ndarray | None = None
 
-    def without(self, discontinuity: np.ndarray) -> "PixelMasks":
+    def without(self, discontinuity: np.ndarray) -> PixelMasks:
         """Move the pixels of ``discontinuity`` from compared to discontinuity.
 
         Examples
@@ -237,8 +245,9 @@ class PixelMasks(NamedTuple):
         >>> masks.without(np.array([[True, False]])).compared.tolist()
         [[False, True]]
         """
-        return self._replace(compared=frozen(self.compared & ~discontinuity),
-                             discontinuity=frozen(self.compared & discontinuity))
+        return self._replace(
+            compared=frozen(self.compared & ~discontinuity), discontinuity=frozen(self.compared & discontinuity)
+        )
 
 
 def _ids(name: str, ids: tuple[ArrayLike, ArrayLike], shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -248,8 +257,9 @@ def _ids(name: str, ids: tuple[ArrayLike, ArrayLike], shape: tuple[int, ...]) ->
     return actor, cell
 
 
-def pixel_masks(vtk_ids: tuple[ArrayLike, ArrayLike], shadekit_ids: tuple[ArrayLike, ArrayLike] | None,
-                shape: tuple[int, ...]) -> PixelMasks:
+def pixel_masks(
+    vtk_ids: tuple[ArrayLike, ArrayLike], shadekit_ids: tuple[ArrayLike, ArrayLike] | None, shape: tuple[int, ...]
+) -> PixelMasks:
     """Sort the pixels into the categories of :class:`Measurement` from both sides' (actor, cell) ids.
 
     Examples
@@ -265,21 +275,35 @@ def pixel_masks(vtk_ids: tuple[ArrayLike, ArrayLike], shadekit_ids: tuple[ArrayL
     v_cov = v_actor >= 0
     if shadekit_ids is None:
         none = np.zeros(shape, dtype=bool)
-        return PixelMasks(frozen(v_cov), frozen(silhouette_mask(np.where(v_cov, v_actor, -1))),
-                          frozen(none), frozen(none), None, None)
+        return PixelMasks(
+            frozen(v_cov), frozen(silhouette_mask(np.where(v_cov, v_actor, -1))), frozen(none), frozen(none), None, None
+        )
     s_actor, s_cell = _ids("shadekit_ids", shadekit_ids, shape)
     s_cov = s_actor >= 0
     both = v_cov & s_cov
     id_mismatch = both & ((v_actor != s_actor) | (v_cell != s_cell))
     silhouette = silhouette_mask(np.where(v_cov, v_actor, -1), np.where(s_cov, s_actor, -1))
     id_agree = 1.0 if not both.any() else float(1.0 - id_mismatch.sum() / both.sum())
-    return PixelMasks(frozen(both & ~id_mismatch), frozen(silhouette), frozen(v_cov != s_cov),
-                      frozen(id_mismatch), coverage_agreement(v_cov, s_cov), id_agree)
+    return PixelMasks(
+        frozen(both & ~id_mismatch),
+        frozen(silhouette),
+        frozen(v_cov != s_cov),
+        frozen(id_mismatch),
+        coverage_agreement(v_cov, s_cov),
+        id_agree,
+    )
 
 
-def measure_masked(shading: str, check: str, description: str, vtk_image: ArrayLike, shadekit_image: ArrayLike,
-                   masks: PixelMasks, bars: tuple[tuple[str, str, float], ...],
-                   levels: tuple[np.ndarray, np.ndarray] | None = None) -> Measurement:
+def measure_masked(
+    shading: str,
+    check: str,
+    description: str,
+    vtk_image: ArrayLike,
+    shadekit_image: ArrayLike,
+    masks: PixelMasks,
+    bars: tuple[tuple[str, str, float], ...],
+    levels: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Measurement:
     """Measure as :func:`measure` does, with the pixel masks made; ``levels`` are the two images in levels when known.
 
     Examples
@@ -307,11 +331,20 @@ def measure_masked(shading: str, check: str, description: str, vtk_image: ArrayL
         pixels = metrics.pixels if metric in DifferenceMetrics.__dataclass_fields__ else masks.compared.size
         made.append(Threshold(metric, op, float(limit), float(value), int(pixels)))
     return Measurement(
-        shading=shading, check=check, description=description,
-        metrics=metrics, silhouette=level_metrics(ref, cand, masks.compared & masks.silhouette),
-        coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement, bars=tuple(made),
-        vtk_image=frozen(np.asarray(vtk_image)), shadekit_image=frozen(np.asarray(shadekit_image)),
-        compared=masks.compared, silhouette_mask=masks.silhouette,
-        coverage_mismatch=masks.coverage_mismatch, id_mismatch=masks.id_mismatch,
-        discontinuity=level_metrics(ref, cand, disc), discontinuity_mask=disc,
+        shading=shading,
+        check=check,
+        description=description,
+        metrics=metrics,
+        silhouette=level_metrics(ref, cand, masks.compared & masks.silhouette),
+        coverage_agreement=masks.coverage_agreement,
+        id_agreement=masks.id_agreement,
+        bars=tuple(made),
+        vtk_image=frozen(np.asarray(vtk_image)),
+        shadekit_image=frozen(np.asarray(shadekit_image)),
+        compared=masks.compared,
+        silhouette_mask=masks.silhouette,
+        coverage_mismatch=masks.coverage_mismatch,
+        id_mismatch=masks.id_mismatch,
+        discontinuity=level_metrics(ref, cand, disc),
+        discontinuity_mask=disc,
     )

@@ -191,7 +191,9 @@ class MeshActor:
                 )
             assoc = matches[0]
         if values.ndim not in (1, 2):
-            raise ValidationError(f"scalars must be one value or one row per {assoc}, got an array of shape {values.shape}")
+            raise ValidationError(
+                f"scalars must be one value or one row per {assoc}, got an array of shape {values.shape}"
+            )
         direct = self.rgb
         if direct is None:
             named_rgb = name is not None and name.endswith(("_rgb", "_rgba"))

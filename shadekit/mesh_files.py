@@ -30,8 +30,13 @@ MAX_SCENE_FILE_BYTES = 16 << 20
 MAX_MESH_FILE_BYTES = 4 << 30
 
 _READER = Path(__file__).with_name("_mesh_reader.py")
-_KINDS = {stat.S_IFDIR: "a directory", stat.S_IFIFO: "a FIFO (named pipe)", stat.S_IFCHR: "a character device",
-          stat.S_IFBLK: "a block device", stat.S_IFSOCK: "a socket"}
+_KINDS = {
+    stat.S_IFDIR: "a directory",
+    stat.S_IFIFO: "a FIFO (named pipe)",
+    stat.S_IFCHR: "a character device",
+    stat.S_IFBLK: "a block device",
+    stat.S_IFSOCK: "a socket",
+}
 
 
 def regular_file(path: str | Path, what: str, limit: int, error: type[Exception]) -> Path:
@@ -57,8 +62,10 @@ def regular_file(path: str | Path, what: str, limit: int, error: type[Exception]
         kind = _KINDS.get(stat.S_IFMT(info.st_mode), "not a file")
         raise error(f"{what} {str(path)!r} is {kind}, not a regular file")
     if info.st_size > limit:
-        raise error(f"{what} {str(path)!r} is {info.st_size} bytes ({_gib(info.st_size)}), over shadekit's limit of "
-                    f"{limit} bytes ({_gib(limit)}) for a {what}")
+        raise error(
+            f"{what} {str(path)!r} is {info.st_size} bytes ({_gib(info.st_size)}), over shadekit's limit of "
+            f"{limit} bytes ({_gib(limit)}) for a {what}"
+        )
     try:
         with open(path, "rb"):
             pass
@@ -85,11 +92,17 @@ def read_mesh_file(path: Path) -> pv.PolyData:
     with tempfile.TemporaryDirectory(prefix="shadekit-mesh-") as tmp:
         out = Path(tmp) / "mesh.npz"
         try:
-            done = subprocess.run([sys.executable, "-P", str(_READER), str(path.resolve()), str(out)],
-                                  stdin=subprocess.DEVNULL, capture_output=True, text=True, errors="replace")
+            done = subprocess.run(
+                [sys.executable, "-P", str(_READER), str(path.resolve()), str(out)],
+                stdin=subprocess.DEVNULL,
+                capture_output=True,
+                text=True,
+                errors="replace",
+            )
         except OSError as err:
-            raise MeshError(f"cannot read mesh file {str(path)!r}: the reader process ({sys.executable!r}) "
-                            f"did not start: {err}") from None
+            raise MeshError(
+                f"cannot read mesh file {str(path)!r}: the reader process ({sys.executable!r}) did not start: {err}"
+            ) from None
         if done.returncode != 0 or not out.is_file():
             raise MeshError(f"cannot read mesh file {str(path)!r}: {_reason(done)}")
         with np.load(out, allow_pickle=False) as data:
@@ -116,4 +129,3 @@ def _reason(done: subprocess.CompletedProcess) -> str:
         return f"the reader crashed ({name}) on it: the file is corrupt, or not in a format shadekit reads"
     lines = (done.stdout.strip() or done.stderr.strip()).splitlines()
     return lines[-1] if lines else f"the reader exited with status {done.returncode}"
-

@@ -151,7 +151,9 @@ def difference_map(image_true: ArrayLike, image_test: ArrayLike) -> np.ndarray:
     return np.abs(a - b).max(axis=2)
 
 
-def difference_metrics(image_true: ArrayLike, image_test: ArrayLike, mask: ArrayLike | None = None) -> DifferenceMetrics:
+def difference_metrics(
+    image_true: ArrayLike, image_test: ArrayLike, mask: ArrayLike | None = None
+) -> DifferenceMetrics:
     """Compare two images over the pixels of ``mask`` (all pixels by default).
 
     Parameters

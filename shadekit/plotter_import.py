@@ -49,9 +49,9 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import reference
 from vtkmodules.vtkRenderingCore import vtkActor, vtkLight, vtkPolyDataMapper
 
+from ._typing import WindowSize
 from .camera import Camera
 from .errors import ValidationError
-from ._typing import WindowSize
 from .lights import AmbientLight, Headlight, Light
 from .material import Material
 from .mesh_actor import MeshActor
@@ -158,8 +158,14 @@ def _camera(renderer: Any, window_size: tuple[int, int]) -> Camera:
     if getattr(camera, "is_set", True):
         return Camera.from_vtk(camera)
     position, focal_point, view_up = renderer.get_default_cam_pos()
-    return Camera.framing(renderer.ComputeVisiblePropBounds(), window_size, direction=np.subtract(focal_point, position), view_up=view_up,
-                          view_angle=camera.GetViewAngle(), parallel_projection=bool(camera.GetParallelProjection()))
+    return Camera.framing(
+        renderer.ComputeVisiblePropBounds(),
+        window_size,
+        direction=np.subtract(focal_point, position),
+        view_up=view_up,
+        view_angle=camera.GetViewAngle(),
+        parallel_projection=bool(camera.GetParallelProjection()),
+    )
 
 
 class PlotterParts(NamedTuple):
@@ -194,8 +200,11 @@ def plotter_parts(plotter: Any) -> PlotterParts:
     if len(renderers) > 1:
         raise ValidationError(f"the plotter has {len(renderers)} renderers (subplots); shadekit reads one")
     renderer = plotter.renderer
-    items = [(name, prop) for name, prop in renderer.actors.items()
-             if isinstance(prop, vtkActor) and prop.GetVisibility() and prop.GetMapper() is not None]
+    items = [
+        (name, prop)
+        for name, prop in renderer.actors.items()
+        if isinstance(prop, vtkActor) and prop.GetVisibility() and prop.GetMapper() is not None
+    ]
     if not items:
         raise ValidationError("the plotter has no visible mesh actor")
     problems = [p for name, actor in items for p in _unsupported(name, actor)]

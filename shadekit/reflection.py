@@ -31,7 +31,8 @@ the surface points.
 
 from __future__ import annotations
 
-from typing import NamedTuple, Sequence
+from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -117,9 +118,7 @@ def _inputs(
         parallel = camera.parallel_projection and model != "vtk"
         eye_vec = np.asarray(camera.direction_of_projection if parallel else camera.position)
     else:
-        eye_vec = np.asarray(
-            v.unit_vector3("eye (view direction)", eye) if parallel else v.vector3("eye", eye)
-        )
+        eye_vec = np.asarray(v.unit_vector3("eye (view direction)", eye) if parallel else v.vector3("eye", eye))
     packed = lights if isinstance(lights, PackedLights) else pack_lights(lights, camera)
     material = point_material(material, points.shape[0], check_values)
     return points, normals, eye_vec, bool(parallel), packed, material, model
@@ -193,7 +192,9 @@ def illuminate(
     """
     checked = _inputs(points, normals, eye, lights, material, model, parallel, check_values=False)
     pts, nrm, eye_vec, parallel, packed, mat, model = checked
-    amb, dif, spe, total, overflow, bad = reflect(pts, nrm, eye_vec, parallel, packed, _model_terms(model, packed), mat, clamp)
+    amb, dif, spe, total, overflow, bad = reflect(
+        pts, nrm, eye_vec, parallel, packed, _model_terms(model, packed), mat, clamp
+    )
     if bad:  # the kernel met a bad value: check again, for the usual error
         _inputs(pts, nrm, eye_vec, packed, mat, model, parallel)
     return Illumination(amb, dif, spe, total, overflow)
@@ -292,7 +293,9 @@ def light_rays(points: np.ndarray, packed: PackedLights, k: int) -> tuple[np.nda
     dist = np.linalg.norm(to_light, axis=1, keepdims=True)
     to_light = unit_rows(to_light, dist)
     with np.errstate(divide="ignore"):  # a point on a light with c = 0: l = 0 there, so it adds no light
-        att = 1.0 / (packed.attenuation[k, 0] + packed.attenuation[k, 1] * dist + packed.attenuation[k, 2] * dist * dist)
+        att = 1.0 / (
+            packed.attenuation[k, 0] + packed.attenuation[k, 1] * dist + packed.attenuation[k, 2] * dist * dist
+        )
     att = np.minimum(att, FLOAT_MAX)  # as the kernel: an infinite attenuation times a factor of 0 would be NaN
     cone_dot = None if packed.cos_cone[k] == NO_CONE else -to_light @ packed.direction[k]
     return to_light, att, cone_dot

@@ -25,9 +25,9 @@ _PICTURE = re.compile(r"^[a-z]+-[a-z_]+-(?:" + "|".join(re.escape(k) for k in PI
 #: Why a check without a threshold is only informative.
 _INFORMATIVE = {
     "textbook": "informative only, no threshold: how far VTK departs from the textbook Phong model is "
-                "measured, not bounded",
-    "lit_gouraud": "informative only, no threshold: VTK lights its \"Gouraud\" per fragment, so true Gouraud "
-                   "is expected to differ",
+    "measured, not bounded",
+    "lit_gouraud": 'informative only, no threshold: VTK lights its "Gouraud" per fragment, so true Gouraud '
+    "is expected to differ",
 }
 
 
@@ -189,20 +189,28 @@ class CrossCheckReport:
         for m in self.measurements:
             if not m.bars:
                 grouped.setdefault(_INFORMATIVE.get(m.check, "informative only, no threshold"), []).append(
-                    f"{m.shading} {m.check}")
+                    f"{m.shading} {m.check}"
+                )
         out += [(", ".join(whats), why) for why, whats in grouped.items()]
         left_out = []
         for m in self.measurements:
             counts = m.pixel_counts
-            left = {"coverage mismatch": counts["coverage_mismatch"], "id mismatch": counts["id_mismatch"],
-                    "discontinuity": counts["discontinuity"]}
+            left = {
+                "coverage mismatch": counts["coverage_mismatch"],
+                "id mismatch": counts["id_mismatch"],
+                "discontinuity": counts["discontinuity"],
+            }
             if m.bars and any(left.values()):
                 left_out.append(f"{m.shading} {m.check}: " + ", ".join(f"{n} {k}" for k, n in left.items() if n))
         if left_out:
-            out.append((f"pixels counted, not compared ({'; '.join(left_out)})",
-                        "shown in the masks: there the two sides cover different meshes or cells, or the pixel lies "
-                        "within float32 rounding of a jump of the model (a spot cone's edge, a light's horizon), "
-                        "where VTK may land on either side"))
+            out.append(
+                (
+                    f"pixels counted, not compared ({'; '.join(left_out)})",
+                    "shown in the masks: there the two sides cover different meshes or cells, or the pixel lies "
+                    "within float32 rounding of a jump of the model (a spot cone's edge, a light's horizon), "
+                    "where VTK may land on either side",
+                )
+            )
         for shading in SHADINGS:
             if shading not in self.shadings:
                 out.append((f"{shading} shading", "not asked for in this run"))
@@ -250,20 +258,45 @@ class CrossCheckReport:
         >>> print(sk.CrossCheckReport((m,), {}, {}, {}).table().splitlines()[2])
         flat     gbuffer     0.00     0.000    1.0000       2        0        0         -    -  (no bar)
         """
-        head = ("shading", "check", "max_abs", "mean_abs", "within_1", "pixels", "silh.px", "disc.px", "coverage", "ids",
-                "bars")
+        head = (
+            "shading",
+            "check",
+            "max_abs",
+            "mean_abs",
+            "within_1",
+            "pixels",
+            "silh.px",
+            "disc.px",
+            "coverage",
+            "ids",
+            "bars",
+        )
         rows = [head]
         for m in self.measurements:
             d = m.metrics
             bars = ", ".join(f"{b} {'ok' if b.passed else 'FAIL'}" for b in m.bars) or "(no bar)"
             opt = lambda x: "-" if x is None else f"{x:.4f}"  # noqa: E731
-            rows.append((m.shading, m.check, f"{d.max_abs:.2f}", f"{d.mean_abs:.3f}", f"{d.within_1:.4f}",
-                         str(d.pixels), str(m.silhouette.pixels), str(m.discontinuity.pixels), opt(m.coverage_agreement),
-                         opt(m.id_agreement), bars))
+            rows.append(
+                (
+                    m.shading,
+                    m.check,
+                    f"{d.max_abs:.2f}",
+                    f"{d.mean_abs:.3f}",
+                    f"{d.within_1:.4f}",
+                    str(d.pixels),
+                    str(m.silhouette.pixels),
+                    str(m.discontinuity.pixels),
+                    opt(m.coverage_agreement),
+                    opt(m.id_agreement),
+                    bars,
+                )
+            )
         widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
         right = {2, 3, 4, 5, 6, 7, 8, 9}
-        lines = ["  ".join(c.rjust(w) if i in right else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths))).rstrip()
-                 for r in rows]
+        lines = [
+            "  ".join(c.rjust(w) if i in right else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths))).rstrip()
+            for r in rows
+        ]
         lines.insert(1, "  ".join("-" * w for w in widths))
         return "\n".join(lines)
 
@@ -290,8 +323,11 @@ class CrossCheckReport:
         from .report_html import report_page
 
         target = prepare_output(folder)
-        names = {f"{m.shading}-{m.check}-{kind}": f"{m.shading}-{m.check}-{kind}.png"
-                 for m in self.measurements for kind in PICTURES}
+        names = {
+            f"{m.shading}-{m.check}-{kind}": f"{m.shading}-{m.check}-{kind}.png"
+            for m in self.measurements
+            for kind in PICTURES
+        }
 
         def write(tmp: Path) -> None:
             sha256: dict[str, str] = {}

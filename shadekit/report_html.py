@@ -56,8 +56,7 @@ figcaption { color: #555; font-size: 13px; }
 code { font-size: 13px; }
 """
 
-_METRIC_COLUMNS = ("max_abs", "mean_abs", "within_1", "pixels", "silhouette px", "discontinuity px", "coverage",
-                   "ids")
+_METRIC_COLUMNS = ("max_abs", "mean_abs", "within_1", "pixels", "silhouette px", "discontinuity px", "coverage", "ids")
 
 
 def _e(value: Any) -> str:
@@ -94,15 +93,30 @@ def _metrics_table(report: CrossCheckReport) -> str:
     rows, classes = [], []
     for m in report.measurements:
         d = m.metrics
-        bars = "<br>".join(
-            f'<span class="{"ok" if b.passed else "bad"}">{_e(b)}: '
-            f'{_e("no pixel compared" if b.pixels == 0 else format(b.value, ".4g"))} '
-            f'{"ok" if b.passed else "FAIL"}</span>' for b in m.bars) or '<span class="muted">none (informative)</span>'
-        rows.append([f"<td>{_e(m.shading)}</td>", f'<td title="{_e(m.description)}">{_e(m.check)}</td>',
-                     num(d.max_abs, ".2f"), num(d.mean_abs, ".3f"), num(d.within_1, ".4f"), num(d.pixels, "d"),
-                     num(m.silhouette.pixels, "d"), num(m.discontinuity.pixels, "d"),
-                     num(m.coverage_agreement, ".4f"), num(m.id_agreement, ".4f"),
-                     f'<td class="bars {"ok" if m.passed else "bad"}">{bars}</td>'])
+        bars = (
+            "<br>".join(
+                f'<span class="{"ok" if b.passed else "bad"}">{_e(b)}: '
+                f"{_e('no pixel compared' if b.pixels == 0 else format(b.value, '.4g'))} "
+                f"{'ok' if b.passed else 'FAIL'}</span>"
+                for b in m.bars
+            )
+            or '<span class="muted">none (informative)</span>'
+        )
+        rows.append(
+            [
+                f"<td>{_e(m.shading)}</td>",
+                f'<td title="{_e(m.description)}">{_e(m.check)}</td>',
+                num(d.max_abs, ".2f"),
+                num(d.mean_abs, ".3f"),
+                num(d.within_1, ".4f"),
+                num(d.pixels, "d"),
+                num(m.silhouette.pixels, "d"),
+                num(m.discontinuity.pixels, "d"),
+                num(m.coverage_agreement, ".4f"),
+                num(m.id_agreement, ".4f"),
+                f'<td class="bars {"ok" if m.passed else "bad"}">{bars}</td>',
+            ]
+        )
         classes.append("" if m.passed else "failed")
     return _table(("shading", "check", *_METRIC_COLUMNS, "thresholds"), rows, classes)
 
@@ -110,8 +124,10 @@ def _metrics_table(report: CrossCheckReport) -> str:
 def _figure(url: str | None, alt: str, caption: str) -> str:
     if url is None:
         return ""
-    return (f'<figure><img src="{_e(quote(url))}" alt="{_e(alt)}" loading="lazy">'
-            f"<figcaption>{_e(caption)}</figcaption></figure>")
+    return (
+        f'<figure><img src="{_e(quote(url))}" alt="{_e(alt)}" loading="lazy">'
+        f"<figcaption>{_e(caption)}</figcaption></figure>"
+    )
 
 
 def _measurements(report: CrossCheckReport, images: Mapping[str, str], level: int) -> str:
@@ -121,17 +137,31 @@ def _measurements(report: CrossCheckReport, images: Mapping[str, str], level: in
         for m in (m for m in report.measurements if m.shading == shading):
             key = f"{m.shading}-{m.check}"
             verdict = ("passed" if m.passed else "FAILED") if m.bars else "informative, no threshold"
-            out.append(f"<h{level + 1}>{_e(shading)} / {_e(m.check)} <span class=\"muted\">({_e(verdict)})</span>"
-                       f"</h{level + 1}>")
+            out.append(
+                f'<h{level + 1}>{_e(shading)} / {_e(m.check)} <span class="muted">({_e(verdict)})</span></h{level + 1}>'
+            )
             out.append(f"<p>{_e(m.description)}</p>")
-            out.append(_figure(images.get(f"{key}-side-by-side"), f"{key}: VTK, shadekit and their difference",
-                               "VTK | shadekit | absolute difference on the compared pixels (8-bit levels)"))
-            out.append('<div class="pair">'
-                       + _figure(images.get(f"{key}-heatmap"), f"{key}: difference heat map",
-                                 "heat map of the difference, pixel for pixel; slate grey: not compared")
-                       + _figure(images.get(f"{key}-mask"), f"{key}: pixel categories",
-                                 "pixel categories: which pixels are compared, and why the others are not")
-                       + "</div>")
+            out.append(
+                _figure(
+                    images.get(f"{key}-side-by-side"),
+                    f"{key}: VTK, shadekit and their difference",
+                    "VTK | shadekit | absolute difference on the compared pixels (8-bit levels)",
+                )
+            )
+            out.append(
+                '<div class="pair">'
+                + _figure(
+                    images.get(f"{key}-heatmap"),
+                    f"{key}: difference heat map",
+                    "heat map of the difference, pixel for pixel; slate grey: not compared",
+                )
+                + _figure(
+                    images.get(f"{key}-mask"),
+                    f"{key}: pixel categories",
+                    "pixel categories: which pixels are compared, and why the others are not",
+                )
+                + "</div>"
+            )
     return "\n".join(out)
 
 
@@ -147,15 +177,26 @@ def _scene(report: CrossCheckReport, level: int) -> str:
         out.append("<p>" + "; ".join(facts) + "</p>")
     meshes = scene.get("meshes", [])
     if meshes:
-        rows = [[f'<td class="num">{k}</td>', f'<td class="num">{_e(mesh.get("points", "?"))}</td>',
-                 f'<td class="num">{_e(mesh.get("cells", "?"))}</td>',
-                 f"<td>{_e('yes' if mesh.get('scalars') else 'no')}</td>",
-                 f"<td>{_e(_fmt(mesh.get('material', {})))}</td>"] for k, mesh in enumerate(meshes)]
+        rows = [
+            [
+                f'<td class="num">{k}</td>',
+                f'<td class="num">{_e(mesh.get("points", "?"))}</td>',
+                f'<td class="num">{_e(mesh.get("cells", "?"))}</td>',
+                f"<td>{_e('yes' if mesh.get('scalars') else 'no')}</td>",
+                f"<td>{_e(_fmt(mesh.get('material', {})))}</td>",
+            ]
+            for k, mesh in enumerate(meshes)
+        ]
         out.append(_table(("mesh", "points", "cells", "scalars", "material"), rows))
     lights = scene.get("lights", [])
     if lights:
-        rows = [[f"<td>{_e(light.get('type', '?'))}</td>",
-                 f"<td>{_e(_fmt({k: v for k, v in light.items() if k != 'type'}))}</td>"] for light in lights]
+        rows = [
+            [
+                f"<td>{_e(light.get('type', '?'))}</td>",
+                f"<td>{_e(_fmt({k: v for k, v in light.items() if k != 'type'}))}</td>",
+            ]
+            for light in lights
+        ]
         out.append(_table(("light", "parameters"), rows))
     if scene.get("camera"):
         rows = [[f"<td>{_e(k)}</td>", f"<td>{_e(_fmt(v))}</td>"] for k, v in scene["camera"].items()]
@@ -171,21 +212,35 @@ def _environment(report: CrossCheckReport, level: int) -> str:
     rows = [[f"<td>{_e(k)}</td>", f"<td>{_e(v)}</td>"] for k, v in versions(report.gl).items()]
     gl = [[f"<td>{_e(k)}</td>", f"<td>{_e(v)}</td>"] for k, v in report.gl.items() if k != "vtk_version"]
     seconds = ", ".join(f"{k} {v:.2f} s" for k, v in report.seconds.items())
-    return "\n".join([f"<h{level}>Versions and OpenGL</h{level}>", '<div class="pair">',
-                      _table(("library", "version"), rows),
-                      _table(("OpenGL (VTK's side)", ""), gl) if gl else "", "</div>",
-                      f"<p>time: {_e(seconds)}</p>" if seconds else ""])
+    return "\n".join(
+        [
+            f"<h{level}>Versions and OpenGL</h{level}>",
+            '<div class="pair">',
+            _table(("library", "version"), rows),
+            _table(("OpenGL (VTK's side)", ""), gl) if gl else "",
+            "</div>",
+            f"<p>time: {_e(seconds)}</p>" if seconds else "",
+        ]
+    )
 
 
 def _not_checked(report: CrossCheckReport, level: int) -> str:
     items = report.caveats()
-    body = ("<ul>" + "".join(f"<li><b>{_e(what)}</b>: {_e(why)}</li>" for what, why in items) + "</ul>" if items
-            else "<p>Nothing: every measurement has its thresholds and every pixel was compared.</p>")
+    body = (
+        "<ul>" + "".join(f"<li><b>{_e(what)}</b>: {_e(why)}</li>" for what, why in items) + "</ul>"
+        if items
+        else "<p>Nothing: every measurement has its thresholds and every pixel was compared.</p>"
+    )
     return f"<h{level}>Not checked, and why</h{level}>\n{body}"
 
 
-def report_section(report: CrossCheckReport, images: Mapping[str, str], json_file: str | None = None,
-                   title: str = "shadekit vs VTK cross-check", level: int = 2) -> str:
+def report_section(
+    report: CrossCheckReport,
+    images: Mapping[str, str],
+    json_file: str | None = None,
+    title: str = "shadekit vs VTK cross-check",
+    level: int = 2,
+) -> str:
     """Return one report as an HTML fragment: a ``<section>`` whose headings start at ``<h{level}>``.
 
     Parameters
@@ -209,30 +264,40 @@ def report_section(report: CrossCheckReport, images: Mapping[str, str], json_fil
     """
     n_bars = sum(len(m.bars) for m in report.measurements)
     failures = report.failures()
-    verdict = ('<span class="verdict pass">PASS</span>' if report.passed
-               else '<span class="verdict fail">FAIL</span>')
+    verdict = '<span class="verdict pass">PASS</span>' if report.passed else '<span class="verdict fail">FAIL</span>'
     gl = report.gl
-    summary = (f"{n_bars - len(failures)} of {n_bars} thresholds passed; shadings {', '.join(report.shadings)}"
-               + (f"; VTK {gl['vtk_version']} on {gl.get('renderer', '?')} ({gl.get('window', '?')})"
-                  if gl.get("vtk_version") else ""))
+    summary = f"{n_bars - len(failures)} of {n_bars} thresholds passed; shadings {', '.join(report.shadings)}" + (
+        f"; VTK {gl['vtk_version']} on {gl.get('renderer', '?')} ({gl.get('window', '?')})"
+        if gl.get("vtk_version")
+        else ""
+    )
     out = ['<section class="shadekit-report">', f"<h{level}>{_e(title)} {verdict}</h{level}>", f"<p>{_e(summary)}</p>"]
     if failures:
         out.append("<ul>" + "".join(f'<li class="bad">{_e(line)}</li>' for line in failures) + "</ul>")
     sub = level + 1
-    out += [f"<h{sub}>Metrics</h{sub}>",
-            "<p class=\"muted\">Differences in 8-bit levels over the compared pixels; <i>within_1</i>: the fraction "
-            "within one level; <i>coverage</i>: the fraction of all pixels where both sides agree on surface or "
-            "background; <i>ids</i>: of the pixels both cover, where the mesh and cell agree.</p>",
-            _metrics_table(report), _not_checked(report, sub), _measurements(report, images, sub),
-            _scene(report, sub), _environment(report, sub)]
+    out += [
+        f"<h{sub}>Metrics</h{sub}>",
+        '<p class="muted">Differences in 8-bit levels over the compared pixels; <i>within_1</i>: the fraction '
+        "within one level; <i>coverage</i>: the fraction of all pixels where both sides agree on surface or "
+        "background; <i>ids</i>: of the pixels both cover, where the mesh and cell agree.</p>",
+        _metrics_table(report),
+        _not_checked(report, sub),
+        _measurements(report, images, sub),
+        _scene(report, sub),
+        _environment(report, sub),
+    ]
     if json_file is not None:
         out.append(f'<p>All numbers, machine-readable: <a href="{_e(quote(json_file))}">{_e(json_file)}</a></p>')
     out.append("</section>")
     return "\n".join(out)
 
 
-def report_page(report: CrossCheckReport, images: Mapping[str, str], json_file: str | None = None,
-                title: str = "shadekit vs VTK cross-check") -> str:
+def report_page(
+    report: CrossCheckReport,
+    images: Mapping[str, str],
+    json_file: str | None = None,
+    title: str = "shadekit vs VTK cross-check",
+) -> str:
     """Return a whole HTML page of one report (:func:`report_section` with the inline :data:`STYLE`).
 
     Examples
@@ -262,21 +327,29 @@ def summary_page(reports: Mapping[str, CrossCheckReport], title: str = "shadekit
     for name, report in reports.items():
         bars = [b for m in report.measurements for b in m.bars]
         verdict = "PASS" if report.passed else "FAIL"
-        rows.append([f'<td><a href="{_e(quote(name))}/index.html">{_e(name)}</a></td>',
-                     f"<td>{_e(' '.join(report.shadings))}</td>",
-                     f'<td class="num">{sum(b.passed for b in bars)}/{len(bars)}</td>',
-                     f'<td class="{"ok" if report.passed else "bad"}">{verdict}</td>'])
+        rows.append(
+            [
+                f'<td><a href="{_e(quote(name))}/index.html">{_e(name)}</a></td>',
+                f"<td>{_e(' '.join(report.shadings))}</td>",
+                f'<td class="num">{sum(b.passed for b in bars)}/{len(bars)}</td>',
+                f'<td class="{"ok" if report.passed else "bad"}">{verdict}</td>',
+            ]
+        )
         classes.append("" if report.passed else "failed")
     passed = sum(r.passed for r in reports.values())
-    body = (f"<h1>{_e(title)}</h1>\n<p>{passed} of {len(reports)} scenes passed every threshold; each scene's "
-            f"report (metrics, images, scene) is on its own page.</p>\n"
-            + _table(("scene", "shadings", "thresholds passed", "result"), rows, classes))
+    body = (
+        f"<h1>{_e(title)}</h1>\n<p>{passed} of {len(reports)} scenes passed every threshold; each scene's "
+        f"report (metrics, images, scene) is on its own page.</p>\n"
+        + _table(("scene", "shadings", "thresholds passed", "result"), rows, classes)
+    )
     return _page(title, body)
 
 
 def _page(title: str, body: str) -> str:
     """A whole self-contained HTML page: ``body`` with the inline :data:`STYLE`."""
-    return (f'<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
-            f'<meta name="viewport" content="width=device-width, initial-scale=1">\n'
-            f"<title>{_e(title)}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<main>\n"
-            f"{body}\n</main>\n</body>\n</html>\n")
+    return (
+        f'<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        f'<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f"<title>{_e(title)}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<main>\n"
+        f"{body}\n</main>\n</body>\n</html>\n"
+    )

@@ -103,8 +103,10 @@ def _heat_rgb(m: Measurement) -> np.ndarray:
 
 def _title(m: Measurement) -> str:
     d = m.metrics
-    return (f"{m.shading} / {m.check}: max_abs {d.max_abs:.2f}, mean_abs {d.mean_abs:.3f} levels; "
-            f"{100 * d.within_1:.2f} % of {d.pixels} compared pixels within 1 level")
+    return (
+        f"{m.shading} / {m.check}: max_abs {d.max_abs:.2f}, mean_abs {d.mean_abs:.3f} levels; "
+        f"{100 * d.within_1:.2f} % of {d.pixels} compared pixels within 1 level"
+    )
 
 
 def _png_of(image: Any) -> bytes:
@@ -127,8 +129,12 @@ def _png_of(image: Any) -> bytes:
     def chunk(kind: bytes, data: bytes) -> bytes:
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-            + chunk(b"IDAT", zlib.compress(rows, _PNG_LEVEL)) + chunk(b"IEND", b""))
+    return (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+        + chunk(b"IDAT", zlib.compress(rows, _PNG_LEVEL))
+        + chunk(b"IEND", b"")
+    )
 
 
 @functools.lru_cache(maxsize=4)
@@ -180,8 +186,11 @@ def _colour_bar(vmax: float, height: int) -> Any:
     labels = [f"{t:g}" for t in ticks]
     probe = ImageDraw.Draw(Image.new("RGB", (1, 1)))
     label_w = max(int(probe.textlength(text, font=font)) for text in labels)
-    label = next(text for text in (_BAR_LABEL, "|VTK - shadekit|, levels", "levels")
-                 if probe.textlength(text, font=font) <= height or text == "levels")
+    label = next(
+        text
+        for text in (_BAR_LABEL, "|VTK - shadekit|, levels", "levels")
+        if probe.textlength(text, font=font) <= height or text == "levels"
+    )
     ramp_w, pad = 14, 6
     bar = Image.new("RGB", (1 + ramp_w + 4 + label_w + 6 + 14, height + 2 * pad), "white")
     column = _heat_lut()[_heat_index(np.linspace(1.0, 0.0, height))]
@@ -235,9 +244,14 @@ def _mask(m: Measurement) -> Any:
 
     h, w = m.compared.shape
     counts = m.pixel_counts
-    n_of = {"background": counts["background"], "compared": counts["compared"] - counts["silhouette"],
-            "silhouette (compared)": counts["silhouette"], "id mismatch": counts["id_mismatch"],
-            "coverage mismatch": counts["coverage_mismatch"], "discontinuity": counts["discontinuity"]}
+    n_of = {
+        "background": counts["background"],
+        "compared": counts["compared"] - counts["silhouette"],
+        "silhouette (compared)": counts["silhouette"],
+        "id mismatch": counts["id_mismatch"],
+        "coverage mismatch": counts["coverage_mismatch"],
+        "discontinuity": counts["discontinuity"],
+    }
     top = 26
     canvas = Image.new("RGB", (_MARGIN + w + 230, top + max(h, 20 * len(MASK_COLORS)) + _MARGIN), "white")
     _framed(canvas, mask_image(m), (_MARGIN, top))
@@ -276,10 +290,12 @@ def _side_by_side(m: Measurement, heat: np.ndarray) -> Any:
     h, w = heat.shape[:2]
     bar = _colour_bar(_vmax(m), h)
     x0, top = SIDE_BY_SIDE_ORIGIN
-    canvas = Image.new("RGB", (x0 + 3 * (w + _GAP) + bar.width + _MARGIN, top + max(h, bar.height) + _MARGIN),
-                       "white")
-    panels = (("VTK", image_to_uint8(m.vtk_image)), ("shadekit", image_to_uint8(m.shadekit_image)),
-              ("|difference| on compared pixels", heat))
+    canvas = Image.new("RGB", (x0 + 3 * (w + _GAP) + bar.width + _MARGIN, top + max(h, bar.height) + _MARGIN), "white")
+    panels = (
+        ("VTK", image_to_uint8(m.vtk_image)),
+        ("shadekit", image_to_uint8(m.shadekit_image)),
+        ("|difference| on compared pixels", heat),
+    )
     for k, (label, image) in enumerate(panels):
         x = x0 + k * (w + _GAP)
         _framed(canvas, image, (x, top))
@@ -322,5 +338,8 @@ def measurement_pngs(measurement: Measurement) -> dict[str, bytes]:
     ['heatmap', 'mask', 'side-by-side']
     """
     heat = _heat_rgb(measurement)
-    return {"heatmap": _png_of(_heatmap(measurement, heat)), "mask": _png_of(_mask(measurement)),
-            "side-by-side": _png_of(_side_by_side(measurement, heat))}
+    return {
+        "heatmap": _png_of(_heatmap(measurement, heat)),
+        "mask": _png_of(_mask(measurement)),
+        "side-by-side": _png_of(_side_by_side(measurement, heat)),
+    }

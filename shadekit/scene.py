@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import warnings
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import pyvista as pv
@@ -18,7 +19,7 @@ from .mesh_actor import MeshActor
 from .plotter_import import plotter_parts
 
 
-def check_scene(scene: Any) -> "Scene":
+def check_scene(scene: Any) -> Scene:
     """Return ``scene`` when it is a :class:`Scene`; raise a ValidationError naming what was given otherwise.
 
     Examples
@@ -97,7 +98,7 @@ class Scene:
     True
     """
 
-    __slots__ = ("_actors", "_lights", "_camera", "_camera_given", "_window_size", "_background")
+    __slots__ = ("_actors", "_background", "_camera", "_camera_given", "_lights", "_window_size")
 
     def __init__(
         self,
@@ -142,7 +143,7 @@ class Scene:
         return (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]), float(lo[2]), float(hi[2]))
 
     @classmethod
-    def from_plotter(cls, plotter: Any) -> "Scene":
+    def from_plotter(cls, plotter: Any) -> Scene:
         """Read a ``pyvista.Plotter`` (its active renderer) into a Scene.
 
         See :mod:`shadekit.plotter_import` for what is read and the caveats.
@@ -176,10 +177,15 @@ class Scene:
         >>> pl.close()
         """
         parts = plotter_parts(plotter)
-        return cls(parts.mesh, lights=parts.lights, camera=parts.camera, window_size=parts.window_size,
-                   background=parts.background)
+        return cls(
+            parts.mesh,
+            lights=parts.lights,
+            camera=parts.camera,
+            window_size=parts.window_size,
+            background=parts.background,
+        )
 
-    def replace(self, **changes: Any) -> "Scene":
+    def replace(self, **changes: Any) -> Scene:
         """Return a new scene with some of ``mesh``, ``material``, ``lights``, ``camera``, ``window_size``, ``background`` changed.
 
         The camera is the one this scene was given: when that was ``None`` (framed) or
@@ -234,6 +240,7 @@ def scene_from_plotter(plotter: Any) -> Scene:
     (64, 48)
     >>> pl.close()
     """
-    warnings.warn("shadekit.scene_from_plotter is deprecated: use shadekit.Scene.from_plotter",
-                  DeprecationWarning, stacklevel=2)
+    warnings.warn(
+        "shadekit.scene_from_plotter is deprecated: use shadekit.Scene.from_plotter", DeprecationWarning, stacklevel=2
+    )
     return Scene.from_plotter(plotter)

@@ -63,9 +63,11 @@ def plotter_shadings(plotter: Any) -> tuple[str, ...]:
     """
     from vtkmodules.vtkRenderingCore import vtkActor
 
-    used = {"flat" if prop.GetProperty().GetInterpolation() == _VTK_FLAT else "phong"
-            for prop in plotter.renderer.actors.values()
-            if isinstance(prop, vtkActor) and prop.GetVisibility() and prop.GetMapper() is not None}
+    used = {
+        "flat" if prop.GetProperty().GetInterpolation() == _VTK_FLAT else "phong"
+        for prop in plotter.renderer.actors.values()
+        if isinstance(prop, vtkActor) and prop.GetVisibility() and prop.GetMapper() is not None
+    }
     return tuple(s for s in SHADINGS if s in used)
 
 
@@ -75,8 +77,9 @@ def _numbers(report: CrossCheckReport, shading: str) -> list[tuple[str, ...]]:
     for m in (m for m in report.measurements if m.shading == shading):
         d = m.metrics
         bars = ", ".join(f"{b} {'ok' if b.passed else 'FAILED'}" for b in m.bars) or "none"
-        rows.append((m.check, f"{d.max_abs:.2f}", f"{d.mean_abs:.3f}", f"{100 * d.within_1:.2f} %", str(d.pixels),
-                     bars))
+        rows.append(
+            (m.check, f"{d.max_abs:.2f}", f"{d.mean_abs:.3f}", f"{100 * d.within_1:.2f} %", str(d.pixels), bars)
+        )
     return rows
 
 
@@ -135,8 +138,9 @@ def comparison_png(report: CrossCheckReport, check: str = "raster") -> bytes:
             for c, text in enumerate(cells):
                 draw.text((x[c], row.height + 8 + _LINE * k), text, fill="black" if k else (90, 90, 90), font=font)
         rows.append(block)
-    out = Image.new("RGB", (max(r.width for r in rows), sum(r.height for r in rows) + 4 * (len(rows) - 1)),
-                    (200, 200, 200))  # a grey line between the rows
+    out = Image.new(
+        "RGB", (max(r.width for r in rows), sum(r.height for r in rows) + 4 * (len(rows) - 1)), (200, 200, 200)
+    )  # a grey line between the rows
     y = 0
     for r in rows:
         out.paste(r, (0, y))
@@ -206,7 +210,7 @@ class Scraper:
             raise ValidationError(
                 "shadekit's scraper must come before PyVista's in sphinx_gallery_conf['image_scrapers']: "
                 "PyVista's closes every plotter, after which shadekit has nothing to read; "
-                "write (\"shadekit\", \"pyvista\")"
+                'write ("shadekit", "pyvista")'
             )
         plotters = _open_plotters()
         rst = "".join(self._one(plotter, block_vars, gallery_conf) for plotter in plotters)
@@ -255,4 +259,3 @@ def _rst_line(text: str) -> str:
     for c in "\\*`|_":
         out = out.replace(c, "\\" + c)
     return out
-

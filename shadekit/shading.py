@@ -24,7 +24,12 @@ from .scene import MeshActor, Scene, check_scene
 #: The shading algorithms, in the lecture's order: one intensity per polygon (flat), per vertex
 #: interpolated (Gouraud), or per pixel from interpolated normals (Phong).
 SHADINGS = ("flat", "gouraud", "phong")
-ARRAY_NAMES = {"total": "shade_rgb", "ambient": "shade_ambient", "diffuse": "shade_diffuse", "specular": "shade_specular"}
+ARRAY_NAMES = {
+    "total": "shade_rgb",
+    "ambient": "shade_ambient",
+    "diffuse": "shade_diffuse",
+    "specular": "shade_specular",
+}
 
 
 def cell_illumination(actor: MeshActor, scene: Scene, model: str = "phong", clamp: bool = True) -> Illumination:
@@ -64,12 +69,20 @@ def point_illumination(
     return _lit(actor, scene, surf.points, normals, actor.point_colors(), model, clamp)
 
 
-def _lit(actor: MeshActor, scene: Scene, points: np.ndarray, normals: np.ndarray, colors: np.ndarray | None,
-         model: str, clamp: bool) -> Illumination:
+def _lit(
+    actor: MeshActor,
+    scene: Scene,
+    points: np.ndarray,
+    normals: np.ndarray,
+    colors: np.ndarray | None,
+    model: str,
+    clamp: bool,
+) -> Illumination:
     """The scene's lights on an actor's points with ``normals`` and base ``colors``."""
     material = actor.material.per_point(points.shape[0], colors)
-    return illuminate(points, normals, scene.camera, pack_lights(scene.lights, scene.camera), material, model,
-                      clamp=clamp)
+    return illuminate(
+        points, normals, scene.camera, pack_lights(scene.lights, scene.camera), material, model, clamp=clamp
+    )
 
 
 def _shaded_copy(actor: MeshActor, result: Illumination, data: str, model: str) -> pv.PolyData:

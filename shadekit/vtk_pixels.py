@@ -92,9 +92,11 @@ class VTKGBuffer:
         check_scene(scene)
         h, w = self.mask.shape
         if scene.window_size != (w, h) or self.actor_id.max(initial=-1) >= len(scene.actors):
-            raise ValidationError(f"this VTK G-buffer ({w}x{h}, meshes up to {int(self.actor_id.max())}) is not "
-                                  f"of this scene ({scene.window_size[0]}x{scene.window_size[1]}, "
-                                  f"{len(scene.actors)} meshes)")
+            raise ValidationError(
+                f"this VTK G-buffer ({w}x{h}, meshes up to {int(self.actor_id.max())}) is not "
+                f"of this scene ({scene.window_size[0]}x{scene.window_size[1]}, "
+                f"{len(scene.actors)} meshes)"
+            )
         index = np.flatnonzero(self.mask.ravel())
         actor = self.actor_id.ravel()[index]
         cell = self.cell_id.ravel()[index].astype(np.int64)
@@ -105,8 +107,15 @@ class VTKGBuffer:
         for k, surf in enumerate(surfaces):
             here = actor == k
             triangle[here], bary[here] = _fan_triangle(surf, cell[here], position[here])
-        frags = Fragments(index=index, actor=actor.astype(np.int16), triangle=triangle, cell=cell, barycentric=bary,
-                          depth=np.zeros(index.size), front_facing=self.front_facing.ravel()[index])
+        frags = Fragments(
+            index=index,
+            actor=actor.astype(np.int16),
+            triangle=triangle,
+            cell=cell,
+            barycentric=bary,
+            depth=np.zeros(index.size),
+            front_facing=self.front_facing.ravel()[index],
+        )
         return GBuffer(scene.window_size, frags, surfaces)
 
 

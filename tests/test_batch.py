@@ -31,8 +31,7 @@ def test_a_scene_pickles_and_renders_the_same():
 
 def test_in_this_process_the_reports_come_in_order_and_scene_files_are_read():
     done = []
-    reports = sk.crosscheck_many([*_scenes(), sk.DEFAULT_SCENE], shadings="flat",
-                                 on_done=lambda i, r: done.append(i))
+    reports = sk.crosscheck_many([*_scenes(), sk.DEFAULT_SCENE], shadings="flat", on_done=lambda i, r: done.append(i))
     assert [r.scene["window_size"] for r in reports] == [[64, 48], [48, 64], [400, 300]]
     assert done == [0, 1, 2] and all(r.passed for r in reports) and reports[0].shadings == ("flat",)
 
@@ -43,17 +42,21 @@ def test_a_process_pool_gives_the_same_reports():
     here = sk.crosscheck_many(scenes, shadings=("flat", "phong"))
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
         done = []
-        there = sk.crosscheck_many(scenes, executor=pool, shadings=("flat", "phong"),
-                                   on_done=lambda i, r: done.append(i))
+        there = sk.crosscheck_many(
+            scenes, executor=pool, shadings=("flat", "phong"), on_done=lambda i, r: done.append(i)
+        )
     assert sorted(done) == [0, 1]
     assert [_numbers(r) for r in there] == [_numbers(r) for r in here]
 
 
-@pytest.mark.parametrize("scenes, shadings, message", [
-    ([42], "flat", "scenes\\[0\\] must be a shadekit Scene"),
-    ([sk.DEFAULT_SCENE], "toon", "'toon'"),
-    ([sk.DEFAULT_SCENE], (), "at least one"),
-])
+@pytest.mark.parametrize(
+    "scenes, shadings, message",
+    [
+        ([42], "flat", "scenes\\[0\\] must be a shadekit Scene"),
+        ([sk.DEFAULT_SCENE], "toon", "'toon'"),
+        ([sk.DEFAULT_SCENE], (), "at least one"),
+    ],
+)
 def test_bad_input_is_refused_before_any_render(scenes, shadings, message):
     with pytest.raises(sk.ValidationError, match=message):
         sk.crosscheck_many(scenes, shadings=shadings)

@@ -20,12 +20,25 @@ def matrix(m: vtk.vtkMatrix4x4) -> np.ndarray:
 CAMERAS = [
     sk.Camera(position=(0, 0, 5), clipping_range=(1, 10)),
     sk.Camera(position=(3, 4, 5), focal_point=(0.5, -1, 2), view_up=(0, 0, 1), view_angle=40, clipping_range=(0.5, 20)),
-    sk.Camera(position=(-2, 1, -3), focal_point=(1, 1, 1), view_up=(0.3, 1, 0.2), view_angle=12.5,
-              clipping_range=(0.01, 1000)),
-    sk.Camera(position=(-2, 1, -3), focal_point=(1, 1, 1), view_up=(0.3, 1, 0.2), parallel_projection=True,
-              parallel_scale=2.5, clipping_range=(0.1, 7)),
-    sk.Camera(position=(10, 0, 0), focal_point=(0, 0, 0), view_up=(0, 0, 1), parallel_projection=True,
-              parallel_scale=0.3, clipping_range=(9, 11)),
+    sk.Camera(
+        position=(-2, 1, -3), focal_point=(1, 1, 1), view_up=(0.3, 1, 0.2), view_angle=12.5, clipping_range=(0.01, 1000)
+    ),
+    sk.Camera(
+        position=(-2, 1, -3),
+        focal_point=(1, 1, 1),
+        view_up=(0.3, 1, 0.2),
+        parallel_projection=True,
+        parallel_scale=2.5,
+        clipping_range=(0.1, 7),
+    ),
+    sk.Camera(
+        position=(10, 0, 0),
+        focal_point=(0, 0, 0),
+        view_up=(0, 0, 1),
+        parallel_projection=True,
+        parallel_scale=0.3,
+        clipping_range=(9, 11),
+    ),
 ]
 
 
@@ -47,7 +60,9 @@ def test_projection_matrix_by_hand():
     expected = [[0.5, 0, 0, 0], [0, 1, 0, 0], [0, 0, -2, -3], [0, 0, -1, 0]]
     np.testing.assert_allclose(cam.projection_matrix(2.0), expected, atol=1e-15)
     par = sk.Camera(position=(0, 0, 5), parallel_projection=True, parallel_scale=2, clipping_range=(1, 3))
-    np.testing.assert_allclose(par.projection_matrix(2.0), [[0.25, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, -1, -2], [0, 0, 0, 1]])
+    np.testing.assert_allclose(
+        par.projection_matrix(2.0), [[0.25, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, -1, -2], [0, 0, 0, 1]]
+    )
 
 
 def test_projection_matrix_clipping_range_argument():
@@ -92,8 +107,10 @@ CLIP_CASES = [
     (sk.Camera(position=(0, 0, 10), parallel_projection=True, parallel_scale=3), (-1, 1, -1, 1, 0, 0)),
     (sk.Camera(position=(0, 0, 0.5)), (-1, 1, -1, 1, -1, 1)),  # camera inside the box
     (sk.Camera(position=(0, 0, -10), focal_point=(0, 0, -20)), (-1, 1, -1, 1, -1, 1)),  # box behind
-    (sk.Camera(position=(1.3, -2.7, 0.4), focal_point=(0.1, 0.2, 0.3), view_up=(0, 0, 1), view_angle=50),
-     (-0.3, 0.7, -1.1, 0.2, -0.5, 0.5)),
+    (
+        sk.Camera(position=(1.3, -2.7, 0.4), focal_point=(0.1, 0.2, 0.3), view_up=(0, 0, 1), view_angle=50),
+        (-0.3, 0.7, -1.1, 0.2, -0.5, 0.5),
+    ),
 ]
 
 
@@ -183,7 +200,9 @@ def test_framing_resets_a_parallel_view_up_like_vtk():
 
 
 def test_framing_validation():
-    with pytest.raises(sk.ValidationError, match=r"window_size must be \(width, height\), two integers in 1..16384, got \(800, 0\)"):
+    with pytest.raises(
+        sk.ValidationError, match=r"window_size must be \(width, height\), two integers in 1..16384, got \(800, 0\)"
+    ):
         sk.Camera.framing((0, 1, 0, 1, 0, 1), (800, 0))
     with pytest.raises(sk.ValidationError, match="direction must be a non-zero 3-vector"):
         sk.Camera.framing((0, 1, 0, 1, 0, 1), direction=(0, 0, 0))

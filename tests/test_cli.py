@@ -67,8 +67,10 @@ def test_compare_json_is_the_report(small_scene, tmp_path, capsys):
 def test_a_failed_bar_exits_1(tmp_path, capsys):
     # VTK clamps nothing here, but an empty view compares no pixel, and a bar over no pixel fails
     path = tmp_path / "away.toml"
-    path.write_text(SMALL.format(bunny=(sk.DATA_DIR / "bunny.ply").as_posix()).split("[camera]")[0]
-                    + "[camera]\nposition = [5, 5, 5]\nfocal_point = [10, 10, 10]\n")
+    path.write_text(
+        SMALL.format(bunny=(sk.DATA_DIR / "bunny.ply").as_posix()).split("[camera]")[0]
+        + "[camera]\nposition = [5, 5, 5]\nfocal_point = [10, 10, 10]\n"
+    )
     assert main(["compare", str(path), "--shading", "flat", "--out", str(tmp_path / "o")]) == 1
     text = capsys.readouterr().out
     assert "FAIL" in text and "no pixel compared" in text
@@ -112,7 +114,7 @@ def test_installed_script_runs_the_default_scene(tmp_path):
     """The README's main command, as a user runs it: the console script with no arguments."""
     script = shutil.which("shadekit", path=str(Path(sys.executable).parent))
     command = [script] if script else [sys.executable, "-m", "shadekit.cli"]
-    run = subprocess.run(command + ["compare"], cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    run = subprocess.run([*command, "compare"], cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "PASS: all" in run.stdout
     assert (tmp_path / "shadekit-out" / "report.json").is_file()
@@ -156,8 +158,7 @@ def _shadekit(args, env=None, timeout=600, **kwargs):
     full = dict(os.environ, **(env or {}))
     if "stderr" not in kwargs:
         kwargs["capture_output"] = True
-    return subprocess.run([sys.executable, "-m", "shadekit.cli", *args], text=True, timeout=timeout, env=full,
-                          **kwargs)
+    return subprocess.run([sys.executable, "-m", "shadekit.cli", *args], text=True, timeout=timeout, env=full, **kwargs)
 
 
 def test_info_json_names_versions_opengl_threads_and_the_cache(capsys):
@@ -203,8 +204,9 @@ def test_bake_a_bare_mesh_with_the_default_rig(tmp_path, capsys, shading):
     assert text.startswith(f"{out}: ") and "the default rig" in text and "every shade_* array" in text
     written = pv.read(out)
     expected = bake(mesh_scene(sk.bunny()), shading)
-    data, want = ((written.cell_data, expected.cell_data) if shading == "flat"
-                  else (written.point_data, expected.point_data))
+    data, want = (
+        (written.cell_data, expected.cell_data) if shading == "flat" else (written.point_data, expected.point_data)
+    )
     assert np.array_equal(data[UINT8_NAME], want[UINT8_NAME])
     assert np.allclose(data["shade_specular"], want["shade_specular"])
 
@@ -217,13 +219,16 @@ def test_bake_a_scene_file_to_gltf_with_its_lights(small_scene, tmp_path, capsys
     assert "COLOR_0" in doc["meshes"][0]["primitives"][0]["attributes"]
 
 
-@pytest.mark.parametrize("args, message", [
-    (["{bunny}", "--out", "{tmp}/b.obj"], "bake writes .ply, .vtp, .gltf"),
-    (["{bunny}", "--out", "{tmp}/no-folder/b.ply"], "is not an existing folder"),
-    (["{tmp}/missing.ply", "--out", "{tmp}/b.ply"], "missing.ply"),
-    (["{tmp}/missing.toml", "--out", "{tmp}/b.ply"], "missing.toml"),
-    (["{bunny}", "--out", "{tmp}/b.ply", "--model", "toon"], "invalid choice: 'toon'"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["{bunny}", "--out", "{tmp}/b.obj"], "bake writes .ply, .vtp, .gltf"),
+        (["{bunny}", "--out", "{tmp}/no-folder/b.ply"], "is not an existing folder"),
+        (["{tmp}/missing.ply", "--out", "{tmp}/b.ply"], "missing.ply"),
+        (["{tmp}/missing.toml", "--out", "{tmp}/b.ply"], "missing.toml"),
+        (["{bunny}", "--out", "{tmp}/b.ply", "--model", "toon"], "invalid choice: 'toon'"),
+    ],
+)
 def test_bake_errors_exit_2_in_one_line_and_write_nothing(tmp_path, args, message):
     args = [a.format(bunny=sk.DATA_DIR / "bunny.ply", tmp=tmp_path) for a in args]
     run = _shadekit(["bake", *args])
@@ -244,8 +249,9 @@ def test_an_os_error_is_one_line_without_errno_and_debug_shows_the_traceback(tmp
     assert debug.stderr.rstrip().endswith(f"shadekit: error: not a directory: {str(blocker / 'out')!r}")
 
 
-@pytest.mark.parametrize("args", [["compare", "--jobs", "0"], ["gallery", "--jobs", "65"],
-                                  ["render", "--window-size", "0", "10"]])
+@pytest.mark.parametrize(
+    "args", [["compare", "--jobs", "0"], ["gallery", "--jobs", "65"], ["render", "--window-size", "0", "10"]]
+)
 def test_out_of_range_options_exit_2(tmp_path, capsys, args):
     assert main([*args, "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
@@ -254,8 +260,12 @@ def test_out_of_range_options_exit_2(tmp_path, capsys, args):
 
 
 def test_help_gives_the_ranges(capsys):
-    for command, texts in (("render", ["1..8", "1..16384"]), ("compare", ["1..64", "1..16384"]),
-                           ("gallery", ["1..64"]), ("bake", [".ply, .vtp, .gltf"])):
+    for command, texts in (
+        ("render", ["1..8", "1..16384"]),
+        ("compare", ["1..64", "1..16384"]),
+        ("gallery", ["1..64"]),
+        ("bake", [".ply, .vtp, .gltf"]),
+    ):
         with pytest.raises(SystemExit):
             main([command, "--help"])
         out = " ".join(capsys.readouterr().out.split())
@@ -272,8 +282,9 @@ def test_compare_several_scenes_prints_one_summary_and_a_folder_each(small_scene
     for name in ("small", "small-2"):
         assert json.loads((out / name / "report.json").read_text())["passed"] is True
     page = (out / "index.html").read_text()  # one page for all: each scene linked to its own report page
-    assert all(f'href="{name}/index.html"' in page and (out / name / "index.html").is_file()
-               for name in ("small", "small-2"))
+    assert all(
+        f'href="{name}/index.html"' in page and (out / name / "index.html").is_file() for name in ("small", "small-2")
+    )
     assert "2 of 2 scenes passed" in page and "http" not in page
 
 
@@ -281,8 +292,27 @@ def test_compare_several_scenes_prints_one_summary_and_a_folder_each(small_scene
 def test_compare_jobs_2_gives_the_numbers_of_jobs_1(small_scene, tmp_path, capsys):
     runs = {}
     for jobs in ("1", "2"):
-        assert main(["compare", str(small_scene), sk.DEFAULT_SCENE.as_posix(), "--shading", "flat", "phong",
-                     "--window-size", "80", "60", "--jobs", jobs, "--json", "--out", str(tmp_path / jobs)]) == 0
+        assert (
+            main(
+                [
+                    "compare",
+                    str(small_scene),
+                    sk.DEFAULT_SCENE.as_posix(),
+                    "--shading",
+                    "flat",
+                    "phong",
+                    "--window-size",
+                    "80",
+                    "60",
+                    "--jobs",
+                    jobs,
+                    "--json",
+                    "--out",
+                    str(tmp_path / jobs),
+                ]
+            )
+            == 0
+        )
         runs[jobs] = json.loads(capsys.readouterr().out)
     strip = lambda run: [(s["name"], s["shadings"]) for s in run["scenes"]]  # noqa: E731
     assert strip(runs["1"]) == strip(runs["2"]) and runs["2"]["passed"] is True

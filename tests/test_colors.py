@@ -24,8 +24,21 @@ def as_uint8(rgb: np.ndarray) -> np.ndarray:
 
 
 RNG = np.random.default_rng(7)
-VALUES = np.r_[np.linspace(-1.5, 2.5, 2001), RNG.uniform(-0.2, 1.2, 5000), 0.0, 1.0, 1 - 1e-12, 1e-300,
-               1e20, -1e20, 1e300, -1e300, 255 / 256, 1 / 256, 0.5]
+VALUES = np.r_[
+    np.linspace(-1.5, 2.5, 2001),
+    RNG.uniform(-0.2, 1.2, 5000),
+    0.0,
+    1.0,
+    1 - 1e-12,
+    1e-300,
+    1e20,
+    -1e20,
+    1e300,
+    -1e300,
+    255 / 256,
+    1 / 256,
+    0.5,
+]
 
 
 @pytest.mark.parametrize("cmap", ["viridis", "coolwarm", "gray", "jet", "turbo", "plasma", "Reds"])
@@ -92,7 +105,9 @@ def test_map_scalars_validation():
         sk.map_scalars([1.0], clim=(2, 1))
     with pytest.raises(sk.ValidationError, match=r"clim must have shape \(2,\)"):
         sk.map_scalars([1.0], clim=1)
-    with pytest.raises(sk.ValidationError, match="cmap must be a matplotlib colormap name such as 'viridis', got 'nope'"):
+    with pytest.raises(
+        sk.ValidationError, match="cmap must be a matplotlib colormap name such as 'viridis', got 'nope'"
+    ):
         sk.map_scalars([1.0], cmap="nope")
     with pytest.raises(sk.ValidationError, match="n_colors must be an integer in 1..65536, got 0"):
         sk.map_scalars([1.0], n_colors=0)
@@ -135,7 +150,9 @@ def test_rgb_to_uint8_rounds_as_vtk_direct_scalars():
 
 
 def test_rgb_to_uint8_validation():
-    with pytest.raises(sk.ValidationError, match=r"RGB colours must be in \[0, 1\] to become 8-bit colours, got values in \[0, 1.2\]"):
+    with pytest.raises(
+        sk.ValidationError, match=r"RGB colours must be in \[0, 1\] to become 8-bit colours, got values in \[0, 1.2\]"
+    ):
         sk.rgb_to_uint8([[1.2, 0, 0]])
     with pytest.raises(sk.ValidationError, match=r"RGB colours must have shape \(N, 3\)"):
         sk.rgb_to_uint8([0.1, 0.2, 0.3])

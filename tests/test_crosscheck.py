@@ -55,13 +55,20 @@ LIGHTS = {
     "ambient": [sk.AmbientLight(intensity=0.8)],
     "directional": [sk.DirectionalLight(direction=(1, 1, -1), color=(1.0, 0.9, 0.8))],
     "point-attenuation": [sk.PointLight(position=(-2, -1, 2), attenuation=(0.5, 0.3, 0.2))],
-    "spot": [sk.SpotLight(position=(-2.5, -2.5, 2.5), focal_point=(0, 0, 0), cone_angle=15, exponent=3,
-                          attenuation=(1, 0, 0.05)), sk.AmbientLight(intensity=0.3)],
-    "area-samples": [sk.AreaLight(center=(-1.5, -1.5, 2), edge1=(1, 0, 0), edge2=(0, 1, 0), samples=(3, 2),
-                                  intensity=1.2)],
+    "spot": [
+        sk.SpotLight(
+            position=(-2.5, -2.5, 2.5), focal_point=(0, 0, 0), cone_angle=15, exponent=3, attenuation=(1, 0, 0.05)
+        ),
+        sk.AmbientLight(intensity=0.3),
+    ],
+    "area-samples": [
+        sk.AreaLight(center=(-1.5, -1.5, 2), edge1=(1, 0, 0), edge2=(0, 1, 0), samples=(3, 2), intensity=1.2)
+    ],
     "headlight-alone": [sk.Headlight()],
-    "camera-lights": [sk.DirectionalLight(direction=(0.3, -0.5, -1), frame="camera"),
-                      sk.PointLight(position=(0.5, 0.5, 1.2), frame="camera", intensity=0.6)],
+    "camera-lights": [
+        sk.DirectionalLight(direction=(0.3, -0.5, -1), frame="camera"),
+        sk.PointLight(position=(0.5, 0.5, 1.2), frame="camera", intensity=0.6),
+    ],
 }
 
 
@@ -77,8 +84,11 @@ def test_every_light_type(name):
 @pytest.mark.parametrize("parallel", [False, True], ids=["perspective", "parallel"])
 def test_projections_on_the_scanned_bunny(parallel):
     mesh = bunny()
-    lights = [sk.SpotLight(position=(0.0, 0.9, 1.0), focal_point=(0.31, 0.24, 0.31), cone_angle=15, exponent=4),
-              sk.DirectionalLight(direction=(0.8, -0.3, -0.5), intensity=0.7), sk.AmbientLight(intensity=0.5)]
+    lights = [
+        sk.SpotLight(position=(0.0, 0.9, 1.0), focal_point=(0.31, 0.24, 0.31), cone_angle=15, exponent=4),
+        sk.DirectionalLight(direction=(0.8, -0.3, -0.5), intensity=0.7),
+        sk.AmbientLight(intensity=0.5),
+    ]
     camera = camera_for(mesh, parallel, direction=(0.6, -0.25, -1.0), view_up=(0, 1, 0))
     report = sk.crosscheck(sk.Scene(mesh, SHINY, lights, camera=camera, window_size=SIZE))
     assert_bars(report)
@@ -96,8 +106,14 @@ def test_open_mesh_seen_from_behind_is_lit_two_sided():
 
 def test_per_rgb_coefficients():
     mesh = sphere()
-    material = sk.Material(color=(0.9, 0.8, 0.7), ambient=(0.3, 0.1, 0.2), diffuse=(0.4, 0.8, 0.6),
-                           specular=(0.6, 0.3, 0.1), specular_color=(1.0, 0.9, 0.8), specular_power=30)
+    material = sk.Material(
+        color=(0.9, 0.8, 0.7),
+        ambient=(0.3, 0.1, 0.2),
+        diffuse=(0.4, 0.8, 0.6),
+        specular=(0.6, 0.3, 0.1),
+        specular_color=(1.0, 0.9, 0.8),
+        specular_power=30,
+    )
     lights = [sk.AmbientLight(color=(0.8, 0.9, 1.0), intensity=0.7), sk.DirectionalLight(direction=(1, 0.5, -1))]
     report = sk.crosscheck(sk.Scene(mesh, material, lights, camera=camera_for(mesh), window_size=SIZE))
     assert_bars(report)
@@ -107,8 +123,9 @@ def test_per_rgb_coefficients():
 def test_scalar_coloured_meshes(where):
     mesh = sphere()
     values = mesh.points[:, 2] if where == "point" else mesh.cell_centers().points[:, 0]
-    actor = sk.MeshActor(mesh, sk.Material(ambient=0.2, diffuse=0.8, specular=0.3, specular_power=15),
-                         scalars=values, cmap="viridis")
+    actor = sk.MeshActor(
+        mesh, sk.Material(ambient=0.2, diffuse=0.8, specular=0.3, specular_power=15), scalars=values, cmap="viridis"
+    )
     lights = [sk.DirectionalLight(direction=(1, 1, -1)), sk.AmbientLight(intensity=0.5)]
     report = sk.crosscheck(sk.Scene(actor, lights=lights, camera=camera_for(mesh), window_size=SIZE))
     assert_bars(report)
@@ -118,11 +135,20 @@ def test_several_meshes_in_one_scene():
     ball = sphere()
     box = pv.Cube(center=(0.9, 0.9, -0.3), x_length=1.2, y_length=1.2, z_length=1.2)
     bun = bunny().scale(3.0).translate((-1.8, -0.4, -0.8))
-    actors = [sk.MeshActor(ball, SHINY),
-              sk.MeshActor(box, sk.Material(color="steelblue", ambient=0.1, specular=0.2, specular_power=5)),
-              sk.MeshActor(bun, sk.Material(color="white", diffuse=0.9))]
-    scene = sk.Scene(actors, lights=[sk.DirectionalLight(direction=(1, 1, -1)), sk.PointLight(position=(-3, -3, 3)),
-                                      sk.AmbientLight(intensity=0.3)], window_size=SIZE)
+    actors = [
+        sk.MeshActor(ball, SHINY),
+        sk.MeshActor(box, sk.Material(color="steelblue", ambient=0.1, specular=0.2, specular_power=5)),
+        sk.MeshActor(bun, sk.Material(color="white", diffuse=0.9)),
+    ]
+    scene = sk.Scene(
+        actors,
+        lights=[
+            sk.DirectionalLight(direction=(1, 1, -1)),
+            sk.PointLight(position=(-3, -3, 3)),
+            sk.AmbientLight(intensity=0.3),
+        ],
+        window_size=SIZE,
+    )
     report = sk.crosscheck(scene)
     assert_bars(report)
     mesh_ids = report["phong", "raster"].compared  # each mesh is seen and compared
@@ -147,8 +173,13 @@ def test_gouraud_reports_true_gouraud_against_vtks_lit_gouraud():
     """VTK's lit 'Gouraud' is per-fragment lighting: against true Gouraud a sharp highlight differs a lot."""
     coarse = pv.Sphere(radius=1.0, theta_resolution=10, phi_resolution=8)
     material = sk.Material(color="white", diffuse=0.5, specular=0.8, specular_power=60)
-    scene = sk.Scene(coarse, material, [sk.DirectionalLight(direction=(0.2, 0.3, -1))],
-                     camera=sk.Camera(position=(0, 0, 5)), window_size=SIZE)
+    scene = sk.Scene(
+        coarse,
+        material,
+        [sk.DirectionalLight(direction=(0.2, 0.3, -1))],
+        camera=sk.Camera(position=(0, 0, 5)),
+        window_size=SIZE,
+    )
     report = sk.crosscheck(scene, shadings="gouraud")
     assert_bars(report)
     assert [m.check for m in report.measurements] == ["gbuffer", "raster", "lit_gouraud", "textbook"]
@@ -158,8 +189,13 @@ def test_gouraud_reports_true_gouraud_against_vtks_lit_gouraud():
 def test_the_bars_catch_a_different_lighting_formula():
     """The textbook Phong specular (model="phong") is not VTK's headlight shortcut: under the raster bar the textbook check fails."""
     mesh = sphere()
-    scene = sk.Scene(mesh, sk.Material(specular=0.8, specular_power=40), [sk.Headlight()],
-                     camera=sk.Camera(position=(0.5, 0.3, 4.0)), window_size=SIZE)
+    scene = sk.Scene(
+        mesh,
+        sk.Material(specular=0.8, specular_power=40),
+        [sk.Headlight()],
+        camera=sk.Camera(position=(0.5, 0.3, 4.0)),
+        window_size=SIZE,
+    )
     report = sk.crosscheck(scene, shadings="phong")
     assert_bars(report)
     textbook = report["phong", "textbook"]
@@ -198,8 +234,13 @@ def test_default_scene_at_full_size():
 def test_vtk_gbuffer_does_not_depend_on_the_shading():
     """crosscheck reads VTK's G-buffer once: VTK draws the same pixels, ids and positions in every shading."""
     mesh = bunny()
-    scene = sk.Scene(mesh, SHINY, [sk.Headlight()], camera=camera_for(mesh, direction=(0.6, -0.25, -1.0),
-                                                                     view_up=(0, 1, 0)), window_size=SIZE)
+    scene = sk.Scene(
+        mesh,
+        SHINY,
+        [sk.Headlight()],
+        camera=camera_for(mesh, direction=(0.6, -0.25, -1.0), view_up=(0, 1, 0)),
+        window_size=SIZE,
+    )
     flat, gouraud, phong = (sk.vtk_gbuffer(scene, s) for s in ("flat", "gouraud", "phong"))
     for other in (flat, gouraud):
         np.testing.assert_array_equal(other.cell_id, phong.cell_id)

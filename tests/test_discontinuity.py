@@ -45,8 +45,11 @@ def test_a_pixel_on_a_cone_edge_is_counted_apart_not_failed():
     """
     mesh = sk.read_mesh(sk.DATA_DIR / "bunny.ply")
     material = sk.Material(color="tan", ambient=0.2, diffuse=0.7, specular=0.4, specular_power=30)
-    lights = [sk.AmbientLight(intensity=0.5), sk.DirectionalLight(direction=(1, -1, -1)),
-              sk.SpotLight(position=(0, 0.9, 1), focal_point=(0.3, 0.24, 0.3), cone_angle=15, exponent=4)]
+    lights = [
+        sk.AmbientLight(intensity=0.5),
+        sk.DirectionalLight(direction=(1, -1, -1)),
+        sk.SpotLight(position=(0, 0.9, 1), focal_point=(0.3, 0.24, 0.3), cone_angle=15, exponent=4),
+    ]
     report = sk.crosscheck(sk.Scene(mesh, material, lights, window_size=(400, 300)), shadings="phong")
     assert report.passed, report.table()
     m = report["phong", "gbuffer"]
@@ -57,18 +60,27 @@ def test_a_pixel_on_a_cone_edge_is_counted_apart_not_failed():
     assert report.to_dict()["shadings"]["phong"]["gbuffer"]["discontinuity"]["pixels"] == m.discontinuity.pixels
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"points": [[0, 0]]}, r"points must have shape \(N, 3\)"),
-    ({"normals": [[0, 0, 1], [0, 0, 1]]}, r"normals must have shape \(1, 3\)"),
-    ({"points": [[np.nan, 0, 0]]}, "points must be finite"),
-    ({"eye": (0, 0)}, "eye"),
-    ({"tolerance": 0}, "tolerance must be a finite number > 0"),
-    ({"material": "gold"}, "material must be a shadekit Material or PointMaterial, got str"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"points": [[0, 0]]}, r"points must have shape \(N, 3\)"),
+        ({"normals": [[0, 0, 1], [0, 0, 1]]}, r"normals must have shape \(1, 3\)"),
+        ({"points": [[np.nan, 0, 0]]}, "points must be finite"),
+        ({"eye": (0, 0)}, "eye"),
+        ({"tolerance": 0}, "tolerance must be a finite number > 0"),
+        ({"material": "gold"}, "material must be a shadekit Material or PointMaterial, got str"),
+    ],
+)
 def test_bad_arguments_are_refused(kwargs, message):
-    args = {"points": [[0, 0, 0]], "normals": [[0, 0, 1]], "eye": (0, 0, 5), "lights": sk.Headlight(),
-            "material": sk.Material()}
+    args = {
+        "points": [[0, 0, 0]],
+        "normals": [[0, 0, 1]],
+        "eye": (0, 0, 5),
+        "lights": sk.Headlight(),
+        "material": sk.Material(),
+    }
     args.update(kwargs)
     with pytest.raises(sk.ValidationError, match=message):
-        sk.near_discontinuity(args.pop("points"), args.pop("normals"), args.pop("eye"), args.pop("lights"),
-                              args.pop("material"), **args)
+        sk.near_discontinuity(
+            args.pop("points"), args.pop("normals"), args.pop("eye"), args.pop("lights"), args.pop("material"), **args
+        )

@@ -10,7 +10,7 @@ import pytest
 
 import shadekit
 
-MODULES = sorted(name for _, name, _ in pkgutil.walk_packages(shadekit.__path__, "shadekit.")) + ["pytest_shadekit"]
+MODULES = [*sorted(name for _, name, _ in pkgutil.walk_packages(shadekit.__path__, "shadekit.")), "pytest_shadekit"]
 
 
 @pytest.mark.parametrize("name", MODULES)

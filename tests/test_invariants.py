@@ -45,8 +45,9 @@ import shadekit as sk
 from shadekit.reflection import VTK_SPECULAR_FLOOR
 
 #: 200 cases per property, the same cases every run (no randomness, no database).
-PROPERTY = settings(max_examples=200, deadline=None, derandomize=True, database=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+PROPERTY = settings(
+    max_examples=200, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.too_slow]
+)
 #: Agreement to rounding (see the module docstring); ``atol`` only absorbs subnormal results.
 ROUNDING = {"rtol": 1e-12, "atol": 1e-300}
 #: Images that must agree away from edges: each pixel's world position and normal come
@@ -115,8 +116,16 @@ def make_light(rng: np.random.Generator, kind: str) -> sk.Light:
         return sk.PointLight(position, _attenuation(rng), colour, intensity, frame)
     if kind == "spot":
         aim = tuple(np.add(position, _direction(rng)).tolist())
-        return sk.SpotLight(position, aim, float(rng.uniform(1, 89)), float(rng.choice([0.0, 1.0, rng.uniform(0, 8)])),
-                            _attenuation(rng), colour, intensity, frame)
+        return sk.SpotLight(
+            position,
+            aim,
+            float(rng.uniform(1, 89)),
+            float(rng.choice([0.0, 1.0, rng.uniform(0, 8)])),
+            _attenuation(rng),
+            colour,
+            intensity,
+            frame,
+        )
     edge1, edge2 = _vector(rng, 1.0), _vector(rng, 1.0)
     samples = (int(rng.integers(1, 4)), int(rng.integers(1, 4)))
     return sk.AreaLight(position, edge1, edge2, samples, _attenuation(rng), colour, intensity)
@@ -124,17 +133,25 @@ def make_light(rng: np.random.Generator, kind: str) -> sk.Light:
 
 def make_material(rng: np.random.Generator, specular: bool = True) -> sk.Material:
     """Any material: scalar or per-channel coefficients (in [0, 1.5]), its own ambient colour or not."""
+
     def coefficient() -> float | tuple[float, ...]:
         return float(rng.uniform(0, 1.5)) if rng.random() < 0.5 else tuple(rng.uniform(0, 1.5, 3).tolist())
 
     power = float(rng.integers(1, 101)) if rng.random() < 0.5 else float(rng.uniform(0.5, 100))
-    return sk.Material(color=_colour(rng), ambient=coefficient(), diffuse=coefficient(),
-                       specular=coefficient() if specular else 0.0, specular_color=_colour(rng), specular_power=power,
-                       ambient_color=_colour(rng) if rng.random() < 0.3 else None)
+    return sk.Material(
+        color=_colour(rng),
+        ambient=coefficient(),
+        diffuse=coefficient(),
+        specular=coefficient() if specular else 0.0,
+        specular_color=_colour(rng),
+        specular_power=power,
+        ambient_color=_colour(rng) if rng.random() < 0.3 else None,
+    )
 
 
-def make_camera(rng: np.random.Generator, parallel: bool | None = None, direction: Any = None,
-                target: Any = (0.0, 0.0, 0.0)) -> sk.Camera:
+def make_camera(
+    rng: np.random.Generator, parallel: bool | None = None, direction: Any = None, target: Any = (0.0, 0.0, 0.0)
+) -> sk.Camera:
     """A camera 3 to 8 away from near ``target``, looking along ``direction`` (random when ``None``).
 
     Its clipping range, (distance - 2, distance + 2), holds everything within 1.8 of the target.
@@ -145,10 +162,15 @@ def make_camera(rng: np.random.Generator, parallel: bool | None = None, directio
         up = np.asarray(_direction(rng))
     dist = float(rng.uniform(3, 8))
     focal = np.add(target, rng.uniform(-0.2, 0.2, 3))
-    return sk.Camera(position=tuple(focal - dist * look), focal_point=tuple(focal), view_up=tuple(up),
-                     view_angle=float(rng.uniform(15, 60)),
-                     parallel_projection=bool(rng.integers(2)) if parallel is None else parallel,
-                     parallel_scale=float(rng.uniform(0.8, 2.0)), clipping_range=(dist - 2.0, dist + 2.0))
+    return sk.Camera(
+        position=tuple(focal - dist * look),
+        focal_point=tuple(focal),
+        view_up=tuple(up),
+        view_angle=float(rng.uniform(15, 60)),
+        parallel_projection=bool(rng.integers(2)) if parallel is None else parallel,
+        parallel_scale=float(rng.uniform(0.8, 2.0)),
+        clipping_range=(dist - 2.0, dist + 2.0),
+    )
 
 
 def _needs_camera(lights: list[sk.Light]) -> bool:
@@ -172,17 +194,26 @@ class Case:
     material: sk.Material
     model: str
 
-    def run(self, lights: list[sk.Light] | None = None, material: sk.Material | None = None,
-            model: str | None = None) -> sk.Illumination:
+    def run(
+        self, lights: list[sk.Light] | None = None, material: sk.Material | None = None, model: str | None = None
+    ) -> sk.Illumination:
         """``sk.illuminate`` of this case, unclamped, with some of its arguments replaced."""
-        return sk.illuminate(self.points, self.normals, self.eye, self.lights if lights is None else lights,
-                             self.material if material is None else material, self.model if model is None else model,
-                             parallel=self.parallel, clamp=False)
+        return sk.illuminate(
+            self.points,
+            self.normals,
+            self.eye,
+            self.lights if lights is None else lights,
+            self.material if material is None else material,
+            self.model if model is None else model,
+            parallel=self.parallel,
+            clamp=False,
+        )
 
 
 @st.composite
-def light_lists(draw: Any, kinds: tuple[str, ...], rng: np.random.Generator, min_direct: int = 0,
-                max_direct: int = 4) -> list[sk.Light]:
+def light_lists(
+    draw: Any, kinds: tuple[str, ...], rng: np.random.Generator, min_direct: int = 0, max_direct: int = 4
+) -> list[sk.Light]:
     """``min_direct`` to ``max_direct`` lights of ``kinds`` and up to two ambient lights, in any order."""
     chosen = draw(st.lists(st.sampled_from(kinds), min_size=min_direct, max_size=max_direct))
     chosen += ["ambient"] * draw(st.integers(0, 2))
@@ -190,8 +221,7 @@ def light_lists(draw: Any, kinds: tuple[str, ...], rng: np.random.Generator, min
 
 
 @st.composite
-def eyes(draw: Any, lights: list[sk.Light], rng: np.random.Generator,
-         parallel_camera: bool = True) -> tuple[Any, bool]:
+def eyes(draw: Any, lights: list[sk.Light], rng: np.random.Generator, parallel_camera: bool = True) -> tuple[Any, bool]:
     """``(eye, parallel)``: a Camera (parallel too, with ``parallel_camera``), an eye point or a view direction."""
     form = draw(st.sampled_from(["camera"] if _needs_camera(lights) else ["camera", "point", "direction"]))
     if form == "camera":
@@ -330,12 +360,25 @@ def lit_from_behind(draw: Any) -> tuple[Case, list[sk.Light]]:
             return sk.PointLight(place(side), _attenuation(rng), colour, intensity)
         if kind == "spot":
             where = place(side)
-            return sk.SpotLight(where, tuple(np.add(where, _direction(rng))), float(rng.uniform(1, 89)),
-                                float(rng.uniform(0, 8)), _attenuation(rng), colour, intensity)
+            return sk.SpotLight(
+                where,
+                tuple(np.add(where, _direction(rng))),
+                float(rng.uniform(1, 89)),
+                float(rng.uniform(0, 8)),
+                _attenuation(rng),
+                colour,
+                intensity,
+            )
         if kind == "area":  # parallel to the plane: every sample on the same side
-            return sk.AreaLight(place(side), tuple(rng.uniform(0.1, 2) * e1), tuple(rng.uniform(0.1, 2) * e2),
-                                (int(rng.integers(1, 4)), int(rng.integers(1, 4))), _attenuation(rng), colour,
-                                intensity)
+            return sk.AreaLight(
+                place(side),
+                tuple(rng.uniform(0.1, 2) * e1),
+                tuple(rng.uniform(0.1, 2) * e2),
+                (int(rng.integers(1, 4)), int(rng.integers(1, 4))),
+                _attenuation(rng),
+                colour,
+                intensity,
+            )
         return sk.Headlight(colour, intensity)
 
     behind_kinds = ["directional", "point", "spot", "area"] + ([] if model == "vtk" else ["headlight"])
@@ -345,7 +388,7 @@ def lit_from_behind(draw: Any) -> tuple[Case, list[sk.Light]]:
     slots = draw(st.lists(st.integers(0, len(front)), min_size=len(behind), max_size=len(behind)))
     both = []
     for j in range(len(front) + 1):
-        both += [lt for lt, slot in zip(behind, slots) if slot == j] + front[j:j + 1]
+        both += [lt for lt, slot in zip(behind, slots) if slot == j] + front[j : j + 1]
     headlight = any(isinstance(lt, sk.Headlight) for lt in behind)
     camera = make_camera(rng, direction=travel(-1.0) if headlight else None, target=centre)
     return Case(points, normals, camera, False, both, make_material(rng), model), front
@@ -424,8 +467,9 @@ def test_phong_equals_vtk_where_they_agree(case):
     for name in TERMS:
         assert np.array_equal(getattr(phong, name)[same], getattr(vtk, name)[same]), name
     assert np.array_equal(phong.ambient, vtk.ambient) and np.array_equal(phong.diffuse, vtk.diffuse)
-    floor = (case.material.per_point().specular * packed.radiance[0] * att
-             * VTK_SPECULAR_FLOOR**case.material.specular_power)
+    floor = (
+        case.material.per_point().specular * packed.radiance[0] * att * VTK_SPECULAR_FLOOR**case.material.specular_power
+    )
     gap = vtk.specular - phong.specular
     assert (gap >= 0).all() and (gap <= floor * (1 + 1e-9) + 1e-300).all()
 
@@ -454,12 +498,14 @@ def render_scenes(draw: Any, kinds: tuple[str, ...] = ALL_KINDS) -> sk.Scene:
     """One of :data:`MESHES`, any material, one to three lights of ``kinds`` (and ambient ones), a camera 3-8 away."""
     rng = np.random.default_rng(draw(SEEDS))
     lights = draw(light_lists(kinds, rng, min_direct=1, max_direct=3))
-    return sk.Scene(_mesh(draw(st.sampled_from(MESHES))), make_material(rng), lights, make_camera(rng),
-                    window_size=WINDOW)
+    return sk.Scene(
+        _mesh(draw(st.sampled_from(MESHES))), make_material(rng), lights, make_camera(rng), window_size=WINDOW
+    )
 
 
 def _moved_light(light: sk.Light, matrix: np.ndarray, shift: np.ndarray) -> sk.Light:
     """``light`` under ``x -> matrix @ x + shift``; lights that follow the camera or have no place stay."""
+
     def at(p: Any) -> tuple[float, ...]:
         return tuple(matrix @ np.asarray(p) + shift)
 
@@ -484,20 +530,32 @@ def _moved_scene(scene: sk.Scene, rotation: np.ndarray, shift: np.ndarray, scale
     mesh = actor.mesh.copy()
     mesh.points = np.asarray(actor.mesh.points, dtype=np.float64) @ matrix.T + shift
     cam = scene.camera
-    camera = replace(cam, position=tuple(matrix @ np.asarray(cam.position) + shift),
-                     focal_point=tuple(matrix @ np.asarray(cam.focal_point) + shift),
-                     view_up=tuple(rotation @ np.asarray(cam.view_up)), parallel_scale=cam.parallel_scale * scale,
-                     clipping_range=tuple(scale * np.asarray(cam.clipping_range)))
-    return scene.replace(mesh=mesh, material=actor.material, camera=camera,
-                         lights=[_moved_light(lt, matrix, shift) for lt in scene.lights])
+    camera = replace(
+        cam,
+        position=tuple(matrix @ np.asarray(cam.position) + shift),
+        focal_point=tuple(matrix @ np.asarray(cam.focal_point) + shift),
+        view_up=tuple(rotation @ np.asarray(cam.view_up)),
+        parallel_scale=cam.parallel_scale * scale,
+        clipping_range=tuple(scale * np.asarray(cam.clipping_range)),
+    )
+    return scene.replace(
+        mesh=mesh,
+        material=actor.material,
+        camera=camera,
+        lights=[_moved_light(lt, matrix, shift) for lt in scene.lights],
+    )
 
 
 def _rotation(rng: np.random.Generator) -> np.ndarray:
     """A uniformly random rotation (from a unit quaternion)."""
     w, x, y, z = _unit(rng.normal(size=4))
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def _interior(ids: np.ndarray) -> np.ndarray:
@@ -508,7 +566,7 @@ def _interior(ids: np.ndarray) -> np.ndarray:
     same = centre >= 0
     for dy in range(3):
         for dx in range(3):
-            same &= ids[dy:dy + h - 2, dx:dx + w - 2] == centre
+            same &= ids[dy : dy + h - 2, dx : dx + w - 2] == centre
     out[1:-1, 1:-1] = same
     return out
 
@@ -550,9 +608,13 @@ def test_rigid_motion_leaves_the_image_unchanged(scene, seed, shading, model):
 
 @pytest.mark.slow
 @PROPERTY
-@given(scene=render_scenes(kinds=("directional", "headlight", "camera directional")), seed=SEEDS,
-       scale=st.one_of(st.floats(0.01, 100), st.sampled_from([0.5, 2.0, 1024.0])),
-       shading=st.sampled_from(sk.SHADINGS), model=st.sampled_from(sk.MODELS))
+@given(
+    scene=render_scenes(kinds=("directional", "headlight", "camera directional")),
+    seed=SEEDS,
+    scale=st.one_of(st.floats(0.01, 100), st.sampled_from([0.5, 2.0, 1024.0])),
+    shading=st.sampled_from(sk.SHADINGS),
+    model=st.sampled_from(sk.MODELS),
+)
 def test_uniform_scale_leaves_directional_light_images_unchanged(scene, seed, scale, shading, model):
     """Scale mesh and camera (position, focal point, clipping range, parallel scale): the same image away from edges.
 
@@ -618,8 +680,12 @@ def flat_scenes(draw: Any) -> sk.Scene:
     scalars = {"none": None, "point": np.asarray(mesh.points)[:, 0], "cell": rng.random(mesh.n_cells)}[colouring]
     preference = "cell" if colouring == "cell" else "point"
     actor = sk.MeshActor(mesh, make_material(rng), scalars=scalars, preference=preference)
-    return sk.Scene(actor, lights=draw(light_lists(ALL_KINDS, rng, min_direct=1, max_direct=3)),
-                    camera=make_camera(rng), window_size=WINDOW)
+    return sk.Scene(
+        actor,
+        lights=draw(light_lists(ALL_KINDS, rng, min_direct=1, max_direct=3)),
+        camera=make_camera(rng),
+        window_size=WINDOW,
+    )
 
 
 @pytest.mark.slow
@@ -652,8 +718,11 @@ def _hull_distance(xy: np.ndarray, pixels: np.ndarray) -> np.ndarray:
     def chain(ordered: list) -> list:  # one half of Andrew's monotone chain, counter-clockwise
         out: list = []
         for p in ordered:
-            while len(out) >= 2 and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
-                                     - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])) <= 0:
+            while (
+                len(out) >= 2
+                and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1]) - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0]))
+                <= 0
+            ):
                 out.pop()
             out.append(p)
         return out[:-1]
@@ -682,9 +751,15 @@ def coverage_scenes(draw: Any) -> tuple[sk.Scene, str]:
     focal = rng.uniform(-0.35, 0.35, 3)
     position = focal - rng.uniform(2.2, 6.0) * look
     depth = (np.asarray(mesh.points) - position) @ look
-    camera = sk.Camera(position=tuple(position), focal_point=tuple(focal), view_up=tuple(up),
-                       view_angle=float(rng.uniform(10, 90)), parallel_projection=draw(st.booleans()),
-                       parallel_scale=float(rng.uniform(0.3, 2.0)), clipping_range=(0.5 * depth.min(), 2 * depth.max()))
+    camera = sk.Camera(
+        position=tuple(position),
+        focal_point=tuple(focal),
+        view_up=tuple(up),
+        view_angle=float(rng.uniform(10, 90)),
+        parallel_projection=draw(st.booleans()),
+        parallel_scale=float(rng.uniform(0.3, 2.0)),
+        clipping_range=(0.5 * depth.min(), 2 * depth.max()),
+    )
     size = (draw(st.integers(16, 64)), draw(st.integers(12, 48)))
     return sk.Scene(mesh, camera=camera, window_size=size), name
 
@@ -727,8 +802,15 @@ EXTREME = settings(PROPERTY, phases=[Phase.explicit, Phase.generate])
 #: numpy's overflow warnings are expected at the ends of float64 (the results are what is tested).
 OVERFLOW_WARNINGS = pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
 #: The regimes of finite but extreme input.
-REGIMES = ("moderate", "huge intensities", "huge coefficients", "huge coordinates", "tiny attenuation",
-           "extreme exponents", "extreme normals")
+REGIMES = (
+    "moderate",
+    "huge intensities",
+    "huge coefficients",
+    "huge coordinates",
+    "tiny attenuation",
+    "extreme exponents",
+    "extreme normals",
+)
 
 
 @st.composite
@@ -749,24 +831,42 @@ def extreme_cases(draw: Any, regime: str) -> Case:
     if regime == "huge intensities":
         lights = [replace(lt, intensity=huge()) for lt in lights]
     elif regime == "huge coefficients":
-        material = replace(material, **{name: huge() if rng.random() < 0.7 else 0.0
-                                        for name in ("ambient", "diffuse", "specular")})
+        material = replace(
+            material, **{name: huge() if rng.random() < 0.7 else 0.0 for name in ("ambient", "diffuse", "specular")}
+        )
     elif regime == "huge coordinates":
-        lights = [replace(lt, position=tuple(1.7e308 * rng.uniform(-1, 1, 3)))
-                  if hasattr(lt, "position") and getattr(lt, "frame", "world") == "world" else lt for lt in lights]
+        lights = [
+            replace(lt, position=tuple(1.7e308 * rng.uniform(-1, 1, 3)))
+            if hasattr(lt, "position") and getattr(lt, "frame", "world") == "world"
+            else lt
+            for lt in lights
+        ]
         points[0] = (1.7e308, -1.7e308, 1.7e308)
     elif regime == "tiny attenuation":
-        lights = [replace(lt, attenuation=(float(rng.choice([5e-324, 10 ** rng.uniform(-323, -300)])), 0.0, 0.0))
-                  if hasattr(lt, "attenuation") else lt for lt in lights]
+        lights = [
+            replace(lt, attenuation=(float(rng.choice([5e-324, 10 ** rng.uniform(-323, -300)])), 0.0, 0.0))
+            if hasattr(lt, "attenuation")
+            else lt
+            for lt in lights
+        ]
         lights.append(sk.PointLight((0.0, 0.0, 2.0), (5e-324, 0.0, 0.0)))
         near = points[0] + 10 ** rng.uniform(-170, -155) * np.asarray(_direction(rng))  # pure quadratic, 1e-160 away
         lights.append(sk.PointLight(tuple(near), (0.0, 0.0, 1.0)))
     elif regime == "extreme exponents":
-        material = replace(material, specular_power=float(rng.choice([10 ** rng.uniform(-300, -3),
-                                                                      10 ** rng.uniform(3, 300), 2.0**31 + 1])))
-        lights = [replace(lt, exponent=float(rng.choice([0.0, 10 ** rng.uniform(-300, 300)])),
-                          cone_angle=float(rng.choice([10 ** rng.uniform(-300, 1), 89.99999999])))
-                  if isinstance(lt, sk.SpotLight) else lt for lt in lights]
+        material = replace(
+            material,
+            specular_power=float(rng.choice([10 ** rng.uniform(-300, -3), 10 ** rng.uniform(3, 300), 2.0**31 + 1])),
+        )
+        lights = [
+            replace(
+                lt,
+                exponent=float(rng.choice([0.0, 10 ** rng.uniform(-300, 300)])),
+                cone_angle=float(rng.choice([10 ** rng.uniform(-300, 1), 89.99999999])),
+            )
+            if isinstance(lt, sk.SpotLight)
+            else lt
+            for lt in lights
+        ]
     elif regime == "extreme normals":  # not unit length, against the contract: still no NaN
         normals *= 10 ** rng.uniform(-300, 300, (n, 1))
     eye = make_camera(rng) if _needs_camera(lights) or draw(st.booleans()) else tuple(points[-1])  # or on a point

@@ -29,8 +29,11 @@ def test_obj_quads_are_read_by_pymeshlab_as_triangles(tmp_path):
 def test_vertex_colours_come_back_as_rgb(tmp_path):
     ms = pymeshlab.MeshSet()
     colors = np.array([[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]], dtype=np.float64)
-    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.eye(3), face_matrix=np.array([[0, 1, 2]], dtype=np.int32),
-                               v_color_matrix=colors))
+    ms.add_mesh(
+        pymeshlab.Mesh(
+            vertex_matrix=np.eye(3), face_matrix=np.array([[0, 1, 2]], dtype=np.int32), v_color_matrix=colors
+        )
+    )
     path = tmp_path / "colored.ply"
     ms.save_current_mesh(str(path))
     mesh = sk.read_mesh(path)
@@ -69,8 +72,9 @@ def test_unknown_format_names_both_readers(tmp_path):
 
 @pytest.mark.parametrize("binary", [True, False], ids=["binary", "ascii"])
 def test_ply_of_mixed_polygons_passes_the_structure_check(tmp_path, binary):
-    quad_and_triangle = pv.PolyData(np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0.0]]),
-                                    faces=[4, 0, 1, 2, 3, 3, 1, 4, 2])
+    quad_and_triangle = pv.PolyData(
+        np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0.0]]), faces=[4, 0, 1, 2, 3, 3, 1, 4, 2]
+    )
     quad_and_triangle.save(tmp_path / "mixed.ply", binary=binary)  # VTK writes the quad as one face of 4
     mesh = sk.read_mesh(tmp_path / "mixed.ply")
     assert (mesh.n_points, mesh.n_cells) == (5, 3) and mesh.area == pytest.approx(1.5)
@@ -116,7 +120,9 @@ def write(tmp_path, text, name="scene.toml"):
 
 
 def test_every_light_type_and_key(tmp_path):
-    path = write(tmp_path, f"""
+    path = write(
+        tmp_path,
+        f"""
 window_size = [64, 48]
 background = "white"
 [[mesh]]
@@ -155,7 +161,8 @@ position = [0, 0, 3]
 focal_point = [0.3, 0.2, 0.3]
 parallel_projection = true
 parallel_scale = 0.5
-""")
+""",
+    )
     scene = sk.read_scene(path)
     amb, dirl, point, spot, area, head = scene.lights
     assert amb == sk.AmbientLight(intensity=0.3)
@@ -180,8 +187,9 @@ def test_scene_file_light_types_name_every_light_class():
 def test_mesh_path_is_relative_to_the_scene_file(tmp_path):
     (tmp_path / "meshes").mkdir()
     (tmp_path / "meshes" / "b.ply").write_bytes(BUNNY.read_bytes())
-    path = write(tmp_path, '[[mesh]]\nfile = "meshes/b.ply"\n[[mesh]]\nfile = "meshes/b.ply"\n'
-                           '[mesh.material]\ncolor = "red"\n')
+    path = write(
+        tmp_path, '[[mesh]]\nfile = "meshes/b.ply"\n[[mesh]]\nfile = "meshes/b.ply"\n[mesh.material]\ncolor = "red"\n'
+    )
     scene = sk.read_scene(path)
     assert len(scene.actors) == 2
     assert scene.actors[0].material == sk.Material() and scene.actors[1].material.color == (1.0, 0.0, 0.0)
@@ -191,8 +199,9 @@ def test_scalars_keys_reach_the_mesh_actor(tmp_path):
     sphere = pv.Sphere(theta_resolution=8, phi_resolution=8)
     sphere.point_data["height"] = sphere.points[:, 2]
     sphere.save(tmp_path / "s.vtp")
-    scene = sk.read_scene(write(tmp_path, '[[mesh]]\nfile = "s.vtp"\nscalars = "height"\ncmap = "gray"\n'
-                                          'clim = [-0.5, 0.5]\n'))
+    scene = sk.read_scene(
+        write(tmp_path, '[[mesh]]\nfile = "s.vtp"\nscalars = "height"\ncmap = "gray"\nclim = [-0.5, 0.5]\n')
+    )
     actor = scene.actors[0]
     assert (actor.scalars, actor.cmap, actor.clim) == ("height", "gray", (-0.5, 0.5))
 
@@ -209,25 +218,37 @@ def test_feature_angle_splits_the_mesh_at_sharp_edges(tmp_path):
     "text, error, message",
     [
         ("", sk.ValidationError, r"needs at least one \[\[mesh\]\]"),
-        ('{mesh}\n[lights]\n', sk.ValidationError, "array of tables"),
+        ("{mesh}\n[lights]\n", sk.ValidationError, "array of tables"),
         ("[[mesh]]\nfile = 3\n", sk.ValidationError, r"mesh\[0\] needs 'file'"),
         ('[[mesh]]\nfile = "nope.ply"\n', sk.MeshError, r"mesh\[0\] file = 'nope.ply'.*does not exist"),
         ('{mesh}\ncolour = "red"\n', sk.ValidationError, r"unknown key 'colour' \(= 'red'\)"),
-        ('{mesh}\n[mesh.material]\nspecular = -1\n', sk.ValidationError, r"mesh\[0\] material: .*specular"),
-        ('{mesh}\nwindow = 3\n', sk.ValidationError, "unknown key 'window'"),
-        ('windowsize = [3, 3]\n{mesh}', sk.ValidationError, "unknown top-level key 'windowsize'"),
-        ('window_size = [0, 3]\n{mesh}', sk.ValidationError, "window_size"),
+        ("{mesh}\n[mesh.material]\nspecular = -1\n", sk.ValidationError, r"mesh\[0\] material: .*specular"),
+        ("{mesh}\nwindow = 3\n", sk.ValidationError, "unknown key 'window'"),
+        ("windowsize = [3, 3]\n{mesh}", sk.ValidationError, "unknown top-level key 'windowsize'"),
+        ("window_size = [0, 3]\n{mesh}", sk.ValidationError, "window_size"),
         ('{mesh}\n[[lights]]\ntype = "laser"\n', sk.ValidationError, r"lights\[0\] 'type' must be one of .*'laser'"),
-        ('{mesh}\n[[lights]]\nposition = [0, 0, 1]\n', sk.ValidationError, r"lights\[0\] 'type'.*None"),
-        ('{mesh}\n[[lights]]\ntype = "spot"\ncone_angle = 95\n', sk.ValidationError,
-         r"lights\[0\] \(spot\): SpotLight cone_angle must be in \(0, 90\).*95"),
-        ('{mesh}\n[[lights]]\ntype = "point"\ndirection = [0, 0, 1]\n', sk.ValidationError,
-         r"lights\[0\] \(point\) unknown key 'direction'"),
-        ('{mesh}\n[camera]\nposition = [0, 0, 0]\nfocal_point = [0, 0, 0]\n', sk.ValidationError,
-         "camera: Camera position and focal_point must differ"),
-        ('{mesh}\n[camera]\ndirection = [0, 0, -1]\nposition = [0, 0, 5]\n', sk.ValidationError,
-         r"camera \(framed along 'direction'\) unknown key 'position'"),
-        ('camera = 3\n{mesh}', sk.ValidationError, "camera must be a table"),
+        ("{mesh}\n[[lights]]\nposition = [0, 0, 1]\n", sk.ValidationError, r"lights\[0\] 'type'.*None"),
+        (
+            '{mesh}\n[[lights]]\ntype = "spot"\ncone_angle = 95\n',
+            sk.ValidationError,
+            r"lights\[0\] \(spot\): SpotLight cone_angle must be in \(0, 90\).*95",
+        ),
+        (
+            '{mesh}\n[[lights]]\ntype = "point"\ndirection = [0, 0, 1]\n',
+            sk.ValidationError,
+            r"lights\[0\] \(point\) unknown key 'direction'",
+        ),
+        (
+            "{mesh}\n[camera]\nposition = [0, 0, 0]\nfocal_point = [0, 0, 0]\n",
+            sk.ValidationError,
+            "camera: Camera position and focal_point must differ",
+        ),
+        (
+            "{mesh}\n[camera]\ndirection = [0, 0, -1]\nposition = [0, 0, 5]\n",
+            sk.ValidationError,
+            r"camera \(framed along 'direction'\) unknown key 'position'",
+        ),
+        ("camera = 3\n{mesh}", sk.ValidationError, "camera must be a table"),
         ("[[mesh]\n", sk.ValidationError, "not valid TOML"),
     ],
 )
@@ -244,6 +265,7 @@ def test_missing_scene_file(tmp_path):
 
 
 def test_scene_from_dict():
-    scene = sk.scene_from_dict({"mesh": [{"file": "bunny.ply"}], "lights": [{"type": "headlight"}]},
-                               base_dir=sk.DATA_DIR)
+    scene = sk.scene_from_dict(
+        {"mesh": [{"file": "bunny.ply"}], "lights": [{"type": "headlight"}]}, base_dir=sk.DATA_DIR
+    )
     assert isinstance(scene.lights[0], sk.Headlight)

@@ -36,8 +36,12 @@ def test_light_lists_are_validated():
 
 def test_pack_lights_by_hand():
     spot = sk.SpotLight(position=(0, 0, 2), focal_point=(0, 0, 0), cone_angle=60, exponent=2, attenuation=(1, 0.5, 0))
-    lights = [sk.DirectionalLight((0, 0, -2), color=(1, 0.5, 0), intensity=2), sk.PointLight((1, 2, 3)), spot,
-              sk.AmbientLight(intensity=0.1)]
+    lights = [
+        sk.DirectionalLight((0, 0, -2), color=(1, 0.5, 0), intensity=2),
+        sk.PointLight((1, 2, 3)),
+        spot,
+        sk.AmbientLight(intensity=0.1),
+    ]
     packed = sk.pack_lights(lights)
     np.testing.assert_array_equal(packed.positional, [0, 1, 1])
     np.testing.assert_array_equal(packed.position, [[0, 0, 0], [1, 2, 3], [0, 0, 2]])
@@ -61,26 +65,36 @@ def test_camera_lights_and_headlights_are_placed_with_the_camera():
     camera = sk.Camera(position=(0, 5, 0), focal_point=(0, 0, 0), view_up=(0, 0, 1))
     packed = sk.pack_lights([sk.Headlight(), sk.PointLight((0, 0, 1), frame="camera")], camera)
     np.testing.assert_allclose(packed.direction[0], [0, -1, 0], atol=1e-15)
-    np.testing.assert_allclose(packed.position[1], [0, 5, 0], atol=1e-15)  # the camera-frame point (0, 0, 1) is the camera
+    np.testing.assert_allclose(
+        packed.position[1], [0, 5, 0], atol=1e-15
+    )  # the camera-frame point (0, 0, 1) is the camera
     with pytest.raises(sk.ValidationError, match="Headlight needs a Camera"):
         sk.pack_lights(sk.Headlight())
 
 
-@pytest.mark.parametrize("lights, shortcut", [
-    ([sk.Headlight()], True),
-    ([sk.AmbientLight(), sk.Headlight(intensity=0.3), sk.AmbientLight()], True),
-    ([sk.Headlight(), sk.DirectionalLight(intensity=0.0)], False),  # VTK counts zero-intensity lights too
-    ([sk.DirectionalLight()], False),
-    ([sk.AreaLight(samples=(1, 1))], False),
-])
+@pytest.mark.parametrize(
+    "lights, shortcut",
+    [
+        ([sk.Headlight()], True),
+        ([sk.AmbientLight(), sk.Headlight(intensity=0.3), sk.AmbientLight()], True),
+        ([sk.Headlight(), sk.DirectionalLight(intensity=0.0)], False),  # VTK counts zero-intensity lights too
+        ([sk.DirectionalLight()], False),
+        ([sk.AreaLight(samples=(1, 1))], False),
+    ],
+)
 def test_headlight_only_is_vtks_lone_headlight(lights, shortcut):
     assert sk.pack_lights(lights, sk.Camera()).headlight_only is shortcut
 
 
 def test_vtk_gets_the_same_lights_and_ambient_sum_as_the_kernel():
     """One expansion and one sum: VTK's pipeline is given what pack_lights packs for shadekit."""
-    lights = [sk.AmbientLight(intensity=0.2), sk.AreaLight(center=(0, 0, 3), samples=(2, 2)), sk.Headlight(),
-              sk.SpotLight(position=(1, 1, 2)), sk.AmbientLight((1, 0, 0), 0.3)]
+    lights = [
+        sk.AmbientLight(intensity=0.2),
+        sk.AreaLight(center=(0, 0, 3), samples=(2, 2)),
+        sk.Headlight(),
+        sk.SpotLight(position=(1, 1, 2)),
+        sk.AmbientLight((1, 0, 0), 0.3),
+    ]
     material = sk.Material(ambient=0.5)
     scene = sk.Scene(pv.Sphere(), material, lights=lights)
     packed = sk.pack_lights(lights, scene.camera)

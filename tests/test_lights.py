@@ -13,8 +13,9 @@ import shadekit as sk
 
 
 # -- validation -------------------------------------------------------------------------------
-@pytest.mark.parametrize("cls", [sk.AmbientLight, sk.DirectionalLight, sk.Headlight, sk.PointLight, sk.SpotLight,
-                                 sk.AreaLight])
+@pytest.mark.parametrize(
+    "cls", [sk.AmbientLight, sk.DirectionalLight, sk.Headlight, sk.PointLight, sk.SpotLight, sk.AreaLight]
+)
 def test_colour_and_intensity_are_validated_for_every_light(cls):
     name = cls.__name__
     with pytest.raises(sk.ValidationError, match=f"{name} intensity must be a finite number >= 0, got -0.5"):
@@ -34,23 +35,41 @@ def test_colour_and_intensity_are_validated_for_every_light(cls):
         (lambda: sk.DirectionalLight(direction=(0, 0, 0)), "DirectionalLight direction must be a non-zero 3-vector"),
         (lambda: sk.DirectionalLight(direction=(0, 0)), r"DirectionalLight direction must have shape \(3,\)"),
         (lambda: sk.DirectionalLight(direction=(0, np.inf, 0)), "DirectionalLight direction must be finite"),
-        (lambda: sk.DirectionalLight(frame="view"), "DirectionalLight frame must be one of 'world', 'camera'; got 'view'"),
+        (
+            lambda: sk.DirectionalLight(frame="view"),
+            "DirectionalLight frame must be one of 'world', 'camera'; got 'view'",
+        ),
         (lambda: sk.PointLight(position=(0, 0)), r"PointLight position must have shape \(3,\)"),
-        (lambda: sk.PointLight(attenuation=(0, 0, 0)), r"PointLight attenuation must be \(constant, linear, quadratic\), each >= 0 and not all zero"),
+        (
+            lambda: sk.PointLight(attenuation=(0, 0, 0)),
+            r"PointLight attenuation must be \(constant, linear, quadratic\), each >= 0 and not all zero",
+        ),
         (lambda: sk.PointLight(attenuation=(1, -1, 0)), "each >= 0"),
         (lambda: sk.PointLight(attenuation=(1, 0)), r"PointLight attenuation must have shape \(3,\)"),
         (lambda: sk.PointLight(frame=None), "PointLight frame must be one of"),
-        (lambda: sk.SpotLight(cone_angle=90), r"SpotLight cone_angle must be in \(0, 90\) degrees, got 90; VTK treats 90 and more as no cone: use PointLight"),
+        (
+            lambda: sk.SpotLight(cone_angle=90),
+            r"SpotLight cone_angle must be in \(0, 90\) degrees, got 90; VTK treats 90 and more as no cone: use PointLight",
+        ),
         (lambda: sk.SpotLight(cone_angle=120), r"must be in \(0, 90\) degrees, got 120"),
         (lambda: sk.SpotLight(cone_angle=0), "SpotLight cone_angle must be a finite number > 0, got 0"),
         (lambda: sk.SpotLight(cone_angle=-10), "SpotLight cone_angle must be a finite number > 0"),
         (lambda: sk.SpotLight(cone_angle=math.nan), "SpotLight cone_angle must be a finite number > 0"),
         (lambda: sk.SpotLight(exponent=-1), "SpotLight exponent must be a finite number >= 0, got -1"),
-        (lambda: sk.SpotLight(position=(1, 2, 3), focal_point=(1, 2, 3)), r"SpotLight position and focal_point must differ, both are \(1.0, 2.0, 3.0\)"),
+        (
+            lambda: sk.SpotLight(position=(1, 2, 3), focal_point=(1, 2, 3)),
+            r"SpotLight position and focal_point must differ, both are \(1.0, 2.0, 3.0\)",
+        ),
         (lambda: sk.SpotLight(attenuation=(0, 0, 0)), "SpotLight attenuation must be"),
-        (lambda: sk.AreaLight(edge1=(1, 0, 0), edge2=(2, 0, 0)), "AreaLight edge1 .* and edge2 .* must span a rectangle"),
+        (
+            lambda: sk.AreaLight(edge1=(1, 0, 0), edge2=(2, 0, 0)),
+            "AreaLight edge1 .* and edge2 .* must span a rectangle",
+        ),
         (lambda: sk.AreaLight(edge1=(0, 0, 0)), "must span a rectangle"),
-        (lambda: sk.AreaLight(samples=(0, 4)), r"AreaLight samples must be two integers >= 1, such as \(4, 4\); got \(0, 4\)"),
+        (
+            lambda: sk.AreaLight(samples=(0, 4)),
+            r"AreaLight samples must be two integers >= 1, such as \(4, 4\); got \(0, 4\)",
+        ),
         (lambda: sk.AreaLight(samples=(2.5, 4)), "AreaLight samples must be two integers >= 1"),
         (lambda: sk.AreaLight(samples=4), "AreaLight samples must be two integers >= 1"),
         (lambda: sk.AreaLight(samples=(True, 2)), "AreaLight samples must be two integers >= 1"),
@@ -87,8 +106,15 @@ ROUND_TRIP = [
     sk.DirectionalLight(direction=(0.3, 0.2, -1), intensity=0.5, frame="camera"),
     sk.PointLight(position=(1, 2, 3), attenuation=(1, 0.5, 0.25), color=(0.1, 0.2, 0.3), intensity=3.0),
     sk.PointLight(position=(0.5, 0, 1), frame="camera"),
-    sk.SpotLight(position=(0, 0, 5), focal_point=(1, 1, 0), cone_angle=25, exponent=7, attenuation=(0, 0, 1),
-                 color=(0, 1, 0), intensity=1.5),
+    sk.SpotLight(
+        position=(0, 0, 5),
+        focal_point=(1, 1, 0),
+        cone_angle=25,
+        exponent=7,
+        attenuation=(0, 0, 1),
+        color=(0, 1, 0),
+        intensity=1.5,
+    ),
     sk.SpotLight(position=(0.2, 0.1, 1), focal_point=(0, 0, 0), cone_angle=10, frame="camera"),
     sk.Headlight(color=(1, 0.9, 0.8), intensity=0.6),
 ]
@@ -140,7 +166,9 @@ def test_vtk_refusals():
     light = vtk.vtkLight()
     light.SetExponent(500)
     assert light.GetExponent() == 128.0  # VTK clamps, so shadekit refuses rather than let it
-    with pytest.raises(sk.ValidationError, match=r"SpotLight exponent=500.0 cannot go to VTK: vtkLight clamps it to \[0, 128\]"):
+    with pytest.raises(
+        sk.ValidationError, match=r"SpotLight exponent=500.0 cannot go to VTK: vtkLight clamps it to \[0, 128\]"
+    ):
         sk.SpotLight(exponent=500).to_vtk()
 
 
@@ -166,7 +194,9 @@ def test_from_vtk_uses_the_diffuse_colour():
 
 
 def test_from_vtk_scene_light_with_a_transform_matrix_is_read_where_vtk_puts_it():
-    light = pv.Light(position=(1, 0, 0), focal_point=(0, 0, 0), positional=True, cone_angle=30, light_type="scene light")
+    light = pv.Light(
+        position=(1, 0, 0), focal_point=(0, 0, 0), positional=True, cone_angle=30, light_type="scene light"
+    )
     transform = vtk.vtkTransform()
     transform.Translate(0, 0, 5)
     transform.RotateZ(90)
@@ -223,10 +253,13 @@ def test_pyvista_default_light_kit_is_read(make_plotter):
     assert sum(lt.intensity for lt in lights) == pytest.approx(0.25 + 0.75 + 0.25 + 2 * 0.75 / 3.5)
 
 
-@pytest.mark.parametrize("move", [
-    lambda cam: None,
-    lambda cam: (cam.Azimuth(40), cam.Elevation(25), cam.OrthogonalizeViewUp(), cam.Dolly(1.7), cam.Roll(15)),
-])
+@pytest.mark.parametrize(
+    "move",
+    [
+        lambda cam: None,
+        lambda cam: (cam.Azimuth(40), cam.Elevation(25), cam.OrthogonalizeViewUp(), cam.Dolly(1.7), cam.Roll(15)),
+    ],
+)
 def test_pyvista_light_kit_world_placement_is_vtks(make_plotter, move):
     pl = kit_plotter(make_plotter)
     move(pl.camera)
@@ -244,8 +277,9 @@ def test_pyvista_light_kit_world_placement_is_vtks(make_plotter, move):
 def test_positional_camera_light_placement_is_vtks(make_plotter):
     pl = kit_plotter(make_plotter)
     pl.remove_all_lights()
-    spot = pv.Light(position=(0.3, -0.2, 1.5), focal_point=(0.1, 0, 0), light_type="camera light",
-                    positional=True, cone_angle=20)
+    spot = pv.Light(
+        position=(0.3, -0.2, 1.5), focal_point=(0.1, 0, 0), light_type="camera light", positional=True, cone_angle=20
+    )
     point = pv.Light(position=(-0.5, 0.5, 0.8), light_type="camera light", positional=True, cone_angle=120)
     pl.add_light(spot)
     pl.add_light(point)
@@ -278,8 +312,15 @@ def test_camera_light_in_world_by_hand():
 
 # -- area lights -----------------------------------------------------------------------------------
 def test_area_light_samples_are_stratified_cell_centres():
-    area = sk.AreaLight(center=(1, 2, 3), edge1=(2, 0, 0), edge2=(0, 0, 1), samples=(2, 3), intensity=0.6,
-                        color=(1, 0.5, 0), attenuation=(1, 0, 0.5))
+    area = sk.AreaLight(
+        center=(1, 2, 3),
+        edge1=(2, 0, 0),
+        edge2=(0, 0, 1),
+        samples=(2, 3),
+        intensity=0.6,
+        color=(1, 0.5, 0),
+        attenuation=(1, 0, 0.5),
+    )
     samples = area.sample()
     assert len(samples) == 6
     # edge1 split in 2 cells (centres at -1/4, +1/4 of it), edge2 in 3 (centres at -1/3, 0, +1/3)
@@ -328,4 +369,3 @@ def test_light_from_vtk_is_a_deprecated_alias_of_light_from_vtk_method():
     assert light == sk.Light.from_vtk(vtk_light)
     with pytest.warns(DeprecationWarning), pytest.raises(sk.ValidationError, match="expected a vtkLight"):
         sk.light_from_vtk((0, 0, 1))
-

@@ -18,7 +18,9 @@ import shadekit as sk
     "bad", [-0.1, math.nan, math.inf, (0.1, -0.2, 0.3), (0.1, 0.2), [[0.1, 0.2, 0.3]], "a", None, True]
 )
 def test_bad_coefficient_is_refused_with_its_value(name, bad):
-    with pytest.raises(sk.ValidationError, match=rf"Material {name} must be a finite value >= 0 \(a scalar or an RGB triple\), got"):
+    with pytest.raises(
+        sk.ValidationError, match=rf"Material {name} must be a finite value >= 0 \(a scalar or an RGB triple\), got"
+    ):
         sk.Material(**{name: bad})
 
 
@@ -31,12 +33,17 @@ def test_bad_specular_power_is_refused(bad):
 @pytest.mark.parametrize("name", ["color", "specular_color", "ambient_color"])
 @pytest.mark.parametrize("bad", ["notacolour", "#zzz", (1, 2), (0.1, 0.2, 0.3, 1.0), math.nan, (0, math.nan, 0), 5])
 def test_bad_colour_is_refused(name, bad):
-    with pytest.raises(sk.ValidationError, match=rf"Material {name} must be an RGB triple of floats in \[0, 1\] or a colour name"):
+    with pytest.raises(
+        sk.ValidationError, match=rf"Material {name} must be an RGB triple of floats in \[0, 1\] or a colour name"
+    ):
         sk.Material(**{name: bad})
 
 
 def test_colour_out_of_range_names_the_range_and_hints_at_255():
-    with pytest.raises(sk.ValidationError, match=r"Material color must be an RGB triple with values in \[0, 1\] \(divide 0-255 values by 255\), got \(255, 0, 0\)"):
+    with pytest.raises(
+        sk.ValidationError,
+        match=r"Material color must be an RGB triple with values in \[0, 1\] \(divide 0-255 values by 255\), got \(255, 0, 0\)",
+    ):
         sk.Material(color=(255, 0, 0))
     with pytest.raises(sk.ValidationError, match=r"values in \[0, 1\], got \(-0.5, 0, 0\)"):
         sk.Material(color=(-0.5, 0, 0))
@@ -81,8 +88,15 @@ def test_ambient_color_defaults_to_color_and_equal_value_means_none():
 
 
 def test_per_point_holds_coefficient_times_colour():
-    m = sk.Material(color=(1.0, 0.5, 0.25), ambient=0.1, diffuse=0.8, specular=0.5,
-                    specular_color=(0.0, 1.0, 0.5), specular_power=12, ambient_color=(0.5, 0.5, 1.0))
+    m = sk.Material(
+        color=(1.0, 0.5, 0.25),
+        ambient=0.1,
+        diffuse=0.8,
+        specular=0.5,
+        specular_color=(0.0, 1.0, 0.5),
+        specular_power=12,
+        ambient_color=(0.5, 0.5, 1.0),
+    )
     pm = m.per_point()
     np.testing.assert_array_equal(pm.ambient, [[0.05, 0.05, 0.1]])
     np.testing.assert_array_equal(pm.diffuse, [[0.8, 0.4, 0.2]])
@@ -125,8 +139,15 @@ def test_per_point_colours_are_validated(colors, match):
 ROUND_TRIP = [
     sk.Material(),
     sk.Material(color="tomato", ambient=0.1, specular=0.5, specular_power=20),
-    sk.Material(color=(0.1, 0.2, 0.3), ambient=0.3, diffuse=0.7, specular=1.0, specular_color=(0.9, 0.8, 0.1),
-                specular_power=128, ambient_color=(0.3, 0.2, 0.1)),
+    sk.Material(
+        color=(0.1, 0.2, 0.3),
+        ambient=0.3,
+        diffuse=0.7,
+        specular=1.0,
+        specular_color=(0.9, 0.8, 0.1),
+        specular_power=128,
+        ambient_color=(0.3, 0.2, 0.1),
+    ),
     sk.Material(color=(1 / 3, 2 / 3, 0.1), ambient=1 / 7, diffuse=0.0, specular=0.123456789, specular_power=0.5),
 ]
 
@@ -140,12 +161,22 @@ def test_scalar_material_round_trips_through_vtk_exactly(m):
     assert prop.GetAmbientColor() == m.effective_ambient_color
     assert prop.GetSpecularColor() == m.specular_color
     assert (prop.GetAmbient(), prop.GetDiffuse(), prop.GetSpecular(), prop.GetSpecularPower()) == (
-        m.ambient, m.diffuse, m.specular, m.specular_power)
+        m.ambient,
+        m.diffuse,
+        m.specular,
+        m.specular_power,
+    )
 
 
 def test_rgb_coefficients_fold_into_vtk_colours_with_exact_products():
-    m = sk.Material(color=(0.3, 0.7, 0.9), ambient=(0.1, 0.3, 0.7), diffuse=(0.9, 1 / 3, 0.0),
-                    specular=(0.2, 0.4, 0.6), specular_color=(0.7, 0.11, 0.13), ambient_color=None)
+    m = sk.Material(
+        color=(0.3, 0.7, 0.9),
+        ambient=(0.1, 0.3, 0.7),
+        diffuse=(0.9, 1 / 3, 0.0),
+        specular=(0.2, 0.4, 0.6),
+        specular_color=(0.7, 0.11, 0.13),
+        ambient_color=None,
+    )
     prop = m.to_vtk()
     assert (prop.GetAmbient(), prop.GetDiffuse(), prop.GetSpecular()) == (1.0, 1.0, 1.0)
     # VTK's shader multiplies coefficient x colour: these products are bit-for-bit k * c.
@@ -176,11 +207,15 @@ def test_vtk_clamps_are_refused_not_applied():
     prop.SetSpecular(1.5)
     prop.SetSpecularPower(500)
     assert (prop.GetSpecular(), prop.GetSpecularPower()) == (1.0, 128.0)
-    with pytest.raises(sk.ValidationError, match=r"Material specular=1.5 cannot go to VTK: vtkProperty clamps coefficients to \[0, 1\]"):
+    with pytest.raises(
+        sk.ValidationError, match=r"Material specular=1.5 cannot go to VTK: vtkProperty clamps coefficients to \[0, 1\]"
+    ):
         sk.Material(specular=1.5).to_vtk()
     with pytest.raises(sk.ValidationError, match=r"Material diffuse=\(1.0, 2.0, 0.0\) cannot go to VTK"):
         sk.Material(diffuse=(1, 2, 0)).to_vtk()
-    with pytest.raises(sk.ValidationError, match=r"specular_power=500.0 cannot go to VTK: vtkProperty clamps it to \[0, 128\]"):
+    with pytest.raises(
+        sk.ValidationError, match=r"specular_power=500.0 cannot go to VTK: vtkProperty clamps it to \[0, 128\]"
+    ):
         sk.Material(specular_power=500).to_vtk()
     # shadekit itself accepts them (the lecture's model has no upper limit)
     assert sk.Material(specular=1.5, specular_power=500).per_point().specular.tolist() == [[1.5, 1.5, 1.5]]
@@ -209,8 +244,9 @@ def test_from_a_pyvista_add_mesh_property(make_plotter):
     actor = pl.add_mesh(pv.Sphere(), color="red", ambient=0.2, diffuse=0.7, specular=0.5, specular_power=20)
     m = sk.Material.from_vtk(actor.prop)
     # add_mesh(color=...) calls vtkProperty.SetColor: ambient, diffuse *and* specular colour become red
-    assert m == sk.Material(color=(1, 0, 0), ambient=0.2, diffuse=0.7, specular=0.5, specular_power=20,
-                            specular_color=(1, 0, 0))
+    assert m == sk.Material(
+        color=(1, 0, 0), ambient=0.2, diffuse=0.7, specular=0.5, specular_power=20, specular_color=(1, 0, 0)
+    )
     # add_mesh has no specular_color keyword; pyvista.Property.specular_color sets only that one
     actor.prop.specular_color = "blue"
     m = sk.Material.from_vtk(actor.prop)
@@ -261,17 +297,28 @@ def test_point_material_expands_a_material_and_checks_a_point_material():
     assert per_point.diffuse.flags.c_contiguous and per_point.specular_power.dtype == np.float64
 
 
-@pytest.mark.parametrize("material, message", [
-    ("gold", "material must be a Material or a PointMaterial"),
-    (sk.PointMaterial(np.zeros((2, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.ones(1)),
-     r"material ambient must have 1 or 3 rows \(one per point\), got 2"),
-    (sk.PointMaterial(np.zeros((1, 3)), np.full((1, 3), -0.1), np.zeros((1, 3)), np.ones(1)),
-     "material diffuse must be >= 0"),
-    (sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1)),
-     "material specular_power must be > 0"),
-    (sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.full((1, 3), np.inf), np.ones(1)),
-     "material specular must be finite"),
-])
+@pytest.mark.parametrize(
+    "material, message",
+    [
+        ("gold", "material must be a Material or a PointMaterial"),
+        (
+            sk.PointMaterial(np.zeros((2, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.ones(1)),
+            r"material ambient must have 1 or 3 rows \(one per point\), got 2",
+        ),
+        (
+            sk.PointMaterial(np.zeros((1, 3)), np.full((1, 3), -0.1), np.zeros((1, 3)), np.ones(1)),
+            "material diffuse must be >= 0",
+        ),
+        (
+            sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1)),
+            "material specular_power must be > 0",
+        ),
+        (
+            sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.full((1, 3), np.inf), np.ones(1)),
+            "material specular must be finite",
+        ),
+    ],
+)
 def test_point_material_refusals(material, message):
     from shadekit.material import point_material
 
@@ -285,6 +332,8 @@ def test_point_material_without_value_checks_checks_shapes_only():
     nan = sk.PointMaterial(np.full((1, 3), np.nan), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1))
     assert np.isnan(point_material(nan, 3, check_values=False).ambient).all()
     with pytest.raises(sk.ValidationError, match="material specular_power"):
-        point_material(sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.ones((1, 2))), 3,
-                       check_values=False)
-
+        point_material(
+            sk.PointMaterial(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.ones((1, 2))),
+            3,
+            check_values=False,
+        )

@@ -10,7 +10,7 @@ from shadekit.measurement import Threshold, measure
 
 
 def gray(value, shape=(4, 5)):
-    return np.full(shape + (3,), value, dtype=np.uint8)
+    return np.full((*shape, 3), value, dtype=np.uint8)
 
 
 def ids(cells):
@@ -24,10 +24,25 @@ def test_measure_puts_every_pixel_in_one_category():
     vtk = gray(50, (1, 5))
     ours = np.full((1, 5, 3), 50 / 255)
     ours[0, 1] = 52.5 / 255
-    m = measure("flat", "raster", "hand-made", vtk, ours, ids(vtk_cells), ids(sk_cells),
-                bars=(("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995)))
-    assert m.pixel_counts == {"total": 5, "compared": 2, "silhouette": 0, "coverage_mismatch": 1,
-                              "id_mismatch": 1, "discontinuity": 0, "background": 1}
+    m = measure(
+        "flat",
+        "raster",
+        "hand-made",
+        vtk,
+        ours,
+        ids(vtk_cells),
+        ids(sk_cells),
+        bars=(("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995)),
+    )
+    assert m.pixel_counts == {
+        "total": 5,
+        "compared": 2,
+        "silhouette": 0,
+        "coverage_mismatch": 1,
+        "id_mismatch": 1,
+        "discontinuity": 0,
+        "background": 1,
+    }
     assert m.metrics.pixels == 2 and m.metrics.max_abs == pytest.approx(2.5)
     assert m.coverage_agreement == pytest.approx(0.8)
     assert m.id_agreement == pytest.approx(2 / 3)
@@ -38,16 +53,30 @@ def test_measure_puts_every_pixel_in_one_category():
 def test_measure_on_vtk_pixels_compares_every_covered_pixel():
     cells = np.array([[0, 1], [-1, 2]])
     vtk = gray(200, (2, 2))
-    m = measure("phong", "gbuffer", "hand-made", vtk, np.full((2, 2, 3), 200.5 / 255), ids(cells),
-                bars=(("max_abs", "<=", 1.0),))
+    m = measure(
+        "phong",
+        "gbuffer",
+        "hand-made",
+        vtk,
+        np.full((2, 2, 3), 200.5 / 255),
+        ids(cells),
+        bars=(("max_abs", "<=", 1.0),),
+    )
     assert m.metrics.pixels == 3 and m.passed
     assert m.coverage_agreement is None and m.id_agreement is None
 
 
 def test_a_bar_over_no_pixel_fails():
     empty = np.full((2, 2), -1)
-    m = measure("flat", "gbuffer", "nothing on screen", gray(0, (2, 2)), gray(0, (2, 2)), (empty, empty),
-                bars=(("max_abs", "<=", 1.0),))
+    m = measure(
+        "flat",
+        "gbuffer",
+        "nothing on screen",
+        gray(0, (2, 2)),
+        gray(0, (2, 2)),
+        (empty, empty),
+        bars=(("max_abs", "<=", 1.0),),
+    )
     assert m.metrics.pixels == 0 and not m.passed
     assert not Threshold("max_abs", "<=", 1.0, 0.0, 0).passed
 

@@ -10,8 +10,9 @@ import shadekit as sk
 from shadekit.mesh import check_point_ids, dataset, polygon_arrays, polygon_corners, polygons
 
 
-@pytest.mark.parametrize("mesh", [pv.PolyData(), pv.PolyData(np.random.default_rng(0).random((10, 3))),
-                                  pv.Line(), pv.UnstructuredGrid()])
+@pytest.mark.parametrize(
+    "mesh", [pv.PolyData(), pv.PolyData(np.random.default_rng(0).random((10, 3))), pv.Line(), pv.UnstructuredGrid()]
+)
 def test_meshes_without_polygons_are_refused(mesh):
     with pytest.raises(sk.MeshError, match="the mesh has no polygons to shade"):
         sk.Scene(mesh)
@@ -38,8 +39,13 @@ def test_point_ids_outside_the_mesh_are_refused_before_vtk_reads_them(point_id, 
     # took the last point in cell_normals
     mesh = _triangle_naming(point_id, strip)
     kind = "strip" if strip else "polygon"
-    for make in (sk.Scene, sk.cell_normals, sk.point_normals, lambda m: sk.split_sharp_edges(m, 30),
-                 lambda m: sk.MeshActor(m, feature_angle=30)):
+    for make in (
+        sk.Scene,
+        sk.cell_normals,
+        sk.point_normals,
+        lambda m: sk.split_sharp_edges(m, 30),
+        lambda m: sk.MeshActor(m, feature_angle=30),
+    ):
         with pytest.raises(sk.MeshError, match=rf"1 {kind} corners refer to point ids outside 0\.\.2"):
             make(mesh)
     assert sk.cell_normals(_triangle_naming(2, strip)).shape == (1, 3)
@@ -152,7 +158,9 @@ def test_check_point_ids_accepts_a_valid_mesh_and_names_the_bad_corners():
     check_point_ids(pv.Sphere())
     mesh = pv.PolyData(np.eye(3), faces=[3, 0, 1, 2])
     mesh.GetPolys().GetConnectivityArray().SetValue(2, 9)
-    with pytest.raises(sk.MeshError, match=r"1 polygon corners refer to point ids outside 0\.\.2 \(the mesh has 3 points\)"):
+    with pytest.raises(
+        sk.MeshError, match=r"1 polygon corners refer to point ids outside 0\.\.2 \(the mesh has 3 points\)"
+    ):
         check_point_ids(mesh)
 
 

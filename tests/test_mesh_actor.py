@@ -41,8 +41,9 @@ def test_array_scalars_choose_by_length_and_preference():
     both = tet.copy()
     both.point_data["x"] = values
     both.cell_data["x"] = values[::-1]
-    np.testing.assert_array_equal(sk.MeshActor(both, scalars="x", preference="cell").colors()[1],
-                                  sk.map_scalars(values[::-1]))
+    np.testing.assert_array_equal(
+        sk.MeshActor(both, scalars="x", preference="cell").colors()[1], sk.map_scalars(values[::-1])
+    )
     np.testing.assert_array_equal(sk.MeshActor(both, scalars="x").colors()[1], sk.map_scalars(values))
 
 
@@ -54,16 +55,18 @@ def test_uint8_rgb_arrays_are_colours(plane):
     assert assoc == "cell"
     np.testing.assert_array_equal(colors, rgb[:, :3] / 255.0)
     # rgb=False maps them by magnitude, as PyVista does
-    np.testing.assert_array_equal(sk.MeshActor(plane, scalars=rgb, rgb=False).colors()[1],
-                                  sk.map_scalars(np.linalg.norm(rgb, axis=1)))
+    np.testing.assert_array_equal(
+        sk.MeshActor(plane, scalars=rgb, rgb=False).colors()[1], sk.map_scalars(np.linalg.norm(rgb, axis=1))
+    )
 
 
 def test_float_rgb_needs_rgb_true_or_an_rgb_name(plane):
     colours = np.random.default_rng(1).random((plane.n_points, 3))
     np.testing.assert_array_equal(sk.MeshActor(plane, scalars=colours, rgb=True).colors()[1], colours)
     # without rgb=True a float (N, 3) array is a vector field, coloured by magnitude
-    np.testing.assert_array_equal(sk.MeshActor(plane, scalars=colours).colors()[1],
-                                  sk.map_scalars(np.linalg.norm(colours, axis=1)))
+    np.testing.assert_array_equal(
+        sk.MeshActor(plane, scalars=colours).colors()[1], sk.map_scalars(np.linalg.norm(colours, axis=1))
+    )
     plane.point_data["paint_rgb"] = colours  # PyVista's rule: a name ending in _rgb is colours
     np.testing.assert_array_equal(sk.MeshActor(plane, scalars="paint_rgb").colors()[1], colours)
 
@@ -81,13 +84,21 @@ def test_volume_point_scalars_are_carried_to_the_surface():
 
 
 def test_scalars_are_validated(plane):
-    with pytest.raises(sk.ValidationError, match=r"scalars 'nope' is not a point or cell array of the mesh; it has \[.*'cell_id', 'height'\]"):
+    with pytest.raises(
+        sk.ValidationError,
+        match=r"scalars 'nope' is not a point or cell array of the mesh; it has \[.*'cell_id', 'height'\]",
+    ):
         sk.MeshActor(plane, scalars="nope")
-    with pytest.raises(sk.ValidationError, match=r"scalars must have one value \(or one row\) per point \(12\) or per cell \(6\) of the mesh, got an array of shape \(5,\)"):
+    with pytest.raises(
+        sk.ValidationError,
+        match=r"scalars must have one value \(or one row\) per point \(12\) or per cell \(6\) of the mesh, got an array of shape \(5,\)",
+    ):
         sk.MeshActor(plane, scalars=np.zeros(5))
     with pytest.raises(sk.ValidationError, match=r"got an array of shape \(12, 2, 2\)"):
         sk.MeshActor(plane, scalars=np.zeros((12, 2, 2)))
-    with pytest.raises(sk.ValidationError, match=r"an RGB array must have shape \(N, 3\) or \(N, 4\), got shape \(12,\)"):
+    with pytest.raises(
+        sk.ValidationError, match=r"an RGB array must have shape \(N, 3\) or \(N, 4\), got shape \(12,\)"
+    ):
         sk.MeshActor(plane, scalars="height", rgb=True)
     with pytest.raises(sk.ValidationError, match="scalars must be finite"):
         sk.MeshActor(plane, scalars=np.full(12, np.nan))
@@ -97,13 +108,16 @@ def test_scalars_are_validated(plane):
         sk.MeshActor(plane, scalars=np.full((12, 3), 2.0), rgb=True)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"material": "red"}, "material must be a shadekit Material, got 'red'"),
-    ({"preference": "field"}, "preference must be one of 'point', 'cell'; got 'field'"),
-    ({"normals": "vtk"}, "normals must be one of 'pymeshlab', 'mesh'; got 'vtk'"),
-    ({"weighting": "cotangent"}, "weighting must be one of 'average', 'angle', 'area', 'max'; got 'cotangent'"),
-    ({"rgb": "yes"}, "rgb must be True, False or None, got 'yes'"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"material": "red"}, "material must be a shadekit Material, got 'red'"),
+        ({"preference": "field"}, "preference must be one of 'point', 'cell'; got 'field'"),
+        ({"normals": "vtk"}, "normals must be one of 'pymeshlab', 'mesh'; got 'vtk'"),
+        ({"weighting": "cotangent"}, "weighting must be one of 'average', 'angle', 'area', 'max'; got 'cotangent'"),
+        ({"rgb": "yes"}, "rgb must be True, False or None, got 'yes'"),
+    ],
+)
 def test_mesh_actor_validation(kwargs, match):
     with pytest.raises(sk.ValidationError, match=match):
         sk.MeshActor(pv.Sphere(), **kwargs)

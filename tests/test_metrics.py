@@ -13,7 +13,7 @@ from shadekit.metrics import level_metrics, to_levels
 
 
 def gray(value, shape=(4, 5)):
-    return np.full(shape + (3,), value, dtype=np.uint8)
+    return np.full((*shape, 3), value, dtype=np.uint8)
 
 
 def test_identical_images_have_zero_difference():
@@ -127,10 +127,12 @@ def test_level_metrics_is_difference_metrics_on_images_in_levels():
 
 def test_the_metrics_module_loads_no_vtk_of_its_own():
     """shadekit.metrics imports numpy and shadekit's private helpers only (no VTK, no PyVista)."""
-    code = ("import ast, pathlib, shadekit.metrics as m\n"
-            "tree = ast.parse(pathlib.Path(m.__file__).read_text())\n"
-            "names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]\n"
-            "names += [n.module or '' for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]\n"
-            "print(sorted(set(names)))\n")
+    code = (
+        "import ast, pathlib, shadekit.metrics as m\n"
+        "tree = ast.parse(pathlib.Path(m.__file__).read_text())\n"
+        "names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]\n"
+        "names += [n.module or '' for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]\n"
+        "print(sorted(set(names)))\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "['__future__', '_typing', 'dataclasses', 'errors', 'numpy']"

@@ -77,8 +77,15 @@ def test_box_cell_normals_and_centers_by_hand():
     cells = box.GetPolys()
     _, centers = cell_normals_from_arrays(box.points, cells.GetConnectivityArray(), cells.GetOffsetsArray())
     np.testing.assert_allclose(
-        centers, [[A / 2, B / 2, 0], [0, B / 2, C / 2], [A / 2, 0, C / 2],
-                  [A, B / 2, C / 2], [A / 2, B, C / 2], [A / 2, B / 2, C]]
+        centers,
+        [
+            [A / 2, B / 2, 0],
+            [0, B / 2, C / 2],
+            [A / 2, 0, C / 2],
+            [A, B / 2, C / 2],
+            [A / 2, B, C / 2],
+            [A / 2, B / 2, C],
+        ],
     )
 
 
@@ -240,7 +247,9 @@ def test_a_polydata_of_vertex_cells_is_a_point_cloud():
 
 
 def test_validation_errors(sphere):
-    with pytest.raises(sk.ValidationError, match=r"weighting must be one of 'average', 'angle', 'area', 'max'; got 'mean'"):
+    with pytest.raises(
+        sk.ValidationError, match=r"weighting must be one of 'average', 'angle', 'area', 'max'; got 'mean'"
+    ):
         sk.point_normals(sphere, weighting="mean")
     with pytest.raises(sk.ValidationError, match="weighting"):
         point_normals_from_arrays(BOX_POINTS, BOX_TRIANGLES, "By Angle")

@@ -21,16 +21,37 @@ def _plotter(multi_samples: int = 0, **kwargs) -> pv.Plotter:
 def _three_meshes(pl: pv.Plotter, smooth: bool, interpolate_before_map: bool = False) -> None:
     ball = pv.Sphere(radius=0.6, theta_resolution=30, phi_resolution=30)
     ball["height"] = ball.points[:, 2]
-    pl.add_mesh(ball, scalars="height", cmap="coolwarm", smooth_shading=smooth, specular=0.5, specular_power=20,
-                ambient=0.1, interpolate_before_map=interpolate_before_map, show_scalar_bar=False)
-    box = pl.add_mesh(pv.Cube(center=(1.2, 0.2, 0), x_length=0.8, y_length=0.8, z_length=0.8), color="gold",
-                      smooth_shading=smooth, specular=0.3)
+    pl.add_mesh(
+        ball,
+        scalars="height",
+        cmap="coolwarm",
+        smooth_shading=smooth,
+        specular=0.5,
+        specular_power=20,
+        ambient=0.1,
+        interpolate_before_map=interpolate_before_map,
+        show_scalar_bar=False,
+    )
+    box = pl.add_mesh(
+        pv.Cube(center=(1.2, 0.2, 0), x_length=0.8, y_length=0.8, z_length=0.8),
+        color="gold",
+        smooth_shading=smooth,
+        specular=0.3,
+    )
     box.rotate_z(25)
     box.position = (0.1, 0.3, 0.2)
     ring = pv.ParametricTorus(ringradius=0.5, crosssectionradius=0.15).translate((-1.2, 0, 0))
     cells = ring.cell_centers().points[:, 0]
-    pl.add_mesh(ring, scalars=cells, cmap="tab10", preference="cell", smooth_shading=smooth, ambient=0.2,
-                diffuse=0.8, show_scalar_bar=False)
+    pl.add_mesh(
+        ring,
+        scalars=cells,
+        cmap="tab10",
+        preference="cell",
+        smooth_shading=smooth,
+        ambient=0.2,
+        diffuse=0.8,
+        show_scalar_bar=False,
+    )
 
 
 def _levels(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -79,11 +100,23 @@ def test_what_is_read() -> None:
 
 def test_headlight_and_spot_light() -> None:
     pl = _plotter(lighting="none")
-    pl.add_mesh(pv.Sphere(radius=0.8, theta_resolution=40, phi_resolution=40), color="lightblue",
-                smooth_shading=True, specular=0.6, specular_power=30)
+    pl.add_mesh(
+        pv.Sphere(radius=0.8, theta_resolution=40, phi_resolution=40),
+        color="lightblue",
+        smooth_shading=True,
+        specular=0.6,
+        specular_power=30,
+    )
     pl.add_light(pv.Light(light_type="headlight", intensity=0.6))
-    spot = pv.Light(position=(1, 1, 2), focal_point=(0, 0, 0), positional=True, cone_angle=25, exponent=3,
-                    attenuation_values=(1, 0.1, 0.05), color="orange")
+    spot = pv.Light(
+        position=(1, 1, 2),
+        focal_point=(0, 0, 0),
+        positional=True,
+        cone_angle=25,
+        exponent=3,
+        attenuation_values=(1, 0.1, 0.05),
+        color="orange",
+    )
     pl.add_light(spot)
     shot = pl.screenshot(return_img=True)
     scene = sk.Scene.from_plotter(pl)
@@ -139,7 +172,7 @@ def test_multisampling_only_changes_edges() -> None:
     edge = np.zeros_like(gb.mask)
     for dy in range(3):
         for dx in range(3):
-            edge |= padded[dy:dy + h, dx:dx + w] != owner
+            edge |= padded[dy : dy + h, dx : dx + w] != owner
     assert diff[edge].max() > 20  # multisampling did blend the edges
     assert diff[~edge].max() <= 1
     assert (~edge).sum() > 0.7 * edge.size
@@ -192,6 +225,9 @@ def test_plotter_parts_are_the_keywords_of_a_scene() -> None:
     assert parts.background == pytest.approx((0.2, 0.4, 0.6))
     scene = sk.Scene.from_plotter(pl)
     assert (scene.lights, scene.camera, scene.window_size, scene.background) == (
-        tuple(parts.lights), parts.camera, parts.window_size, parts.background)
+        tuple(parts.lights),
+        parts.camera,
+        parts.window_size,
+        parts.background,
+    )
     pl.close()
-

@@ -28,8 +28,16 @@ def failing_report() -> CrossCheckReport:
     ids = (gb.actor, gb.cell)
     vtk_image = sk.render_vtk(left, shading="phong")
     image = sk.render(right, shading="phong", model="vtk")
-    m = measure("phong", "raster", "left-lit VTK vs right-lit shadekit", vtk_image, image, ids, ids,
-                bars=(("max_abs", "<=", 1.0),))
+    m = measure(
+        "phong",
+        "raster",
+        "left-lit VTK vs right-lit shadekit",
+        vtk_image,
+        image,
+        ids,
+        ids,
+        bars=(("max_abs", "<=", 1.0),),
+    )
     return CrossCheckReport(measurements=(m,), scene={}, gl={}, seconds={})
 
 
@@ -66,8 +74,13 @@ def test_the_fixture_in_a_child_pytest_session(tmp_path):
         "    shadekit_crosscheck(pl, shadings='phong')\n"
     )
     out = tmp_path / "reports"
-    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path),
-                          f"--shadekit-out={out}"], capture_output=True, text=True, cwd=tmp_path, timeout=600)
+    run = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path), f"--shadekit-out={out}"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=600,
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     assert "2 passed" in run.stdout
     assert not out.exists()  # nothing failed, nothing saved
@@ -75,10 +88,12 @@ def test_the_fixture_in_a_child_pytest_session(tmp_path):
 
 def test_the_plugin_imports_nothing_of_shadekit_in_a_session_that_does_not_use_it(tmp_path):
     (tmp_path / "test_other.py").write_text("def test_other():\n    pass\n")
-    code = ("import sys, pytest\n"
-            "rc = pytest.main(['--co', '-q', '-p', 'no:cacheprovider'])\n"
-            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('shadekit', 'numba', 'vtkmodules')))\n"
-            "print('plugin' if 'pytest_shadekit' in sys.modules else 'no plugin')\n")
+    code = (
+        "import sys, pytest\n"
+        "rc = pytest.main(['--co', '-q', '-p', 'no:cacheprovider'])\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in ('shadekit', 'numba', 'vtkmodules')))\n"
+        "print('plugin' if 'pytest_shadekit' in sys.modules else 'no plugin')\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=120)
     lines = out.stdout.strip().splitlines()
     assert lines[-1] == "plugin", out.stdout + out.stderr  # the entry point did load the plugin...

@@ -68,8 +68,12 @@ def test_specular_peak_where_r_equals_v_and_its_fall_off(illuminate):
     light = sk.DirectionalLight(direction=(-1.0, 0.0, -1.0), intensity=0.8)  # l = (1, 0, 1)/sqrt(2)
     peak = np.array([0.7 * 0.8 * 1.0, 0.7 * 0.8 * 0.5, 0.7 * 0.8 * 0.25])
     # r = 2 (l.n) n - l = (-1, 0, 1)/sqrt(2): 45 degrees from +z towards -x
-    for phi, factor in [(0.0, 1.0), (10.0, math.cos(_rad(10.0)) ** 50), (45.0, math.cos(_rad(45.0)) ** 50),
-                        (90.0, 0.0)]:
+    for phi, factor in [
+        (0.0, 1.0),
+        (10.0, math.cos(_rad(10.0)) ** 50),
+        (45.0, math.cos(_rad(45.0)) ** 50),
+        (90.0, 0.0),
+    ]:
         eye = 3.0 * np.array(_in_xz(-45.0 - phi))
         out = illuminate(ORIGIN, [UP], eye, light, material)
         np.testing.assert_allclose(out.specular[0], factor * peak, rtol=1e-13, atol=1e-16)
@@ -121,8 +125,14 @@ def test_spot_cone_inside_at_the_edge_and_outside(illuminate):
 @IMPLEMENTATIONS
 def test_area_light_is_its_samples(illuminate):
     """Samples at the cell centres of a 3 x 2 grid, intensities summing to the light's; lit together = lit one by one."""
-    area = sk.AreaLight(center=(0.0, 0.0, 2.0), edge1=(1.0, 0.0, 0.0), edge2=(0.0, 2.0, 0.0), samples=(3, 2),
-                        intensity=0.9, attenuation=(1.0, 0.0, 0.2))
+    area = sk.AreaLight(
+        center=(0.0, 0.0, 2.0),
+        edge1=(1.0, 0.0, 0.0),
+        edge2=(0.0, 2.0, 0.0),
+        samples=(3, 2),
+        intensity=0.9,
+        attenuation=(1.0, 0.0, 0.2),
+    )
     samples = area.sample()
     assert sum(s.intensity for s in samples) == pytest.approx(0.9, rel=1e-15)
     assert all(s.intensity == pytest.approx(0.15, rel=1e-15) for s in samples)
@@ -143,8 +153,9 @@ def test_area_light_is_its_samples(illuminate):
 @IMPLEMENTATIONS
 def test_per_rgb_coefficients(illuminate):
     """k_a, k_d each an RGB triple: I_a = k_a * ambient_color * L_a and I_d = k_d * color * (l.n) L_d per channel."""
-    material = sk.Material(color=(1.0, 0.5, 1.0), diffuse=(0.2, 0.5, 0.8), ambient=(0.1, 0.2, 0.3),
-                           ambient_color=(1.0, 1.0, 0.5))
+    material = sk.Material(
+        color=(1.0, 0.5, 1.0), diffuse=(0.2, 0.5, 0.8), ambient=(0.1, 0.2, 0.3), ambient_color=(1.0, 1.0, 0.5)
+    )
     lights = [sk.AmbientLight(intensity=0.5), sk.DirectionalLight(direction=DOWN, color=(1.0, 1.0, 0.5))]
     out = illuminate(ORIGIN, [UP], (0, 0, 3), lights, material)
     np.testing.assert_allclose(out.ambient[0], [0.05, 0.1, 0.075], rtol=1e-15)
@@ -214,8 +225,9 @@ def test_vtk_single_headlight_shortcut(illuminate):
     np.testing.assert_allclose(phong.diffuse[0], 0.5, rtol=1e-13)
     assert phong.specular.tolist() == [[0.0, 0.0, 0.0]]
     # with a second light VTK uses its general formula: sign(df) * max(1e-5, r.v)^alpha
-    two = illuminate(points[:1], normals[:1], camera, [sk.Headlight(), sk.DirectionalLight(DOWN, intensity=0.0)],
-                     material, "vtk")
+    two = illuminate(
+        points[:1], normals[:1], camera, [sk.Headlight(), sk.DirectionalLight(DOWN, intensity=0.0)], material, "vtk"
+    )
     np.testing.assert_allclose(two.specular[0], 1e-15, rtol=1e-9)
 
 
@@ -262,16 +274,23 @@ def test_parallel_projection_uses_one_view_direction(illuminate):
     camera = sk.Camera(position=(0.0, 0.0, 2.0), focal_point=(0.0, 0.0, 0.0), parallel_projection=True)
     np.testing.assert_allclose(illuminate(points, normals, camera, light, material).specular, parallel.specular)
     # VTK's shader keeps v towards the camera position in parallel projection
-    np.testing.assert_allclose(illuminate(points, normals, camera, light, material, "vtk").specular,
-                               perspective.specular, rtol=1e-13)
+    np.testing.assert_allclose(
+        illuminate(points, normals, camera, light, material, "vtk").specular, perspective.specular, rtol=1e-13
+    )
 
 
 # -- bad input ---------------------------------------------------------------------------------------
 
 
 def _call(illuminate, **changes):
-    args = dict(points=[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]], normals=[UP, UP], eye=(0.0, 0.0, 5.0),
-                lights=[sk.DirectionalLight(DOWN)], material=sk.Material(), model="phong")
+    args = dict(
+        points=[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]],
+        normals=[UP, UP],
+        eye=(0.0, 0.0, 5.0),
+        lights=[sk.DirectionalLight(DOWN)],
+        material=sk.Material(),
+        model="phong",
+    )
     parallel = changes.pop("parallel", False)
     args.update(changes)
     return illuminate(**args, parallel=parallel)
@@ -288,18 +307,30 @@ BAD_INPUTS = [
     ({"model": "gouraud"}, "model must be one of 'phong', 'blinn-phong', 'vtk'"),
     ({"lights": ["sun"]}, "each light must be one of"),
     ({"material": "shiny"}, "material must be a Material or a PointMaterial"),
-    ({"material": sk.PointMaterial(np.zeros((3, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones(1))},
-     "material ambient must have 1 or 2 rows"),
-    ({"material": sk.PointMaterial(np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones(5))},
-     "material specular_power must have 1 or 2 rows"),
-    ({"material": sk.PointMaterial(np.zeros((1, 2)), np.ones((1, 3)), np.zeros((1, 3)), np.ones(1))},
-     r"material ambient must have shape \(N, 3\)"),
-    ({"material": sk.PointMaterial(np.zeros((1, 3)), -np.ones((1, 3)), np.zeros((1, 3)), np.ones(1))},
-     "material diffuse must be >= 0"),
-    ({"material": sk.PointMaterial(np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.zeros(1))},
-     "material specular_power must be > 0"),
-    ({"material": sk.PointMaterial(np.zeros((1, 3)), np.full((1, 3), np.nan), np.zeros((1, 3)), np.ones(1))},
-     "material diffuse must be finite"),
+    (
+        {"material": sk.PointMaterial(np.zeros((3, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones(1))},
+        "material ambient must have 1 or 2 rows",
+    ),
+    (
+        {"material": sk.PointMaterial(np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.ones(5))},
+        "material specular_power must have 1 or 2 rows",
+    ),
+    (
+        {"material": sk.PointMaterial(np.zeros((1, 2)), np.ones((1, 3)), np.zeros((1, 3)), np.ones(1))},
+        r"material ambient must have shape \(N, 3\)",
+    ),
+    (
+        {"material": sk.PointMaterial(np.zeros((1, 3)), -np.ones((1, 3)), np.zeros((1, 3)), np.ones(1))},
+        "material diffuse must be >= 0",
+    ),
+    (
+        {"material": sk.PointMaterial(np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 3)), np.zeros(1))},
+        "material specular_power must be > 0",
+    ),
+    (
+        {"material": sk.PointMaterial(np.zeros((1, 3)), np.full((1, 3), np.nan), np.zeros((1, 3)), np.ones(1))},
+        "material diffuse must be finite",
+    ),
     ({"lights": [sk.DirectionalLight(DOWN, frame="camera")]}, "frame='camera' needs a Camera"),
     ({"lights": [sk.Headlight()]}, "Headlight needs a Camera"),
 ]
@@ -326,9 +357,11 @@ def test_kernel_finds_nan_in_any_block():
         sk.illuminate(points, normals, (0, 0, 5), sk.DirectionalLight(DOWN))
     normals[300, 0] = 0.0
     colours, powers = np.full((1000, 3), 0.5), np.full(1000, 10.0)
-    for array, index, value, message in [(colours, (700, 1), np.nan, "material diffuse must be finite"),
-                                         (colours, (999, 2), -0.1, "material diffuse must be >= 0"),
-                                         (powers, 900, 0.0, "material specular_power must be > 0")]:
+    for array, index, value, message in [
+        (colours, (700, 1), np.nan, "material diffuse must be finite"),
+        (colours, (999, 2), -0.1, "material diffuse must be >= 0"),
+        (powers, 900, 0.0, "material specular_power must be > 0"),
+    ]:
         array[index] = value
         material = sk.PointMaterial(np.zeros((1, 3)), colours, np.zeros((1, 3)), powers)
         with pytest.raises(sk.ValidationError, match=message):
@@ -359,17 +392,33 @@ def _random_scene(rng: np.random.Generator, n: int, kinds: list[str], per_point:
             lights.append(sk.PointLight(where, att, colour, intensity))
             points[0] = where  # a point on the light itself: l is undefined there, and must not give NaN
         elif kind == "spot":
-            lights.append(sk.SpotLight(where, tuple(rng.uniform(-1, 1, 3)), float(rng.uniform(1, 89)),
-                                       float(rng.choice([0.0, 1.0, 2.0, rng.uniform(0, 5)])), att, colour, intensity))
+            lights.append(
+                sk.SpotLight(
+                    where,
+                    tuple(rng.uniform(-1, 1, 3)),
+                    float(rng.uniform(1, 89)),
+                    float(rng.choice([0.0, 1.0, 2.0, rng.uniform(0, 5)])),
+                    att,
+                    colour,
+                    intensity,
+                )
+            )
         else:
             lights.append(sk.AreaLight(where, (1.0, 0.0, 0.0), (0.0, 0.5, 0.5), (2, 2), att, colour, intensity))
     power = float(rng.integers(1, 200)) if whole_power else float(rng.uniform(0.05, 200))
     if per_point:
-        material = sk.PointMaterial(rng.random((n, 3)), rng.random((n, 3)) * 2, rng.random((n, 3)),
-                                    rng.uniform(0.05, 100, n))
+        material = sk.PointMaterial(
+            rng.random((n, 3)), rng.random((n, 3)) * 2, rng.random((n, 3)), rng.uniform(0.05, 100, n)
+        )
     else:
-        material = sk.Material(tuple(rng.random(3)), float(rng.random()), float(rng.uniform(0, 2)),
-                               float(rng.random()), tuple(rng.random(3)), power)
+        material = sk.Material(
+            tuple(rng.random(3)),
+            float(rng.random()),
+            float(rng.uniform(0, 2)),
+            float(rng.random()),
+            tuple(rng.random(3)),
+            power,
+        )
     return points, normals, lights, material
 
 
@@ -388,15 +437,18 @@ LIGHT_KINDS = st.sampled_from(["ambient", "directional", "point", "spot", "area"
     clamp=st.booleans(),
     headlight=st.booleans(),
 )
-def test_kernel_agrees_with_reference_and_never_gives_nan(seed, n, kinds, model, per_point, whole_power, view,
-                                                          clamp, headlight):
+def test_kernel_agrees_with_reference_and_never_gives_nan(
+    seed, n, kinds, model, per_point, whole_power, view, clamp, headlight
+):
     rng = np.random.default_rng(seed)
     points, normals, lights, material = _random_scene(rng, n, kinds, per_point, whole_power)
     parallel = view == "parallel"
     eye = tuple(rng.normal(size=3) * 5) if view != "on a point" else tuple(points[-1])
     if view == "camera":
         up = tuple(np.cross(eye, rng.normal(size=3)))  # square to the view direction
-        eye = sk.Camera(position=eye, focal_point=(0.0, 0.0, 0.0), view_up=up, parallel_projection=bool(rng.integers(2)))
+        eye = sk.Camera(
+            position=eye, focal_point=(0.0, 0.0, 0.0), view_up=up, parallel_projection=bool(rng.integers(2))
+        )
         if headlight:
             lights.append(sk.Headlight(intensity=float(rng.uniform(0, 1))))
     kernel = sk.illuminate(points, normals, eye, lights, material, model, parallel=parallel, clamp=clamp)
@@ -416,8 +468,9 @@ def test_kernel_agrees_with_reference_and_never_gives_nan(seed, n, kinds, model,
 def test_kernel_is_bit_identical_across_thread_counts():
     """Each point is computed on its own in fixed blocks: 1 thread and all threads give the same bits."""
     rng = np.random.default_rng(7)
-    points, normals, lights, material = _random_scene(rng, 20_001, ["directional", "point", "spot", "ambient"],
-                                                      per_point=False, whole_power=True)
+    points, normals, lights, material = _random_scene(
+        rng, 20_001, ["directional", "point", "spot", "ambient"], per_point=False, whole_power=True
+    )
     before = numba.get_num_threads()
     try:
         results = []
@@ -434,8 +487,9 @@ def test_kernel_is_bit_identical_across_thread_counts():
 def test_packed_lights_are_reusable():
     """pack_lights once and pass the PackedLights: the same result as passing the lights."""
     rng = np.random.default_rng(5)
-    points, normals, lights, material = _random_scene(rng, 50, ["directional", "spot", "area", "ambient"],
-                                                      per_point=False, whole_power=False)
+    points, normals, lights, material = _random_scene(
+        rng, 50, ["directional", "spot", "area", "ambient"], per_point=False, whole_power=False
+    )
     packed = sk.pack_lights(lights)
     assert packed.positional.tolist() == [0, 1, 1, 1, 1, 1]  # the area light is its 4 samples
     direct = sk.illuminate(points, normals, (0, 0, 6), lights, material)

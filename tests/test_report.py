@@ -40,8 +40,16 @@ def report():
     sk_cells[5, 8:32] = -1  # one row of coverage lost
     ms = (
         measure("phong", "gbuffer", "exact", vtk, exact, ids(cells), bars=(("max_abs", "<=", 1.0),)),
-        measure("phong", "raster", "20 bad pixels", vtk, off, ids(cells), ids(sk_cells),
-                bars=(("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995))),
+        measure(
+            "phong",
+            "raster",
+            "20 bad pixels",
+            vtk,
+            off,
+            ids(cells),
+            ids(sk_cells),
+            bars=(("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995)),
+        ),
     )
     return CrossCheckReport(ms, {"window_size": [w, h]}, {"renderer": "hand-made"}, {"total": 0.0})
 
@@ -50,8 +58,10 @@ def test_report_passes_only_when_every_bar_passes(report):
     assert report["phong", "gbuffer"].passed
     assert not report["phong", "raster"].passed
     assert not report.passed
-    assert report.failures() == ["phong raster: within_1 >= 0.999 (got 0.95614 over 456 px)",
-                                 "phong raster: coverage_agreement >= 0.995 (got 0.98 over 1200 px)"]
+    assert report.failures() == [
+        "phong raster: within_1 >= 0.999 (got 0.95614 over 456 px)",
+        "phong raster: coverage_agreement >= 0.995 (got 0.98 over 1200 px)",
+    ]
     with pytest.raises(KeyError, match="no measurement"):
         report["flat", "raster"]
 
@@ -74,8 +84,10 @@ def test_report_table_has_a_row_per_measurement(report):
 def test_save_writes_json_pngs_and_page(report, tmp_path):
     files = report.save(tmp_path / "out")
     names = sorted(p.name for p in (tmp_path / "out").iterdir())
-    assert names == sorted(["report.json", "index.html"] + [f"phong-{c}-{k}.png" for c in ("gbuffer", "raster")
-                                                              for k in ("heatmap", "mask", "side-by-side")])
+    assert names == sorted(
+        ["report.json", "index.html"]
+        + [f"phong-{c}-{k}.png" for c in ("gbuffer", "raster") for k in ("heatmap", "mask", "side-by-side")]
+    )
     data = json.loads((tmp_path / "out" / "report.json").read_text())
     assert data["images"]["phong-raster-mask"] == "phong-raster-mask.png"
     for path in files.values():
@@ -114,8 +126,13 @@ def test_a_second_save_leaves_only_its_own_files(report, tmp_path):
     out.chmod(0o700)
     small_report("flat").save(out)
     assert out.stat().st_mode & 0o777 == 0o700  # the folder's permissions are kept
-    assert sorted(p.name for p in out.iterdir()) == ["flat-raster-heatmap.png", "flat-raster-mask.png",
-                                                     "flat-raster-side-by-side.png", "index.html", "report.json"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "flat-raster-heatmap.png",
+        "flat-raster-mask.png",
+        "flat-raster-side-by-side.png",
+        "index.html",
+        "report.json",
+    ]
     assert assert_consistent(out)["shadings"].keys() == {"flat"}
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no staging folder left beside it
 

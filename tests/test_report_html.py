@@ -29,14 +29,34 @@ class Links(HTMLParser):
 def report():
     cells = np.zeros((30, 40), int)
     vtk = np.random.default_rng(0).integers(0, 200, (30, 40, 3)).astype(np.uint8)
-    ms = (measure("flat", "raster", "flat <b>raster</b>", vtk, vtk / 255.0, (cells, cells), (cells, cells),
-                  bars=(("max_abs", "<=", 1.0),)),
-          measure("flat", "textbook", "textbook & more", vtk, np.clip(vtk / 255.0 + 0.05, 0, 1), (cells, cells),
-                  (cells, cells)))
-    scene = {"window_size": [40, 30], "background": [1.0, 1.0, 1.0],
-             "camera": {"position": [0.0, 0.0, 4.0], "view_angle": 30.0},
-             "meshes": [{"points": 5002, "cells": 10000, "scalars": False, "material": {"diffuse": 0.7}}],
-             "lights": [{"type": "DirectionalLight", "direction": [1.0, 0.0, 0.0], "intensity": 0.7}]}
+    ms = (
+        measure(
+            "flat",
+            "raster",
+            "flat <b>raster</b>",
+            vtk,
+            vtk / 255.0,
+            (cells, cells),
+            (cells, cells),
+            bars=(("max_abs", "<=", 1.0),),
+        ),
+        measure(
+            "flat",
+            "textbook",
+            "textbook & more",
+            vtk,
+            np.clip(vtk / 255.0 + 0.05, 0, 1),
+            (cells, cells),
+            (cells, cells),
+        ),
+    )
+    scene = {
+        "window_size": [40, 30],
+        "background": [1.0, 1.0, 1.0],
+        "camera": {"position": [0.0, 0.0, 4.0], "view_angle": 30.0},
+        "meshes": [{"points": 5002, "cells": 10000, "scalars": False, "material": {"diffuse": 0.7}}],
+        "lights": [{"type": "DirectionalLight", "direction": [1.0, 0.0, 0.0], "intensity": 0.7}],
+    }
     gl = {"backend": "OpenGL2", "renderer": "llvmpipe", "vtk_version": "9.7.2"}
     return CrossCheckReport(ms, scene, gl, {"total": 0.5}, not_checked=(("shadows", "VTK draws none"),))
 
@@ -61,8 +81,18 @@ def test_the_page_holds_the_table_scene_versions_and_what_was_not_checked(report
     assert any("<td>flat</td>" in r and ">raster</td>" in r and "max_abs &lt;= 1" in r for r in rows)
     assert any(">textbook</td>" in r and "none (informative)" in r for r in rows)
     assert "flat &lt;b&gt;raster&lt;/b&gt;" in page and "<b>raster</b>" not in page  # descriptions are escaped
-    for text in ("DirectionalLight", "direction (1, 0, 0)", "view_angle", "10000", "llvmpipe", "9.7.2", "numpy",
-                 "<b>shadows</b>: VTK draws none", "no threshold", "gouraud shading</b>: not asked for"):
+    for text in (
+        "DirectionalLight",
+        "direction (1, 0, 0)",
+        "view_angle",
+        "10000",
+        "llvmpipe",
+        "9.7.2",
+        "numpy",
+        "<b>shadows</b>: VTK draws none",
+        "no threshold",
+        "gouraud shading</b>: not asked for",
+    ):
         assert text in page, text
     assert "<title>shadekit vs VTK cross-check: PASS</title>" in page
 

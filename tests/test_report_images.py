@@ -26,8 +26,15 @@ def _measurement():
     sk_cells = cells.copy()
     sk_cells[5, 8:32] = -1  # one row of coverage lost
     vtk = np.random.default_rng(0).integers(0, 200, (30, 40, 3)).astype(np.uint8)
-    return measure("phong", "raster", "", vtk, vtk / 255.0, (np.where(cells >= 0, 0, -1), cells),
-                   (np.where(sk_cells >= 0, 0, -1), sk_cells))
+    return measure(
+        "phong",
+        "raster",
+        "",
+        vtk,
+        vtk / 255.0,
+        (np.where(cells >= 0, 0, -1), cells),
+        (np.where(sk_cells >= 0, 0, -1), sk_cells),
+    )
 
 
 def test_mask_image_colours():
@@ -53,7 +60,7 @@ def test_side_by_side_shows_shadekit_rounded_as_vtk_rounds():
     x0, top = SIDE_BY_SIDE_ORIGIN
     with Image.open(io.BytesIO(side_by_side_png(m))) as im:
         x = x0 + 2 + 14  # the second panel: after the first (2 pixels wide) and the gap
-        panel = np.asarray(im.convert("RGB"))[top:top + 2, x:x + 2]
+        panel = np.asarray(im.convert("RGB"))[top : top + 2, x : x + 2]
     assert panel.tolist() == sk.rgb_to_uint8(ours.reshape(-1, 3)).reshape(2, 2, 3).tolist()
 
 
@@ -69,7 +76,7 @@ def test_panels_are_framed_apart_on_a_white_background():
     for k in range(2):  # the frames on both sides of the gap between panel k and k + 1
         right, left = x0 + k * 44 + 30, x0 + (k + 1) * 44 - 1
         assert tuple(row[right]) == tuple(row[left]) == (150, 150, 150)
-        assert (row[right + 1:left] == 255).all()
+        assert (row[right + 1 : left] == 255).all()
 
 
 def test_measurement_pngs_are_the_single_pictures():
@@ -91,8 +98,14 @@ def test_heat_map_is_the_difference_map_in_colour():
     from shadekit.report_images import _heat_index, _heat_lut, _heat_rgb
 
     m = _measurement()
-    off = measure("phong", "raster", "", m.vtk_image, np.clip(m.shadekit_image + 0.013, 0, 1),
-                  (np.zeros((30, 40), int), np.zeros((30, 40), int)))
+    off = measure(
+        "phong",
+        "raster",
+        "",
+        m.vtk_image,
+        np.clip(m.shadekit_image + 0.013, 0, 1),
+        (np.zeros((30, 40), int), np.zeros((30, 40), int)),
+    )
     vmax = max(2.0, float(np.ceil(off.metrics.max_abs)))
     expected = _heat_lut()[_heat_index(sk.difference_map(off.vtk_image, off.shadekit_image) / vmax)]
     assert np.array_equal(_heat_rgb(off), expected)

@@ -42,11 +42,14 @@ def test_the_rig_scales_and_moves_with_the_bounds():
     assert lights[1].attenuation == (1.0, 0.0, 0.0) and lights[2] == moved[2]
 
 
-@pytest.mark.parametrize("bounds, message", [
-    ((0, 1, 0, 1), "bounds"),
-    ((1, 0, 0, 1, 0, 1), "min <= max"),
-    ((0, np.nan, 0, 1, 0, 1), "bounds"),
-])
+@pytest.mark.parametrize(
+    "bounds, message",
+    [
+        ((0, 1, 0, 1), "bounds"),
+        ((1, 0, 0, 1, 0, 1), "min <= max"),
+        ((0, np.nan, 0, 1, 0, 1), "bounds"),
+    ],
+)
 def test_bad_bounds_are_refused(bounds, message):
     with pytest.raises(sk.ValidationError, match=message):
         sk.default_lights(bounds)
@@ -58,8 +61,9 @@ def test_a_point_mesh_gets_lights_one_unit_away():
 
 
 def test_bake_merges_several_meshes_and_sums_their_overflow():
-    scene = sk.Scene([pv.Sphere(), pv.Cube(center=(3, 0, 0))], sk.rig.MATERIAL,
-                     sk.default_lights((-1, 4, -1, 1, -1, 1)))
+    scene = sk.Scene(
+        [pv.Sphere(), pv.Cube(center=(3, 0, 0))], sk.rig.MATERIAL, sk.default_lights((-1, 4, -1, 1, -1, 1))
+    )
     baked = bake(scene, "flat")
     assert baked.n_cells == pv.Sphere().n_cells + 6
     parts = sk.shade_cells(scene)
@@ -115,11 +119,14 @@ def test_gltf_carries_the_baked_colours_on_a_white_material(tmp_path, shading):
     assert material["baseColorFactor"] == [1.0, 1.0, 1.0, 1.0]
 
 
-@pytest.mark.parametrize("name, message", [
-    ("b.obj", ".ply, .vtp, .gltf"),
-    ("missing/b.ply", "does not exist"),
-    ("dir.vtp", "is a folder"),
-])
+@pytest.mark.parametrize(
+    "name, message",
+    [
+        ("b.obj", ".ply, .vtp, .gltf"),
+        ("missing/b.ply", "does not exist"),
+        ("dir.vtp", "is a folder"),
+    ],
+)
 def test_save_baked_refuses_bad_paths_and_writes_nothing(tmp_path, name, message):
     (tmp_path / "dir.vtp").mkdir()
     baked = bake(mesh_scene(pv.Sphere()), "flat")

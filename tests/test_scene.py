@@ -12,8 +12,10 @@ import shadekit as sk
 # -- several meshes -----------------------------------------------------------------------------
 def test_several_meshes_keep_their_own_materials():
     red, blue = sk.Material(color="red"), sk.Material(color="blue", specular=0.5)
-    scene = sk.Scene([sk.MeshActor(pv.Sphere(), red), sk.MeshActor(pv.Cube(center=(2, 0, 0)), blue), pv.Cone()],
-                     material=sk.Material(color="green"))
+    scene = sk.Scene(
+        [sk.MeshActor(pv.Sphere(), red), sk.MeshActor(pv.Cube(center=(2, 0, 0)), blue), pv.Cone()],
+        material=sk.Material(color="green"),
+    )
     assert [a.material.color for a in scene.actors] == [(1, 0, 0), (0, 0, 1), (0, 128 / 255, 0)]
     assert scene.actors[1].material.specular == 0.5
     default = sk.Scene([pv.Sphere(), pv.Cone()])
@@ -61,7 +63,9 @@ def test_given_camera_is_kept_and_clipped_only_when_it_has_no_range():
 # -- validation --------------------------------------------------------------------------------
 @pytest.mark.parametrize("size", [(0, 10), (10,), (10.5, 10), "800x600", (20000, 10), (True, 10), None, (10, -1)])
 def test_window_size_validation(size):
-    with pytest.raises(sk.ValidationError, match=r"window_size must be \(width, height\), two integers in 1..16384, got"):
+    with pytest.raises(
+        sk.ValidationError, match=r"window_size must be \(width, height\), two integers in 1..16384, got"
+    ):
         sk.Scene(pv.Sphere(), window_size=size)
 
 
@@ -69,11 +73,14 @@ def test_window_size_accepts_numpy_integers():
     assert sk.Scene(pv.Sphere(), window_size=np.array([64, 48])).window_size == (64, 48)
 
 
-@pytest.mark.parametrize("bg, match", [
-    ((1, 2, 3), r"background must be an RGB triple with values in \[0, 1\]"),
-    ("nocolour", "background must be an RGB triple of floats in"),
-    ((0, 0), "background must be an RGB triple of floats in"),
-])
+@pytest.mark.parametrize(
+    "bg, match",
+    [
+        ((1, 2, 3), r"background must be an RGB triple with values in \[0, 1\]"),
+        ("nocolour", "background must be an RGB triple of floats in"),
+        ((0, 0), "background must be an RGB triple of floats in"),
+    ],
+)
 def test_background_validation(bg, match):
     with pytest.raises(sk.ValidationError, match=match):
         sk.Scene(pv.Sphere(), background=bg)
@@ -145,7 +152,10 @@ def test_scene_from_plotter_is_a_deprecated_alias_of_scene_from_plotter_method(m
         scene = sk.scene_from_plotter(pl)
     method = sk.Scene.from_plotter(pl)
     assert (scene.window_size, scene.lights, scene.camera, scene.background) == (
-        method.window_size, method.lights, method.camera, method.background)
+        method.window_size,
+        method.lights,
+        method.camera,
+        method.background,
+    )
     assert scene.actors[0].material == method.actors[0].material
     np.testing.assert_array_equal(scene.actors[0].mesh.points, method.actors[0].mesh.points)
-

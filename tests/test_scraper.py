@@ -43,8 +43,10 @@ def _no_plotter_left_open():
 
 @pytest.fixture
 def sphinx_gallery():
-    return pytest.importorskip("sphinx_gallery.scrapers", reason="the docs requirements (docs/requirements.txt) "
-                               "are not installed: pip install -r docs/requirements.txt")
+    return pytest.importorskip(
+        "sphinx_gallery.scrapers",
+        reason="the docs requirements (docs/requirements.txt) are not installed: pip install -r docs/requirements.txt",
+    )
 
 
 def _call(scraper, tmp_path, scrapers, sg):
@@ -156,7 +158,8 @@ pl.add_mesh(pv.Cube(), color="olive", specular=0.3)
 def _project(tmp_path: Path, scrapers: str, parallel: int = 1) -> Path:
     src = tmp_path / "src"
     (src / "examples").mkdir(parents=True)
-    (src / "conf.py").write_text(textwrap.dedent(f"""\
+    (src / "conf.py").write_text(
+        textwrap.dedent(f"""\
         import os
         os.environ["PYVISTA_OFF_SCREEN"] = "true"  # in the parallel build's workers too
         os.environ["PYVISTA_BUILDING_GALLERY"] = "true"
@@ -166,7 +169,8 @@ def _project(tmp_path: Path, scrapers: str, parallel: int = 1) -> Path:
         sphinx_gallery_conf = {{"examples_dirs": "examples", "gallery_dirs": "auto_examples",
                                "image_scrapers": {scrapers}, "download_all_examples": False,
                                "write_computation_times": False, "parallel": {parallel}}}
-        """))
+        """)
+    )
     (src / "index.rst").write_text("Scraped\n=======\n\n.. toctree::\n\n   auto_examples/index\n")
     (src / "examples" / "README.rst").write_text("Examples\n========\n")
     (src / "examples" / "plot_sphere.py").write_text(_EXAMPLE)
@@ -176,10 +180,17 @@ def _project(tmp_path: Path, scrapers: str, parallel: int = 1) -> Path:
 
 def _build(src: Path, out: Path) -> subprocess.CompletedProcess:
     for module in ("sphinx_gallery", "joblib"):
-        pytest.importorskip(module, reason="the docs requirements (docs/requirements.txt) are not installed: "
-                            "pip install -r docs/requirements.txt")
-    return subprocess.run([sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", str(src), str(out)],
-                          capture_output=True, text=True, timeout=600)
+        pytest.importorskip(
+            module,
+            reason="the docs requirements (docs/requirements.txt) are not installed: "
+            "pip install -r docs/requirements.txt",
+        )
+    return subprocess.run(
+        [sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", str(src), str(out)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
 
 
 @pytest.mark.slow
@@ -219,8 +230,9 @@ def test_the_plotter_example_run_as_a_script_writes_its_comparison_figure(tmp_pa
     script = tmp_path / source.name
     shutil.copy(source, script)
     env = {k: v for k, v in os.environ.items() if k != "PYVISTA_BUILDING_GALLERY"}
-    done = subprocess.run([sys.executable, script.name], cwd=tmp_path, env=env, capture_output=True, text=True,
-                          timeout=600)
+    done = subprocess.run(
+        [sys.executable, script.name], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     with Image.open(script.with_suffix(".png")) as im:
         pixels = np.asarray(im.convert("RGB")).reshape(-1, 3)

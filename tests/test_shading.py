@@ -55,11 +55,13 @@ def test_shade_cells_cube_by_hand(cube_scene):
         seen.add(face)
         np.testing.assert_allclose(shaded.cell_data["shade_ambient"][c], 0.1, rtol=1e-15)
         np.testing.assert_allclose(shaded.cell_data["shade_diffuse"][c], expected_diffuse[face], rtol=1e-14, atol=1e-16)
-        np.testing.assert_allclose(shaded.cell_data["shade_specular"][c], expected_specular[face], rtol=1e-12, atol=1e-16)
+        np.testing.assert_allclose(
+            shaded.cell_data["shade_specular"][c], expected_specular[face], rtol=1e-12, atol=1e-16
+        )
         total = 0.1 + expected_diffuse[face] + expected_specular[face]
         np.testing.assert_allclose(shaded.cell_data["shade_rgb"][c], total, rtol=1e-12)
     assert seen == {"+x", "-x", "+y", "-y", "+z", "-z"}
-    top = [c for c, center in enumerate(centers) if face_of(center) == "+z"][0]
+    top = next(c for c, center in enumerate(centers) if face_of(center) == "+z")
     np.testing.assert_allclose(shaded.cell_data["shade_rgb"][top], 0.7, rtol=1e-12)
 
 
@@ -80,8 +82,9 @@ def test_shaded_arrays_names_shapes_and_field_data(cube_scene):
     for mesh, data, n in ((cells, cells.cell_data, cells.n_cells), (points, points.point_data, points.n_points)):
         for name in NAMES:
             assert data[name].shape == (n, 3) and data[name].dtype == np.float64
-        np.testing.assert_allclose(data["shade_rgb"], data["shade_ambient"] + data["shade_diffuse"] + data["shade_specular"],
-                                   rtol=1e-15)
+        np.testing.assert_allclose(
+            data["shade_rgb"], data["shade_ambient"] + data["shade_diffuse"] + data["shade_specular"], rtol=1e-15
+        )
         assert mesh.field_data["shade_overflow"].tolist() == [0]
         assert mesh.field_data["shade_model"].tolist() == ["phong"]
     assert not any(name in cells.point_data for name in NAMES)
@@ -117,7 +120,9 @@ def test_shade_points_sphere_matches_the_analytic_sphere(sphere):
     # I_d = k_d cos(theta) L_d: |d cos| <= angle error
     diffuse = 0.7 * np.maximum(cos_theta, 0.0)
     assert np.abs(shaded.point_data["shade_diffuse"][:, 0] - diffuse).max() <= 0.7 * delta + 1e-7
-    np.testing.assert_allclose(shaded.point_data["shade_diffuse"][:, 0], 0.7 * np.maximum(p[:, 2], 0), atol=0.7 * delta + 1e-6)
+    np.testing.assert_allclose(
+        shaded.point_data["shade_diffuse"][:, 0], 0.7 * np.maximum(p[:, 2], 0), atol=0.7 * delta + 1e-6
+    )
     # I_s = k_s (r.v)^alpha: r.v moves by at most 2 delta (the reflection doubles the angle), x^8 by 8 times that
     r = 2 * cos_theta[:, None] * n - l
     v = unit(eye - p)
@@ -137,20 +142,31 @@ def test_shade_points_sphere_matches_the_analytic_sphere(sphere):
 def test_shade_points_can_use_the_meshes_own_normals(sphere):
     radial = sphere.copy()
     radial.point_data["Normals"] = unit(radial.points) * 3  # normalised on use
-    scene = sk.Scene(sk.MeshActor(radial, normals="mesh"), lights=sk.DirectionalLight(direction=(0, 0, -1)),
-                     camera=sk.Camera(position=(0, 0, 6)))
+    scene = sk.Scene(
+        sk.MeshActor(radial, normals="mesh"),
+        lights=sk.DirectionalLight(direction=(0, 0, -1)),
+        camera=sk.Camera(position=(0, 0, 6)),
+    )
     shaded = sk.shade_points(scene)[0]
-    np.testing.assert_allclose(shaded.point_data["shade_diffuse"][:, 2],
-                               np.maximum(unit(np.asarray(radial.points, dtype=float))[:, 2], 0), rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(
+        shaded.point_data["shade_diffuse"][:, 2],
+        np.maximum(unit(np.asarray(radial.points, dtype=float))[:, 2], 0),
+        rtol=1e-12,
+        atol=1e-15,
+    )
 
 
 # -- overflow ----------------------------------------------------------------------------------------
 def test_overflow_is_counted_in_field_data_and_clamping_is_the_callers_choice(cube):
-    scene = sk.Scene(cube, sk.Material(ambient=1, diffuse=1, specular=1),
-                     [sk.AmbientLight(), sk.DirectionalLight(direction=(0, 0, -1))], camera=sk.Camera(position=(0, 0, 9)))
+    scene = sk.Scene(
+        cube,
+        sk.Material(ambient=1, diffuse=1, specular=1),
+        [sk.AmbientLight(), sk.DirectionalLight(direction=(0, 0, -1))],
+        camera=sk.Camera(position=(0, 0, 9)),
+    )
     clamped = sk.shade_cells(scene)[0]
     centers = clamped.cell_centers().points
-    top = [c for c, center in enumerate(centers) if face_of(center) == "+z"][0]
+    top = next(c for c, center in enumerate(centers) if face_of(center) == "+z")
     # top face: 1 + 1 + (r.v)^1 with r = (0,0,1), v nearly (0,0,1): above 1 in 3 channels; other faces: exactly 1
     assert clamped.field_data["shade_overflow"].tolist() == [3]
     np.testing.assert_array_equal(clamped.cell_data["shade_rgb"][top], [1.0, 1.0, 1.0])
@@ -168,9 +184,11 @@ def test_cell_colours_are_the_diffuse_and_ambient_colour():
     colours = np.array([[255, 0, 0], [0, 0, 255]], dtype=np.uint8)
     material = sk.Material(color="green", ambient=0.2, diffuse=0.5, specular=0.4, specular_power=5)
     eye = np.array([0.0, 0.0, 5.0])
-    scene = sk.Scene(sk.MeshActor(plane, material, scalars=colours),
-                     lights=[sk.AmbientLight(intensity=0.5), sk.DirectionalLight(direction=(0, 0, -1))],
-                     camera=sk.Camera(position=eye))
+    scene = sk.Scene(
+        sk.MeshActor(plane, material, scalars=colours),
+        lights=[sk.AmbientLight(intensity=0.5), sk.DirectionalLight(direction=(0, 0, -1))],
+        camera=sk.Camera(position=eye),
+    )
     shaded = sk.shade_cells(scene)[0]
     rgb = colours / 255.0
     for c, center in enumerate(shaded.cell_centers().points):
@@ -185,8 +203,11 @@ def test_cell_colours_are_the_diffuse_and_ambient_colour():
 def test_point_colours_in_flat_shading_are_averaged_over_the_polygon():
     quad = pv.Plane(i_resolution=1, j_resolution=1)
     colours = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1.0]])
-    scene = sk.Scene(sk.MeshActor(quad, scalars=colours, rgb=True), lights=sk.DirectionalLight(direction=(0, 0, -1)),
-                     camera=sk.Camera(position=(0, 0, 5)))
+    scene = sk.Scene(
+        sk.MeshActor(quad, scalars=colours, rgb=True),
+        lights=sk.DirectionalLight(direction=(0, 0, -1)),
+        camera=sk.Camera(position=(0, 0, 5)),
+    )
     shaded = sk.shade_cells(scene)[0]
     np.testing.assert_allclose(shaded.cell_data["shade_diffuse"], [[0.5, 0.5, 0.5]], rtol=1e-15)
     gouraud = sk.shade_points(scene)[0]
@@ -198,8 +219,11 @@ def test_cell_colours_in_gouraud_shading_are_averaged_over_the_polygons_around_a
     points = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0], [2, 1, 0.0]])
     mesh = pv.PolyData(points, faces=[4, 0, 1, 2, 3, 3, 1, 4, 5, 3, 1, 5, 2])
     colours = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, 0, 1.0]])
-    scene = sk.Scene(sk.MeshActor(mesh, scalars=colours, rgb=True), lights=sk.DirectionalLight(direction=(0, 0, -1)),
-                     camera=sk.Camera(position=(1, 0.5, 5)))
+    scene = sk.Scene(
+        sk.MeshActor(mesh, scalars=colours, rgb=True),
+        lights=sk.DirectionalLight(direction=(0, 0, -1)),
+        camera=sk.Camera(position=(1, 0.5, 5)),
+    )
     diffuse = sk.shade_points(scene)[0].point_data["shade_diffuse"]
     # point 1 is used by the quad and both triangles: (red + 2 blue) / 3; point 2 by the quad and one triangle
     expected = [[1, 0, 0], [1 / 3, 0, 2 / 3], [0.5, 0, 0.5], [1, 0, 0], [0, 0, 1], [0, 0, 1]]
@@ -212,8 +236,9 @@ def test_scalars_through_a_colormap_colour_the_shading():
     actor = sk.MeshActor(plane, sk.Material(ambient=0.0, diffuse=1.0), scalars="temperature", cmap="coolwarm")
     scene = sk.Scene(actor, lights=sk.DirectionalLight(direction=(0, 0, -1)), camera=sk.Camera(position=(0, 0, 5)))
     shaded = sk.shade_cells(scene)[0]
-    np.testing.assert_allclose(shaded.cell_data["shade_rgb"], sk.map_scalars(plane.cell_data["temperature"], "coolwarm"),
-                               rtol=1e-15)
+    np.testing.assert_allclose(
+        shaded.cell_data["shade_rgb"], sk.map_scalars(plane.cell_data["temperature"], "coolwarm"), rtol=1e-15
+    )
 
 
 # -- reflection models -------------------------------------------------------------------------------
@@ -278,15 +303,21 @@ def test_validation(cube_scene):
     for shade in (sk.shade_cells, sk.shade_points):
         with pytest.raises(sk.ValidationError, match="expected a shadekit Scene, got PolyData"):
             shade(pv.Cube())
-        with pytest.raises(sk.ValidationError, match="model must be one of 'phong', 'blinn-phong', 'vtk'; got 'gouraud'"):
+        with pytest.raises(
+            sk.ValidationError, match="model must be one of 'phong', 'blinn-phong', 'vtk'; got 'gouraud'"
+        ):
             shade(cube_scene, model="gouraud")
 
 
 def test_degenerate_faces_get_ambient_only_never_nan():
     points = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0], [3, 0, 0.0]])
     mesh = pv.PolyData(points, faces=[3, 0, 1, 2, 3, 1, 3, 4])  # the second triangle has zero area
-    scene = sk.Scene(mesh, sk.Material(ambient=0.3), [sk.AmbientLight(), sk.DirectionalLight((0, 0, -1))],
-                     camera=sk.Camera(position=(0, 0, 5)))
+    scene = sk.Scene(
+        mesh,
+        sk.Material(ambient=0.3),
+        [sk.AmbientLight(), sk.DirectionalLight((0, 0, -1))],
+        camera=sk.Camera(position=(0, 0, 5)),
+    )
     with pytest.warns(sk.GeometryWarning):
         shaded = sk.shade_cells(scene)[0]
     assert np.isfinite(shaded.cell_data["shade_rgb"]).all()
@@ -330,7 +361,7 @@ def test_baked_colours_are_exactly_what_pyvista_shows_unlit():
     inside = centre >= 0
     for dy in (-1, 0, 1):
         for dx in (-1, 0, 1):
-            inside &= ids[1 + dy:h - 1 + dy, 1 + dx:w - 1 + dx] == centre
+            inside &= ids[1 + dy : h - 1 + dy, 1 + dx : w - 1 + dx] == centre
     cells = centre[inside]
     assert inside.sum() > 5000 and np.unique(cells).size > 1000
     colours = sk.rgb_to_uint8(baked.cell_data["shade_rgb"])  # VTK's own 8-bit rounding of rgb=True floats
@@ -354,9 +385,12 @@ def test_bake_lighting_example_writes_images_and_coloured_meshes(tmp_path, capsy
     flat = example.bake(scene, "flat")
     gouraud = example.bake(scene, "gouraud")
     # the PLY files carry the 8-bit colours: per face for flat, per vertex for Gouraud
-    np.testing.assert_array_equal(pv.read(tmp_path / "bunny_flat.ply").cell_data["RGB"], flat.cell_data["shade_rgb_uint8"])
-    np.testing.assert_array_equal(pv.read(tmp_path / "bunny_gouraud.ply").point_data["RGB"],
-                                  gouraud.point_data["shade_rgb_uint8"])
+    np.testing.assert_array_equal(
+        pv.read(tmp_path / "bunny_flat.ply").cell_data["RGB"], flat.cell_data["shade_rgb_uint8"]
+    )
+    np.testing.assert_array_equal(
+        pv.read(tmp_path / "bunny_gouraud.ply").point_data["RGB"], gouraud.point_data["shade_rgb_uint8"]
+    )
     # the VTP files keep every array
     vtp = pv.read(tmp_path / "bunny_flat.vtp")
     np.testing.assert_array_equal(vtp.cell_data["shade_rgb"], flat.cell_data["shade_rgb"])

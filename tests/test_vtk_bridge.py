@@ -40,7 +40,9 @@ def test_gl_info_fails_clearly_without_a_context() -> None:
     """Mesa refuses a context when its GL version is forced below VTK's 3.2: a RenderError, not a crash."""
     if "Mesa" not in sk.gl_info()["version"]:
         pytest.skip("forcing the GL version down needs Mesa")
-    code = "import shadekit as sk\ntry:\n    sk.gl_info()\nexcept sk.RenderError as err:\n    print('RenderError', err)\n"
+    code = (
+        "import shadekit as sk\ntry:\n    sk.gl_info()\nexcept sk.RenderError as err:\n    print('RenderError', err)\n"
+    )
     env = dict(os.environ, MESA_GL_VERSION_OVERRIDE="2.1")
     done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
@@ -72,8 +74,9 @@ def test_orientation_matches_the_screen() -> None:
 
 
 def test_background_colour() -> None:
-    scene = sk.Scene(pv.Sphere(radius=0.3), GREY, LIGHTS, camera=HEAD_ON, window_size=WINDOW,
-                     background=(0.2, 0.4, 0.6))
+    scene = sk.Scene(
+        pv.Sphere(radius=0.3), GREY, LIGHTS, camera=HEAD_ON, window_size=WINDOW, background=(0.2, 0.4, 0.6)
+    )
     image = sk.render_vtk(scene)
     assert image.shape == (WINDOW[1], WINDOW[0], 3) and image.dtype == np.uint8
     assert image[0, 0].tolist() == [51, 102, 153]
@@ -95,9 +98,12 @@ def test_coverage_mask_matches_the_lit_image() -> None:
 
 def test_lit_gouraud_equals_phong_in_vtk() -> None:
     """VTK 9.7 lights every fragment in Gouraud mode too: its Gouraud render is its Phong render."""
-    scene = sk.Scene(pv.Sphere(theta_resolution=12, phi_resolution=12),
-                     sk.Material(specular=0.8, specular_power=30), [sk.DirectionalLight((-1, -1, -1))],
-                     window_size=WINDOW)
+    scene = sk.Scene(
+        pv.Sphere(theta_resolution=12, phi_resolution=12),
+        sk.Material(specular=0.8, specular_power=30),
+        [sk.DirectionalLight((-1, -1, -1))],
+        window_size=WINDOW,
+    )
     gouraud, phong, flat = (sk.render_vtk(scene, s) for s in ("gouraud", "phong", "flat"))
     assert np.array_equal(gouraud, phong)
     assert np.abs(flat.astype(int) - phong).max() > 20
@@ -109,8 +115,9 @@ def test_cell_ids_are_exact() -> None:
     mesh = pv.Sphere(radius=0.6, theta_resolution=240, phi_resolution=160)
     assert mesh.n_cells > 2**16
     quads = pv.Plane(center=(0, 0, 0.7), i_size=0.5, j_size=0.4, i_resolution=5, j_resolution=4)
-    scene = sk.Scene([sk.MeshActor(mesh, GREY), sk.MeshActor(quads, GREY)], lights=LIGHTS, camera=HEAD_ON,
-                     window_size=WINDOW)
+    scene = sk.Scene(
+        [sk.MeshActor(mesh, GREY), sk.MeshActor(quads, GREY)], lights=LIGHTS, camera=HEAD_ON, window_size=WINDOW
+    )
     gb = sk.vtk_gbuffer(scene)
     assert set(np.unique(gb.actor_id)) == {-1, 0, 1}
     for k, actor in enumerate(scene.actors):

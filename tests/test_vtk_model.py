@@ -82,13 +82,25 @@ CASES = {
         lights=[sk.AreaLight(center=(0, 1, 1.5), edge1=(1, 0, 0), edge2=(0, 0.4, -0.3), samples=(3, 2))]
     ),
     "per-RGB coefficients": dict(
-        lights=[sk.AmbientLight(color=(1.0, 0.6, 0.3), intensity=0.7), sk.DirectionalLight((-1, -0.5, -1), color=(0.9, 1.0, 0.7))],
-        material=sk.Material(color=(0.8, 0.7, 0.5), ambient=(0.1, 0.3, 0.2), diffuse=(0.5, 0.9, 0.7),
-                             specular=(0.6, 0.2, 0.4), specular_color=(1.0, 0.9, 0.6), specular_power=12),
+        lights=[
+            sk.AmbientLight(color=(1.0, 0.6, 0.3), intensity=0.7),
+            sk.DirectionalLight((-1, -0.5, -1), color=(0.9, 1.0, 0.7)),
+        ],
+        material=sk.Material(
+            color=(0.8, 0.7, 0.5),
+            ambient=(0.1, 0.3, 0.2),
+            diffuse=(0.5, 0.9, 0.7),
+            specular=(0.6, 0.2, 0.4),
+            specular_color=(1.0, 0.9, 0.6),
+            specular_power=12,
+        ),
     ),
     "no light (VTK draws unlit)": dict(lights=[sk.AmbientLight(intensity=0.5)], min_range=0),
     "ambient light above 1 (k_a L_a > 1, VTK clamps coefficients: folded into the colour)": dict(
-        lights=[sk.AmbientLight(color=(1.0, 0.8, 0.6), intensity=1.5), sk.DirectionalLight((-1, -1, -1), intensity=0.4)],
+        lights=[
+            sk.AmbientLight(color=(1.0, 0.8, 0.6), intensity=1.5),
+            sk.DirectionalLight((-1, -1, -1), intensity=0.4),
+        ],
         material=sk.Material(color=(0.4, 0.3, 0.2), ambient=0.9, diffuse=0.6, specular=0.5, specular_power=8),
     ),
 }
@@ -107,8 +119,9 @@ def test_lights_on_a_sphere(case: str, shading: str) -> None:
 @pytest.mark.parametrize("power", [1.0, 4.0, 30.0, 128.0])
 def test_specular_powers(power: float) -> None:
     material = sk.Material(color=(0.6, 0.7, 0.9), diffuse=0.4, specular=0.9, specular_power=power)
-    scene = sk.Scene(_sphere(), material, [sk.PointLight((0.8, 0.8, 1.5), attenuation=(1, 0.05, 0.05))],
-                     window_size=WINDOW)
+    scene = sk.Scene(
+        _sphere(), material, [sk.PointLight((0.8, 0.8, 1.5), attenuation=(1, 0.05, 0.05))], window_size=WINDOW
+    )
     _assert_bar(scene, "phong")
 
 
@@ -125,8 +138,10 @@ def test_open_mesh_seen_from_behind(shading: str) -> None:
     _assert_bar(scene, shading)
 
 
-@pytest.mark.parametrize("light", [sk.DirectionalLight((-1, -1, -1)), sk.Headlight(),
-                                   sk.PointLight((0.5, 0.5, 1.0), attenuation=(1, 0, 0.5))])
+@pytest.mark.parametrize(
+    "light",
+    [sk.DirectionalLight((-1, -1, -1)), sk.Headlight(), sk.PointLight((0.5, 0.5, 1.0), attenuation=(1, 0, 0.5))],
+)
 def test_parallel_projection(light) -> None:
     camera = sk.Camera(position=(0.5, 0.4, 2.5), focal_point=(0, 0, 0), parallel_projection=True, parallel_scale=0.6)
     scene = sk.Scene(_sphere(), _SHINY, [light], camera=camera, window_size=WINDOW)
@@ -150,8 +165,13 @@ def test_parallel_projection_departs_from_the_textbook_model() -> None:
 def test_scalar_coloured_mesh(association: str, shading: str) -> None:
     mesh = _sphere()
     values = mesh.points[:, 2] + mesh.points[:, 0] if association == "point" else np.arange(mesh.n_cells) % 9
-    actor = sk.MeshActor(mesh, sk.Material(ambient=0.3, diffuse=0.7, specular=0.4, specular_power=15),
-                         scalars=values, cmap="coolwarm", preference=association)
+    actor = sk.MeshActor(
+        mesh,
+        sk.Material(ambient=0.3, diffuse=0.7, specular=0.4, specular_power=15),
+        scalars=values,
+        cmap="coolwarm",
+        preference=association,
+    )
     lights = [sk.AmbientLight(intensity=0.8), sk.DirectionalLight((-1, -1, -1)), sk.PointLight((1, -1, 1))]
     _assert_bar(sk.Scene(actor, lights=lights, window_size=WINDOW), shading)
 
@@ -160,16 +180,19 @@ def test_scalar_colours_with_ambient_above_diffuse() -> None:
     """VTK's default scalar material mode still colours both terms when ambient > diffuse."""
     mesh = _sphere()
     actor = sk.MeshActor(mesh, sk.Material(ambient=0.8, diffuse=0.3), scalars=mesh.points[:, 1], cmap="viridis")
-    scene = sk.Scene(actor, lights=[sk.AmbientLight(intensity=0.9), sk.DirectionalLight((0, -1, -1))],
-                     window_size=WINDOW)
+    scene = sk.Scene(
+        actor, lights=[sk.AmbientLight(intensity=0.9), sk.DirectionalLight((0, -1, -1))], window_size=WINDOW
+    )
     _assert_bar(scene, "phong")
 
 
 def test_several_meshes() -> None:
     left = _sphere().translate((-0.6, 0, 0))
     right = pv.Cube(center=(0.6, 0.1, 0), x_length=0.7, y_length=0.7, z_length=0.7).rotate_z(30)
-    actors = [sk.MeshActor(left, _SHINY),
-              sk.MeshActor(right, sk.Material(color=(0.3, 0.8, 0.4), ambient=0.2, specular=0.7, specular_power=60))]
+    actors = [
+        sk.MeshActor(left, _SHINY),
+        sk.MeshActor(right, sk.Material(color=(0.3, 0.8, 0.4), ambient=0.2, specular=0.7, specular_power=60)),
+    ]
     lights = [sk.AmbientLight(intensity=0.5), sk.DirectionalLight((-1, -2, -1)), sk.PointLight((0, 1, 1.5))]
     scene = sk.Scene(actors, lights=lights, window_size=WINDOW)
     for shading in ("flat", "phong"):

@@ -17,8 +17,12 @@ LIGHTS = [sk.AmbientLight(intensity=1.0), sk.DirectionalLight((0, 0, -1))]
 def test_to_gbuffer_recovers_vtks_cells_and_positions() -> None:
     """VTK's pixels as shadekit fragments: VTK's ids and facing, weights that put each pixel at VTK's position."""
     plane = pv.Plane(i_size=1.0, j_size=1.0, i_resolution=5, j_resolution=4)
-    scene = sk.Scene([sk.MeshActor(pv.Sphere(radius=0.4)), sk.MeshActor(plane.translate((0, 0, -0.5)))],
-                     lights=LIGHTS, camera=sk.Camera(position=(0.4, 0.3, 3.0)), window_size=WINDOW)
+    scene = sk.Scene(
+        [sk.MeshActor(pv.Sphere(radius=0.4)), sk.MeshActor(plane.translate((0, 0, -0.5)))],
+        lights=LIGHTS,
+        camera=sk.Camera(position=(0.4, 0.3, 3.0)),
+        window_size=WINDOW,
+    )
     vgb = sk.vtk_gbuffer(scene)
     gb = vgb.to_gbuffer(scene)
     np.testing.assert_array_equal(gb.mask, vgb.mask)
@@ -32,8 +36,7 @@ def test_to_gbuffer_recovers_vtks_cells_and_positions() -> None:
         here = frag.actor == k
         assert np.all(surf.triangle_cells[frag.triangle[here]] == frag.cell[here])
         part = frag.subset(here)
-        np.testing.assert_allclose(fragment_positions(part, surf), vgb.position.reshape(-1, 3)[part.index],
-                                   atol=1e-6)
+        np.testing.assert_allclose(fragment_positions(part, surf), vgb.position.reshape(-1, 3)[part.index], atol=1e-6)
     with pytest.raises(sk.ValidationError, match="not of this scene"):
         vgb.to_gbuffer(sk.Scene(pv.Sphere(), window_size=(20, 10)))
 

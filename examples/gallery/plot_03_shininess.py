@@ -10,7 +10,6 @@ and PyVista's name) controls how fast it decays: the larger, the smaller and sha
 the highlight.
 """
 
-
 from shadekit import gallery
 
 # %%

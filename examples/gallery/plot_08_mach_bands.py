@@ -9,7 +9,6 @@ on the bright side and a dark band on the dark side that are not in the image.
 Gouraud shading of the same facets is continuous; only its slope breaks at the edges.
 """
 
-
 from shadekit import gallery
 
 # %%

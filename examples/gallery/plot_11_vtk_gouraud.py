@@ -13,7 +13,6 @@ colours (within one 8-bit level of it), VTK's lit "Gouraud", and how far that is
 the lecture's. All use ``model="vtk"``, so only the interpolation differs.
 """
 
-
 from shadekit import gallery
 
 # %%

@@ -24,13 +24,12 @@ import shadekit as sk
 # The bunny under a warm key light and a cool fill light, smooth shaded, with a highlight.
 pl = pv.Plotter(window_size=(400, 300))
 pl.background_color = (0.12, 0.12, 0.14)
-pl.add_mesh(sk.bunny(), color=(0.85, 0.7, 0.5), ambient=0.15, diffuse=0.75,
-            specular=0.5, specular_power=25, smooth_shading=True)
+pl.add_mesh(
+    sk.bunny(), color=(0.85, 0.7, 0.5), ambient=0.15, diffuse=0.75, specular=0.5, specular_power=25, smooth_shading=True
+)
 pl.remove_all_lights()
-key = pv.Light(position=(1, 1, 1), color=(1.0, 0.95, 0.85),
-               light_type="scene light")
-fill = pv.Light(position=(-1, 0.2, 0.5), color=(0.35, 0.4, 0.55), intensity=0.6,
-                light_type="scene light")
+key = pv.Light(position=(1, 1, 1), color=(1.0, 0.95, 0.85), light_type="scene light")
+fill = pv.Light(position=(-1, 0.2, 0.5), color=(0.35, 0.4, 0.55), intensity=0.6, light_type="scene light")
 pl.add_light(key)
 pl.add_light(fill)
 pl.camera_position = "xy"

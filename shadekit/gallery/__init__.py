@@ -56,8 +56,8 @@ from __future__ import annotations
 import html
 import inspect
 import re
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Callable, Mapping
 
 from .. import __version__
 from .. import _validate as v
@@ -281,14 +281,44 @@ ol.contents {{ columns: 2; column-gap: 3em; padding-left: 1.5em; }}
 
 __all__ = [
     # layout
-    "Panel", "GalleryFigure", "figure_grid", "compose",
+    "Panel",
+    "GalleryFigure",
+    "figure_grid",
+    "compose",
     # scenes
-    "PANEL_SIZE", "BACKGROUND", "bunny", "bunny_scene", "sphere_scene", "ground_scene", "highlight_scene",
-    "BUNNY_MATERIAL", "BUNNY_LIGHTS", "FLOOR_MATERIAL", "GROUND_BUNNY_MATERIAL", "SWEEP_MATERIAL", "SPHERE_LIGHTS",
+    "PANEL_SIZE",
+    "BACKGROUND",
+    "bunny",
+    "bunny_scene",
+    "sphere_scene",
+    "ground_scene",
+    "highlight_scene",
+    "BUNNY_MATERIAL",
+    "BUNNY_LIGHTS",
+    "FLOOR_MATERIAL",
+    "GROUND_BUNNY_MATERIAL",
+    "SWEEP_MATERIAL",
+    "SPHERE_LIGHTS",
     # the figures
-    "FIGURES", "VTK_FIGURES", "INDEX", "build_all", "caption", "write_index",
-    "light_types", "reflection_terms", "specular_power_sweep", "overflow", "rgb_coefficients",
-    "OVERFLOW_MATERIAL", "OVERFLOW_LIGHTS", "RGB_MATERIALS",
-    "shading_comparison", "normals_comparison", "mach_bands", "gouraud_highlight",
-    "vtk_vs_textbook", "vtk_gouraud", "HEADLIGHT_MATERIAL",
+    "FIGURES",
+    "VTK_FIGURES",
+    "INDEX",
+    "build_all",
+    "caption",
+    "write_index",
+    "light_types",
+    "reflection_terms",
+    "specular_power_sweep",
+    "overflow",
+    "rgb_coefficients",
+    "OVERFLOW_MATERIAL",
+    "OVERFLOW_LIGHTS",
+    "RGB_MATERIALS",
+    "shading_comparison",
+    "normals_comparison",
+    "mach_bands",
+    "gouraud_highlight",
+    "vtk_vs_textbook",
+    "vtk_gouraud",
+    "HEADLIGHT_MATERIAL",
 ]

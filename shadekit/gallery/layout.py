@@ -22,9 +22,10 @@ from __future__ import annotations
 import io
 import sys
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -114,8 +115,9 @@ class Panel:
                 raise ValidationError(f"panel {self.label!r}: the image must be (H, W) or (H, W, 3), got {shape}")
         object.__setattr__(self, "curves", tuple(self.curves))
         object.__setattr__(self, "marks", tuple(self.marks))
-        key = tuple((str(name), _colour(f"panel {self.label!r}: the colour of {name!r}", colour))
-                    for name, colour in self.key)
+        key = tuple(
+            (str(name), _colour(f"panel {self.label!r}: the colour of {name!r}", colour)) for name, colour in self.key
+        )
         object.__setattr__(self, "key", key)
         if key and self.image is None:
             raise ValidationError(f"panel {self.label!r}: a colour key needs an image")
@@ -253,13 +255,21 @@ def _frame(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int]) -> N
     w, h = size
     left, top, right, bottom = box
     # on column left - 1 and right, row top - 1 and bottom: Agg snaps a 1 px line at x.5 to the pixel after
-    fig.patches.append(matplotlib.patches.Rectangle(
-        ((left - 1.5) / w, 1 - (bottom - 0.5) / h), (right - left + 1) / w, (bottom - top + 1) / h,
-        transform=fig.transFigure, fill=False, edgecolor=_FRAME, linewidth=72 / _DPI, antialiased=False))
+    fig.patches.append(
+        matplotlib.patches.Rectangle(
+            ((left - 1.5) / w, 1 - (bottom - 0.5) / h),
+            (right - left + 1) / w,
+            (bottom - top + 1) / h,
+            transform=fig.transFigure,
+            fill=False,
+            edgecolor=_FRAME,
+            linewidth=72 / _DPI,
+            antialiased=False,
+        )
+    )
 
 
-def _draw_key(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int], panel: Panel,
-              renderer: Any) -> None:
+def _draw_key(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int], panel: Panel, renderer: Any) -> None:
     """The panel's colour key under its image: a swatch and its name per colour, wrapped into lines."""
     import matplotlib
 
@@ -272,14 +282,21 @@ def _draw_key(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int], p
         if x + 14 + width > right and x > left + 4:  # next line
             x, y = left + 4, y + 14
             text.set_position(((x + 14) / w, 1 - (y + 5) / h))
-        fig.patches.append(matplotlib.patches.Rectangle((x / w, 1 - (y + 10) / h), 10 / w, 10 / h,
-                                                        transform=fig.transFigure, facecolor=colour,
-                                                        edgecolor=_FRAME, linewidth=72 / _DPI))
+        fig.patches.append(
+            matplotlib.patches.Rectangle(
+                (x / w, 1 - (y + 10) / h),
+                10 / w,
+                10 / h,
+                transform=fig.transFigure,
+                facecolor=colour,
+                edgecolor=_FRAME,
+                linewidth=72 / _DPI,
+            )
+        )
         x += 14 + width + 10
 
 
-def _draw_panel(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int], panel: Panel,
-                renderer: Any) -> None:
+def _draw_panel(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int], panel: Panel, renderer: Any) -> None:
     """Draw one panel's image, map (with its colour bar or key) or curves into its box of the figure."""
     import matplotlib
 
@@ -292,8 +309,16 @@ def _draw_panel(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int],
             ax.plot(x, y, label=name, linewidth=1.4)
         for text, x, y in panel.marks:
             ax.plot([x], [y], "o", color="crimson", markersize=4)
-            ax.annotate(text, (x, y), xytext=(6, -2), textcoords="offset points", fontsize=7, color="crimson",
-                        ha="left", va="top")
+            ax.annotate(
+                text,
+                (x, y),
+                xytext=(6, -2),
+                textcoords="offset points",
+                fontsize=7,
+                color="crimson",
+                ha="left",
+                va="top",
+            )
         # the axis labels are centred on the plot, which is off the cell's centre: keep them inside the cell
         centre = (plot_box[0] + plot_box[2]) / 2
         _fit(ax.set_xlabel(panel.xlabel, fontsize=8), 2 * min(centre - left, right - centre), renderer)
@@ -311,8 +336,11 @@ def _draw_panel(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int],
     _frame(fig, size, box)
     if panel.row is not None:
         y = 1 - (top + panel.row + 0.5) / size[1]
-        fig.lines.append(matplotlib.lines.Line2D([(left - 5) / size[0]], [y], marker=">", markersize=5,
-                                                 color="crimson", transform=fig.transFigure))
+        fig.lines.append(
+            matplotlib.lines.Line2D(
+                [(left - 5) / size[0]], [y], marker=">", markersize=5, color="crimson", transform=fig.transFigure
+            )
+        )
     if panel.key:
         _draw_key(fig, size, box, panel, renderer)
     if np.ndim(panel.image) == 3:
@@ -373,7 +401,7 @@ def figure_grid(
     shapes = {np.shape(p.image)[:2] for p in panels if p.image is not None}
     if len(shapes) != 1:
         raise ValidationError(f"the image panels of a figure must all have one size (H, W), got {sorted(shapes)}")
-    (ph, pw), = shapes
+    ((ph, pw),) = shapes
     ncols = len(panels) if ncols is None else ncols
     ncols = min(v.integer("ncols", ncols, 1), len(panels))
     target = None if out is None else png_path(out, "a gallery figure")
@@ -398,12 +426,28 @@ def figure_grid(
     for panel, box in zip(panels, boxes):
         left, top, right, _ = box
         centre = (left + right) / 2 / size[0]
-        label = fig.text(centre, 1 - (top - _HEAD + 2) / size[1], panel.label, ha="center", va="top",
-                         fontsize=11, fontweight="bold", family=_FONT)
+        label = fig.text(
+            centre,
+            1 - (top - _HEAD + 2) / size[1],
+            panel.label,
+            ha="center",
+            va="top",
+            fontsize=11,
+            fontweight="bold",
+            family=_FONT,
+        )
         _fit(label, pw, measure_with)
         if panel.note:
-            note = fig.text(centre, 1 - (top - _HEAD + 22) / size[1], panel.note, ha="center", va="top",
-                            fontsize=9, family=_FONT, color="0.25")
+            note = fig.text(
+                centre,
+                1 - (top - _HEAD + 22) / size[1],
+                panel.note,
+                ha="center",
+                va="top",
+                fontsize=9,
+                family=_FONT,
+                color="0.25",
+            )
             _fit(note, pw, measure_with)
         _draw_panel(fig, size, box, panel, measure_with)
     result = GalleryFigure(title, panels, ncols, (pw, ph), size, fig, None, tuple(boxes))
@@ -444,6 +488,9 @@ def compose(
     >>> caught[0].category.__name__, fig.size
     ('DeprecationWarning', (20, 100))
     """
-    warnings.warn("shadekit.gallery.compose is deprecated and will be removed; use shadekit.gallery.figure_grid",
-                  DeprecationWarning, stacklevel=2)
+    warnings.warn(
+        "shadekit.gallery.compose is deprecated and will be removed; use shadekit.gallery.figure_grid",
+        DeprecationWarning,
+        stacklevel=2,
+    )
     return figure_grid(panels, title, ncols, out, show)

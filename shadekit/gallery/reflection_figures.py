@@ -21,8 +21,8 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -167,8 +167,12 @@ def reflection_terms(
         panels.append(Panel(label, render(term, shading, model), formula))
     total = render(scene, shading, model)
     panels.append(Panel("total", total, f"$I = I_a + I_d + I_s$ ({total.overflow} values > 1 clamped)"))
-    return figure_grid(panels, f"Ambient + diffuse + specular = Phong reflection ({shading} shading, model={model!r})",
-                       out=out, show=show)
+    return figure_grid(
+        panels,
+        f"Ambient + diffuse + specular = Phong reflection ({shading} shading, model={model!r})",
+        out=out,
+        show=show,
+    )
 
 
 def _bright(image: ArrayLike, level: float = 0.5) -> int:
@@ -217,10 +221,18 @@ def specular_power_sweep(
         panels.append(Panel(f"alpha = {alpha:g}", image, f"highlight: {_bright(image)} px"))
         curves.append((f"alpha = {alpha:g}", phi, np.cos(np.radians(phi)) ** alpha))
     decay = r"$(\mathbf{r}\cdot\mathbf{v})^\alpha = \cos^\alpha\varphi$"
-    panels.append(Panel("decay factor", curves=curves, note=decay, xlabel=r"$\varphi$, the angle of r to v (degrees)",
-                        ylabel=r"$\cos^\alpha\varphi$"))
-    return figure_grid(panels, "Specular reflection: the exponent alpha controls the decay of the highlight",
-                       out=out, show=show)
+    panels.append(
+        Panel(
+            "decay factor",
+            curves=curves,
+            note=decay,
+            xlabel=r"$\varphi$, the angle of r to v (degrees)",
+            ylabel=r"$\cos^\alpha\varphi$",
+        )
+    )
+    return figure_grid(
+        panels, "Specular reflection: the exponent alpha controls the decay of the highlight", out=out, show=show
+    )
 
 
 #: Material and lights of :func:`overflow`: an orange sphere lit head-on by a light of intensity 1.6.
@@ -276,10 +288,21 @@ def overflow(
     counts = above.sum(axis=(0, 1))
     panels = [
         Panel("clamped to [0, 1]", image, f"as shown: {image.overflow} values clamped"),
-        Panel("raw sum", np.ma.masked_array(raw.max(axis=2), mask=~covered), f"max(R, G, B) up to {raw.max():.2f}",
-              cmap="magma", vmin=0.0, vmax=max(1.0, float(raw.max())), colorbar=r"$I = I_a + I_d + I_s$, unclamped"),
-        Panel("channels above 1", above.astype(np.float64),
-              f"R {counts[0]} px, G {counts[1]} px, B {counts[2]} px", key=_overflow_key(above)),
+        Panel(
+            "raw sum",
+            np.ma.masked_array(raw.max(axis=2), mask=~covered),
+            f"max(R, G, B) up to {raw.max():.2f}",
+            cmap="magma",
+            vmin=0.0,
+            vmax=max(1.0, float(raw.max())),
+            colorbar=r"$I = I_a + I_d + I_s$, unclamped",
+        ),
+        Panel(
+            "channels above 1",
+            above.astype(np.float64),
+            f"R {counts[0]} px, G {counts[1]} px, B {counts[2]} px",
+            key=_overflow_key(above),
+        ),
     ]
     return figure_grid(panels, "Total illumination: beware of overflows", out=out, show=show)
 
@@ -318,12 +341,14 @@ def rgb_coefficients(
     panels = []
     for label, material in materials.items():
         kd, ks = (np.broadcast_to(np.asarray(c, dtype=float), 3) for c in (material.diffuse, material.specular))
-        note = f"k_d R:G:B = {kd[0]:g}:{kd[1]:g}:{kd[2]:g}" + (f", k_s = {ks[0]:g}:{ks[1]:g}:{ks[2]:g}"
-                                                               if ks.any() else "")
+        note = f"k_d R:G:B = {kd[0]:g}:{kd[1]:g}:{kd[2]:g}" + (
+            f", k_s = {ks[0]:g}:{ks[1]:g}:{ks[2]:g}" if ks.any() else ""
+        )
         panels.append(Panel(label, render(sphere_scene(material, lights, window_size)), note))
     last = np.asarray(panels[-1].image)
     for c, name in enumerate("RGB"):
         channel = last[..., c]
         panels.append(Panel(f"{name} channel", channel, f"peak {channel.max():.2f}", cmap="gray", vmin=0.0, vmax=1.0))
-    return figure_grid(panels, "Different coefficients for the R, G and B components", ncols=len(materials),
-                       out=out, show=show)
+    return figure_grid(
+        panels, "Different coefficients for the R, G and B components", ncols=len(materials), out=out, show=show
+    )

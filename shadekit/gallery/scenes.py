@@ -15,18 +15,18 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
-from typing import Sequence
 
 import numpy as np
 import pyvista as pv
 
 from .._typing import ArrayLike, WindowSize
 from ..camera import Camera
-from ..metrics import difference_map
 from ..datasets import bunny
 from ..lights import AmbientLight, DirectionalLight, Light
 from ..material import Material
+from ..metrics import difference_map
 from ..scene import MeshActor, Scene
 
 #: Default panel size (width, height) in pixels: every render of the gallery has this window size.
@@ -108,8 +108,14 @@ def sphere_scene(
     144
     """
     mesh = pv.Sphere(radius=1.0, theta_resolution=resolution[0], phi_resolution=resolution[1])
-    camera = Camera(position=(0.0, 0.0, 4.2), focal_point=(0.0, 0.0, 0.0), view_up=(0.0, 1.0, 0.0),
-                    view_angle=36.0, parallel_projection=parallel_projection, parallel_scale=1.1)
+    camera = Camera(
+        position=(0.0, 0.0, 4.2),
+        focal_point=(0.0, 0.0, 0.0),
+        view_up=(0.0, 1.0, 0.0),
+        view_angle=36.0,
+        parallel_projection=parallel_projection,
+        parallel_scale=1.1,
+    )
     return Scene(MeshActor(mesh, material, normals=normals), None, lights, camera, window_size, BACKGROUND)
 
 
@@ -141,8 +147,14 @@ def ground_scene(lights: Sequence[Light] | Light, window_size: WindowSize = PANE
     """
     rabbit = bunny()
     x0, x1, y0, _, z0, z1 = rabbit.bounds
-    floor = pv.Plane(center=((x0 + x1) / 2, y0, (z0 + z1) / 2), direction=(0.0, 1.0, 0.0), i_size=1.4,
-                     j_size=1.4, i_resolution=20, j_resolution=20)
+    floor = pv.Plane(
+        center=((x0 + x1) / 2, y0, (z0 + z1) / 2),
+        direction=(0.0, 1.0, 0.0),
+        i_size=1.4,
+        j_size=1.4,
+        i_resolution=20,
+        j_resolution=20,
+    )
     actors = [MeshActor(floor, FLOOR_MATERIAL), MeshActor(rabbit, GROUND_BUNNY_MATERIAL)]
     # frame the middle of the floor (its corners may leave the picture): the bunny fills more of it
     c, half = np.array(floor.center), 0.42

@@ -20,7 +20,7 @@ Examples
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import pyvista as pv
@@ -65,10 +65,15 @@ def shading_comparison(
     ['flat', 'Gouraud', 'Phong']
     """
     scene = bunny_scene(window_size=window_size, faces=1500) if scene is None else scene
-    notes = {"flat": "one intensity per polygon", "gouraud": "vertex intensities interpolated",
-             "phong": "normals interpolated, lit per pixel"}
-    panels = [Panel(shading if shading == "flat" else shading.capitalize(), render(scene, shading, model), note)
-              for shading, note in notes.items()]
+    notes = {
+        "flat": "one intensity per polygon",
+        "gouraud": "vertex intensities interpolated",
+        "phong": "normals interpolated, lit per pixel",
+    }
+    panels = [
+        Panel(shading if shading == "flat" else shading.capitalize(), render(scene, shading, model), note)
+        for shading, note in notes.items()
+    ]
     return figure_grid(panels, f"Triangle shading: flat, Gouraud and Phong (model={model!r})", out=out, show=show)
 
 
@@ -119,20 +124,36 @@ def normals_comparison(
     for label, scene, shading in sphere:
         image = render(scene, shading)
         diff = float(np.ma.mean(masked_difference(image, reference, covered & image.gbuffer.mask)))
-        panels.append(Panel(label, image, "the reference" if scene is exact and shading == "phong"
-                            else f"{diff:.1f} levels from exact, on average"))
+        panels.append(
+            Panel(
+                label,
+                image,
+                "the reference"
+                if scene is exact and shading == "phong"
+                else f"{diff:.1f} levels from exact, on average",
+            )
+        )
     cube = pv.Cube(clean=True).triangulate()
     corner = (0.5, -0.5, 0.5)  # where two triangles of the +x face meet one of the +z face
     cube_lights = (AmbientLight(intensity=0.3), DirectionalLight(direction=(-0.2, -0.5, -1.0)))
-    for weighting, label in (("average", "cube: average"), ("angle", "cube: by angle"), ("area", "cube: by area"),
-                             ("max", "cube: N. Max")):
+    for weighting, label in (
+        ("average", "cube: average"),
+        ("angle", "cube: by angle"),
+        ("area", "cube: by area"),
+        ("max", "cube: N. Max"),
+    ):
         actor = MeshActor(cube, material, weighting=weighting)
         camera = Camera.framing(cube.bounds, window_size, direction=(-1.0, -1.0, -1.0), view_up=(0.0, 0.0, 1.0))
         image = render(Scene(actor, None, cube_lights, camera, window_size, BACKGROUND))
         n = _corner_normal(actor, corner)
         panels.append(Panel(label, image, f"corner normal ({n[0]:.2f}, {n[1]:.2f}, {n[2]:.2f})"))
-    return figure_grid(panels, "Normal per vertex: exact or estimated (top); the estimate's weighting (bottom)",
-                       ncols=4, out=out, show=show)
+    return figure_grid(
+        panels,
+        "Normal per vertex: exact or estimated (top); the estimate's weighting (bottom)",
+        ncols=4,
+        out=out,
+        show=show,
+    )
 
 
 def _profile(image: ArrayLike, row: int) -> np.ndarray:
@@ -169,8 +190,9 @@ def mach_bands(
     >>> [p.label for p in fig.panels]
     ['flat', 'Gouraud', 'intensity along the row']
     """
-    mesh = pv.Cylinder(center=(0.0, 0.0, 0.0), direction=(0.0, 1.0, 0.0), radius=1.0, height=2.4,
-                       resolution=resolution, capping=False)
+    mesh = pv.Cylinder(
+        center=(0.0, 0.0, 0.0), direction=(0.0, 1.0, 0.0), radius=1.0, height=2.4, resolution=resolution, capping=False
+    )
     material = Material(color=(0.9, 0.9, 0.9), ambient=0.2, diffuse=0.8)
     lights = (AmbientLight(intensity=0.5), DirectionalLight(direction=(0.8, 0.0, -0.6)))
     camera = Camera(position=(0.0, 0.0, 6.0), focal_point=(0.0, 0.0, 0.0), view_up=(0.0, 1.0, 0.0), view_angle=30.0)
@@ -186,8 +208,15 @@ def mach_bands(
         panels.append(Panel(label, image, note, row=row))
         columns = np.flatnonzero(covered)
         curves.append((label, columns, values[columns]))
-    panels.append(Panel("intensity along the row", curves=curves, note="flat: a staircase",
-                        xlabel="pixel column", ylabel="mean of R, G, B"))
+    panels.append(
+        Panel(
+            "intensity along the row",
+            curves=curves,
+            note="flat: a staircase",
+            xlabel="pixel column",
+            ylabel="mean of R, G, B",
+        )
+    )
     return figure_grid(panels, "Flat shading's steps: the Mach band effect", out=out, show=show)
 
 
@@ -239,9 +268,21 @@ def gouraud_highlight(
     panels = [
         Panel("Gouraud", gouraud, notes["Gouraud"], row=row),
         Panel("Phong", phong, notes["Phong"], row=row),
-        Panel("|Phong - Gouraud|", diff, f"up to {diff.max():.0f} levels", vmin=0.0, vmax=255.0,
-              colorbar="8-bit levels (max of R, G, B)"),
-        Panel("intensity along the row", curves=curves, marks=marks, note="through the highlight: peaks marked",
-              xlabel="pixel column", ylabel="mean of R, G, B"),
+        Panel(
+            "|Phong - Gouraud|",
+            diff,
+            f"up to {diff.max():.0f} levels",
+            vmin=0.0,
+            vmax=255.0,
+            colorbar="8-bit levels (max of R, G, B)",
+        ),
+        Panel(
+            "intensity along the row",
+            curves=curves,
+            marks=marks,
+            note="through the highlight: peaks marked",
+            xlabel="pixel column",
+            ylabel="mean of R, G, B",
+        ),
     ]
     return figure_grid(panels, "Gouraud vs Phong shading: a highlight inside a large triangle", out=out, show=show)

@@ -22,9 +22,9 @@ from __future__ import annotations
 import numpy as np
 
 from .._typing import PathLike, WindowSize
-from ..measurement import measure
 from ..lights import AmbientLight, Headlight
 from ..material import Material
+from ..measurement import measure
 from ..raster import render
 from ..report_images import MASK_COLORS, mask_image
 from ..scene import Scene
@@ -85,8 +85,18 @@ def vtk_vs_textbook(
         vtk_image, vtk_ids = pipe.lit(), pipe.cell_ids()
     label = _vtk_label()
     renders = {"phong": render(scene, shading, "phong"), "vtk": render(scene, shading, "vtk")}
-    found = {model: measure(shading, model, f"model={model!r} vs {label}", vtk_image, image, vtk_ids,
-                            (image.gbuffer.actor, image.gbuffer.cell)) for model, image in renders.items()}
+    found = {
+        model: measure(
+            shading,
+            model,
+            f"model={model!r} vs {label}",
+            vtk_image,
+            image,
+            vtk_ids,
+            (image.gbuffer.actor, image.gbuffer.cell),
+        )
+        for model, image in renders.items()
+    }
     vmax = max(2.0, float(np.ceil(found["phong"].metrics.max_abs)))
     panels = [
         Panel("lecture: model='phong'", renders["phong"], "shadekit's rasterizer"),
@@ -95,19 +105,36 @@ def vtk_vs_textbook(
     ]
     for model, name in (("phong", "|lecture - VTK|"), ("vtk", "|vtk model - VTK|")):
         m = found[model]
-        panels.append(Panel(name, masked_difference(vtk_image, renders[model], m.compared),
-                            f"mean {m.metrics.mean_abs:.2f}, max {m.metrics.max_abs:.1f} levels; "
-                            f"{100 * m.metrics.within_1:.1f} % within 1",
-                            vmin=0.0, vmax=vmax, colorbar="8-bit levels (max of R, G, B)"))
+        panels.append(
+            Panel(
+                name,
+                masked_difference(vtk_image, renders[model], m.compared),
+                f"mean {m.metrics.mean_abs:.2f}, max {m.metrics.max_abs:.1f} levels; "
+                f"{100 * m.metrics.within_1:.1f} % within 1",
+                vmin=0.0,
+                vmax=vmax,
+                colorbar="8-bit levels (max of R, G, B)",
+            )
+        )
     counts = found["vtk"].pixel_counts
     mask = mask_image(found["vtk"])
     shown = {tuple(c) for c in np.unique(mask.reshape(-1, 3), axis=0).tolist()}
-    panels.append(Panel("pixels compared", mask,
-                        f"{counts['compared']} compared ({counts['silhouette']} on the outline), "
-                        f"{counts['coverage_mismatch'] + counts['id_mismatch']} mismatched",
-                        key=[(name, colour) for name, colour in MASK_COLORS.items() if colour in shown]))
-    return figure_grid(panels, f"The lecture's Phong model, shadekit's model of VTK, and {label} ({shading} shading)",
-                       ncols=3, out=out, show=show)
+    panels.append(
+        Panel(
+            "pixels compared",
+            mask,
+            f"{counts['compared']} compared ({counts['silhouette']} on the outline), "
+            f"{counts['coverage_mismatch'] + counts['id_mismatch']} mismatched",
+            key=[(name, colour) for name, colour in MASK_COLORS.items() if colour in shown],
+        )
+    )
+    return figure_grid(
+        panels,
+        f"The lecture's Phong model, shadekit's model of VTK, and {label} ({shading} shading)",
+        ncols=3,
+        out=out,
+        show=show,
+    )
 
 
 def vtk_gouraud(
@@ -143,11 +170,17 @@ def vtk_gouraud(
     lit_vs = measure("gouraud", "lit", "", lit, ours, ids, shadekit_ids)
     panels = [
         Panel("shadekit Gouraud", ours, f"brightest channel {np.asarray(ours).max():.2f}"),
-        Panel(f"{label}: vertex colours", interpolated,
-              f"{100 * same.metrics.within_1:.2f} % within 1 level of shadekit"),
+        Panel(
+            f"{label}: vertex colours", interpolated, f"{100 * same.metrics.within_1:.2f} % within 1 level of shadekit"
+        ),
         Panel(f"{label}: lit 'Gouraud'", lit, f"brightest channel {lit.max() / 255:.2f}: lit per fragment"),
-        Panel("|lit 'Gouraud' - Gouraud|", masked_difference(lit, ours, lit_vs.compared),
-              f"up to {lit_vs.metrics.max_abs:.0f} levels", vmin=0.0, vmax=255.0,
-              colorbar="8-bit levels (max of R, G, B)"),
+        Panel(
+            "|lit 'Gouraud' - Gouraud|",
+            masked_difference(lit, ours, lit_vs.compared),
+            f"up to {lit_vs.metrics.max_abs:.0f} levels",
+            vmin=0.0,
+            vmax=255.0,
+            colorbar="8-bit levels (max of R, G, B)",
+        ),
     ]
     return figure_grid(panels, f"The lecture's Gouraud shading and {label}'s", out=out, show=show)

@@ -13,5 +13,15 @@ from .image import save_image
 from .reference import rasterize_reference
 from .shaders import RenderedImage, render, shade
 
-__all__ = ["Fragments", "GBuffer", "RenderedImage", "SHADINGS", "coverage_count", "rasterize",
-           "rasterize_reference", "render", "save_image", "shade"]
+__all__ = [
+    "SHADINGS",
+    "Fragments",
+    "GBuffer",
+    "RenderedImage",
+    "coverage_count",
+    "rasterize",
+    "rasterize_reference",
+    "render",
+    "save_image",
+    "shade",
+]

@@ -49,8 +49,14 @@ SX, SY, XW, YW, ZW, CODE = 0, 1, 2, 3, 4, 5
 SCREEN_COLUMNS = 8
 # outcode bits: x < -w, x > w, y < -w, y > w, z < -w (near), z > w (far); the planes as dot(plane, c) >= 0
 _PLANES = np.array(
-    [[1.0, 0.0, 0.0, 1.0], [-1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0],
-     [0.0, -1.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0], [0.0, 0.0, -1.0, 1.0]]
+    [
+        [1.0, 0.0, 0.0, 1.0],
+        [-1.0, 0.0, 0.0, 1.0],
+        [0.0, 1.0, 0.0, 1.0],
+        [0.0, -1.0, 0.0, 1.0],
+        [0.0, 0.0, 1.0, 1.0],
+        [0.0, 0.0, -1.0, 1.0],
+    ]
 )
 
 
@@ -278,6 +284,15 @@ def clip_triangles(candidates, triangles, clip, width, height):  # pragma: no co
     sub_screen = np.zeros((n_vert, SCREEN_COLUMNS), np.int32)
     sub_screen_f = sub_screen.view(np.float32)
     for i in range(n_vert):
-        _viewport(f32(sub_clip[i, 0]), f32(sub_clip[i, 1]), f32(sub_clip[i, 2]), f32(sub_clip[i, 3]),
-                  width, height, sub_screen, sub_screen_f, i)
+        _viewport(
+            f32(sub_clip[i, 0]),
+            f32(sub_clip[i, 1]),
+            f32(sub_clip[i, 2]),
+            f32(sub_clip[i, 3]),
+            width,
+            height,
+            sub_screen,
+            sub_screen_f,
+            i,
+        )
     return src[:n_sub].copy(), sub[:n_sub].copy(), Projected(sub_clip, sub_screen, sub_screen_f)

@@ -15,7 +15,6 @@ import numba
 import numpy as np
 
 from .._jit import jit
-
 from ..surface import Surface
 
 
@@ -57,7 +56,7 @@ class Fragments(NamedTuple):
     depth: np.ndarray
     front_facing: np.ndarray
 
-    def subset(self, sel: np.ndarray | None) -> "Fragments":
+    def subset(self, sel: np.ndarray | None) -> Fragments:
         """Select fragments by an index or boolean array (all of them for ``None``).
 
         Examples

@@ -27,8 +27,6 @@ Sums and products are written out in the fast kernels' order (not as ``@`` or
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
 
 from .. import _validate as v
@@ -91,9 +89,11 @@ def rasterize_reference(scene: Scene, window_size: WindowSize | None = None) -> 
 
 def _clip_coordinates(points: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Clip coordinates ``M (x, y, z, 1)`` of the points, in float64 and in float32 arithmetic (rows of 4)."""
+
     def transform(m, xyz):
         x, y, z = xyz.T
         return np.column_stack([row[0] * x + row[1] * y + row[2] * z + row[3] for row in m])
+
     return transform(matrix, points), transform(matrix.astype(np.float32), points.astype(np.float32))
 
 
@@ -145,7 +145,7 @@ def _window(c: np.ndarray, width: int, height: int) -> tuple[int, int, tuple[np.
 def _snap(window_coordinate: np.float32) -> int:
     """llvmpipe's ``subpixel_snap(x - 0.5)``: pixel centres to integers, positions to 1/256 pixel (ties to even)."""
     fixed = (float(window_coordinate) - 0.5) * FIXED_ONE
-    return int(np.rint(min(max(fixed, -2.0**30), 2.0**30)))  # the clamp only matters far outside the window
+    return int(np.rint(min(max(fixed, -(2.0**30)), 2.0**30)))  # the clamp only matters far outside the window
 
 
 def _draw(vertices: list, ident: tuple[int, int], depth: np.ndarray, nearest: dict) -> None:
@@ -222,9 +222,15 @@ def _fragments(nearest: dict, meshes: list, width: int, height: int) -> Fragment
         rows.append(((height - 1 - py) * width + px, a, t, surface.triangle_cells[t], weights, z, front))
     rows.sort(key=lambda row: row[0])
     index, actor, triangle, cell, barycentric, z, front = zip(*rows) if rows else [()] * 7
-    return Fragments(np.array(index, np.int64), np.array(actor, np.int16), np.array(triangle, np.int64),
-                              np.array(cell, np.int64), np.array(barycentric, np.float64).reshape(-1, 3),
-                              np.array(z, np.float64), np.array(front, bool))
+    return Fragments(
+        np.array(index, np.int64),
+        np.array(actor, np.int16),
+        np.array(triangle, np.int64),
+        np.array(cell, np.int64),
+        np.array(barycentric, np.float64).reshape(-1, 3),
+        np.array(z, np.float64),
+        np.array(front, bool),
+    )
 
 
 def _barycentric(corners: np.ndarray, xn: float, yn: float) -> list[float]:

@@ -38,7 +38,6 @@ import numba
 import numpy as np
 
 from .._jit import jit
-
 from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW, Projected
 
 #: Rows per screen band (the unit of parallel work).
@@ -132,16 +131,31 @@ class Frame(NamedTuple):
         ((12,), -1, (2, 0))
         """
         n = 0 if count_mode else width * height
-        return cls(width, height, np.ones(n, np.float32), np.full(n, -1, np.int32), np.full(n, -1, np.int16),
-                   np.zeros((2, width * height if count_mode else 0), np.int32))
+        return cls(
+            width,
+            height,
+            np.ones(n, np.float32),
+            np.full(n, -1, np.int32),
+            np.full(n, -1, np.int16),
+            np.zeros((2, width * height if count_mode else 0), np.int32),
+        )
 
 
 @jit(inline="always")
 def _vertices(triangles, screen, t):  # pragma: no cover - compiled
     """The point indices and snapped window positions of triangle ``t``."""
     i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-    return (i0, i1, i2, np.int64(screen[i0, SX]), np.int64(screen[i0, SY]), np.int64(screen[i1, SX]),
-            np.int64(screen[i1, SY]), np.int64(screen[i2, SX]), np.int64(screen[i2, SY]))
+    return (
+        i0,
+        i1,
+        i2,
+        np.int64(screen[i0, SX]),
+        np.int64(screen[i0, SY]),
+        np.int64(screen[i1, SX]),
+        np.int64(screen[i1, SY]),
+        np.int64(screen[i2, SX]),
+        np.int64(screen[i2, SY]),
+    )
 
 
 @jit(inline="always")
@@ -340,8 +354,20 @@ def collect_fragments(frame, n_blocks):  # pragma: no cover - compiled
 
 
 @jit(parallel=True, nogil=True)
-def resolve_fragments(which, pixels, fragment_actor, tri_ids, triangles, clip, triangle_cells, width, height,
-                      out_cell, out_bary, out_depth):  # pragma: no cover - compiled
+def resolve_fragments(
+    which,
+    pixels,
+    fragment_actor,
+    tri_ids,
+    triangles,
+    clip,
+    triangle_cells,
+    width,
+    height,
+    out_cell,
+    out_bary,
+    out_depth,
+):  # pragma: no cover - compiled
     """Cell id, perspective-correct barycentric weights and window depth of the fragments of actor ``which``.
 
     The weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the

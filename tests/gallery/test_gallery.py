@@ -19,17 +19,46 @@ from shadekit import gallery
 
 #: The examples of the teaching figures (the plotter example for the scraper is tested in tests/test_scraper.py).
 PLOTTER_EXAMPLE = "plot_12_crosscheck_a_plotter"
-EXAMPLES = sorted(p for p in (Path(__file__).parents[2] / "examples" / "gallery").glob("plot_*.py")
-                  if p.stem != PLOTTER_EXAMPLE)
+EXAMPLES = sorted(
+    p for p in (Path(__file__).parents[2] / "examples" / "gallery").glob("plot_*.py") if p.stem != PLOTTER_EXAMPLE
+)
 
 #: The public names of ``shadekit/gallery.py`` before it became a package: users call them, they stay.
 OLD_NAMES = (
-    "BACKGROUND", "BUNNY_LIGHTS", "BUNNY_MATERIAL", "FIGURES", "FLOOR_MATERIAL", "GROUND_BUNNY_MATERIAL",
-    "GalleryFigure", "HEADLIGHT_MATERIAL", "OVERFLOW_LIGHTS", "OVERFLOW_MATERIAL", "PANEL_SIZE", "Panel",
-    "RGB_MATERIALS", "SPHERE_LIGHTS", "SWEEP_MATERIAL", "VTK_FIGURES", "build_all", "bunny", "bunny_scene",
-    "compose", "gouraud_highlight", "ground_scene", "highlight_scene", "light_types", "mach_bands",
-    "normals_comparison", "overflow", "reflection_terms", "rgb_coefficients", "shading_comparison",
-    "specular_power_sweep", "sphere_scene", "vtk_gouraud", "vtk_vs_textbook",
+    "BACKGROUND",
+    "BUNNY_LIGHTS",
+    "BUNNY_MATERIAL",
+    "FIGURES",
+    "FLOOR_MATERIAL",
+    "GROUND_BUNNY_MATERIAL",
+    "GalleryFigure",
+    "HEADLIGHT_MATERIAL",
+    "OVERFLOW_LIGHTS",
+    "OVERFLOW_MATERIAL",
+    "PANEL_SIZE",
+    "Panel",
+    "RGB_MATERIALS",
+    "SPHERE_LIGHTS",
+    "SWEEP_MATERIAL",
+    "VTK_FIGURES",
+    "build_all",
+    "bunny",
+    "bunny_scene",
+    "compose",
+    "gouraud_highlight",
+    "ground_scene",
+    "highlight_scene",
+    "light_types",
+    "mach_bands",
+    "normals_comparison",
+    "overflow",
+    "reflection_terms",
+    "rgb_coefficients",
+    "shading_comparison",
+    "specular_power_sweep",
+    "sphere_scene",
+    "vtk_gouraud",
+    "vtk_vs_textbook",
 )
 
 
@@ -40,8 +69,13 @@ def test_the_old_modules_names_stay():
 
 
 def test_figures_are_in_the_lecture_order_and_in_their_family_module():
-    assert list(gallery.FIGURES)[:5] == ["light_types", "reflection_terms", "specular_power_sweep", "overflow",
-                                         "rgb_coefficients"]
+    assert list(gallery.FIGURES)[:5] == [
+        "light_types",
+        "reflection_terms",
+        "specular_power_sweep",
+        "overflow",
+        "rgb_coefficients",
+    ]
     families = {name: make.__module__.rsplit(".", 1)[1] for name, make in gallery.FIGURES.items()}
     assert sorted(name for name, family in families.items() if family == "vtk_figures") == sorted(gallery.VTK_FIGURES)
     assert set(families.values()) == {"reflection_figures", "shading_figures", "vtk_figures"}
@@ -87,8 +121,9 @@ def test_an_example_run_as_a_script_writes_its_figure(tmp_path):
     script = tmp_path / "plot_03_shininess.py"
     shutil.copy(EXAMPLES[0].parent / script.name, script)
     env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(Path(gallery.__file__).parents[2])}
-    done = subprocess.run([sys.executable, script.name], cwd=tmp_path, env=env, capture_output=True, text=True,
-                          timeout=600)
+    done = subprocess.run(
+        [sys.executable, script.name], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+    )
     assert done.returncode == 0, done.stderr
     written = tmp_path / "plot_03_shininess.png"
     assert f": {written}" in done.stdout

@@ -30,8 +30,9 @@ def test_ground_scene_stands_the_bunny_on_the_floor():
 def test_sphere_scene_exact_normals_are_the_spheres():
     scene = gallery.sphere_scene(sk.Material(), sk.Headlight(), (32, 32), resolution=(12, 8), normals="mesh")
     surf = scene.actors[0].surface()
-    np.testing.assert_allclose(surf.point_normals, surf.points / np.linalg.norm(surf.points, axis=1)[:, None],
-                               atol=1e-6)
+    np.testing.assert_allclose(
+        surf.point_normals, surf.points / np.linalg.norm(surf.points, axis=1)[:, None], atol=1e-6
+    )
 
 
 def test_highlight_scene_mirrors_the_view_into_the_light_at_a_triangles_centroid():

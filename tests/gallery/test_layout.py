@@ -29,8 +29,9 @@ def test_figure_grid_lays_panels_out_unresampled(tmp_path, levels, check_png):
 
 def test_a_colour_bar_makes_only_its_row_taller():
     img = np.zeros((30, 30, 3))
-    fig = gallery.figure_grid([gallery.Panel("rgb", img), gallery.Panel("map", img[..., 0], colorbar="levels")],
-                              "t", ncols=1)
+    fig = gallery.figure_grid(
+        [gallery.Panel("rgb", img), gallery.Panel("map", img[..., 0], colorbar="levels")], "t", ncols=1
+    )
     assert fig.size == (46, 36 + (44 + 30 + 16) + (44 + 30 + 16 + 46))
 
 
@@ -77,15 +78,24 @@ def test_compose_is_a_deprecated_alias_of_figure_grid(tmp_path):
 
 def test_every_image_has_a_grey_frame_around_it_outside_its_pixels(tmp_path, check_png):
     white = np.ones((30, 40, 3))  # a white render on the white figure: only the frame keeps the panels apart
-    panels = [gallery.Panel("a", white), gallery.Panel("b", white),
-              gallery.Panel("c", white[..., 0], cmap="gray", vmin=0, vmax=1)]
+    panels = [
+        gallery.Panel("a", white),
+        gallery.Panel("b", white),
+        gallery.Panel("c", white[..., 0], cmap="gray", vmin=0, vmax=1),
+    ]
     fig = gallery.figure_grid(panels, "t", out=tmp_path / "white.png")
     png = check_png(fig).astype(int)
     for label in "abc":
         left, top, right, bottom = fig.box(label)
         assert (png[top:bottom, left:right] == 255).all()
-        ring = np.concatenate([png[top - 1, left - 1 : right + 1], png[bottom, left - 1 : right + 1],
-                               png[top - 1 : bottom + 1, left - 1], png[top - 1 : bottom + 1, right]])
+        ring = np.concatenate(
+            [
+                png[top - 1, left - 1 : right + 1],
+                png[bottom, left - 1 : right + 1],
+                png[top - 1 : bottom + 1, left - 1],
+                png[top - 1 : bottom + 1, right],
+            ]
+        )
         assert (ring == 153).all(), label  # 1 px of 60 % grey
         assert (png[top - 2, left - 2 : right + 2] == 255).all() and (png[top:bottom, right + 1] == 255).all()
 
@@ -111,8 +121,10 @@ def test_a_colour_key_draws_its_swatches_under_the_image(tmp_path):
 
 
 def test_small_panels_still_draw_their_colour_bars_and_curves(tmp_path):
-    panels = [gallery.Panel("map", np.zeros((20, 17)), colorbar="x"),
-              gallery.Panel("plot", curves=[("c", [0, 1], [0, 1])], marks=[("top", 1, 1)])]
+    panels = [
+        gallery.Panel("map", np.zeros((20, 17)), colorbar="x"),
+        gallery.Panel("plot", curves=[("c", [0, 1], [0, 1])], marks=[("top", 1, 1)]),
+    ]
     fig = gallery.figure_grid(panels, "t", out=tmp_path / "small.png")
     assert fig.path.stat().st_size > 0
 

@@ -16,8 +16,10 @@ SIZE = (120, 120)
 def test_light_types(tmp_path, levels, check_png):
     fig = gallery.light_types(out=tmp_path / "lights.png", window_size=SIZE)
     check_png(fig)
-    floor = {label: np.asarray(fig[label].image)[fig[label].image.gbuffer.actor == 0]
-             for label in ("point", "directional", "area", "ambient")}
+    floor = {
+        label: np.asarray(fig[label].image)[fig[label].image.gbuffer.actor == 0]
+        for label in ("point", "directional", "area", "ambient")
+    }
     # directional: every ray meets the floor at the same angle: I = k_d cos(theta) color, one colour
     d = np.array([0.35, -1.0, -0.45])
     cos_theta = 1.0 / np.linalg.norm(d)
@@ -78,8 +80,11 @@ def test_overflow_matches_the_analytic_caps(tmp_path, check_png):
     raw = fig["raw sum"].image
     assert raw.max() == pytest.approx(0.05 + 1.44, abs=0.01)
     # the mask's colours have their key under it, drawn in the PNG: a swatch of each colour the mask shows
-    assert fig["channels above 1"].key == (("no channel > 1", (0.0, 0.0, 0.0)), ("R > 1", (1.0, 0.0, 0.0)),
-                                           ("R and G > 1", (1.0, 1.0, 0.0)))
+    assert fig["channels above 1"].key == (
+        ("no channel > 1", (0.0, 0.0, 0.0)),
+        ("R > 1", (1.0, 0.0, 0.0)),
+        ("R and G > 1", (1.0, 1.0, 0.0)),
+    )
     from PIL import Image
 
     png = np.asarray(Image.open(fig.path).convert("RGB")).astype(int)
@@ -97,8 +102,9 @@ def test_rgb_coefficients_scale_each_channel(tmp_path, check_png):
     grey, orange, shiny = (np.asarray(p.image) for p in fig.panels[:3])
     lit = fig.panels[0].image.gbuffer.mask & (grey[..., 0] > 0.05)
     # white light, white colour, diffuse only: the channels are k_d = (0.9, 0.5, 0.2) times the same cos(theta)
-    np.testing.assert_allclose(orange[lit] / orange[lit][:, [0]], np.broadcast_to([1.0, 0.5 / 0.9, 0.2 / 0.9],
-                                                                                   (lit.sum(), 3)), rtol=1e-9)
+    np.testing.assert_allclose(
+        orange[lit] / orange[lit][:, [0]], np.broadcast_to([1.0, 0.5 / 0.9, 0.2 / 0.9], (lit.sum(), 3)), rtol=1e-9
+    )
     below = lit & (orange[..., 0] < 1.0)
     np.testing.assert_allclose(orange[below][:, 0], grey[below][:, 0] * 0.9 / 0.6, rtol=1e-9)
     # the blue-tinted specular adds most to blue: k_s = (0.2, 0.5, 1.0)

@@ -58,8 +58,11 @@ def test_interpolation_reproduces_a_linear_function_of_position():
     gb = sk.rasterize(scene)
     surf = scene.actors[0].surface()
     ramp = surf.points @ np.array([[1.0, 0.5], [-2.0, 0.25], [0.5, 1.0]])
-    np.testing.assert_allclose(interpolated(gb.fragments, surf.triangles, ramp),
-                               gb.position[gb.mask] @ np.array([[1.0, 0.5], [-2.0, 0.25], [0.5, 1.0]]), atol=1e-12)
+    np.testing.assert_allclose(
+        interpolated(gb.fragments, surf.triangles, ramp),
+        gb.position[gb.mask] @ np.array([[1.0, 0.5], [-2.0, 0.25], [0.5, 1.0]]),
+        atol=1e-12,
+    )
 
 
 def test_several_meshes_interpolate_their_own_surface():

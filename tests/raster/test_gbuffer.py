@@ -16,8 +16,14 @@ import shadekit as sk
 
 def pixel_camera(width: int, height: int, scale: float = 1.0) -> sk.Camera:
     """A parallel camera looking down -z on which world (x, y) = scale * (window x - W/2, window y - H/2)."""
-    return sk.Camera(position=(0, 0, 10), focal_point=(0, 0, 0), view_up=(0, 1, 0), parallel_projection=True,
-                     parallel_scale=scale * height / 2, clipping_range=(1, 20))
+    return sk.Camera(
+        position=(0, 0, 10),
+        focal_point=(0, 0, 0),
+        view_up=(0, 1, 0),
+        parallel_projection=True,
+        parallel_scale=scale * height / 2,
+        clipping_range=(1, 20),
+    )
 
 
 def flat_mesh(points_xy, faces) -> pv.PolyData:
@@ -92,11 +98,14 @@ def inside_centres(tri: np.ndarray, width: int, height: int) -> tuple[np.ndarray
     return inside, near_edge
 
 
-@pytest.mark.parametrize("vertices", [
-    [(3.3, 2.7), (121.9, 17.2), (40.4, 88.8)],
-    [(100.05, 5.5), (10.5, 60.25), (115.7, 89.9)],
-    [(0.5, 0.5), (127.5, 0.5), (0.5, 95.5)],  # edges through pixel centres
-])
+@pytest.mark.parametrize(
+    "vertices",
+    [
+        [(3.3, 2.7), (121.9, 17.2), (40.4, 88.8)],
+        [(100.05, 5.5), (10.5, 60.25), (115.7, 89.9)],
+        [(0.5, 0.5), (127.5, 0.5), (0.5, 95.5)],  # edges through pixel centres
+    ],
+)
 def test_single_triangle_coverage_matches_pixel_centres_and_area(vertices):
     width, height = 128, 96
     tri = np.array(vertices, float)
@@ -119,7 +128,7 @@ def test_fill_rule_square_on_pixel_centres_is_bottom_left():
     scene = sk.Scene(square, camera=pixel_camera(width, height), window_size=(width, height))
     front, back = sk.coverage_count(scene)
     expected = np.zeros((height, width), int)
-    expected[height - 1 - 7:height - 3, 2:6] = 1  # window rows 3..7 are image rows 4..8
+    expected[height - 1 - 7 : height - 3, 2:6] = 1  # window rows 3..7 are image rows 4..8
     assert np.array_equal(front, expected)
     assert not back.any()
     assert np.array_equal(vtk_cell_ids(scene) >= 0, expected == 1)
@@ -131,7 +140,7 @@ def test_shared_edges_through_pixel_centres_are_covered_once():
     width, height = 40, 40
     centre = np.array([20.5, 20.5])
     ring = [centre + r for r in [(-15, -15), (0, -17), (15, -15), (17, 0), (15, 15), (0, 17), (-15, 15), (-17, 0)]]
-    pts = [centre] + ring
+    pts = [centre, *ring]
     faces = [(0, 1 + i, 1 + (i + 1) % 8) for i in range(8)]
     mesh = flat_mesh(np.array(pts) - [width / 2, height / 2], faces)
     front, back = sk.coverage_count(sk.Scene(mesh, camera=pixel_camera(width, height), window_size=(width, height)))
@@ -182,8 +191,9 @@ def test_coverage_and_cell_ids_match_vtk_pixel_for_pixel():
     for mesh in meshes:
         for direction, parallel in _views(3, seed=11):
             up = (0, 0, 1) if abs(direction[2]) < 0.9 else (0, 1, 0)
-            cam = sk.Camera.framing(mesh.bounds, (240, 180), direction=direction, view_up=up,
-                                    parallel_projection=parallel, view_angle=40.0)
+            cam = sk.Camera.framing(
+                mesh.bounds, (240, 180), direction=direction, view_up=up, parallel_projection=parallel, view_angle=40.0
+            )
             scene = sk.Scene(mesh, camera=cam, window_size=(240, 180))
             ours, theirs = sk.rasterize(scene).cell, vtk_cell_ids(scene)
             compared += ours.size
@@ -196,8 +206,13 @@ def test_coverage_and_cell_ids_match_vtk_pixel_for_pixel():
 
 def test_camera_inside_mesh_and_near_plane_clipping_match_vtk():
     sphere = pv.Sphere(radius=1.0, theta_resolution=30, phi_resolution=30)
-    inside = sk.Camera(position=(0.1, 0.05, 0.0), focal_point=(1, 0.2, 0.1), view_up=(0, 0, 1), view_angle=70,
-                       clipping_range=(0.01, 5.0))
+    inside = sk.Camera(
+        position=(0.1, 0.05, 0.0),
+        focal_point=(1, 0.2, 0.1),
+        view_up=(0, 0, 1),
+        view_angle=70,
+        clipping_range=(0.01, 5.0),
+    )
     scene = sk.Scene(sphere, camera=inside, window_size=(120, 90))
     gb = sk.rasterize(scene)
     assert gb.mask.all()  # every view ray leaves the sphere
@@ -205,8 +220,9 @@ def test_camera_inside_mesh_and_near_plane_clipping_match_vtk():
     assert np.array_equal(gb.cell, vtk_cell_ids(scene))
     # a ground plane reaching behind the camera: its triangles cross the near plane and are clipped
     ground = pv.Plane(center=(0, 0, 0), direction=(0, 0, 1), i_size=40, j_size=40, i_resolution=4, j_resolution=4)
-    low = sk.Camera(position=(0, 0, 0.5), focal_point=(0, 10, 0.5), view_up=(0, 0, 1), view_angle=50,
-                    clipping_range=(0.1, 100.0))
+    low = sk.Camera(
+        position=(0, 0, 0.5), focal_point=(0, 10, 0.5), view_up=(0, 0, 1), view_angle=50, clipping_range=(0.1, 100.0)
+    )
     scene = sk.Scene(ground, camera=low, window_size=(120, 90))
     gb = sk.rasterize(scene)
     assert gb.mask[-1].all() and not gb.mask[0].any()  # ground below the horizon, sky above
@@ -241,8 +257,9 @@ def test_perspective_correct_interpolation_on_a_tilted_quad():
     t = 16/3: (8/3, 8/3, -16/3). Screen-linear interpolation would give another point."""
     quad = pv.PolyData(np.array([[-4, -4, -2], [4, -4, -6], [4, 4, -6], [-4, 4, -2]], float), faces=[4, 0, 1, 2, 3])
     near, far = 1.0, 10.0
-    cam = sk.Camera(position=(0, 0, 0), focal_point=(0, 0, -1), view_up=(0, 1, 0), view_angle=90.0,
-                    clipping_range=(near, far))
+    cam = sk.Camera(
+        position=(0, 0, 0), focal_point=(0, 0, -1), view_up=(0, 1, 0), view_angle=90.0, clipping_range=(near, far)
+    )
     gb = sk.rasterize(sk.Scene(quad, camera=cam, window_size=(2, 2)))
     assert gb.mask.all()
     expected = {(0, 1): (0.5, 0.5), (0, 0): (-0.5, 0.5), (1, 0): (-0.5, -0.5), (1, 1): (0.5, -0.5)}
@@ -339,11 +356,14 @@ def test_non_triangle_cells_map_back_to_their_polygon():
     assert set(np.unique(gb.cell[gb.mask]).tolist()) == set(range(6))
 
 
-@pytest.mark.parametrize("mesh, message", [
-    (pv.PolyData(np.random.default_rng(0).random((5, 3))), "no polygons"),
-    (pv.Line(), "no polygons"),
-    (pv.PolyData(), "no polygons"),
-])
+@pytest.mark.parametrize(
+    "mesh, message",
+    [
+        (pv.PolyData(np.random.default_rng(0).random((5, 3))), "no polygons"),
+        (pv.Line(), "no polygons"),
+        (pv.PolyData(), "no polygons"),
+    ],
+)
 def test_meshes_without_polygons_are_refused_clearly(mesh, message):
     with pytest.raises(sk.MeshError, match=message):
         sk.rasterize(sk.Scene(mesh))

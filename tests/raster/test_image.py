@@ -26,14 +26,17 @@ def test_save_image_round_trips_and_replaces_atomically(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["out.png"]  # no temporary files left behind
 
 
-@pytest.mark.parametrize("image, message", [
-    (np.zeros((4, 4)), "shape"),
-    (np.zeros((4, 4, 2)), "shape"),
-    (np.zeros((0, 4, 3)), "shape"),
-    (np.full((4, 4, 3), 1.5), r"\[0, 1\]"),
-    (np.zeros((4, 4, 3), bool), "floats"),
-    (np.zeros((4, 4, 3), np.int32), "floats"),
-])
+@pytest.mark.parametrize(
+    "image, message",
+    [
+        (np.zeros((4, 4)), "shape"),
+        (np.zeros((4, 4, 2)), "shape"),
+        (np.zeros((0, 4, 3)), "shape"),
+        (np.full((4, 4, 3), 1.5), r"\[0, 1\]"),
+        (np.zeros((4, 4, 3), bool), "floats"),
+        (np.zeros((4, 4, 3), np.int32), "floats"),
+    ],
+)
 def test_save_image_refuses_bad_arrays(tmp_path, image, message):
     with pytest.raises(sk.ValidationError, match=message):
         sk.save_image(tmp_path / "x.png", image)

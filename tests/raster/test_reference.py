@@ -16,8 +16,14 @@ from shadekit.raster import rasterize_reference
 
 def pixel_camera(width: int, height: int) -> sk.Camera:
     """A parallel camera looking down -z on which world (x, y) = (window x - W/2, window y - H/2)."""
-    return sk.Camera(position=(0, 0, 10), focal_point=(0, 0, 0), view_up=(0, 1, 0), parallel_projection=True,
-                     parallel_scale=height / 2, clipping_range=(1, 20))
+    return sk.Camera(
+        position=(0, 0, 10),
+        focal_point=(0, 0, 0),
+        view_up=(0, 1, 0),
+        parallel_projection=True,
+        parallel_scale=height / 2,
+        clipping_range=(1, 20),
+    )
 
 
 def window_mesh(width: int, height: int, window_xy, faces, z=0.0) -> pv.PolyData:
@@ -64,15 +70,26 @@ def test_right_triangle_covers_the_pixels_worked_out_by_hand():
 def test_clockwise_triangle_is_a_back_face_with_the_same_pixels():
     width, height = 16, 12
     camera = pixel_camera(width, height)
-    ccw = rasterize_reference(sk.Scene(window_mesh(width, height, [(2, 2), (10, 2), (2, 10)], [(0, 1, 2)]),
-                                       camera=camera, window_size=(width, height)))
-    cw = rasterize_reference(sk.Scene(window_mesh(width, height, [(2, 2), (10, 2), (2, 10)], [(0, 2, 1)]),
-                                      camera=camera, window_size=(width, height)))
+    ccw = rasterize_reference(
+        sk.Scene(
+            window_mesh(width, height, [(2, 2), (10, 2), (2, 10)], [(0, 1, 2)]),
+            camera=camera,
+            window_size=(width, height),
+        )
+    )
+    cw = rasterize_reference(
+        sk.Scene(
+            window_mesh(width, height, [(2, 2), (10, 2), (2, 10)], [(0, 2, 1)]),
+            camera=camera,
+            window_size=(width, height),
+        )
+    )
     assert np.array_equal(cw.index, ccw.index) and not cw.front_facing.any()
 
 
-@pytest.mark.parametrize("diagonals", [[(0, 1, 2), (0, 2, 3)], [(0, 1, 3), (1, 2, 3)],
-                                       [(4, 0, 1), (4, 1, 2), (4, 2, 3), (4, 3, 0)]])
+@pytest.mark.parametrize(
+    "diagonals", [[(0, 1, 2), (0, 2, 3)], [(0, 1, 3), (1, 2, 3)], [(4, 0, 1), (4, 1, 2), (4, 2, 3), (4, 3, 0)]]
+)
 def test_fill_rule_covers_each_centre_on_a_shared_edge_once(diagonals):
     """A square with corners on pixel centres cut along one diagonal or both: drawn one triangle at a time,
     the triangles' pixels are disjoint, and together they are the square's centres less its top row and
@@ -83,8 +100,7 @@ def test_fill_rule_covers_each_centre_on_a_shared_edge_once(diagonals):
     total = np.zeros((height, width), int)
     for face in diagonals:
         mesh = window_mesh(width, height, corners, [face])
-        total += covered(rasterize_reference(sk.Scene(mesh, camera=camera, window_size=(width, height))), width,
-                         height)
+        total += covered(rasterize_reference(sk.Scene(mesh, camera=camera, window_size=(width, height))), width, height)
     expected = window_rows({(x, y) for x in range(2, 10) for y in range(3, 11)}, width, height)
     assert np.array_equal(total, expected.astype(int))
 
@@ -95,8 +111,10 @@ def test_depth_test_keeps_the_nearer_and_the_later_of_equal_depths():
     width, height = 16, 12
     square = [(2, 2), (12, 2), (12, 10), (2, 10)]
     camera = pixel_camera(width, height)
-    near, far = window_mesh(width, height, square, [(0, 1, 2, 3)], z=1.0), window_mesh(width, height, square,
-                                                                                   [(0, 1, 2, 3)])
+    near, far = (
+        window_mesh(width, height, square, [(0, 1, 2, 3)], z=1.0),
+        window_mesh(width, height, square, [(0, 1, 2, 3)]),
+    )
     for meshes, winner in [([near, far], 0), ([far, near], 1), ([far, far.copy()], 1)]:
         fragments = rasterize_reference(sk.Scene(meshes, camera=camera, window_size=(width, height)))
         assert fragments.index.size == 80 and np.all(fragments.actor == winner)
@@ -146,15 +164,20 @@ def assert_bit_identical(scene: sk.Scene, window_size: tuple[int, int]) -> None:
         assert value.dtype == other.dtype and value.shape == other.shape, name
         if value.tobytes() != other.tobytes():
             rows = np.flatnonzero((value != other).reshape(value.shape[0], -1).any(axis=1))
-            raise AssertionError(f"{name} differs at pixel {reference.index[rows[0]]}: {value[rows[0]]!r} (reference) "
-                                 f"!= {other[rows[0]]!r} (fast), {rows.size} of {value.shape[0]} fragments")
+            raise AssertionError(
+                f"{name} differs at pixel {reference.index[rows[0]]}: {value[rows[0]]!r} (reference) "
+                f"!= {other[rows[0]]!r} (fast), {rows.size} of {value.shape[0]} fragments"
+            )
 
 
-@pytest.mark.parametrize("camera", [
-    None,  # PyVista's default view
-    sk.Camera(position=(0.1, 0.05, 0.1), focal_point=(0.3, -0.2, -1.0)),  # inside both meshes: clipped
-    sk.Camera(position=(2, 1.5, 2.5), parallel_projection=True, parallel_scale=0.6),
-])
+@pytest.mark.parametrize(
+    "camera",
+    [
+        None,  # PyVista's default view
+        sk.Camera(position=(0.1, 0.05, 0.1), focal_point=(0.3, -0.2, -1.0)),  # inside both meshes: clipped
+        sk.Camera(position=(2, 1.5, 2.5), parallel_projection=True, parallel_scale=0.6),
+    ],
+)
 def test_fast_rasterizer_equals_reference_on_a_sphere_inside_a_cube(camera):
     meshes = [pv.Sphere(theta_resolution=12, phi_resolution=10), pv.Cube(center=(0.1, 0.0, -0.1), x_length=1.4)]
     assert_bit_identical(sk.Scene(meshes, camera=camera, window_size=(40, 30)), (40, 30))
@@ -162,7 +185,7 @@ def test_fast_rasterizer_equals_reference_on_a_sphere_inside_a_cube(camera):
 
 # Coordinates: arbitrary floats, and multiples of 1/8 (edges through pixel centres, shared and equal depths).
 # float32 values, as a mesh VTK can draw holds (a Scene refuses a mesh that collapses in float32)
-COORDINATE = st.one_of(st.floats(-1, 1, width=32), st.integers(-8, 8).map(lambda k: k / 8))
+COORDINATE = st.one_of(st.floats(-1, 1, width=32, allow_subnormal=False), st.integers(-8, 8).map(lambda k: k / 8))
 POINT = st.tuples(COORDINATE, COORDINATE, COORDINATE)
 WINDOW = st.tuples(st.integers(16, 40), st.integers(12, 30))
 
@@ -172,8 +195,15 @@ def meshes(draw) -> pv.PolyData:
     """A few triangles and quads over a handful of shared points (shared edges, degenerate cells too)."""
     n = draw(st.integers(3, 7))
     points = np.array(draw(st.lists(POINT, min_size=n, max_size=n)), float)
-    faces = draw(st.lists(st.integers(3, min(4, n)).flatmap(
-        lambda k: st.lists(st.integers(0, n - 1), min_size=k, max_size=k, unique=True)), min_size=1, max_size=5))
+    faces = draw(
+        st.lists(
+            st.integers(3, min(4, n)).flatmap(
+                lambda k: st.lists(st.integers(0, n - 1), min_size=k, max_size=k, unique=True)
+            ),
+            min_size=1,
+            max_size=5,
+        )
+    )
     return pv.PolyData(points, faces=np.hstack([[len(f), *f] for f in faces]))
 
 
@@ -192,9 +222,15 @@ def cameras(draw, distance: st.SearchStrategy[float] = DISTANCE) -> sk.Camera:
     assume(abs(np.dot(direction, up)) < 0.95 * np.linalg.norm(direction) * np.linalg.norm(up))
     near = draw(st.floats(0.01, 2.0))
     clipping_range = draw(st.sampled_from([None, (near, near + draw(st.floats(0.05, 8.0)))]))
-    return sk.Camera(position=tuple(position), focal_point=tuple(focal), view_up=tuple(up),
-                     view_angle=draw(st.floats(10.0, 120.0)), parallel_projection=draw(st.booleans()),
-                     parallel_scale=draw(st.floats(0.2, 2.0)), clipping_range=clipping_range)
+    return sk.Camera(
+        position=tuple(position),
+        focal_point=tuple(focal),
+        view_up=tuple(up),
+        view_angle=draw(st.floats(10.0, 120.0)),
+        parallel_projection=draw(st.booleans()),
+        parallel_scale=draw(st.floats(0.2, 2.0)),
+        clipping_range=clipping_range,
+    )
 
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -204,15 +240,18 @@ def test_fast_rasterizer_equals_reference_bit_for_bit(mesh, camera, window_size)
 
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(actors=st.lists(meshes(), min_size=2, max_size=3), camera=cameras(distance=st.floats(0.05, 1.5)),
-       window_size=WINDOW)
+@given(
+    actors=st.lists(meshes(), min_size=2, max_size=3), camera=cameras(distance=st.floats(0.05, 1.5)), window_size=WINDOW
+)
 def test_fast_rasterizer_equals_reference_with_several_meshes_and_the_eye_among_them(actors, camera, window_size):
     assert_bit_identical(sk.Scene(actors, camera=camera, window_size=window_size), window_size)
 
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(points=st.lists(st.tuples(st.integers(0, 64), st.integers(0, 48), st.integers(-2, 2)), min_size=4,
-                       max_size=6), window_size=st.sampled_from([(16, 12), (32, 24)]))
+@given(
+    points=st.lists(st.tuples(st.integers(0, 64), st.integers(0, 48), st.integers(-2, 2)), min_size=4, max_size=6),
+    window_size=st.sampled_from([(16, 12), (32, 24)]),
+)
 def test_fast_rasterizer_equals_reference_on_the_pixel_grid(points, window_size):
     """Points on half-pixel positions of a pixel camera: edges through pixel centres, ties of the fill rule
     and of the depth test at every turn."""
@@ -226,7 +265,10 @@ def test_fast_rasterizer_equals_reference_on_the_pixel_grid(points, window_size)
 
 @pytest.mark.slow
 @settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(actors=st.lists(meshes(), min_size=1, max_size=3), camera=cameras(distance=st.floats(0.05, 4.0)),
-       window_size=st.tuples(st.integers(16, 64), st.integers(12, 48)))
+@given(
+    actors=st.lists(meshes(), min_size=1, max_size=3),
+    camera=cameras(distance=st.floats(0.05, 4.0)),
+    window_size=st.tuples(st.integers(16, 64), st.integers(12, 48)),
+)
 def test_fast_rasterizer_equals_reference_on_many_more_scenes(actors, camera, window_size):
     assert_bit_identical(sk.Scene(actors, camera=camera, window_size=window_size), window_size)

@@ -43,7 +43,7 @@ def test_each_band_lists_the_drawn_triangles_that_touch_it_in_submission_order(c
     drawn = np.flatnonzero(setup.state == 1)
     assert bins.rows == 5 and bins.offsets.shape == (-(-HEIGHT // 5) + 1,) and drawn.size > 0
     for b in range(bins.offsets.size - 1):
-        items = bins.items[bins.offsets[b]:bins.offsets[b + 1]]
+        items = bins.items[bins.offsets[b] : bins.offsets[b + 1]]
         touching = drawn[(setup.band0[drawn] <= b) & (b <= setup.band1[drawn])]
         assert np.array_equal(items, touching)
 
