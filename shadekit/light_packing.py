@@ -80,6 +80,19 @@ def direct_lights(lights: Sequence[Light] | Light) -> list[Light]:
     return out
 
 
+def direct_light_count(lights: Sequence[Light] | Light) -> int:
+    """Count the lights :func:`direct_lights` lists (an area light counts its samples), without making them.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> direct_light_count([sk.AmbientLight(), sk.AreaLight(samples=(3, 4)), sk.Headlight()])
+    13
+    """
+    return sum(lt.samples[0] * lt.samples[1] if isinstance(lt, AreaLight) else 1
+               for lt in validate_lights(lights) if not isinstance(lt, AmbientLight))
+
+
 def pack_lights(lights: Sequence[Light] | Light, camera: Camera | None = None) -> PackedLights:
     """Place every light in the world and pack them into :class:`PackedLights`.
 

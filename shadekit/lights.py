@@ -32,6 +32,11 @@ from .errors import ValidationError
 _FRAMES = ("world", "camera")
 #: The largest spot ``exponent`` a ``vtkLight`` holds (it clamps to [0, 128]).
 VTK_MAX_EXPONENT = 128.0
+#: The most lights (an area light counting its samples) shadekit hands to VTK in one render. VTK writes each
+#: light into its fragment shader: from about 2,000 lights the shader fails to link (VTK 9.7, Mesa llvmpipe),
+#: and well before that it compiles slowly (measured here: 100 lights in 52 s, 1000 in more than 20 minutes).
+#: :class:`shadekit.VTKPipeline` (and so :func:`shadekit.render_vtk` and ``compare``) refuses more.
+VTK_MAX_LIGHTS = 1000
 
 
 class Light:
@@ -350,6 +355,10 @@ class SpotLight(Light):
         return light
 
 
+#: The most samples (point lights) of one :class:`AreaLight`, ``samples[0] * samples[1]``.
+MAX_AREA_LIGHT_SAMPLES = 4096
+
+
 @dataclass(frozen=True)
 class AreaLight(Light):
     """A rectangle of light, "in between the point and parallel sources".
@@ -367,7 +376,9 @@ class AreaLight(Light):
     center, edge1, edge2 : 3-vectors
         Centre and the two (non-parallel) edges of the rectangle.
     samples : (int, int)
-        Grid of samples along ``edge1`` and ``edge2``, each >= 1.
+        Grid of samples along ``edge1`` and ``edge2``, each >= 1, at most
+        :data:`MAX_AREA_LIGHT_SAMPLES` in all (each sample is a point light; VTK takes
+        fewer: :data:`VTK_MAX_LIGHTS`).
     attenuation, color, intensity
         As for :class:`PointLight`; ``intensity`` is the total of all samples.
 
@@ -401,6 +412,12 @@ class AreaLight(Light):
         s = tuple(self.samples) if isinstance(self.samples, (tuple, list, np.ndarray)) else ()
         if len(s) != 2 or not all(v.is_integer(n) and n >= 1 for n in s):
             raise ValidationError(f"AreaLight samples must be two integers >= 1, such as (4, 4); got {v.short(self.samples)}")
+        if int(s[0]) * int(s[1]) > MAX_AREA_LIGHT_SAMPLES:
+            raise ValidationError(
+                f"AreaLight samples {int(s[0])}x{int(s[1])} make {int(s[0]) * int(s[1])} point lights; at most "
+                f"{MAX_AREA_LIGHT_SAMPLES} in all are taken (such as (64, 64)), and VTK renders at most "
+                f"{VTK_MAX_LIGHTS} lights in all"
+            )
         object.__setattr__(self, "samples", (int(s[0]), int(s[1])))
         object.__setattr__(self, "attenuation", _attenuation("AreaLight", self.attenuation))
 

@@ -18,6 +18,7 @@ import numpy as np
 import pyvista as pv
 
 from ._arrays import unit_rows
+from ._memory import ensure_memory
 from .errors import MeshError
 from .mesh import polygon_arrays
 from .normals import cell_normals_from_arrays, point_normals_from_arrays
@@ -85,6 +86,7 @@ def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pyme
     hit = _CACHE.get(id(mesh))
     if hit is not None and hit[0]() is mesh and hit[1] == key:
         return hit[2]
+    ensure_surface_memory(mesh, normals)
     points = check_points(mesh)
     triangles, triangle_cells, offsets = polygon_arrays(mesh)
     cell_n, centers = cell_normals_from_arrays(points, np.asarray(mesh.GetPolys().GetConnectivityArray()), offsets)
@@ -92,7 +94,7 @@ def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pyme
         own_normals = own_point_normals(mesh)
         point_n = lambda: own_normals  # noqa: E731
     else:  # the closure holds arrays, not the mesh, so the cache never keeps a mesh alive
-        point_n = functools.partial(point_normals_from_arrays, points, triangles, weighting)
+        point_n = functools.partial(_point_normals, points, triangles, weighting)
     surf = Surface(points, triangles, triangle_cells, cell_n, centers, point_n)
     if hit is None or hit[0]() is not mesh:
         weakref.finalize(mesh, _CACHE.pop, id(mesh), None)
@@ -100,8 +102,67 @@ def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pyme
     return surf
 
 
+#: Peak bytes of building a :class:`Surface`, per triangle and per point (measured: 212 bytes per triangle of a
+#: 2-million-triangle sphere, which has half as many points; the model gives 224).
+SURFACE_BYTES = (200, 48)
+#: Bytes a :class:`Surface` keeps, per triangle and per point (measured 84 per triangle of the sphere; model 84).
+SURFACE_KEPT_BYTES = (64, 40)
+#: Peak bytes of pymeshlab's point normals on top of the Surface, per triangle and per point (measured 236 per
+#: triangle of the sphere; model 240).
+POINT_NORMAL_BYTES = (200, 80)
+
+
+def surface_counts(mesh: pv.PolyData) -> tuple[int, int]:
+    """The triangles and points a mesh's :class:`Surface` will have, read from its cell arrays without building them.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> surface_counts(pv.Cube())  # 6 quads, fanned into 2 triangles each
+    (12, 8)
+    """
+    polys = mesh.GetPolys()
+    return max(polys.GetNumberOfConnectivityIds() - 2 * polys.GetNumberOfCells(), 0), mesh.GetNumberOfPoints()
+
+
+def _bytes(per: tuple[int, int], triangles: int, points: int) -> int:
+    return per[0] * triangles + per[1] * points
+
+
+def ensure_surface_memory(mesh: pv.PolyData, normals: str = "pymeshlab") -> None:
+    """Refuse, before anything is built, a mesh whose :class:`Surface` (and point normals) the memory cannot hold.
+
+    The count is the peak of building the surface, or of the surface kept plus
+    pymeshlab's point normals (``normals="pymeshlab"``), whichever is larger.
+
+    Raises
+    ------
+    MeshError
+        With the triangles and points of the mesh, the GiB needed and the GiB available.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> ensure_surface_memory(pv.Sphere())
+    """
+    triangles, points = surface_counts(mesh)
+    need = _bytes(SURFACE_BYTES, triangles, points)
+    if normals != "mesh":
+        need = max(need, _bytes(SURFACE_KEPT_BYTES, triangles, points) + _bytes(POINT_NORMAL_BYTES, triangles, points))
+    ensure_memory(f"the surface of a mesh of {triangles} triangles and {points} points", need,
+                  "decimate the mesh (e.g. pyvista's decimate) or render it in parts", MeshError)
+
+
+def _point_normals(points: np.ndarray, triangles: np.ndarray, weighting: str) -> np.ndarray:
+    """pymeshlab's point normals, refused first when the memory cannot hold them."""
+    ensure_memory(f"the point normals of a mesh of {triangles.shape[0]} triangles and {points.shape[0]} points",
+                  _bytes(POINT_NORMAL_BYTES, triangles.shape[0], points.shape[0]),
+                  "decimate the mesh (e.g. pyvista's decimate) or use flat shading", MeshError)
+    return point_normals_from_arrays(points, triangles, weighting)
+
+
 def check_surface(mesh: pv.PolyData, normals: str = "pymeshlab") -> None:
-    """Check up front what :func:`surface_of` and VTK would refuse later: points, polygon sizes, own normals.
+    """Check up front what :func:`surface_of` and VTK would refuse later: points, polygon sizes, own normals, memory.
 
     So that a bad mesh is refused when its :class:`~shadekit.MeshActor` (or Scene) is made,
     not in the middle of a render. See :func:`check_points` and :func:`own_point_normals`.
@@ -109,8 +170,9 @@ def check_surface(mesh: pv.PolyData, normals: str = "pymeshlab") -> None:
     Raises
     ------
     MeshError
-        For points VTK cannot draw, polygons with fewer than 3 vertices, or a missing or
-        malformed ``Normals`` array with ``normals="mesh"``.
+        For points VTK cannot draw, polygons with fewer than 3 vertices, a missing or
+        malformed ``Normals`` array with ``normals="mesh"``, or a mesh whose surface the
+        memory cannot hold (:func:`ensure_surface_memory`).
 
     Examples
     --------
@@ -120,6 +182,7 @@ def check_surface(mesh: pv.PolyData, normals: str = "pymeshlab") -> None:
     ...
     shadekit.errors.MeshError: the mesh has 1 polygons with fewer than 3 vertices
     """
+    ensure_surface_memory(mesh, normals)
     check_points(mesh)
     sizes = np.diff(np.asarray(mesh.GetPolys().GetOffsetsArray()))
     if sizes.size and sizes.min() < 3:

@@ -46,7 +46,8 @@ from . import _validate as v
 from ._typing import ArrayLike
 from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
-from .light_packing import ambient_radiance, direct_lights
+from .light_packing import ambient_radiance, direct_light_count, direct_lights
+from .lights import VTK_MAX_LIGHTS
 from .material import Material
 from ._arrays import unit_rows
 from .scene import MeshActor, Scene, check_scene
@@ -55,6 +56,8 @@ from .vtk_pixels import VTKGBuffer, front_facing
 
 #: Cell ids are packed into 24-bit RGB (0 is the background).
 MAX_CELLS = 2**24 - 1
+#: The most lights VTK is given in one render (:data:`shadekit.lights.VTK_MAX_LIGHTS`).
+MAX_VTK_LIGHTS = VTK_MAX_LIGHTS
 
 _POINT, _CELL = "point", "cell"
 _POSITION, _NORMAL, _RGB = "sk_position", "sk_normal", "sk_rgb"
@@ -230,6 +233,13 @@ class VTKPipeline:
         n_cells = sum(a.mesh.n_cells for a in scene.actors)
         if n_cells > MAX_CELLS:
             raise RenderError(f"the scene has {n_cells} cells; the id pass packs at most {MAX_CELLS} into RGB")
+        n_lights = direct_light_count(scene.lights)
+        if n_lights > MAX_VTK_LIGHTS:
+            raise RenderError(
+                f"the scene has {n_lights} lights for VTK (area lights count their samples); VTK writes every light "
+                f"into its shader, which fails to link with a few thousand: at most {MAX_VTK_LIGHTS} are rendered. "
+                "Use fewer AreaLight samples or fewer lights"
+            )
         ambient = ambient_radiance(scene.lights)
         lights = [light.to_vtk() for light in direct_lights(scene.lights)]  # area lights as their samples
         self.actors = [_VTKActor(a, self.shading, ambient) for a in scene.actors]

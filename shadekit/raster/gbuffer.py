@@ -9,7 +9,6 @@ shaders interpolate positions, normals and colours from the surfaces.
 
 from __future__ import annotations
 
-import os
 import weakref
 from dataclasses import dataclass
 from functools import cached_property
@@ -19,9 +18,10 @@ import numba
 import numpy as np
 
 from .. import _validate as v
+from .._memory import available_memory, ensure_memory
 from ..errors import MeshError, ValidationError
 from ..scene import Scene, check_scene
-from ..surface import Surface
+from ..surface import Surface, surface_counts
 from .clip import clip_matrix, clip_triangles, project
 from .fragments import Fragments, fragment_normals, fragment_positions
 from .scan import (
@@ -177,39 +177,89 @@ FRAME_BYTES = 10
 FRAGMENT_BYTES = 64
 
 
-def _available_memory() -> int | None:
-    """Bytes the system can still hand out (Linux ``MemAvailable``), or ``None`` where unknown."""
-    try:
-        with open("/proc/meminfo", encoding="ascii") as meminfo:
-            for line in meminfo:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    try:
-        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (AttributeError, ValueError, OSError):
+#: Bytes per triangle and per point of a mesh's raster records: packed int32 triangles, setup states, band
+#: bins, and per point the clip coordinates and screen records (measured peak 19 per triangle of a sphere
+#: with half as many points; the model gives 32).
+RASTER_MESH_BYTES = (24, 16)
+#: Bytes per triangle that crosses a clip plane: its clipped pieces, their vertices and screen records.
+CLIP_BYTES = 1280
+
+
+def _screen_extent(points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> np.ndarray | None:
+    """Window ``[x_min, x_max, y_min, y_max]`` of world points; ``None`` when one is not in front of the near plane."""
+    clip = np.asarray(points, np.float64) @ matrix[:, :3].T + matrix[:, 3]
+    w = clip[:, 3]
+    if not (np.all(w > 0) and np.all(clip[:, 2] >= -w)):
         return None
+    x = (clip[:, 0] / w + 1) * (0.5 * width)
+    y = (clip[:, 1] / w + 1) * (0.5 * height)
+    return np.array([x.min(), x.max(), y.min(), y.max()])
 
 
-def ensure_memory(what: str, need: int) -> None:
-    """Refuse, before allocating, work that needs more memory than the system has available.
+def covered_bound(scene: Scene, width: int, height: int, exact: bool = False) -> int:
+    """An upper bound on the pixels the scene's meshes cover, before anything is drawn.
 
-    Linux overcommits: a too large ``numpy`` buffer is not refused when it is made but
-    gets the process killed when it is filled, so the rasterizer asks first.
+    Each mesh covers at most the screen rectangle of its bounding box's corners (or,
+    with ``exact``, of its points, projected a million at a time), where they all lie in
+    front of the near plane; otherwise (a mesh around the camera) the whole window.
 
     Examples
     --------
-    >>> ensure_memory("a small frame", 1000)
-    >>> ensure_memory("a frame of 2**62 bytes", 2**62)
-    Traceback (most recent call last):
-    ...
-    shadekit.errors.ValidationError: a frame of 2**62 bytes needs 4294967296.0 GiB of memory, ...
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Sphere(), window_size=(64, 48))
+    >>> 0 < covered_bound(scene, 64, 48, exact=True) <= covered_bound(scene, 64, 48) < 64 * 48
+    True
     """
-    have = _available_memory()
-    if have is not None and need > have:
-        raise ValidationError(f"{what} needs {need / 2**30:.1f} GiB of memory, but only {have / 2**30:.1f} GiB "
-                              f"is available: use a smaller window_size or supersample")
+    matrix = clip_matrix(scene.camera, width / height)
+    total = 0
+    for actor in scene.actors:
+        if exact:
+            points = actor.mesh.points
+            parts = [_screen_extent(points[i:i + 2**20], matrix, width, height) for i in range(0, len(points), 2**20)]
+        else:
+            x0, x1, y0, y1, z0, z1 = actor.mesh.bounds
+            parts = [_screen_extent(np.array([[x, y, z] for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)]),
+                                    matrix, width, height)]
+        if any(p is None for p in parts):
+            return width * height
+        if not parts:
+            continue
+        extent = np.array(parts)
+        cols = np.clip([np.floor(extent[:, 0].min()) - 1, np.ceil(extent[:, 1].max()) + 1], 0, width)
+        rows = np.clip([np.floor(extent[:, 2].min()) - 1, np.ceil(extent[:, 3].max()) + 1], 0, height)
+        total += int((cols[1] - cols[0]) * (rows[1] - rows[0]))
+    return min(total, width * height)
+
+
+def ensure_raster_memory(scene: Scene, width: int, height: int, what: str, per_pixel: int, per_covered: int) -> None:
+    """Refuse, before anything is made, a rasterization (and what follows it) the memory cannot hold.
+
+    The count is the frame buffers and the meshes' raster records, ``per_pixel`` more
+    bytes per pixel and ``per_covered`` per pixel the meshes may cover
+    (:func:`covered_bound`: the corners' bound first, the points' tighter bound only
+    when that one does not fit).
+
+    Raises
+    ------
+    ValidationError
+        With the window, the bound on covered pixels, the GiB needed and the GiB available.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> ensure_raster_memory(sk.Scene(pv.Sphere()), 64, 48, "rasterizing", 0, FRAGMENT_BYTES)
+    """
+    fixed = width * height * (FRAME_BYTES + per_pixel)
+    for actor in scene.actors:
+        triangles, points = surface_counts(actor.mesh)
+        fixed += RASTER_MESH_BYTES[0] * triangles + RASTER_MESH_BYTES[1] * points
+    have = available_memory()
+    bound = covered_bound(scene, width, height)
+    if have is not None and fixed + bound * per_covered > have:
+        bound = covered_bound(scene, width, height, exact=True)
+    ensure_memory(f"{what} {width}x{height} pixels (up to {bound} covered)", fixed + bound * per_covered)
+
+
 # Fixed block count for collecting fragments (independent of the thread count).
 _COLLECT_BLOCKS = 64
 
@@ -226,6 +276,8 @@ def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tupl
         state = _draw(frame, DrawCall(packed.triangles, proj, _NO_SOURCE), a)
         crossing = np.flatnonzero(state == 2)
         if crossing.size:
+            ensure_memory(f"clipping {crossing.size} triangles at the view volume's planes", crossing.size * CLIP_BYTES,
+                          "move the camera away from the mesh, or decimate the mesh")
             source, pieces, vertices = clip_triangles(crossing, packed.triangles, proj.clip, width, height)
             if source.size:
                 _draw(frame, DrawCall(pieces, vertices, source), a)
@@ -268,7 +320,7 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     """
     scene = check_scene(scene)
     width, height = _size(scene, window_size)
-    ensure_memory(f"rasterizing {width}x{height} pixels", width * height * FRAME_BYTES)
+    ensure_raster_memory(scene, width, height, "rasterizing", 0, FRAGMENT_BYTES)
     frame, drawn = _draw_scene(scene, width, height, count_mode=False)
     covered = int(np.count_nonzero(frame.code >= 0))
     ensure_memory(f"the G-buffer of {covered} covered pixels", covered * FRAGMENT_BYTES)

@@ -31,6 +31,7 @@ import numpy as np
 from .._jit import jit
 
 from .. import _validate as v
+from .._memory import ensure_memory
 from ..errors import ValidationError
 from ..light_packing import PackedLights, pack_lights
 from ..reflection import MODELS, illuminate
@@ -38,12 +39,14 @@ from ..material import PointMaterial
 from ..scene import MeshActor, Scene, check_scene
 from ..shading import SHADINGS, point_illumination
 from .fragments import Fragments, fragment_normals, fragment_positions, interpolated
-from .gbuffer import MAX_SAMPLES_PER_SIDE, FRAME_BYTES, GBuffer, ensure_memory, rasterize
+from .gbuffer import FRAGMENT_BYTES, MAX_SAMPLES_PER_SIDE, GBuffer, ensure_raster_memory, rasterize
 
 #: Largest supersampling factor (n x n samples per pixel).
 MAX_SUPERSAMPLE = 8
 #: Bytes per covered pixel that shading adds to the G-buffer (measured peak, rounded up).
 SHADING_BYTES = 144
+#: Bytes per sample of the float64 image.
+IMAGE_BYTES = 24
 
 
 class RenderedImage(np.ndarray):
@@ -293,11 +296,13 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
         raise ValidationError(f"supersample={n} on a {width}x{height} window needs {width * n}x{height * n} samples; "
                               f"at most {MAX_SAMPLES_PER_SIDE} per side are rasterized")
     samples = width * n * height * n
-    # the frame buffers and the float64 image, before anything is drawn
-    ensure_memory(f"rendering {width * n}x{height * n} samples", samples * (FRAME_BYTES + 24))
+    # the peak, before anything is drawn: the frame buffers and the meshes' raster records, the G-buffer and the
+    # shading of every pixel the meshes may cover, and the float64 image (measured: 212 bytes per sample for a
+    # window the mesh covers, 84 for a sphere covering a quarter of it; counted: 242 and 86)
+    ensure_raster_memory(scene, width * n, height * n, "rendering", IMAGE_BYTES, FRAGMENT_BYTES + SHADING_BYTES)
     gbuffer = rasterize(scene, window_size=(width * n, height * n))
     ensure_memory(f"shading {gbuffer.fragments.index.size} covered pixels",
-                  gbuffer.fragments.index.size * SHADING_BYTES + samples * 24)
+                  gbuffer.fragments.index.size * SHADING_BYTES + samples * IMAGE_BYTES)
     rgb, overflow = shade(gbuffer, scene, shading, model)
     image = np.empty((samples, 3))
     compose(gbuffer.fragments.index, rgb, np.asarray(scene.background, dtype=np.float64), image)

@@ -282,17 +282,18 @@ def test_supersampling_beyond_the_sample_limit_is_refused():
 
 def test_a_render_larger_than_the_memory_is_refused_before_it_is_drawn():
     # Linux overcommits: without the check the process was killed when the buffers were filled
-    from shadekit.raster.gbuffer import _available_memory, ensure_memory
+    from shadekit._memory import available_memory, ensure_memory
 
     with pytest.raises(sk.ValidationError, match=r"needs 4294967296\.0 GiB of memory, but only .* GiB is available"):
         ensure_memory("it", 2**62)
     ensure_memory("it", 1)
-    have = _available_memory()
+    have = available_memory()
     need = 32768 * 32768 * 34  # frame buffers and float64 image of 2**30 samples: 34 GiB
     if have is None or have >= need:
         pytest.skip(f"this machine has {have} bytes available, enough for the 2**30-sample render")
     scene = sk.Scene(pv.Sphere(), lights=[sk.Headlight()], window_size=(16384, 16384))
-    with pytest.raises(sk.ValidationError, match=r"rendering 32768x32768 samples needs 34\.0 GiB of memory"):
+    refused = r"rendering 32768x32768 pixels \(up to \d+ covered\) needs [\d.]+ GiB"
+    with pytest.raises(sk.ValidationError, match=refused):
         sk.render(scene, supersample=2)
 
 
