@@ -354,6 +354,6 @@ def coverage_count(scene: Scene, *, window_size: tuple[int, int] | None = None) 
     """
     scene = check_scene(scene)
     width, height = _size(scene, window_size)
-    ensure_memory(f"counting coverage of {width}x{height} pixels", width * height * 8)
+    ensure_raster_memory(scene, width, height, "counting coverage of", 8, 0)  # the frame and two int32 counts
     frame, _ = _draw_scene(scene, width, height, count_mode=True)
     return frame.counts[0].reshape(height, width), frame.counts[1].reshape(height, width)

@@ -276,6 +276,12 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
         ``pyvista.Plotter.screenshot()``, the background where nothing is drawn, with
         ``overflow`` and ``gbuffer`` attributes.
 
+    Raises
+    ------
+    ValidationError
+        For a bad argument, or, before anything is drawn, a render the memory cannot
+        hold: the message gives the GiB needed and the GiB available.
+
     Examples
     --------
     >>> import pyvista as pv, shadekit as sk
