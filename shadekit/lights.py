@@ -33,10 +33,12 @@ _FRAMES = ("world", "camera")
 #: The largest spot ``exponent`` a ``vtkLight`` holds (it clamps to [0, 128]).
 VTK_MAX_EXPONENT = 128.0
 #: The most lights (an area light counting its samples) shadekit hands to VTK in one render. VTK writes each
-#: light into its fragment shader: from about 2,000 lights the shader fails to link (VTK 9.7, Mesa llvmpipe),
-#: and well before that it compiles slowly (measured here: 100 lights in 52 s, 1000 in more than 20 minutes).
-#: :class:`shadekit.VTKPipeline` (and so :func:`shadekit.render_vtk` and ``compare``) refuses more.
-VTK_MAX_LIGHTS = 1000
+#: light into its fragment shader as 7 uniforms (colour, direction, position, attenuation, cone angle, exponent,
+#: positional); Mesa's llvmpipe takes 4096 uniform vectors (16384 components) per fragment shader, so 585 lights
+#: fit even with every uniform in a vector of its own, and beyond that the shader may fail to link (the issue saw
+#: it from about 2,000 lights). Compiling is slow well before: here 100 lights took 52 s. Other OpenGL drivers
+#: may take fewer. :class:`shadekit.VTKPipeline` (and so :func:`shadekit.render_vtk` and ``compare``) refuses more.
+VTK_MAX_LIGHTS = 512
 
 
 class Light:

@@ -237,8 +237,8 @@ class VTKPipeline:
         if n_lights > MAX_VTK_LIGHTS:
             raise RenderError(
                 f"the scene has {n_lights} lights for VTK (area lights count their samples); VTK writes every light "
-                f"into its shader, which fails to link with a few thousand: at most {MAX_VTK_LIGHTS} are rendered. "
-                "Use fewer AreaLight samples or fewer lights"
+                "into its fragment shader, whose uniforms OpenGL limits (Mesa's llvmpipe: 4096 vectors, VTK uses 7 "
+                f"per light): at most {MAX_VTK_LIGHTS} are rendered. Use fewer AreaLight samples or fewer lights"
             )
         ambient = ambient_radiance(scene.lights)
         lights = [light.to_vtk() for light in direct_lights(scene.lights)]  # area lights as their samples

@@ -24,13 +24,13 @@ case | outcome before | outcome after
   MeshError at MeshActor, 27.9 GiB needed
 - area_light_1000x1000: AreaLight(samples=(1000, 1000)) | accepted (compare then made 10^6 VTK lights:
   killed at 23.6 GB, issue text) | ValidationError: "make 1000000 point lights; at most 4096 in all ...
-  VTK renders at most 1000 lights in all"
+  VTK renders at most 512 lights in all"
 - area_light_64x65: AreaLight(samples=(64, 65)) | accepted | ValidationError: 4160 point lights, at most 4096
 - area_light_64x64_vtk: render_vtk with AreaLight(samples=(64, 64)) | not run (4096 lights in VTK's shader;
   issue text: from about 2,000 lights the shader fails to link, failed bars in compare) | RenderError
-  "the scene has 4096 lights for VTK ... at most 1000 are rendered", peak 0.19 GiB
-- vtk_1001_lights: VTKPipeline with 1001 point lights | accepted | RenderError naming VTK's limit
-- vtk_1000_lights: VTKPipeline with 1000 point lights | accepted | accepted
+  "the scene has 4096 lights for VTK ... at most 512 are rendered", peak 0.19 GiB
+- vtk_513_lights: VTKPipeline with 513 point lights | accepted | RenderError naming VTK's limit
+- vtk_512_lights: VTKPipeline with 512 point lights | accepted | accepted
 - rasterize_30000: rasterize at window_size 30000x30000, a plane filling it | refused after using 10 GB
   (issue text) | ValidationError up front, "rasterizing 30000x30000 pixels (up to 900000000 covered)
   needs 62.0 GiB of memory, but only 19.0 GiB is available", peak 0.19 GiB
@@ -118,13 +118,13 @@ CASES = {
         "sk.render_vtk(sk.Scene(pv.Sphere(), lights=[sk.AreaLight(samples=(64, 64))], window_size=(32, 24)))\n"
         "report('rendered')"
     ),
-    "vtk_1001_lights": (
-        "lights = [sk.PointLight((0, 0, 3))] * 1001\n"
+    "vtk_513_lights": (
+        "lights = [sk.PointLight((0, 0, 3))] * 513\n"
         "sk.VTKPipeline(sk.Scene(pv.Sphere(), lights=lights, window_size=(32, 24))).close()\n"
         "report('accepted')"
     ),
-    "vtk_1000_lights": (
-        "lights = [sk.PointLight((0, 0, 3))] * 1000\n"
+    "vtk_512_lights": (
+        "lights = [sk.PointLight((0, 0, 3))] * 512\n"
         "sk.VTKPipeline(sk.Scene(pv.Sphere(), lights=lights, window_size=(32, 24))).close()\n"
         "report('accepted')"
     ),
@@ -142,11 +142,11 @@ EXPECTED = {
                             r"GiB of memory, but only [\d.]+ GiB is available: decimate the mesh", True),
     "mesh_150m_own_normals": ("MeshError", r"150000000 triangles and 3 points needs [\d.]+ GiB", True),
     "area_light_1000x1000": ("ValidationError", r"samples 1000x1000 make 1000000 point lights; at most 4096 in all "
-                             r".*VTK renders at most 1000 lights", False),
+                             r".*VTK renders at most 512 lights", False),
     "area_light_64x65": ("ValidationError", r"make 4160 point lights; at most 4096", False),
-    "area_light_64x64_vtk": ("RenderError", r"the scene has 4096 lights for VTK .* at most 1000 are rendered", False),
-    "vtk_1001_lights": ("RenderError", r"the scene has 1001 lights for VTK .* at most 1000 are rendered", False),
-    "vtk_1000_lights": ("accepted", "", False),
+    "area_light_64x64_vtk": ("RenderError", r"the scene has 4096 lights for VTK .* at most 512 are rendered", False),
+    "vtk_513_lights": ("RenderError", r"the scene has 513 lights for VTK .* at most 512 are rendered", False),
+    "vtk_512_lights": ("accepted", "", False),
     "rasterize_30000": ("ValidationError", r"rasterizing 30000x30000 pixels \(up to 900000000 covered\) needs "
                         r"[\d.]+ GiB of memory", True),
 }
