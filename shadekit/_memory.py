@@ -36,8 +36,12 @@ def available_memory() -> int | None:
         return None
 
 
-def ensure_memory(what: str, need: int, advice: str = "use a smaller window_size or supersample",
-                  error: type[ShadekitError] = ValidationError) -> None:
+def ensure_memory(
+    what: str,
+    need: int,
+    advice: str = "use a smaller window_size or supersample",
+    error: type[ShadekitError] = ValidationError,
+) -> None:
     """Refuse, before allocating, work that needs more memory than the system has available.
 
     Parameters
@@ -61,5 +65,6 @@ def ensure_memory(what: str, need: int, advice: str = "use a smaller window_size
     """
     have = available_memory()
     if have is not None and need > have:
-        raise error(f"{what} needs {need / 2**30:.1f} GiB of memory, but only {have / 2**30:.1f} GiB "
-                    f"is available: {advice}")
+        raise error(
+            f"{what} needs {need / 2**30:.1f} GiB of memory, but only {have / 2**30:.1f} GiB is available: {advice}"
+        )

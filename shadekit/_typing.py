@@ -16,7 +16,9 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
     import pyvista
 
 #: A colour: a name or hex string PyVista knows, an RGB triple of floats in [0, 1], or a ``pyvista.Color``.
-ColorLike = Union[str, Sequence[float], npt.NDArray[np.floating], "pyvista.Color"]  # Union: a forward reference cannot take | at run time
+ColorLike = Union[
+    str, Sequence[float], npt.NDArray[np.floating], "pyvista.Color"
+]  # Union: a forward reference cannot take | at run time
 #: A 3-vector: three numbers (a tuple, list or numpy array).
 VectorLike = Sequence[float] | npt.NDArray[np.floating]
 #: A reflection coefficient: one number, or one per RGB channel.

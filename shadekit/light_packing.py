@@ -10,7 +10,8 @@ then places those in the world and packs them into the flat arrays of
 
 from __future__ import annotations
 
-from typing import NamedTuple, Sequence
+from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -89,8 +90,11 @@ def direct_light_count(lights: Sequence[Light] | Light) -> int:
     >>> direct_light_count([sk.AmbientLight(), sk.AreaLight(samples=(3, 4)), sk.Headlight()])
     13
     """
-    return sum(lt.samples[0] * lt.samples[1] if isinstance(lt, AreaLight) else 1
-               for lt in validate_lights(lights) if not isinstance(lt, AmbientLight))
+    return sum(
+        lt.samples[0] * lt.samples[1] if isinstance(lt, AreaLight) else 1
+        for lt in validate_lights(lights)
+        if not isinstance(lt, AmbientLight)
+    )
 
 
 def pack_lights(lights: Sequence[Light] | Light, camera: Camera | None = None) -> PackedLights:
@@ -115,9 +119,17 @@ def pack_lights(lights: Sequence[Light] | Light, camera: Camera | None = None) -
         radiance = tuple(c * lt.intensity for c in lt.color)
         if hasattr(lt, "position"):
             is_spot = isinstance(lt, SpotLight)
-            rows.append((1, lt.position, lt.direction if is_spot else (0.0, 0.0, -1.0), radiance,
-                         lt.attenuation, np.cos(np.radians(lt.cone_angle)) if is_spot else NO_CONE,
-                         lt.exponent if is_spot else 0.0))
+            rows.append(
+                (
+                    1,
+                    lt.position,
+                    lt.direction if is_spot else (0.0, 0.0, -1.0),
+                    radiance,
+                    lt.attenuation,
+                    np.cos(np.radians(lt.cone_angle)) if is_spot else NO_CONE,
+                    lt.exponent if is_spot else 0.0,
+                )
+            )
         else:
             rows.append((0, (0.0, 0.0, 0.0), lt.direction, radiance, (1.0, 0.0, 0.0), NO_CONE, 0.0))
     cols = list(zip(*rows)) if rows else [()] * 7

@@ -45,7 +45,7 @@ class Light:
     """Base class of every shadekit light; :meth:`from_vtk` reads any ``vtkLight``."""
 
     @staticmethod
-    def from_vtk(vtk_light: Any, camera: Camera | Any = None) -> "Light":
+    def from_vtk(vtk_light: Any, camera: Camera | Any = None) -> Light:
         """Read a ``vtkLight`` or ``pyvista.Light`` into a shadekit light.
 
         Headlights become :class:`Headlight`; camera lights keep ``frame="camera"`` (their
@@ -136,7 +136,7 @@ class AmbientLight(Light):
         """``color * intensity``."""
         return tuple(c * self.intensity for c in self.color)  # type: ignore[return-value]
 
-    def in_world(self, camera: Camera | None = None) -> "AmbientLight":
+    def in_world(self, camera: Camera | None = None) -> AmbientLight:
         """Return the light itself: ambient light has no position."""
         return self
 
@@ -183,7 +183,7 @@ class DirectionalLight(Light):
         object.__setattr__(self, "direction", v.unit_vector3("DirectionalLight direction", self.direction))
         _frame("DirectionalLight", self.frame)
 
-    def in_world(self, camera: Camera | None = None) -> "DirectionalLight":
+    def in_world(self, camera: Camera | None = None) -> DirectionalLight:
         """Return this light with its direction in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
@@ -259,7 +259,7 @@ class PointLight(Light):
         object.__setattr__(self, "attenuation", _attenuation("PointLight", self.attenuation))
         _frame("PointLight", self.frame)
 
-    def in_world(self, camera: Camera | None = None) -> "PointLight":
+    def in_world(self, camera: Camera | None = None) -> PointLight:
         """Return this light with its position in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
@@ -331,7 +331,7 @@ class SpotLight(Light):
         axis = unit_rows(np.subtract(self.focal_point, self.position)[None])[0]
         return (float(axis[0]), float(axis[1]), float(axis[2]))
 
-    def in_world(self, camera: Camera | None = None) -> "SpotLight":
+    def in_world(self, camera: Camera | None = None) -> SpotLight:
         """Return this light with its position and focal point in world coordinates (placed with ``camera`` when ``frame="camera"``)."""
         if self.frame == "world":
             return self
@@ -413,7 +413,9 @@ class AreaLight(Light):
             )
         s = tuple(self.samples) if isinstance(self.samples, (tuple, list, np.ndarray)) else ()
         if len(s) != 2 or not all(v.is_integer(n) and n >= 1 for n in s):
-            raise ValidationError(f"AreaLight samples must be two integers >= 1, such as (4, 4); got {v.short(self.samples)}")
+            raise ValidationError(
+                f"AreaLight samples must be two integers >= 1, such as (4, 4); got {v.short(self.samples)}"
+            )
         if int(s[0]) * int(s[1]) > MAX_AREA_LIGHT_SAMPLES:
             raise ValidationError(
                 f"AreaLight samples {int(s[0])}x{int(s[1])} make {int(s[0]) * int(s[1])} point lights; at most "
@@ -423,7 +425,7 @@ class AreaLight(Light):
         object.__setattr__(self, "samples", (int(s[0]), int(s[1])))
         object.__setattr__(self, "attenuation", _attenuation("AreaLight", self.attenuation))
 
-    def in_world(self, camera: Camera | None = None) -> "AreaLight":
+    def in_world(self, camera: Camera | None = None) -> AreaLight:
         """Return the light itself: area lights are always in world coordinates."""
         return self
 
@@ -466,7 +468,7 @@ def _vtk_light(light: Any, position: Any, focal_point: Any, positional: bool) ->
     return out
 
 
-def _read_vtk_light(vtk_light: Any) -> "DirectionalLight | Headlight | PointLight | SpotLight":
+def _read_vtk_light(vtk_light: Any) -> DirectionalLight | Headlight | PointLight | SpotLight:
     """The shadekit light of a ``vtkLight``, in its own frame (see :meth:`Light.from_vtk`)."""
     import vtk
 
@@ -533,5 +535,7 @@ def light_from_vtk(vtk_light: Any) -> Light:
     ...     sk.light_from_vtk(pv.Light(light_type="headlight"))
     Headlight(color=(1.0, 1.0, 1.0), intensity=1.0)
     """
-    warnings.warn("shadekit.light_from_vtk is deprecated: use shadekit.Light.from_vtk", DeprecationWarning, stacklevel=2)
+    warnings.warn(
+        "shadekit.light_from_vtk is deprecated: use shadekit.Light.from_vtk", DeprecationWarning, stacklevel=2
+    )
     return Light.from_vtk(vtk_light)

@@ -166,6 +166,17 @@ class CrossCheckReport:
                     out.append(f"{m.shading} {m.check}: {bar} ({got})")
         return out
 
+    def versions(self) -> dict[str, str]:
+        """Return the versions of shadekit, Python and the libraries (VTK's as this report measured it).
+
+        Examples
+        --------
+        >>> import shadekit as sk
+        >>> "numpy" in sk.CrossCheckReport((), {}, {"vtk_version": "9.7.2"}, {}).versions()
+        True
+        """
+        return versions(self.gl)
+
     def caveats(self) -> list[tuple[str, str]]:
         """List what was not checked and why, as ``(what, why)``: :attr:`not_checked`, then what the measurements imply.
 
@@ -236,7 +247,7 @@ class CrossCheckReport:
             "passed": self.passed,
             "failures": self.failures(),
             "shadekit_version": __version__,
-            "versions": versions(self.gl),
+            "versions": self.versions(),
             "gl": dict(self.gl),
             "scene": self.scene,
             "shadings": shadings,

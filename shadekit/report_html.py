@@ -21,11 +21,32 @@ from __future__ import annotations
 
 import html
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 from urllib.parse import quote
 
-if TYPE_CHECKING:
-    from .report import CrossCheckReport
+from .measurement import Measurement
+
+
+class CrossCheckReport(Protocol):
+    """What a page shows of a :class:`shadekit.CrossCheckReport` (this module renders; it does not import it)."""
+
+    measurements: tuple[Measurement, ...]
+    scene: dict
+    gl: dict
+    seconds: dict
+
+    @property
+    def passed(self) -> bool: ...
+
+    @property
+    def shadings(self) -> tuple[str, ...]: ...
+
+    def failures(self) -> list[str]: ...
+
+    def caveats(self) -> list[tuple[str, str]]: ...
+
+    def versions(self) -> dict[str, str]: ...
+
 
 #: The page's style sheet (inline: the page loads nothing else).
 STYLE = """
@@ -207,9 +228,7 @@ def _scene(report: CrossCheckReport, level: int) -> str:
 
 
 def _environment(report: CrossCheckReport, level: int) -> str:
-    from .report import versions
-
-    rows = [[f"<td>{_e(k)}</td>", f"<td>{_e(v)}</td>"] for k, v in versions(report.gl).items()]
+    rows = [[f"<td>{_e(k)}</td>", f"<td>{_e(v)}</td>"] for k, v in report.versions().items()]
     gl = [[f"<td>{_e(k)}</td>", f"<td>{_e(v)}</td>"] for k, v in report.gl.items() if k != "vtk_version"]
     seconds = ", ".join(f"{k} {v:.2f} s" for k, v in report.seconds.items())
     return "\n".join(

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import functools
 import weakref
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 import pyvista as pv
@@ -149,15 +149,22 @@ def ensure_surface_memory(mesh: pv.PolyData, normals: str = "pymeshlab") -> None
     need = _bytes(SURFACE_BYTES, triangles, points)
     if normals != "mesh":
         need = max(need, _bytes(SURFACE_KEPT_BYTES, triangles, points) + _bytes(POINT_NORMAL_BYTES, triangles, points))
-    ensure_memory(f"the surface of a mesh of {triangles} triangles and {points} points", need,
-                  "decimate the mesh (e.g. pyvista's decimate) or render it in parts", MeshError)
+    ensure_memory(
+        f"the surface of a mesh of {triangles} triangles and {points} points",
+        need,
+        "decimate the mesh (e.g. pyvista's decimate) or render it in parts",
+        MeshError,
+    )
 
 
 def _point_normals(points: np.ndarray, triangles: np.ndarray, weighting: str) -> np.ndarray:
     """pymeshlab's point normals, refused first when the memory cannot hold them."""
-    ensure_memory(f"the point normals of a mesh of {triangles.shape[0]} triangles and {points.shape[0]} points",
-                  _bytes(POINT_NORMAL_BYTES, triangles.shape[0], points.shape[0]),
-                  "decimate the mesh (e.g. pyvista's decimate) or use flat shading", MeshError)
+    ensure_memory(
+        f"the point normals of a mesh of {triangles.shape[0]} triangles and {points.shape[0]} points",
+        _bytes(POINT_NORMAL_BYTES, triangles.shape[0], points.shape[0]),
+        "decimate the mesh (e.g. pyvista's decimate) or use flat shading",
+        MeshError,
+    )
     return point_normals_from_arrays(points, triangles, weighting)
 
 

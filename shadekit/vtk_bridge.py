@@ -27,7 +27,8 @@ automatically, so every pixel comes from exactly one fragment of the scene.
 from __future__ import annotations
 
 import re
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import pyvista as pv
@@ -43,13 +44,13 @@ from vtkmodules.vtkRenderingCore import (
 )
 
 from . import _validate as v
+from ._arrays import unit_rows
 from ._typing import ArrayLike
 from .colors import rgb_to_uint8
 from .errors import RenderError, ValidationError
 from .light_packing import ambient_radiance, direct_light_count, direct_lights
 from .lights import VTK_MAX_LIGHTS
 from .material import Material
-from ._arrays import unit_rows
 from .scene import MeshActor, Scene, check_scene
 from .shading import SHADINGS
 from .vtk_pixels import VTKGBuffer, front_facing
@@ -137,15 +138,19 @@ def _vtk_property(material: Material, ambient_radiance: np.ndarray, scalar_color
         prop.SetAmbient(1.0)
         prop.SetAmbientColor(*(k_a * _rgb3(material.effective_ambient_color)))
         return prop
-    for name, k, what in (("diffuse", _rgb3(material.diffuse), "coefficient"),
-                          ("ambient", k_a, "coefficient or a coloured ambient light")):
+    for name, k, what in (
+        ("diffuse", _rgb3(material.diffuse), "coefficient"),
+        ("ambient", k_a, "coefficient or a coloured ambient light"),
+    ):
         if np.ptp(k) > 0:
             raise RenderError(
                 f"with scalar colours VTK replaces the {name} colour, so it cannot apply a per-RGB {name} {what} "
                 f"(got {tuple(float(x) for x in k)})"
             )
     if k_a[0] > 1:
-        raise RenderError(f"VTK clamps the ambient coefficient to 1; with scalar colours it cannot show k_a L_a = {k_a[0]!r}")
+        raise RenderError(
+            f"VTK clamps the ambient coefficient to 1; with scalar colours it cannot show k_a L_a = {k_a[0]!r}"
+        )
     prop.SetAmbient(float(k_a[0]))
     return prop
 
@@ -177,8 +182,14 @@ class _VTKActor:
         self.actor = vtkActor()
         self.actor.SetMapper(self.mapper)
         self.lit_property = _vtk_property(actor.material, ambient_radiance, colors is not None)
-        getattr(self.lit_property, {"flat": "SetInterpolationToFlat", "gouraud": "SetInterpolationToGouraud",
-                           "phong": "SetInterpolationToPhong"}[shading])()
+        getattr(
+            self.lit_property,
+            {
+                "flat": "SetInterpolationToFlat",
+                "gouraud": "SetInterpolationToGouraud",
+                "phong": "SetInterpolationToPhong",
+            }[shading],
+        )()
         self.unlit_property = vtkProperty()  # lighting off outputs ambient + diffuse colour: exactly the colour
         self.unlit_property.LightingOff()
         self.unlit_property.SetAmbient(0.0)
@@ -255,7 +266,7 @@ class VTKPipeline:
         self.window.AddRenderer(self.renderer)
         self._gbuffer: VTKGBuffer | None = None
 
-    def __enter__(self) -> "VTKPipeline":
+    def __enter__(self) -> VTKPipeline:
         return self
 
     def __exit__(self, *exc: Any) -> None:
@@ -297,7 +308,9 @@ class VTKPipeline:
             a.show_colors(a.color_association, _RGB, lit=True)
         return self._render(self.scene.background)
 
-    def unlit(self, colors: Sequence[tuple[str, np.ndarray]], background: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+    def unlit(
+        self, colors: Sequence[tuple[str, np.ndarray]], background: Sequence[float] = (0.0, 0.0, 0.0)
+    ) -> np.ndarray:
         """Render given uint8 colours with lighting off: VTK interpolates point colours, repeats cell colours.
 
         Parameters
@@ -356,7 +369,7 @@ class VTKPipeline:
         older), so each actor is rendered alone and kept where ``actor_id`` (from
         :meth:`cell_ids`) says it is the visible one.
         """
-        out = np.full(actor_id.shape + (3,), np.nan)
+        out = np.full((*actor_id.shape, 3), np.nan)
         for k, a in enumerate(self.actors):
             here = actor_id == k
             if not here.any():
@@ -430,8 +443,15 @@ class VTKPipeline:
         if normals:
             nrm = cell_n if self.shading == "flat" else unit_rows(self.point_values(_NORMAL, actor_id)[mask])
             normal = _scatter(mask, np.where(front[:, None], nrm, -nrm), 3)
-        self._gbuffer = VTKGBuffer(mask=mask, actor_id=actor_id, cell_id=cell_id, position=_scatter(mask, pos, 3),
-                                   normal=normal, front_facing=_scatter(mask, front, None), shading=self.shading)
+        self._gbuffer = VTKGBuffer(
+            mask=mask,
+            actor_id=actor_id,
+            cell_id=cell_id,
+            position=_scatter(mask, pos, 3),
+            normal=normal,
+            front_facing=_scatter(mask, front, None),
+            shading=self.shading,
+        )
         return self._gbuffer
 
     def vertex_colors(self, front: Sequence[ArrayLike], back: Sequence[ArrayLike] | None = None) -> np.ndarray:
@@ -479,8 +499,9 @@ class VTKPipeline:
         out = [rgb_to_uint8(c) for c in colors]
         for k, (rgb, a) in enumerate(zip(out, self.actors)):
             if rgb.shape[0] != a.data.n_points:
-                raise ValidationError(f"{name}[{k}] must have {a.data.n_points} rows (one per point), "
-                                      f"got {rgb.shape[0]}")
+                raise ValidationError(
+                    f"{name}[{k}] must have {a.data.n_points} rows (one per point), got {rgb.shape[0]}"
+                )
         return out
 
 

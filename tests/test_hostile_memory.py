@@ -134,21 +134,37 @@ CASES = {
 #: case -> (expected outcome, a regular expression its message must match, whether the case may skip when the
 #: machine has the memory the work needs)
 EXPECTED = {
-    "render_16384_filled": ("ValidationError", r"rendering 16384x16384 pixels \(up to 268435456 covered\) needs "
-                            r"[\d.]+ GiB of memory, but only [\d.]+ GiB is available", True),
+    "render_16384_filled": (
+        "ValidationError",
+        r"rendering 16384x16384 pixels \(up to 268435456 covered\) needs "
+        r"[\d.]+ GiB of memory, but only [\d.]+ GiB is available",
+        True,
+    ),
     "save_image_16384": ("written", r"\[16384, 16384\]", False),
     "save_image_bands": ("same", "", False),
-    "mesh_150m_triangles": ("MeshError", r"the surface of a mesh of 150000000 triangles and 3 points needs [\d.]+ "
-                            r"GiB of memory, but only [\d.]+ GiB is available: decimate the mesh", True),
+    "mesh_150m_triangles": (
+        "MeshError",
+        r"the surface of a mesh of 150000000 triangles and 3 points needs [\d.]+ "
+        r"GiB of memory, but only [\d.]+ GiB is available: decimate the mesh",
+        True,
+    ),
     "mesh_150m_own_normals": ("MeshError", r"150000000 triangles and 3 points needs [\d.]+ GiB", True),
-    "area_light_1000x1000": ("ValidationError", r"samples 1000x1000 make 1000000 point lights; at most 4096 in all "
-                             r".*VTK renders at most 512 lights", False),
+    "area_light_1000x1000": (
+        "ValidationError",
+        r"samples 1000x1000 make 1000000 point lights; at most 4096 in all "
+        r".*VTK renders at most 512 lights",
+        False,
+    ),
     "area_light_64x65": ("ValidationError", r"make 4160 point lights; at most 4096", False),
     "area_light_64x64_vtk": ("RenderError", r"the scene has 4096 lights for VTK .* at most 512 are rendered", False),
     "vtk_513_lights": ("RenderError", r"the scene has 513 lights for VTK .* at most 512 are rendered", False),
     "vtk_512_lights": ("accepted", "", False),
-    "rasterize_30000": ("ValidationError", r"rasterizing 30000x30000 pixels \(up to 900000000 covered\) needs "
-                        r"[\d.]+ GiB of memory", True),
+    "rasterize_30000": (
+        "ValidationError",
+        r"rasterizing 30000x30000 pixels \(up to 900000000 covered\) needs "
+        r"[\d.]+ GiB of memory",
+        True,
+    ),
 }
 
 
@@ -159,7 +175,7 @@ def run_case(name: str) -> dict:
     done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
     lines = [line for line in done.stdout.splitlines() if line.startswith("RESULT ")]
     assert done.returncode == 0 and lines, f"{name}: exit {done.returncode}\n{done.stderr[-3000:]}"
-    return json.loads(lines[-1][len("RESULT "):])
+    return json.loads(lines[-1][len("RESULT ") :])
 
 
 @pytest.mark.parametrize("name", list(CASES))

@@ -68,10 +68,10 @@ class GBuffer:
 
     def _image(self, values: np.ndarray, fill: Any, dtype: Any) -> np.ndarray:
         w, h = self.window_size
-        shape = (h * w,) + values.shape[1:]
+        shape = (h * w, *values.shape[1:])
         out = np.full(shape, fill, dtype=dtype)
         out[self.fragments.index] = values
-        return out.reshape((h, w) + values.shape[1:])
+        return out.reshape((h, w, *values.shape[1:]))
 
     @cached_property
     def mask(self) -> np.ndarray:
@@ -146,14 +146,16 @@ def _packed(surf: Surface) -> _Packed:
     packed = _PACKED.get(surf)
     if packed is None:
         if surf.triangles.shape[0] >= 2**30 or surf.points.shape[0] >= 2**31:
-            raise MeshError(f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
-                            f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points")
+            raise MeshError(
+                f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
+                f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points"
+            )
         packed = _PACKED[surf] = _Packed(np.ascontiguousarray(surf.triangles, dtype=np.int32))
     return packed
 
 
 # Surface -> packed buffers; a Surface is replaced (and its entry dropped) when its mesh changes.
-_PACKED: "weakref.WeakKeyDictionary[Surface, _Packed]" = weakref.WeakKeyDictionary()
+_PACKED: weakref.WeakKeyDictionary[Surface, _Packed] = weakref.WeakKeyDictionary()
 
 
 def _draw(frame: Frame, call: DrawCall, actor: int) -> np.ndarray:
@@ -215,11 +217,14 @@ def covered_bound(scene: Scene, width: int, height: int, exact: bool = False) ->
     for actor in scene.actors:
         if exact:
             points = actor.mesh.points
-            parts = [_screen_extent(points[i:i + 2**20], matrix, width, height) for i in range(0, len(points), 2**20)]
+            parts = [_screen_extent(points[i : i + 2**20], matrix, width, height) for i in range(0, len(points), 2**20)]
         else:
             x0, x1, y0, y1, z0, z1 = actor.mesh.bounds
-            parts = [_screen_extent(np.array([[x, y, z] for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)]),
-                                    matrix, width, height)]
+            parts = [
+                _screen_extent(
+                    np.array([[x, y, z] for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)]), matrix, width, height
+                )
+            ]
         if any(p is None for p in parts):
             return width * height
         if not parts:
@@ -276,8 +281,11 @@ def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tupl
         state = _draw(frame, DrawCall(packed.triangles, proj, _NO_SOURCE), a)
         crossing = np.flatnonzero(state == 2)
         if crossing.size:
-            ensure_memory(f"clipping {crossing.size} triangles at the view volume's planes", crossing.size * CLIP_BYTES,
-                          "move the camera away from the mesh, or decimate the mesh")
+            ensure_memory(
+                f"clipping {crossing.size} triangles at the view volume's planes",
+                crossing.size * CLIP_BYTES,
+                "move the camera away from the mesh, or decimate the mesh",
+            )
             source, pieces, vertices = clip_triangles(crossing, packed.triangles, proj.clip, width, height)
             if source.size:
                 _draw(frame, DrawCall(pieces, vertices, source), a)
@@ -328,8 +336,20 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     n = pixels.size
     cell, depth, bary = np.empty(n, np.int64), np.empty(n), np.empty((n, 3))
     for a, (surf, packed, proj) in enumerate(drawn):
-        resolve_fragments(a, pixels, actor, triangle, packed.triangles, proj.clip, surf.triangle_cells, width, height,
-                          cell, bary, depth)
+        resolve_fragments(
+            a,
+            pixels,
+            actor,
+            triangle,
+            packed.triangles,
+            proj.clip,
+            surf.triangle_cells,
+            width,
+            height,
+            cell,
+            bary,
+            depth,
+        )
     fragments = Fragments(pixels, actor, triangle, cell, bary, depth, front)
     return GBuffer((width, height), fragments, tuple(d[0] for d in drawn))
 

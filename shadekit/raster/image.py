@@ -54,7 +54,7 @@ def save_image(path: str | os.PathLike, image: Any) -> Path:
     picture = Image.new("RGBA" if channels == 4 else "RGB", (width, height))
     rows = max(1, BAND_BYTES // (width * channels * arr.itemsize))
     for top in range(0, height, rows):
-        band = np.ascontiguousarray(image_to_uint8(arr[top:top + rows]))
+        band = np.ascontiguousarray(image_to_uint8(arr[top : top + rows]))
         picture.paste(Image.fromarray(band), (0, top))
     buffer = io.BytesIO()
     picture.save(buffer, format="PNG")

@@ -28,14 +28,13 @@ from typing import Any, NamedTuple
 import numba
 import numpy as np
 
-from .._jit import jit
-
 from .. import _validate as v
+from .._jit import jit
 from .._memory import ensure_memory
 from ..errors import ValidationError
 from ..light_packing import PackedLights, pack_lights
-from ..reflection import MODELS, illuminate
 from ..material import PointMaterial
+from ..reflection import MODELS, illuminate
 from ..scene import MeshActor, Scene, check_scene
 from ..shading import SHADINGS, point_illumination
 from .fragments import Fragments, fragment_normals, fragment_positions, interpolated
@@ -71,7 +70,7 @@ class RenderedImage(np.ndarray):
     shading: str | None
     model: str | None
 
-    def __new__(cls, image: np.ndarray, overflow: int, gbuffer: GBuffer, shading: str, model: str) -> "RenderedImage":
+    def __new__(cls, image: np.ndarray, overflow: int, gbuffer: GBuffer, shading: str, model: str) -> RenderedImage:
         obj = np.asarray(image).view(cls)
         obj.overflow, obj.gbuffer, obj.shading, obj.model = int(overflow), gbuffer, shading, model
         return obj
@@ -143,8 +142,11 @@ def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> Fragmen
     """
     surf = actor.surface()
     normals = surf.cell_normals[frag.cell] if shading == "flat" else fragment_normals(frag, surf)
-    return FragmentSurface(fragment_positions(frag, surf), _oriented(normals, frag),
-                           actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag)))
+    return FragmentSurface(
+        fragment_positions(frag, surf),
+        _oriented(normals, frag),
+        actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag)),
+    )
 
 
 def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
@@ -231,8 +233,10 @@ def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "
     shader = _SHADERS[v.choice("shading", shading, SHADINGS)]
     model = v.choice("model", model, MODELS)
     scene = check_scene(scene)
-    if not isinstance(gbuffer, GBuffer) or len(gbuffer.surfaces) != len(scene.actors) or any(
-        surf is not actor.surface() for surf, actor in zip(gbuffer.surfaces, scene.actors)
+    if (
+        not isinstance(gbuffer, GBuffer)
+        or len(gbuffer.surfaces) != len(scene.actors)
+        or any(surf is not actor.surface() for surf, actor in zip(gbuffer.surfaces, scene.actors))
     ):
         raise ValidationError("the G-buffer must come from sk.rasterize of this scene (same meshes, unchanged)")
     lights = pack_lights(scene.lights, scene.camera)
@@ -299,16 +303,20 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
     n = v.integer("supersample", supersample, 1, MAX_SUPERSAMPLE)
     width, height = scene.window_size
     if max(width, height) * n > MAX_SAMPLES_PER_SIDE:
-        raise ValidationError(f"supersample={n} on a {width}x{height} window needs {width * n}x{height * n} samples; "
-                              f"at most {MAX_SAMPLES_PER_SIDE} per side are rasterized")
+        raise ValidationError(
+            f"supersample={n} on a {width}x{height} window needs {width * n}x{height * n} samples; "
+            f"at most {MAX_SAMPLES_PER_SIDE} per side are rasterized"
+        )
     samples = width * n * height * n
     # the peak, before anything is drawn: the frame buffers and the meshes' raster records, the G-buffer and the
     # shading of every pixel the meshes may cover, and the float64 image (measured: 212 bytes per sample for a
     # window the mesh covers, 84 for a sphere covering a quarter of it; counted: 242 and 86)
     ensure_raster_memory(scene, width * n, height * n, "rendering", IMAGE_BYTES, FRAGMENT_BYTES + SHADING_BYTES)
     gbuffer = rasterize(scene, window_size=(width * n, height * n))
-    ensure_memory(f"shading {gbuffer.fragments.index.size} covered pixels",
-                  gbuffer.fragments.index.size * SHADING_BYTES + samples * IMAGE_BYTES)
+    ensure_memory(
+        f"shading {gbuffer.fragments.index.size} covered pixels",
+        gbuffer.fragments.index.size * SHADING_BYTES + samples * IMAGE_BYTES,
+    )
     rgb, overflow = shade(gbuffer, scene, shading, model)
     image = np.empty((samples, 3))
     compose(gbuffer.fragments.index, rgb, np.asarray(scene.background, dtype=np.float64), image)

@@ -14,8 +14,13 @@ EYE_DISTANCE = 5.0
 
 
 def front_camera(view_angle: float = 30.0) -> sk.Camera:
-    return sk.Camera(position=(0, 0, EYE_DISTANCE), focal_point=(0, 0, 0), view_up=(0, 1, 0), view_angle=view_angle,
-                     clipping_range=(1.0, 10.0))
+    return sk.Camera(
+        position=(0, 0, EYE_DISTANCE),
+        focal_point=(0, 0, 0),
+        view_up=(0, 1, 0),
+        view_angle=view_angle,
+        clipping_range=(1.0, 10.0),
+    )
 
 
 def analytic_sphere(size: tuple[int, int], view_angle: float = 30.0, radius: float = 1.0):
@@ -48,8 +53,9 @@ def test_phong_matches_the_analytic_shading_of_a_sphere():
     material = sk.Material(color=(1.0, 0.8, 0.6), ambient=0.1, diffuse=0.5, specular=0.3, specular_power=8)
     to_light = np.array([1.0, 1.0, 2.0]) / math.sqrt(6)
     lights = [sk.AmbientLight(intensity=1.0), sk.DirectionalLight(direction=tuple(-to_light))]
-    scene = sk.Scene(sk.MeshActor(smooth_sphere(), material, normals="mesh"), lights=lights, camera=front_camera(),
-                     window_size=size)
+    scene = sk.Scene(
+        sk.MeshActor(smooth_sphere(), material, normals="mesh"), lights=lights, camera=front_camera(), window_size=size
+    )
     image = sk.render(scene, shading="phong")
     hit, n, p = analytic_sphere(size)
     v = np.array([0, 0, EYE_DISTANCE]) - p
@@ -57,8 +63,11 @@ def test_phong_matches_the_analytic_shading_of_a_sphere():
     ndotl = n @ to_light
     r = 2 * ndotl[..., None] * n - to_light
     spec = np.where(ndotl > 0, np.maximum(np.sum(r * v, axis=-1), 0) ** 8, 0)
-    expected = 0.1 * np.array([1.0, 0.8, 0.6]) + np.maximum(ndotl, 0)[..., None] * 0.5 * np.array(
-        [1.0, 0.8, 0.6]) + 0.3 * spec[..., None]
+    expected = (
+        0.1 * np.array([1.0, 0.8, 0.6])
+        + np.maximum(ndotl, 0)[..., None] * 0.5 * np.array([1.0, 0.8, 0.6])
+        + 0.3 * spec[..., None]
+    )
     both = hit & image.gbuffer.mask
     assert np.count_nonzero(hit != image.gbuffer.mask) < 0.02 * hit.sum()  # silhouette of the tessellation
     error = np.abs(np.asarray(image)[both] - np.clip(expected[both], 0, 1))
@@ -74,8 +83,9 @@ def test_gouraud_loses_a_highlight_inside_a_large_triangle():
     face = int(np.argmax(surf.cell_normals @ np.array([0.3, 0.2, 1.0])))
     normal = surf.cell_normals[face]
     centre = surf.cell_centers[face]
-    camera = sk.Camera(position=tuple(centre + 1.6 * normal), focal_point=tuple(centre), view_up=(0, 1, 0),
-                       view_angle=30)
+    camera = sk.Camera(
+        position=tuple(centre + 1.6 * normal), focal_point=tuple(centre), view_up=(0, 1, 0), view_angle=30
+    )
     light = sk.DirectionalLight(direction=tuple(-normal))  # along the view: r = v at the face centre
     shiny = sk.Material(diffuse=0.4, specular=0.5, specular_power=200)
     scene = sk.Scene(ico, shiny, [light], camera=camera, window_size=(120, 120))
@@ -83,8 +93,14 @@ def test_gouraud_loses_a_highlight_inside_a_large_triangle():
     in_face = phong.gbuffer.cell == face
     assert in_face.sum() > 2000
     # the vertices see the highlight at twice their angle to the face normal: (r.v)^200 vanishes there
-    vertex_angle = math.degrees(math.acos(min(1.0, float(np.min(surf.point_normals[surf.triangles[
-        surf.triangle_cells == face]].reshape(-1, 3) @ normal)))))
+    vertex_angle = math.degrees(
+        math.acos(
+            min(
+                1.0,
+                float(np.min(surf.point_normals[surf.triangles[surf.triangle_cells == face]].reshape(-1, 3) @ normal)),
+            )
+        )
+    )
     assert vertex_angle > 10
     phong_peak = np.asarray(phong)[in_face].max()
     gouraud_peak = np.asarray(gouraud)[in_face].max()
@@ -108,8 +124,13 @@ def test_flat_shading_gives_each_face_its_lambert_value():
     cube = pv.Cube()
     camera = sk.Camera(position=(4, 4, 4), focal_point=(0, 0, 0), view_up=(0, 0, 1))
     to_light = np.array([1.0, 2.0, 3.0]) / math.sqrt(14)
-    scene = sk.Scene(cube, sk.Material(diffuse=0.8), [sk.DirectionalLight(direction=tuple(-to_light))],
-                     camera=camera, window_size=(100, 100))
+    scene = sk.Scene(
+        cube,
+        sk.Material(diffuse=0.8),
+        [sk.DirectionalLight(direction=tuple(-to_light))],
+        camera=camera,
+        window_size=(100, 100),
+    )
     image = sk.render(scene, shading="flat")
     gb = image.gbuffer
     normals = gb.surfaces[0].cell_normals
@@ -150,8 +171,9 @@ def test_vertex_colours_interpolate_perspective_correctly(shading):
     quad = pv.PolyData(pts, faces=[4, 0, 1, 2, 3])
     colours = np.column_stack([(pts[:, 0] + 4) / 8, (pts[:, 1] + 4) / 8, np.zeros(4)])
     actor = sk.MeshActor(quad, sk.Material(ambient=1.0, diffuse=0.0), scalars=colours, rgb=True)
-    camera = sk.Camera(position=(0, 0, 0), focal_point=(0, 0, -1), view_up=(0, 1, 0), view_angle=90.0,
-                       clipping_range=(1.0, 10.0))
+    camera = sk.Camera(
+        position=(0, 0, 0), focal_point=(0, 0, -1), view_up=(0, 1, 0), view_angle=90.0, clipping_range=(1.0, 10.0)
+    )
     image = sk.render(sk.Scene(actor, lights=[sk.AmbientLight()], camera=camera, window_size=(2, 2)), shading)
     np.testing.assert_allclose(np.asarray(image)[0, 1], [5 / 6, 5 / 6, 0.0], atol=1e-12)
     # pixel (1, 0) looks along (-0.5, -0.5, -1) and meets the plane at t = 4 / 1.25: x = y = -1.6
@@ -167,8 +189,9 @@ def test_back_faces_are_lit_with_the_flipped_normal(shading):
     square = pv.Plane(i_size=2, j_size=2, i_resolution=4, j_resolution=4)  # normal +z
     lights = [sk.Headlight()]
     front = sk.Scene(square, sk.Material(diffuse=0.7), lights, camera=front_camera(), window_size=(50, 50))
-    behind_cam = sk.Camera(position=(0, 0, -EYE_DISTANCE), focal_point=(0, 0, 0), view_up=(0, 1, 0),
-                           clipping_range=(1.0, 10.0))
+    behind_cam = sk.Camera(
+        position=(0, 0, -EYE_DISTANCE), focal_point=(0, 0, 0), view_up=(0, 1, 0), clipping_range=(1.0, 10.0)
+    )
     back = front.replace(camera=behind_cam)
     seen_front, seen_back = sk.render(front, shading), sk.render(back, shading)
     assert seen_front.gbuffer.front_facing[seen_front.gbuffer.mask].all()
@@ -182,9 +205,12 @@ def test_overflow_is_counted_and_the_image_clamped():
     """k_a = 0.5 and k_d = 1 under a light along the view: I = 0.5 + cos theta exceeds 1 where cos theta > 0.5,
     on the disc of radius sin(60 degrees) of the sphere's visible cap (in normal terms)."""
     size = (120, 120)
-    scene = sk.Scene(sk.MeshActor(smooth_sphere(), sk.Material(ambient=0.5, diffuse=1.0), normals="mesh"),
-                     lights=[sk.AmbientLight(), sk.DirectionalLight((0, 0, -1))], camera=front_camera(),
-                     window_size=size)
+    scene = sk.Scene(
+        sk.MeshActor(smooth_sphere(), sk.Material(ambient=0.5, diffuse=1.0), normals="mesh"),
+        lights=[sk.AmbientLight(), sk.DirectionalLight((0, 0, -1))],
+        camera=front_camera(),
+        window_size=size,
+    )
     image = sk.render(scene)
     hit, n, _ = analytic_sphere(size)
     over = hit & (n[..., 2] > 0.5)
@@ -202,8 +228,12 @@ def test_background_colour_fills_uncovered_pixels():
 
 def test_supersampling_averages_samples_and_smooths_edges():
     size = (80, 60)
-    scene = sk.Scene(sk.MeshActor(smooth_sphere(), sk.Material(ambient=1.0, diffuse=0.0), normals="mesh"),
-                     lights=[sk.AmbientLight()], camera=front_camera(), window_size=size)
+    scene = sk.Scene(
+        sk.MeshActor(smooth_sphere(), sk.Material(ambient=1.0, diffuse=0.0), normals="mesh"),
+        lights=[sk.AmbientLight()],
+        camera=front_camera(),
+        window_size=size,
+    )
     plain, smooth = sk.render(scene), sk.render(scene, supersample=4)
     assert smooth.shape == plain.shape == (60, 80, 3)
     assert smooth.gbuffer.window_size == (320, 240)
@@ -214,13 +244,16 @@ def test_supersampling_averages_samples_and_smooths_edges():
     assert np.asarray(smooth)[..., 0].sum() == pytest.approx(math.pi * radius_px**2, rel=0.01)
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"shading": "toon"}, "shading"),
-    ({"model": "cook-torrance"}, "model"),
-    ({"supersample": 0}, "supersample"),
-    ({"supersample": True}, "supersample"),
-    ({"supersample": 2.0}, "supersample"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"shading": "toon"}, "shading"),
+        ({"model": "cook-torrance"}, "model"),
+        ({"supersample": 0}, "supersample"),
+        ({"supersample": True}, "supersample"),
+        ({"supersample": 2.0}, "supersample"),
+    ],
+)
 def test_bad_render_arguments_are_refused(kwargs, message):
     scene = sk.Scene(pv.Sphere(), window_size=(20, 10))
     with pytest.raises(sk.ValidationError, match=message):
@@ -241,10 +274,10 @@ def test_orientation_matches_plotter_screenshot(make_plotter):
     """An L of three cubes, unlit white on black: shadekit's image and Plotter.screenshot() cover the same
     pixels, row 0 at the top."""
     blocks = pv.Cube(center=(0, 0, 0)) + pv.Cube(center=(1.5, 0, 0)) + pv.Cube(center=(0, 2, 0), x_length=0.5)
-    camera = sk.Camera(position=(0.5, 1.0, 9), focal_point=(0.5, 1.0, 0), view_up=(0, 1, 0),
-                       clipping_range=(5.0, 12.0))
-    scene = sk.Scene(blocks, sk.Material(ambient=1.0, diffuse=0.0), [sk.AmbientLight()], camera=camera,
-                     window_size=(90, 70))
+    camera = sk.Camera(position=(0.5, 1.0, 9), focal_point=(0.5, 1.0, 0), view_up=(0, 1, 0), clipping_range=(5.0, 12.0))
+    scene = sk.Scene(
+        blocks, sk.Material(ambient=1.0, diffuse=0.0), [sk.AmbientLight()], camera=camera, window_size=(90, 70)
+    )
     ours = np.asarray(sk.render(scene))[..., 0] > 0.5
     pl = make_plotter(window_size=(90, 70))
     pl.disable_anti_aliasing()
@@ -303,12 +336,16 @@ def test_vtk_model_matches_a_lit_plotter_screenshot(make_plotter, shading):
     lights and camera agrees within one 8-bit level on every covered pixel (measured: at most 1)."""
     sphere = pv.Sphere(radius=1.0, theta_resolution=48, phi_resolution=48)
     material = sk.Material(color=(0.9, 0.6, 0.3), ambient=0.1, diffuse=0.7, specular=0.5, specular_power=30)
-    lights = [sk.AmbientLight(), sk.DirectionalLight((-1, -1, -1), intensity=0.8),
-              sk.SpotLight((0, 3, 3), (0, 0, 0), cone_angle=25, exponent=2)]
+    lights = [
+        sk.AmbientLight(),
+        sk.DirectionalLight((-1, -1, -1), intensity=0.8),
+        sk.SpotLight((0, 3, 3), (0, 0, 0), cone_angle=25, exponent=2),
+    ]
     camera = sk.Camera(position=(3.0, 2.0, 2.5), focal_point=(0, 0, 0), view_up=(0, 0, 1), clipping_range=(1.0, 9.0))
     normals = "pymeshlab" if shading == "flat" else "mesh"
-    scene = sk.Scene(sk.MeshActor(sphere, material, normals=normals), lights=lights, camera=camera,
-                     window_size=(120, 90))
+    scene = sk.Scene(
+        sk.MeshActor(sphere, material, normals=normals), lights=lights, camera=camera, window_size=(120, 90)
+    )
     ours = sk.render(scene, shading, model="vtk")
     pl = make_plotter(window_size=(120, 90), lighting=None)
     pl.disable_anti_aliasing()
