@@ -34,7 +34,7 @@ def png_path(path: Any, what: str) -> Path:
     return target
 
 
-def write_atomic(path: Any, data: bytes) -> None:
+def write_atomic(path: Any, data: bytes | bytearray | memoryview) -> None:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
 
     A reader never sees a half-written file, and a failure leaves no temporary file behind.

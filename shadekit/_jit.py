@@ -35,8 +35,11 @@ from numba.np.ufunc import parallel as _parallel
 PACKAGE_DIR = Path(__file__).resolve().parent
 _config: Any = numba.config  # numba's settings are set from the environment at import: untyped
 # numba 0.61 made these two names public; older releases have them with a leading underscore
-_CacheImpl: Any = getattr(caching, "CacheImpl", None) or caching._CacheImpl
-_UserProvidedCacheLocator: Any = getattr(caching, "UserProvidedCacheLocator", None) or caching._UserProvidedCacheLocator
+_caching: Any = caching
+_CacheImpl: Any = getattr(_caching, "CacheImpl", None) or _caching._CacheImpl
+_UserProvidedCacheLocator: Any = (
+    getattr(_caching, "UserProvidedCacheLocator", None) or _caching._UserProvidedCacheLocator
+)
 
 
 def cache_dir() -> Path:

@@ -29,6 +29,7 @@ import os
 import re
 import struct
 import sys
+from typing import Any
 
 import numpy as np
 
@@ -99,7 +100,8 @@ def check_ply(data: bytes) -> None:
     if not data.startswith(b"ply") or end < 0:
         raise Refused("not a PLY file: no header from 'ply' to 'end_header'")
     body = end + len(b"end_header") + (2 if data[end + 10 : end + 12] == b"\r\n" else 1)
-    fmt, elements = None, []
+    fmt: str | None = None
+    elements: list[Any] = []
     for line in data[:end].decode("ascii", "replace").splitlines()[1:]:
         words = line.split()
         if words[:1] == ["format"] and len(words) == 3:
@@ -280,7 +282,7 @@ def read_vtk(path: str) -> dict[str, np.ndarray]:
         check_cells("cells", np.asarray(mesh.offset), np.asarray(mesh.cell_connectivity), mesh.n_points)
     if not isinstance(mesh, pv.PolyData):
         mesh = mesh.extract_surface()
-    arrays = {"points": np.asarray(mesh.points, dtype=np.float64)}
+    arrays: dict[str, np.ndarray] = {"points": np.asarray(mesh.points, dtype=np.float64)}
     for kind, cells in (
         ("verts", mesh.GetVerts()),
         ("lines", mesh.GetLines()),
@@ -334,7 +336,7 @@ def main(argv: list[str]) -> int:
     except (MemoryError, ValueError, OSError, RuntimeError) as err:
         print(f"{type(err).__name__}: {' '.join(str(err).split())}"[:500])
         return REFUSED
-    np.savez(out, **arrays)
+    np.savez(out, **arrays)  # type: ignore[arg-type]  # numpy's stub types **kwds as allow_pickle
     return 0
 
 

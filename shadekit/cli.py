@@ -311,7 +311,8 @@ def _worker_start(threads: int) -> None:
 
     _quiet_vtk()
     os.environ.setdefault("LP_NUM_THREADS", str(threads))  # Mesa's llvmpipe reads it when VTK's context starts
-    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    config: Any = numba.config  # numba's settings are untyped
+    numba.set_num_threads(min(threads, config.NUMBA_NUM_THREADS))
 
 
 def _quiet_vtk() -> None:

@@ -44,6 +44,7 @@ bad values, :class:`~shadekit.MeshError` for unreadable meshes).
 
 from __future__ import annotations
 
+import dataclasses
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
@@ -227,7 +228,7 @@ def _light(item: Mapping[str, Any], where: str) -> Any:
         )
     cls = SCENE_FILE_LIGHT_TYPES[kind]
     options = {k: val for k, val in item.items() if k != "type"}
-    _known(options, tuple(cls.__dataclass_fields__), f"{where} ({kind})", "key")
+    _known(options, tuple(f.name for f in dataclasses.fields(cls)), f"{where} ({kind})", "key")
     return _build(f"{where} ({kind}):", lambda: cls(**_tuples(options)))
 
 

@@ -11,7 +11,7 @@ then places those in the world and packs them into the flat arrays of
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -115,7 +115,7 @@ def pack_lights(lights: Sequence[Light] | Light, camera: Camera | None = None) -
     headlight_only = len(active) == 1 and isinstance(active[0], Headlight)
     rows: list[tuple] = []
     for light in direct_lights(lights):
-        lt = light.in_world(camera)
+        lt: Any = light.in_world(camera)  # a DirectionalLight, PointLight or SpotLight in world coordinates
         radiance = tuple(c * lt.intensity for c in lt.color)
         if hasattr(lt, "position"):
             is_spot = isinstance(lt, SpotLight)

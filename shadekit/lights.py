@@ -88,6 +88,14 @@ class Light:
             camera = Camera.from_vtk(camera)
         return light.in_world(camera)
 
+    def in_world(self, camera: Camera | None = None) -> Light:
+        """Return this light in world coordinates (placed with ``camera`` where it follows the camera)."""
+        raise NotImplementedError  # every light type says where it is
+
+    def to_vtk(self) -> Any:
+        """Build the ``vtkLight`` of this light (or refuse, for a light VTK has no counterpart of)."""
+        raise NotImplementedError  # every light type says what VTK makes of it
+
 
 def _base(light: Any) -> None:
     object.__setattr__(light, "color", v.rgb(f"{type(light).__name__} color", light.color))

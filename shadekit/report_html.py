@@ -30,10 +30,17 @@ from .measurement import Measurement
 class CrossCheckReport(Protocol):
     """What a page shows of a :class:`shadekit.CrossCheckReport` (this module renders; it does not import it)."""
 
-    measurements: tuple[Measurement, ...]
-    scene: dict
-    gl: dict
-    seconds: dict
+    @property
+    def measurements(self) -> tuple[Measurement, ...]: ...
+
+    @property
+    def scene(self) -> dict: ...
+
+    @property
+    def gl(self) -> dict: ...
+
+    @property
+    def seconds(self) -> dict: ...
 
     @property
     def passed(self) -> bool: ...

@@ -132,7 +132,7 @@ def _png_of(image: Any) -> bytes:
     return (
         b"\x89PNG\r\n\x1a\n"
         + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-        + chunk(b"IDAT", zlib.compress(rows, _PNG_LEVEL))
+        + chunk(b"IDAT", zlib.compress(rows.data, _PNG_LEVEL))
         + chunk(b"IEND", b"")
     )
 

@@ -268,12 +268,12 @@ def own_point_normals(mesh: pv.PolyData) -> np.ndarray:
         raise MeshError("normals='mesh' asks for the mesh's own point normals, but it has no 'Normals' point array")
     what = "normals='mesh': the 'Normals' point array"
     try:
-        own = np.asarray(own, dtype=np.float64)
+        normals = np.asarray(own, dtype=np.float64)
     except (TypeError, ValueError):
         raise MeshError(f"{what} must be numeric, got dtype {np.asarray(own).dtype}") from None
-    if own.shape != (mesh.n_points, 3):
-        raise MeshError(f"{what} must have shape ({mesh.n_points}, 3), got shape {own.shape}")
-    finite = np.isfinite(own).all(axis=1)
+    if normals.shape != (mesh.n_points, 3):
+        raise MeshError(f"{what} must have shape ({mesh.n_points}, 3), got shape {normals.shape}")
+    finite = np.isfinite(normals).all(axis=1)
     if not finite.all():
         raise MeshError(f"{what} has {int(np.count_nonzero(~finite))} rows with NaN or inf")
-    return unit_rows(own)
+    return unit_rows(normals)

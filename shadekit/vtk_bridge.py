@@ -198,7 +198,7 @@ class _VTKActor:
     def show_colors(self, association: str | None, name: str | None, lit: bool) -> None:
         """Colour by the uint8 RGB array ``name`` of ``association`` data (or not at all), lit or unlit."""
         self.actor.SetProperty(self.lit_property if lit else self.unlit_property)
-        if association is None:
+        if association is None or name is None:
             self.mapper.ScalarVisibilityOff()
             return
         self.mapper.ScalarVisibilityOn()
@@ -355,7 +355,7 @@ class VTKPipeline:
             self.window.Render()
             values = vtk_to_numpy(value_pass.GetFloatImageDataArray(self.renderer)).copy()
         finally:
-            self.renderer.SetPass(None)
+            self.renderer.SetPass(None)  # type: ignore[arg-type]  # None: back to the default passes
         w, h = self.scene.window_size
         if values.size != w * h:
             raise RenderError(f"VTK's value pass returned {values.size} values for a {w}x{h} window")

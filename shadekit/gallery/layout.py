@@ -343,7 +343,7 @@ def _draw_panel(fig: Any, size: tuple[int, int], box: tuple[int, int, int, int],
         )
     if panel.key:
         _draw_key(fig, size, box, panel, renderer)
-    if np.ndim(panel.image) == 3:
+    if panel.image is not None and np.ndim(panel.image) == 3:
         ax.imshow(panel.levels, interpolation="nearest")
         return
     cmap = matplotlib.colormaps[panel.cmap].with_extremes(bad=(0.8, 0.8, 0.8))

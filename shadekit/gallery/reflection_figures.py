@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
+from functools import partial
 
 import numpy as np
 
@@ -163,7 +164,7 @@ def reflection_terms(
     scene = bunny_scene(window_size=window_size) if scene is None else scene
     panels = []
     for label, (zeroed, formula) in _TERMS.items():
-        term = _with_materials(scene, lambda m, z=zeroed: replace(m, **z))
+        term = _with_materials(scene, partial(replace, **zeroed))
         panels.append(Panel(label, render(term, shading, model), formula))
     total = render(scene, shading, model)
     panels.append(Panel("total", total, f"$I = I_a + I_d + I_s$ ({total.overflow} values > 1 clamped)"))
@@ -217,7 +218,7 @@ def specular_power_sweep(
     panels, curves = [], []
     phi = np.linspace(0.0, 90.0, 361)
     for alpha in powers:
-        image = render(_with_materials(scene, lambda m, a=alpha: replace(m, specular_power=a)))
+        image = render(_with_materials(scene, partial(replace, specular_power=alpha)))
         panels.append(Panel(f"alpha = {alpha:g}", image, f"highlight: {_bright(image)} px"))
         curves.append((f"alpha = {alpha:g}", phi, np.cos(np.radians(phi)) ** alpha))
     decay = r"$(\mathbf{r}\cdot\mathbf{v})^\alpha = \cos^\alpha\varphi$"
@@ -247,7 +248,8 @@ def _overflow_key(above: np.ndarray) -> list[tuple[str, tuple[float, float, floa
     for combination in sorted(map(tuple, shown.tolist()), key=lambda c: (sum(c), c[::-1])):
         names = [name for name, on in zip("RGB", combination) if on]
         label = "no channel > 1" if not names else f"{' and '.join(names)} > 1"
-        key.append((label, tuple(float(c) for c in combination)))
+        r, g, b = (float(c) for c in combination)
+        key.append((label, (r, g, b)))
     return key
 
 

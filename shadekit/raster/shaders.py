@@ -65,10 +65,11 @@ class RenderedImage(np.ndarray):
         The shading algorithm and reflection model used.
     """
 
+    # set by render(); a view or slice of a render keeps them (__array_finalize__)
     overflow: int
-    gbuffer: GBuffer | None
-    shading: str | None
-    model: str | None
+    gbuffer: GBuffer
+    shading: str
+    model: str
 
     def __new__(cls, image: np.ndarray, overflow: int, gbuffer: GBuffer, shading: str, model: str) -> RenderedImage:
         obj = np.asarray(image).view(cls)
