@@ -12,6 +12,7 @@ import numpy as np
 import pymeshlab
 import pytest
 import pyvista as pv
+from shared import polygon_mesh, unit
 
 import shadekit as sk
 from shadekit.normals import cell_normals_from_arrays, point_normals_from_arrays
@@ -23,15 +24,6 @@ BOX_POINTS = np.array([[i * A, j * B, k * C] for k in (0, 1) for j in (0, 1) for
 # the bottom face's diagonal runs through corner 0, the two other faces at corner 0 have theirs away from it.
 BOX_QUADS = [[0, 2, 3, 1], [4, 6, 2, 0], [1, 5, 4, 0], [1, 3, 7, 5], [2, 6, 7, 3], [4, 5, 7, 6]]
 BOX_TRIANGLES = [tri for q in BOX_QUADS for tri in ([q[0], q[1], q[2]], [q[0], q[2], q[3]])]
-
-
-def polydata(points, faces) -> pv.PolyData:
-    return pv.PolyData(np.asarray(points, dtype=float), [x for f in faces for x in (len(f), *f)])
-
-
-def unit(x) -> np.ndarray:
-    x = np.asarray(x, dtype=float)
-    return x / np.linalg.norm(x)
 
 
 # Corner 0 touches: the bottom (-z) in two triangles with angles atan(B/A) and atan(A/B) (together
@@ -52,7 +44,7 @@ CORNER_0 = {
 
 @pytest.mark.parametrize("weighting", sorted(sk.WEIGHTINGS))
 def test_box_corner_under_each_weighting(weighting):
-    normals = sk.point_normals(polydata(BOX_POINTS, BOX_TRIANGLES), weighting)
+    normals = sk.point_normals(polygon_mesh(BOX_POINTS, BOX_TRIANGLES), weighting)
     np.testing.assert_allclose(normals[0], CORNER_0[weighting], atol=1e-15)
     np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-15)
 
@@ -65,13 +57,13 @@ def test_the_four_weightings_differ_at_the_corner():
 
 @pytest.mark.parametrize("weighting", sorted(sk.WEIGHTINGS))
 def test_quads_are_fanned_into_triangles_first(weighting):
-    quads = sk.point_normals(polydata(BOX_POINTS, BOX_QUADS), weighting)
-    triangles = sk.point_normals(polydata(BOX_POINTS, BOX_TRIANGLES), weighting)
+    quads = sk.point_normals(polygon_mesh(BOX_POINTS, BOX_QUADS), weighting)
+    triangles = sk.point_normals(polygon_mesh(BOX_POINTS, BOX_TRIANGLES), weighting)
     np.testing.assert_allclose(quads, triangles, atol=1e-15)
 
 
 def test_box_cell_normals_and_centers_by_hand():
-    box = polydata(BOX_POINTS, BOX_QUADS)
+    box = polygon_mesh(BOX_POINTS, BOX_QUADS)
     expected = [[0, 0, -1], [-1, 0, 0], [0, -1, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]
     np.testing.assert_array_equal(sk.cell_normals(box), expected)
     cells = box.GetPolys()
@@ -101,11 +93,11 @@ def test_newell_normal_of_a_non_planar_and_a_concave_polygon():
 
 
 def test_cell_normals_are_exact_far_from_the_origin_and_at_small_scale():
-    box = polydata(BOX_POINTS, BOX_QUADS)
+    box = polygon_mesh(BOX_POINTS, BOX_QUADS)
     for points in (BOX_POINTS + 1e7, BOX_POINTS * 1e-9):
         with warnings.catch_warnings():
             warnings.simplefilter("error")  # no face may be taken for degenerate
-            moved = sk.cell_normals(polydata(points, BOX_QUADS))
+            moved = sk.cell_normals(polygon_mesh(points, BOX_QUADS))
         np.testing.assert_allclose(moved, sk.cell_normals(box), atol=1e-12)
 
 
@@ -122,7 +114,7 @@ def flat_mesh_with_degenerate_faces() -> pv.PolyData:
     ones (point 6 lies on point 2), for which N. Max's weight is 0/0 at point 2, a corner of the square.
     """
     points = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0], [3, 0, 0], [1, 1, 0]]
-    return polydata(points, [[0, 1, 2], [0, 2, 3], [1, 4, 5], [1, 2, 6]])
+    return polygon_mesh(points, [[0, 1, 2], [0, 2, 3], [1, 4, 5], [1, 2, 6]])
 
 
 def test_degenerate_faces_get_a_zero_cell_normal_and_a_warning():
@@ -144,7 +136,7 @@ def test_a_sliver_is_not_degenerate():
     # 1e-6 high over a unit base: tiny area for its size, but its normal is exact.
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        normals = sk.cell_normals(polydata([[0, 0, 0], [1, 0, 0], [0.5, 1e-6, 0]], [[0, 1, 2]]))
+        normals = sk.cell_normals(polygon_mesh([[0, 0, 0], [1, 0, 0], [0.5, 1e-6, 0]], [[0, 1, 2]]))
     np.testing.assert_array_equal(normals, [[0, 0, 1]])
 
 
@@ -161,7 +153,7 @@ def test_reversed_winding_flips_cell_and_point_normals(weighting, sphere):
 def test_points_used_by_no_face_get_zero_normals_as_in_bone_ply():
     # The square with a loose point (like the 359 of pymeshlab's bone.ply) and a point held by a
     # vertex cell only (polygons() keeps every point, drops the vertex cell).
-    mesh = polydata([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [5, 5, 5], [6, 6, 6]], [[0, 1, 2], [0, 2, 3]])
+    mesh = polygon_mesh([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [5, 5, 5], [6, 6, 6]], [[0, 1, 2], [0, 2, 3]])
     mesh.verts = [1, 5]
     for weighting in sk.WEIGHTINGS:
         with pytest.warns(sk.GeometryWarning, match=r"2 points are used by no face \(of 6\)"):
@@ -280,7 +272,7 @@ def test_validation_errors(sphere):
 
 @pytest.mark.parametrize("weighting", sorted(sk.WEIGHTINGS))
 def test_split_sharp_edges_keeps_a_box_hard(weighting):
-    box = polydata(BOX_POINTS, BOX_QUADS)
+    box = polygon_mesh(BOX_POINTS, BOX_QUADS)
     box.point_data["height"] = BOX_POINTS[:, 2]
     box.cell_data["face"] = np.arange(6)
     split = sk.split_sharp_edges(box, 30.0)
@@ -298,7 +290,7 @@ def test_split_sharp_edges_keeps_a_box_hard(weighting):
 
 
 def test_split_sharp_edges_follows_the_feature_angle_and_keeps_the_input(sphere):
-    box = polydata(BOX_POINTS, BOX_QUADS)
+    box = polygon_mesh(BOX_POINTS, BOX_QUADS)
     assert sk.split_sharp_edges(box, 100.0).n_points == 8  # 90 degree edges are not sharper than 100
     assert sk.split_sharp_edges(box, 80.0).n_points == 24
     before = (sphere.n_points, sorted(sphere.point_data.keys()), sphere.GetMTime())
@@ -310,7 +302,7 @@ def test_split_sharp_edges_follows_the_feature_angle_and_keeps_the_input(sphere)
 
 
 def test_mesh_actor_feature_angle_splits_and_keeps_its_colours():
-    box = polydata(BOX_POINTS, BOX_QUADS)
+    box = polygon_mesh(BOX_POINTS, BOX_QUADS)
     smooth = sk.MeshActor(box, scalars=BOX_POINTS[:, 2], cmap="gray")
     hard = sk.MeshActor(box, scalars=BOX_POINTS[:, 2], cmap="gray", feature_angle=30.0)
     assert smooth.mesh.n_points == 8 and hard.mesh.n_points == 24

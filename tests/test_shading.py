@@ -9,16 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import pyvista as pv
+from shared import unit
 
 import shadekit as sk
 
 NAMES = ("shade_rgb", "shade_ambient", "shade_diffuse", "shade_specular")
 S60, C60 = math.sin(math.radians(60)), math.cos(math.radians(60))
-
-
-def unit(v) -> np.ndarray:
-    v = np.asarray(v, dtype=np.float64)
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
 def face_of(center: np.ndarray) -> str:

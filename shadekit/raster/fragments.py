@@ -80,6 +80,25 @@ def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cov
             out[f, c] = b0 * values[i0, c] + b1 * values[i1, c] + b2 * values[i2, c]
 
 
+@jit(parallel=True, nogil=True)
+def interpolate_unit(barycentric, tri_ids, cells, triangles, normals, cell_normals, out):  # pragma: no cover
+    """Interpolate unit normals in place: :func:`interpolate`, renormalized; the cell normal where they cancel."""
+    for f in numba.prange(tri_ids.shape[0]):
+        t = tri_ids[f]
+        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        b0, b1, b2 = barycentric[f, 0], barycentric[f, 1], barycentric[f, 2]
+        nx = b0 * normals[i0, 0] + b1 * normals[i1, 0] + b2 * normals[i2, 0]
+        ny = b0 * normals[i0, 1] + b1 * normals[i1, 1] + b2 * normals[i2, 1]
+        nz = b0 * normals[i0, 2] + b1 * normals[i1, 2] + b2 * normals[i2, 2]
+        length = np.sqrt(nx * nx + ny * ny + nz * nz)
+        if length > 1e-12:
+            inv = 1.0 / length
+            out[f, 0], out[f, 1], out[f, 2] = nx * inv, ny * inv, nz * inv
+        else:
+            c = cells[f]
+            out[f, 0], out[f, 1], out[f, 2] = cell_normals[c, 0], cell_normals[c, 1], cell_normals[c, 2]
+
+
 def interpolated(frag: Fragments, triangles: np.ndarray, values: np.ndarray) -> np.ndarray:
     """Interpolate point values over each fragment's triangle with its barycentric weights.
 
@@ -137,8 +156,8 @@ def fragment_normals(frag: Fragments, surf: Surface) -> np.ndarray:
     >>> bool(np.allclose(np.linalg.norm(n, axis=1), 1.0))
     True
     """
-    n = interpolated(frag, surf.triangles, surf.point_normals)
-    length = np.sqrt(n[:, 0] * n[:, 0] + n[:, 1] * n[:, 1] + n[:, 2] * n[:, 2])
-    ok = length > 1e-12
-    inv = 1.0 / np.where(ok, length, 1.0)
-    return np.where(ok[:, None], n * inv[:, None], surf.cell_normals[frag.cell])
+    out = np.empty((frag.triangle.shape[0], 3))
+    interpolate_unit(
+        frag.barycentric, frag.triangle, frag.cell, surf.triangles, surf.point_normals, surf.cell_normals, out
+    )
+    return out

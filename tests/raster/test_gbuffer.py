@@ -9,26 +9,10 @@ import numpy as np
 import pytest
 import pyvista as pv
 import vtk
+from shared import pixel_camera, polygon_mesh
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 import shadekit as sk
-
-
-def pixel_camera(width: int, height: int, scale: float = 1.0) -> sk.Camera:
-    """A parallel camera looking down -z on which world (x, y) = scale * (window x - W/2, window y - H/2)."""
-    return sk.Camera(
-        position=(0, 0, 10),
-        focal_point=(0, 0, 0),
-        view_up=(0, 1, 0),
-        parallel_projection=True,
-        parallel_scale=scale * height / 2,
-        clipping_range=(1, 20),
-    )
-
-
-def flat_mesh(points_xy, faces) -> pv.PolyData:
-    pts = np.column_stack([np.asarray(points_xy, float), np.zeros(len(points_xy))])
-    return pv.PolyData(pts, faces=np.hstack([[len(f), *f] for f in faces]))
 
 
 def vtk_cell_ids(scene: sk.Scene) -> np.ndarray:
@@ -109,7 +93,7 @@ def inside_centres(tri: np.ndarray, width: int, height: int) -> tuple[np.ndarray
 def test_single_triangle_coverage_matches_pixel_centres_and_area(vertices):
     width, height = 128, 96
     tri = np.array(vertices, float)
-    mesh = flat_mesh(tri - [width / 2, height / 2], [(0, 1, 2)])
+    mesh = polygon_mesh(tri - [width / 2, height / 2], [(0, 1, 2)])
     gb = sk.rasterize(sk.Scene(mesh, camera=pixel_camera(width, height), window_size=(width, height)))
     inside, near_edge = inside_centres(tri, width, height)
     assert np.array_equal(gb.mask[~near_edge], inside[~near_edge])
@@ -124,7 +108,7 @@ def test_fill_rule_square_on_pixel_centres_is_bottom_left():
     width, height = 16, 12
     # corners at the centres of pixel columns 2 and 6, window rows (from the bottom) 3 and 8
     x0, x1, y0, y1 = 2.5 - 8, 6.5 - 8, 3.5 - 6, 8.5 - 6
-    square = flat_mesh([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], [(0, 1, 2), (0, 2, 3)])
+    square = polygon_mesh([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], [(0, 1, 2), (0, 2, 3)])
     scene = sk.Scene(square, camera=pixel_camera(width, height), window_size=(width, height))
     front, back = sk.coverage_count(scene)
     expected = np.zeros((height, width), int)
@@ -142,7 +126,7 @@ def test_shared_edges_through_pixel_centres_are_covered_once():
     ring = [centre + r for r in [(-15, -15), (0, -17), (15, -15), (17, 0), (15, 15), (0, 17), (-15, 15), (-17, 0)]]
     pts = [centre, *ring]
     faces = [(0, 1 + i, 1 + (i + 1) % 8) for i in range(8)]
-    mesh = flat_mesh(np.array(pts) - [width / 2, height / 2], faces)
+    mesh = polygon_mesh(np.array(pts) - [width / 2, height / 2], faces)
     front, back = sk.coverage_count(sk.Scene(mesh, camera=pixel_camera(width, height), window_size=(width, height)))
     assert front.max() == 1 and not back.any()
     poly = np.array(ring)
@@ -295,7 +279,7 @@ def _screen_linear_position(points, cam, size, pixel):
 def test_parallel_projection_covers_the_predicted_rectangle():
     """Parallel scale 6 over 120 rows: 10 pixels per world unit. The unit square [0, 2] x [-1, 1] covers
     columns 80..99 and rows 50..69 (edges on pixel borders, so no rounding can move them)."""
-    square = flat_mesh([(0, -1), (2, -1), (2, 1), (0, 1)], [(0, 1, 2, 3)])
+    square = polygon_mesh([(0, -1), (2, -1), (2, 1), (0, 1)], [(0, 1, 2, 3)])
     cam = pixel_camera(160, 120, scale=0.1)
     gb = sk.rasterize(sk.Scene(square, camera=cam, window_size=(160, 120)))
     expected = np.zeros((120, 160), bool)

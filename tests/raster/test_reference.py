@@ -9,21 +9,10 @@ import pytest
 import pyvista as pv
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from shared import pixel_camera
 
 import shadekit as sk
 from shadekit.raster import rasterize_reference
-
-
-def pixel_camera(width: int, height: int) -> sk.Camera:
-    """A parallel camera looking down -z on which world (x, y) = (window x - W/2, window y - H/2)."""
-    return sk.Camera(
-        position=(0, 0, 10),
-        focal_point=(0, 0, 0),
-        view_up=(0, 1, 0),
-        parallel_projection=True,
-        parallel_scale=height / 2,
-        clipping_range=(1, 20),
-    )
 
 
 def window_mesh(width: int, height: int, window_xy, faces, z=0.0) -> pv.PolyData:
