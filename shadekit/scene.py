@@ -55,12 +55,19 @@ def _actors(mesh: Any, material: Material | None) -> tuple[MeshActor, ...]:
         try:
             out.append(MeshActor(item, material if material is not None else Material()))
         except ShadekitError as error:
-            raise type(error)(f"{_describe(index, name, item)}: {error}") from None
+            raise type(error)(f"{describe_mesh(index, name, item)}: {error}") from None
     return tuple(out)
 
 
-def _describe(index: int, name: str | None, mesh: Any) -> str:
-    """``mesh 0 ('bunny', 10000 cells)``: a mesh of a Scene, for its error messages."""
+def describe_mesh(index: int, name: str | None, mesh: Any) -> str:
+    """Name a mesh of a Scene for an error message: ``mesh 0 ('bunny', 10000 cells)``.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> describe_mesh(1, "floor", pv.Plane(i_resolution=1, j_resolution=2))
+    "mesh 1 ('floor', 2 cells)"
+    """
     cells = getattr(mesh, "n_cells", None)
     parts = ([repr(name)] if name else []) + ([f"{cells} cells"] if isinstance(cells, int) else [])
     return f"mesh {index}" + (f" ({', '.join(parts)})" if parts else "")

@@ -47,11 +47,11 @@ from . import _validate as v
 from ._arrays import unit_rows
 from ._typing import ArrayLike
 from .colors import rgb_to_uint8
-from .errors import RenderError, ValidationError
+from .errors import RenderError, ShadekitError, ValidationError
 from .light_packing import ambient_radiance, direct_light_count, direct_lights
 from .lights import VTK_MAX_LIGHTS
 from .material import Material
-from .scene import MeshActor, Scene, check_scene
+from .scene import MeshActor, Scene, check_scene, describe_mesh
 from .shading import SHADINGS
 from .vtk_pixels import VTKGBuffer, front_facing
 
@@ -253,7 +253,12 @@ class VTKPipeline:
             )
         ambient = ambient_radiance(scene.lights)
         lights = [light.to_vtk() for light in direct_lights(scene.lights)]  # area lights as their samples
-        self.actors = [_VTKActor(a, self.shading, ambient) for a in scene.actors]
+        self.actors = []
+        for k, a in enumerate(scene.actors):
+            try:
+                self.actors.append(_VTKActor(a, self.shading, ambient))
+            except ShadekitError as error:  # e.g. a material VTK cannot hold: say which mesh has it
+                raise type(error)(f"{describe_mesh(k, None, a.mesh)}: {error}") from None
         self.window = _start_window(scene.window_size)
         self.renderer = vtkRenderer()
         self.renderer.AutomaticLightCreationOff()

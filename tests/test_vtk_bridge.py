@@ -217,8 +217,9 @@ def test_render_vtk_colors_validates() -> None:
 # -- what VTK cannot show ----------------------------------------------------------------
 def test_refuses_what_vtk_would_clamp() -> None:
     sphere = pv.Sphere()
-    with pytest.raises(sk.ShadekitError, match="specular_power"):
-        sk.render_vtk(sk.Scene(sphere, sk.Material(specular=1, specular_power=200), sk.Headlight(), window_size=WINDOW))
+    with pytest.raises(sk.ShadekitError, match=rf"^mesh 1 \({pv.Cube().n_cells} cells\): .*specular_power"):
+        too_shiny = sk.MeshActor(pv.Cube(), sk.Material(specular=1, specular_power=200))  # the second mesh: named
+        sk.render_vtk(sk.Scene([sphere, too_shiny], lights=sk.Headlight(), window_size=WINDOW))
     spot = sk.SpotLight((0, 0, 2), (0, 0, 0), cone_angle=20, exponent=300)
     with pytest.raises(sk.ShadekitError, match="exponent"):
         sk.render_vtk(sk.Scene(sphere, lights=spot, window_size=WINDOW))
