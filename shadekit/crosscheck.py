@@ -30,7 +30,7 @@ from .raster import GBuffer, rasterize, shade
 from .raster.fragments import interpolated
 from .raster.shaders import compose, fragment_surface
 from .report import CrossCheckReport
-from .scene import Scene
+from .scene import Scene, describe_mesh
 from .shading import SHADINGS, point_illumination
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
@@ -227,6 +227,48 @@ def _scene_summary(scene: Scene) -> dict[str, Any]:
     }
 
 
+#: A mesh whose float32 coordinates step by more than this fraction of its size gets a note in the report.
+FLOAT32_NOTE_FRACTION = 1e-4
+
+
+def float32_notes(scene: Scene) -> tuple[tuple[str, str], ...]:
+    """Say which meshes lie so far from the origin that VTK's float32 points move them visibly.
+
+    VTK hands points to OpenGL as float32; far from the origin their spacing is a large part
+    of a small mesh (a mesh of size 1 at 1e5 steps by 0.0078), and differences between the
+    two sides there come from that rounding, not from the lighting. Each note is a
+    ``(what, why)`` pair for :attr:`CrossCheckReport.not_checked`.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> what, why = float32_notes(sk.Scene(pv.Sphere(center=(1e5, 0, 0), radius=0.5)))[0]
+    >>> what, why[:50]
+    ('float32 precision', 'mesh 0 (1680 cells) lies up to 1e+05 from the orig')
+    >>> float32_notes(sk.Scene(pv.Sphere()))
+    ()
+    """
+    notes = []
+    for k, actor in enumerate(scene.actors):
+        points = actor.surface().points
+        if points.size == 0:
+            continue
+        largest = float(np.abs(points).max())
+        size = float((points.max(axis=0) - points.min(axis=0)).max())
+        step = float(np.spacing(np.float32(largest)))
+        if size > 0 and step > FLOAT32_NOTE_FRACTION * size:
+            notes.append(
+                (
+                    "float32 precision",
+                    f"{describe_mesh(k, None, actor.mesh)} lies up to {largest:.3g} from the origin with size "
+                    f"{size:.3g}: VTK's float32 points step by {step:.3g} there ({100 * step / size:.2g} % of its "
+                    "size), so its triangles move by that much on VTK's side; differences on it can come from float32 "
+                    "rounding rather than the lighting (translate the mesh nearer the origin to check the lighting)",
+                )
+            )
+    return tuple(notes)
+
+
 def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] = SHADINGS) -> CrossCheckReport:
     """Render a scene with VTK offscreen and with shadekit, and measure where and by how much they agree.
 
@@ -328,4 +370,4 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
         seconds["shadekit"] += time.perf_counter() - t0
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start
-    return CrossCheckReport(tuple(measurements), _scene_summary(scene), gl, seconds)
+    return CrossCheckReport(tuple(measurements), _scene_summary(scene), gl, seconds, float32_notes(scene))

@@ -248,3 +248,14 @@ def test_vtk_gbuffer_does_not_depend_on_the_shading():
         np.testing.assert_array_equal(other.front_facing, phong.front_facing)
     np.testing.assert_array_equal(gouraud.normal, phong.normal)
     assert phong.mask.sum() > 500
+
+
+def test_a_mesh_far_from_the_origin_gets_a_float32_note_in_the_report_and_the_failure_message():
+    """A unit mesh at 1e5: VTK's float32 points step by 1/128 there; the report says so (issue 9)."""
+    far = pv.Sphere(center=(1e5, 0, 0), radius=0.5, theta_resolution=16, phi_resolution=12)
+    report = sk.crosscheck(sk.Scene(far, lights=sk.Headlight(), window_size=(64, 48)), shadings=("phong",))
+    ((what, why),) = report.not_checked
+    assert what == "float32 precision" and "step by 0.00781" in why and "1e+05" in why
+    assert any(w == "float32 precision" for w, _ in report.caveats())  # shown on the HTML page too
+    near = sk.crosscheck(sk.Scene(pv.Sphere(), lights=sk.Headlight(), window_size=(64, 48)), shadings=("phong",))
+    assert near.not_checked == ()
