@@ -38,21 +38,55 @@ def pytest_addoption(parser: Any) -> None:
         "--shadekit-out",
         default=None,
         metavar="DIR",
-        help="save the reports and difference images of failing shadekit cross-checks under DIR",
+        help="save the report of every shadekit cross-check under DIR (a folder per test and check) and "
+        "DIR/index.html, one page of them all",
     )
+
+
+def _folder_of(nodeid: str) -> str:
+    """A test's folder under ``--shadekit-out``: its node id (unique across modules and parameters), made safe."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", nodeid).strip("_")
 
 
 @pytest.fixture
 def shadekit_crosscheck(request: Any, tmp_path: Path) -> Callable[..., Any]:
-    """A function that asserts a scene or plotter is lit by VTK as shadekit predicts."""
-    from shadekit.testing import assert_lighting_matches_vtk
+    """A function that asserts a scene or plotter is lit by VTK as shadekit predicts.
+
+    With ``--shadekit-out DIR`` every check's report is saved (passed or not) under
+    ``DIR/<test node id>/check-<n>``; otherwise a failing check's report goes to the test's
+    ``tmp_path``.
+    """
+    from shadekit.crosscheck import crosscheck
+    from shadekit.testing import assert_report_passed
 
     root = request.config.getoption("--shadekit-out")
-    test_name = re.sub(r"[^A-Za-z0-9_.-]+", "_", request.node.name)
     calls = iter(range(1_000_000))
 
     def check(scene_or_plotter: Any, shadings: Any = ("flat", "gouraud", "phong")) -> Any:
-        folder = (Path(root) / test_name if root else tmp_path / "shadekit") / f"check-{next(calls)}"
-        return assert_lighting_matches_vtk(scene_or_plotter, shadings=shadings, save_to=folder)
+        n = next(calls)
+        folder = Path(root) / _folder_of(request.node.nodeid) / f"check-{n}" if root else tmp_path / f"shadekit-{n}"
+        report = crosscheck(scene_or_plotter, shadings=shadings)
+        if root and report.passed:
+            report.save(folder)  # a failing report is saved by assert_report_passed, with its message
+        return assert_report_passed(report, save_to=folder)
 
     return check
+
+
+def pytest_sessionfinish(session: Any) -> None:
+    """Write ``--shadekit-out``'s page of every saved report (in the main process only, under pytest-xdist)."""
+    root = session.config.getoption("--shadekit-out", default=None)
+    if not root or hasattr(session.config, "workerinput") or not Path(root).is_dir():
+        return
+    import json
+
+    from shadekit._files import write_atomic
+    from shadekit.report_html import summary_page
+
+    reports = {
+        saved.parent.relative_to(root).as_posix(): json.loads(saved.read_text())
+        for saved in sorted(Path(root).glob("*/check-*/report.json"))
+    }
+    if reports:
+        page = summary_page(reports, title="shadekit cross-checks of this test session")
+        write_atomic(Path(root) / "index.html", page.encode())

@@ -394,7 +394,7 @@ def _summary(reports: list[Any], paths: list[Path], out: Path, as_json: bool) ->
             )
         )
         data.append(dict(report.to_dict(), name=name, out=str(out / name)))
-    write_atomic(out / "index.html", summary_page(dict(zip(names, reports))).encode())
+    write_atomic(out / "index.html", summary_page({n: r.to_dict() for n, r in zip(names, reports)}).encode())
     passed = all(r.passed for r in reports)
     if as_json:
         print(json.dumps({"passed": passed, "scenes": data}, indent=2))

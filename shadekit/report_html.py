@@ -338,35 +338,40 @@ def report_page(
     return _page(f"{title}: {verdict}", report_section(report, images, json_file, title, level=1))
 
 
-def summary_page(reports: Mapping[str, CrossCheckReport], title: str = "shadekit vs VTK: several scenes") -> str:
+def summary_page(reports: Mapping[str, Mapping[str, Any]], title: str = "shadekit vs VTK: several scenes") -> str:
     """Return an HTML page that lists several reports, each linked to its own page ``<name>/index.html``.
+
+    ``reports`` maps each report's folder (relative to the page) to the report as JSON
+    (:meth:`~shadekit.CrossCheckReport.to_dict`, or a saved ``report.json``), so that a page
+    can be made from reports of other processes (``shadekit compare --jobs``, pytest-xdist).
 
     Examples
     --------
     >>> import numpy as np, shadekit as sk
     >>> cells = np.zeros((1, 2), int)
     >>> m = sk.measure("flat", "gbuffer", "demo", np.zeros((1, 2, 3), np.uint8), np.zeros((1, 2, 3)), (cells, cells))
-    >>> 'href="bunny/index.html"' in summary_page({"bunny": sk.CrossCheckReport((m,), {}, {}, {})})
+    >>> 'href="bunny/index.html"' in summary_page({"bunny": sk.CrossCheckReport((m,), {}, {}, {}).to_dict()})
     True
     """
     rows, classes = [], []
     for name, report in reports.items():
-        bars = [b for m in report.measurements for b in m.bars]
-        verdict = "PASS" if report.passed else "FAIL"
+        checks = [check for by_check in report.get("shadings", {}).values() for check in by_check.values()]
+        bars = [bar for check in checks for bar in check.get("bars", [])]
+        passed = bool(report.get("passed"))
         rows.append(
             [
                 f'<td><a href="{_e(quote(name))}/index.html">{_e(name)}</a></td>',
-                f"<td>{_e(' '.join(report.shadings))}</td>",
-                f'<td class="num">{sum(b.passed for b in bars)}/{len(bars)}</td>',
-                f'<td class="{"ok" if report.passed else "bad"}">{verdict}</td>',
+                f"<td>{_e(' '.join(report.get('shadings', {})))}</td>",
+                f'<td class="num">{sum(bool(b.get("passed")) for b in bars)}/{len(bars)}</td>',
+                f'<td class="{"ok" if passed else "bad"}">{"PASS" if passed else "FAIL"}</td>',
             ]
         )
-        classes.append("" if report.passed else "failed")
-    passed = sum(r.passed for r in reports.values())
+        classes.append("" if passed else "failed")
+    passed = sum(bool(r.get("passed")) for r in reports.values())
     body = (
-        f"<h1>{_e(title)}</h1>\n<p>{passed} of {len(reports)} scenes passed every threshold; each scene's "
-        f"report (metrics, images, scene) is on its own page.</p>\n"
-        + _table(("scene", "shadings", "thresholds passed", "result"), rows, classes)
+        f"<h1>{_e(title)}</h1>\n<p>{passed} of {len(reports)} passed every threshold; each report (metrics, "
+        "images, scene) is on its own page.</p>\n"
+        + _table(("report", "shadings", "thresholds passed", "result"), rows, classes)
     )
     return _page(title, body)
 

@@ -83,7 +83,12 @@ def test_the_fixture_in_a_child_pytest_session(tmp_path):
     )
     assert run.returncode == 0, run.stdout + run.stderr
     assert "2 passed" in run.stdout
-    assert not out.exists()  # nothing failed, nothing saved
+    # every check saved under its test's node id, and one page of them all linking each report's page
+    folders = sorted(p.parent.relative_to(out).as_posix() for p in out.glob("*/check-*/report.json"))
+    assert folders == ["test_user.py_test_lit_as_vtk/check-0", "test_user.py_test_plotter_lit_as_vtk/check-0"]
+    page = (out / "index.html").read_text()
+    assert all(f'href="{f}/index.html"' in page and (out / f / "index.html").is_file() for f in folders)
+    assert "2 of 2 passed" in page and "http" not in page
 
 
 def test_the_plugin_imports_nothing_of_shadekit_in_a_session_that_does_not_use_it(tmp_path):
