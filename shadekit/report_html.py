@@ -367,9 +367,9 @@ def summary_page(reports: Mapping[str, Mapping[str, Any]], title: str = "shadeki
             ]
         )
         classes.append("" if passed else "failed")
-    passed = sum(bool(r.get("passed")) for r in reports.values())
+    n_passed = sum(bool(r.get("passed")) for r in reports.values())
     body = (
-        f"<h1>{_e(title)}</h1>\n<p>{passed} of {len(reports)} passed every threshold; each report (metrics, "
+        f"<h1>{_e(title)}</h1>\n<p>{n_passed} of {len(reports)} passed every threshold; each report (metrics, "
         "images, scene) is on its own page.</p>\n"
         + _table(("report", "shadings", "thresholds passed", "result"), rows, classes)
     )

@@ -285,7 +285,7 @@ def test_compare_several_scenes_prints_one_summary_and_a_folder_each(small_scene
     assert all(
         f'href="{name}/index.html"' in page and (out / name / "index.html").is_file() for name in ("small", "small-2")
     )
-    assert "2 of 2 scenes passed" in page and "http" not in page
+    assert "2 of 2 passed" in page and "http" not in page
 
 
 @pytest.mark.slow
