@@ -29,24 +29,14 @@ import argparse
 import json
 import statistics
 import tempfile
-import time
+
+from timing import interleaved
 
 import shadekit as sk
 from shadekit.vtk_bridge import VTKPipeline
 
 SHADINGS = ("flat", "gouraud", "phong")
 GOAL = 5.0
-
-
-def interleaved(fns, repeats: int) -> list[float]:
-    """Median wall time of each of ``fns``, run in turn ``repeats`` times (so that a busy machine slows all alike)."""
-    times: list[list[float]] = [[] for _ in fns]
-    for _ in range(repeats):
-        for fn, out in zip(fns, times):
-            t0 = time.perf_counter()
-            fn()
-            out.append(time.perf_counter() - t0)
-    return [statistics.median(t) for t in times]
 
 
 def main() -> None:

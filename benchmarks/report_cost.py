@@ -17,29 +17,18 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
-import time
 import types
 from pathlib import Path
+
+from timing import interleaved
 
 import shadekit as sk
 
 ROOT = Path(__file__).resolve().parents[1]
 GOAL = 0.5
-
-
-def interleaved(fns, repeats: int) -> list[float]:
-    """Median wall time of each of ``fns``, run in turn ``repeats`` times (so that a busy machine slows all alike)."""
-    times: list[list[float]] = [[] for _ in fns]
-    for _ in range(repeats):
-        for fn, out in zip(fns, times):
-            t0 = time.perf_counter()
-            fn()
-            out.append(time.perf_counter() - t0)
-    return [statistics.median(t) for t in times]
 
 
 def _module(name: str, source: str) -> types.ModuleType:

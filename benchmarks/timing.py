@@ -1,0 +1,18 @@
+"""Timing shared by the benchmark scripts (imported as ``timing``: a script's own folder is on ``sys.path``)."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable, Sequence
+
+
+def interleaved(fns: Sequence[Callable[[], object]], repeats: int) -> list[float]:
+    """Median wall time of each of ``fns``, run in turn ``repeats`` times (so that a busy machine slows all alike)."""
+    times: list[list[float]] = [[] for _ in fns]
+    for _ in range(repeats):
+        for fn, out in zip(fns, times):
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+    return [statistics.median(t) for t in times]
