@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple, Union
 import numpy as np
 
 from ._arrays import frozen
+from ._memory import ensure_memory
 from .colors import rgb_to_uint8
 from .discontinuity import near_discontinuity
 from .errors import ValidationError
@@ -227,6 +228,10 @@ def _scene_summary(scene: Scene) -> dict[str, Any]:
     }
 
 
+#: Peak bytes per window pixel of a cross-check (VTK's window and value passes, both G-buffers, the images of
+#: every check): 582 measured on the built-in scene at 1200x900 (peak RSS against 400x300), rounded up.
+CROSSCHECK_BYTES_PER_PIXEL = 640
+
 #: A mesh whose float32 coordinates step by more than this fraction of its size gets a note in the report.
 FLOAT32_NOTE_FRACTION = 1e-4
 
@@ -318,6 +323,8 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     start = time.perf_counter()
     scene = _as_scene(scene_or_plotter)
     shadings = _shadings(shadings)
+    width, height = scene.window_size
+    ensure_memory(f"a cross-check of {width}x{height} pixels", width * height * CROSSCHECK_BYTES_PER_PIXEL)
     gl = _gl_info()
     seconds = {"vtk": 0.0, "shadekit": 0.0}
     t0 = time.perf_counter()

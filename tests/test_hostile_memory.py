@@ -34,6 +34,8 @@ case | outcome before | outcome after
 - rasterize_30000: rasterize at window_size 30000x30000, a plane filling it | refused after using 10 GB
   (issue text) | ValidationError up front, "rasterizing 30000x30000 pixels (up to 900000000 covered)
   needs 62.0 GiB of memory, but only 19.0 GiB is available", peak 0.19 GiB
+- crosscheck_16384: sk.crosscheck at window_size 16384x16384 | killed at 24 GB (issue text: compare) |
+  ValidationError before VTK's window opens, "a cross-check of 16384x16384 pixels needs ... GiB"
 """
 
 from __future__ import annotations
@@ -189,3 +191,14 @@ def test_hostile_memory(name):
     # refused (or done) without a big allocation: the child's whole peak stays near the cost of its imports
     limit = PEAK_LIMIT + (1.5 * 2**30 if name == "save_image_16384" else 0)  # Pillow's 1 GiB image of the PNG
     assert result["peak"] < limit, f"{name}: peak {result['peak'] / 2**30:.2f} GiB"
+
+
+def test_a_cross_check_at_the_largest_window_is_refused_before_vtk_opens_it():
+    """compare at 16384x16384 was killed at 24 GB (issue 9): the whole cross-check is counted first."""
+    import pyvista as pv
+
+    import shadekit as sk
+
+    scene = sk.Scene(pv.Sphere(), window_size=(16384, 16384))
+    with pytest.raises(sk.ValidationError, match=r"a cross-check of 16384x16384 pixels needs [0-9.]+ GiB"):
+        sk.crosscheck(scene, shadings="flat")
