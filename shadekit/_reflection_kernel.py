@@ -96,6 +96,17 @@ def _load_geometry(s, points, normals, m):  # pragma: no cover - compiled
     return probe != 0.0
 
 
+@jit(inline="always", **_JIT)
+def _towards(s, j, qx, qy, qz):  # pragma: no cover - compiled
+    """The unit vector from point ``j`` of the block to ``(qx, qy, qz)`` and its distance (zero at the point)."""
+    x = qx - s[_PX, j]
+    y = qy - s[_PY, j]
+    z = qz - s[_PZ, j]
+    dist = np.sqrt(x * x + y * y + z * z)
+    inv = 1.0 / dist if dist > 0.0 else 0.0
+    return x * inv, y * inv, z * inv, dist
+
+
 @jit(**_JIT)
 def _view_rays(s, m, eye, parallel):  # pragma: no cover - compiled
     """``v``: towards the eye position, or against the view direction ``eye`` in parallel projection."""
@@ -107,14 +118,7 @@ def _view_rays(s, m, eye, parallel):  # pragma: no cover - compiled
         return
     ex, ey, ez = eye[0], eye[1], eye[2]
     for j in range(m):
-        x = ex - s[_PX, j]
-        y = ey - s[_PY, j]
-        z = ez - s[_PZ, j]
-        length = np.sqrt(x * x + y * y + z * z)
-        inv = 1.0 / length if length > 0.0 else 0.0
-        s[_VX, j] = x * inv
-        s[_VY, j] = y * inv
-        s[_VZ, j] = z * inv
+        s[_VX, j], s[_VY, j], s[_VZ, j], _ = _towards(s, j, ex, ey, ez)
 
 
 @jit(**_JIT)
@@ -135,14 +139,7 @@ def _positional_rays(s, m, qx, qy, qz, constant, linear, quadratic):  # pragma: 
     attenuation infinite, and infinity times a factor of exactly 0 NaN: it saturates instead.
     """
     for j in range(m):
-        x = qx - s[_PX, j]
-        y = qy - s[_PY, j]
-        z = qz - s[_PZ, j]
-        dist = np.sqrt(x * x + y * y + z * z)
-        inv = 1.0 / dist if dist > 0.0 else 0.0
-        s[_LX, j] = x * inv
-        s[_LY, j] = y * inv
-        s[_LZ, j] = z * inv
+        s[_LX, j], s[_LY, j], s[_LZ, j], dist = _towards(s, j, qx, qy, qz)
         s[_ATT, j] = min(1.0 / (constant + linear * dist + quadratic * dist * dist), FLOAT_MAX)
 
 
