@@ -335,7 +335,10 @@ def test_a_progress_bar_only_on_a_terminal(tmp_path):
     args = ["bake", str(sk.DATA_DIR / "bunny.ply"), "--out", str(tmp_path / "b.ply"), "--shading", "flat"]
     main_fd, child_fd = pty.openpty()
     try:
-        run = _shadekit(args, stderr=child_fd, stdout=subprocess.PIPE)
+        # read the terminal while the command runs: a full pty buffer would block its progress bar
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "shadekit.cli", *args], stderr=child_fd, stdout=subprocess.PIPE, text=True
+        )
         os.close(child_fd)
         child_fd = -1
         seen = b""
@@ -347,6 +350,8 @@ def test_a_progress_bar_only_on_a_terminal(tmp_path):
             if not chunk:
                 break
             seen += chunk
+        stdout = proc.communicate(timeout=600)[0]
+        run = subprocess.CompletedProcess(proc.args, proc.returncode, stdout)
     finally:
         os.close(main_fd)
         if child_fd >= 0:
