@@ -47,7 +47,7 @@ import numpy as np
 import pyvista as pv
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import reference
-from vtkmodules.vtkRenderingCore import vtkActor, vtkLight, vtkPolyDataMapper
+from vtkmodules.vtkRenderingCore import vtkActor, vtkActor2D, vtkLight, vtkPolyDataMapper
 
 from ._typing import WindowSize
 from .camera import Camera
@@ -59,28 +59,81 @@ from .mesh_actor import MeshActor
 _COLORS = "vtk_colors"
 _VTK_SURFACE, _VTK_PBR = 2, 3
 
+#: Why a prop's pixels are left out of a window check (:func:`shadekit.crosscheck`), in the order the check
+#: switches them off to measure their pixels. Keys are short names; values say what they are.
+LEFT_OUT_REASONS = {
+    "overlay": "overlay renderers (orientation widgets, axes)",
+    "2d": "2D actors (text, scalar bars, annotations)",
+    "edges": "edges (show_edges=True)",
+    "unlit": "unlit actors (lighting=False, such as add_floor)",
+    "translucent": "translucent actors (opacity < 1)",
+    "points_lines": "points and lines (style 'points' or 'wireframe', line and vertex cells)",
+    "texture": "textures",
+    "pbr": "physically based rendering (pbr=True)",
+    "culling": "face culling and backface properties",
+    "other": "other props (volumes, images, assemblies)",
+}
 
-def _unsupported(name: str, actor: vtkActor) -> list[str]:
-    """The VTK settings of ``actor`` that a shadekit scene cannot represent."""
+
+class LeftOut(NamedTuple):
+    """A prop of a renderer that a Scene does not hold (or, for ``"edges"``, the part of one it does not).
+
+    Attributes
+    ----------
+    what : str
+        The prop named for a message: ``"actor 2 ('Floor(-z)', 1 cells)"``.
+    reason : str
+        A key of :data:`LEFT_OUT_REASONS`.
+    detail : str
+        The setting that puts it there: ``"opacity 0.5"``, ``"lighting=False"``.
+    prop : vtkProp
+        The prop itself (the window check switches it off a moment to measure its pixels).
+    """
+
+    what: str
+    reason: str
+    detail: str
+    prop: Any
+
+    def __str__(self) -> str:
+        return f"{self.what}: {self.detail}"
+
+
+def _describe(index: int, name: str, prop: Any) -> str:
+    """``actor 2 ('Floor(-z)', 1 cells)``: by index, the name the user gave (not an address) and the cell count."""
+    parts = [] if not name or "Addr=" in name else [repr(name)]
+    mapper = prop.GetMapper() if hasattr(prop, "GetMapper") else None
+    data = mapper.GetInput() if mapper is not None and hasattr(mapper, "GetInput") else None
+    if data is not None and hasattr(data, "GetNumberOfCells"):
+        parts.append(f"{data.GetNumberOfCells()} cells")
+    elif not isinstance(prop, vtkActor):
+        parts.append(type(prop).__name__)
+    return f"actor {index}" + (f" ({', '.join(parts)})" if parts else "")
+
+
+def _left_out_reason(actor: vtkActor) -> tuple[str, str] | None:
+    """Why a visible ``vtkActor`` cannot be a mesh of a Scene: (a key of :data:`LEFT_OUT_REASONS`, the setting), or None."""
     prop = actor.GetProperty()
-    found = []
+    data = actor.GetMapper().GetInput()
     if prop.GetRepresentation() != _VTK_SURFACE:
-        found.append(f"representation {prop.GetRepresentationAsString()!r} (only 'Surface')")
+        return "points_lines", f"style {prop.GetRepresentationAsString().lower()!r}"
+    if hasattr(data, "GetNumberOfLines"):
+        polys, lines, verts = data.GetNumberOfPolys() + data.GetNumberOfStrips(), data.GetNumberOfLines(), data.GetNumberOfVerts()
+        if lines or verts or not polys:
+            return "points_lines", f"{polys} polygons, {lines} lines, {verts} vertices"
     if prop.GetOpacity() < 1:
-        found.append(f"opacity {prop.GetOpacity()} (only 1)")
-    if prop.GetEdgeVisibility():
-        found.append("show_edges=True")
+        return "translucent", f"opacity {prop.GetOpacity():g}"
     if not prop.GetLighting():
-        found.append("lighting=False")
+        return "unlit", "lighting=False"
     if prop.GetInterpolation() == _VTK_PBR:
-        found.append("physically based rendering (pbr=True)")
+        return "pbr", "pbr=True"
     if actor.GetTexture() is not None or prop.GetNumberOfTextures():
-        found.append("a texture")
+        return "texture", "a texture"
     if actor.GetBackfaceProperty() is not None:
-        found.append("a backface property")
+        return "culling", "a backface property"
     if prop.GetBackfaceCulling() or prop.GetFrontfaceCulling():
-        found.append("face culling")
-    return [f"actor {name!r}: {what}" for what in found]
+        return "culling", "face culling"
+    return None
 
 
 def _vertex_colors(mapper: Any, data: Any) -> tuple[str, np.ndarray] | None:
@@ -99,12 +152,11 @@ def _vertex_colors(mapper: Any, data: Any) -> tuple[str, np.ndarray] | None:
     return ("cell" if int(cell_flag) == 1 else "point"), vtk_to_numpy(colors)[:, :3].copy()
 
 
-def _mesh_actor(name: str, actor: vtkActor) -> MeshActor:
+def _mesh_actor(what: str, actor: vtkActor) -> MeshActor:
     mapper = actor.GetMapper()
-    mapper.Update()  # runs the mapper's input pipeline (PyVista's active-scalars filter); renders nothing
     data = pv.wrap(mapper.GetInput())
     if data is None or data.n_points == 0:
-        raise ValidationError(f"actor {name!r} has no mesh on its mapper")
+        raise ValidationError(f"{what} has no mesh on its mapper")
     colors = _vertex_colors(mapper, data)
     matrix = pv.array_from_vtkmatrix(actor.GetMatrix())
     data = data.copy(deep=False) if np.allclose(matrix, np.eye(4)) else data.transform(matrix, inplace=False)
@@ -178,8 +230,162 @@ class PlotterParts(NamedTuple):
     background: tuple[float, float, float]
 
 
-def plotter_parts(plotter: Any) -> PlotterParts:
-    """Read a ``pyvista.Plotter`` (its active renderer) into the parts of a :class:`shadekit.Scene`.
+#: VTK's interpolation of an actor, as the shading that predicts its pixels: VTK 9.7 lights "Gouraud" per
+#: fragment, as Phong (``docs/vtk_departures.md``).
+_PREDICTED_SHADING = {0: "flat", 1: "phong", 2: "phong"}
+
+
+class RendererParts(NamedTuple):
+    """One renderer of a plotter read for a check: the Scene's parts, what is left out, and where it draws.
+
+    Attributes
+    ----------
+    parts : PlotterParts
+        The Scene's keyword arguments (``window_size`` is the renderer's viewport in pixels).
+    shadings : tuple of str
+        Per mesh, the shading that predicts VTK's pixels: ``"flat"`` for flat interpolation,
+        ``"phong"`` for VTK's Gouraud and Phong (both lit per fragment in VTK 9.7).
+    left_out : tuple of LeftOut
+        The visible props (or parts of them) the Scene does not hold.
+    index : int
+        The renderer's index in ``plotter.renderers``.
+    location : (row, col)
+        Its place in the plotter's grid of subplots.
+    viewport : (x, y, width, height)
+        Its pixels in the window, ``(x, y)`` the lower-left corner (as VTK counts, y up).
+    """
+
+    parts: PlotterParts
+    shadings: tuple[str, ...]
+    left_out: tuple[LeftOut, ...]
+    index: int
+    location: tuple[int, int]
+    viewport: tuple[int, int, int, int]
+
+
+def _renderers(plotter: Any) -> Any:
+    renderers = getattr(plotter, "renderers", None)
+    if renderers is None or not hasattr(plotter, "renderer") or not hasattr(plotter, "window_size"):
+        raise ValidationError(f"expected a pyvista.Plotter, got {type(plotter).__name__}")
+    return renderers
+
+
+def renderer_index(plotter: Any, renderer: int | tuple[int, int] | None) -> int:
+    """The index in ``plotter.renderers`` of ``renderer``: an index, a ``(row, col)`` of the subplots, or None.
+
+    ``None`` takes the plotter's only renderer; a plotter with subplots must say which.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True, shape=(1, 2))
+    >>> renderer_index(pl, (0, 1)), renderer_index(pl, 0)
+    (1, 0)
+    >>> pl.close()
+    """
+    renderers = _renderers(plotter)
+    count = len(renderers)
+    if renderer is None:
+        if count == 1:
+            return 0
+        raise ValidationError(
+            f"the plotter has {count} renderers (subplots of shape {tuple(plotter.shape)}); pass renderer=(row, col) "
+            f"or an index 0..{count - 1} to read one"
+        )
+    if isinstance(renderer, (int, np.integer)) and not isinstance(renderer, bool) and 0 <= renderer < count:
+        return int(renderer)
+    if isinstance(renderer, tuple) and len(renderer) == 2 and all(isinstance(i, (int, np.integer)) for i in renderer):
+        try:
+            index = int(renderers.loc_to_index(renderer))
+        except (IndexError, ValueError, TypeError):
+            index = -1
+        if 0 <= index < count:
+            return index
+    raise ValidationError(
+        f"renderer must be a (row, col) of the plotter's subplots of shape {tuple(plotter.shape)} or an index "
+        f"0..{count - 1}, got {renderer!r}"
+    )
+
+
+def viewport_pixels(viewport: Any, window_size: tuple[int, int]) -> tuple[int, int, int, int]:
+    """A renderer's normalised viewport in window pixels ``(x, y, width, height)``, as VTK rounds it.
+
+    VTK rounds each corner to the nearest pixel (``vtkViewport::GetTiledSizeAndOrigin``).
+
+    Examples
+    --------
+    >>> viewport_pixels((0.5, 0.0, 1.0, 1.0), (301, 200))
+    (151, 0, 150, 200)
+    """
+    w, h = window_size
+    x0, y0, x1, y1 = (int(c * size + 0.5) for c, size in zip(viewport, (w, h, w, h)))
+    return x0, y0, x1 - x0, y1 - y0
+
+
+def read_renderer(plotter: Any, renderer: int | tuple[int, int] | None = None) -> RendererParts:
+    """Read one renderer of a ``pyvista.Plotter`` for a check: a Scene's parts and what is left out of it.
+
+    Every visible prop is either a mesh of the Scene or left out with its reason
+    (:data:`LEFT_OUT_REASONS`); a mesh with ``show_edges=True`` is both: its surface is
+    read and its edges are left out. A renderer with nothing a Scene can hold is refused
+    with what was left out and why.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True, window_size=(64, 48))
+    >>> _ = pl.add_mesh(pv.Sphere(), smooth_shading=True, show_edges=True)
+    >>> _ = pl.add_floor()
+    >>> read = read_renderer(pl)
+    >>> read.shadings, [str(item) for item in read.left_out]
+    (('phong',), ['actor 0 (1680 cells): show_edges=True', "actor 1 ('Floor(-z)', 100 cells): lighting=False"])
+    >>> pl.close()
+    """
+    renderers = _renderers(plotter)
+    index = renderer_index(plotter, renderer)
+    ren = renderers[index]
+    names = {id(prop): name for name, prop in ren.actors.items()}
+    meshes: list[MeshActor] = []
+    shadings: list[str] = []
+    left_out: list[LeftOut] = []
+    props = ren.GetViewProps()
+    for k in range(props.GetNumberOfItems()):
+        prop = props.GetItemAsObject(k)
+        if not prop.GetVisibility():
+            continue
+        what = _describe(k, names.get(id(prop), ""), prop)
+        if not isinstance(prop, vtkActor) or prop.GetMapper() is None:
+            reason = "2d" if isinstance(prop, vtkActor2D) else "other"
+            left_out.append(LeftOut(what, reason, type(prop).__name__, prop))
+            continue
+        prop.GetMapper().Update()  # runs the mapper's input pipeline (PyVista's active-scalars filter); renders nothing
+        why = _left_out_reason(prop)
+        if why is not None:
+            left_out.append(LeftOut(what, *why, prop))
+            continue
+        meshes.append(_mesh_actor(what, prop))
+        shadings.append(_PREDICTED_SHADING.get(prop.GetProperty().GetInterpolation(), "phong"))
+        if prop.GetProperty().GetEdgeVisibility():
+            left_out.append(LeftOut(what, "edges", "show_edges=True", prop))
+    if not meshes:
+        why = "; ".join(map(str, left_out))
+        raise ValidationError("the plotter has no visible mesh a Scene can hold" + (f" ({why})" if why else ""))
+    window = (int(plotter.window_size[0]), int(plotter.window_size[1]))
+    viewport = viewport_pixels(ren.GetViewport(), window)
+    size = (max(viewport[2], 1), max(viewport[3], 1))
+    parts = PlotterParts(
+        mesh=meshes,
+        lights=_lights(ren),
+        camera=_camera(ren, size),
+        window_size=size,
+        background=tuple(ren.GetBackground()),
+    )
+    location = tuple(int(i) for i in renderers.index_to_loc(index)) if len(renderers) > 1 else (0, 0)
+    return RendererParts(parts, tuple(shadings), tuple(left_out), index, location, viewport)  # type: ignore[arg-type]
+
+
+def plotter_parts(plotter: Any, renderer: int | tuple[int, int] | None = None) -> PlotterParts:
+    """Read a ``pyvista.Plotter`` (one renderer) into the parts of a :class:`shadekit.Scene`.
 
     :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>` is the public way in; see
     it for the parameters and errors, and the module documentation for what is read.
@@ -194,28 +400,4 @@ def plotter_parts(plotter: Any) -> PlotterParts:
     (1, (64, 48))
     >>> pl.close()
     """
-    renderers = getattr(plotter, "renderers", None)
-    if renderers is None or not hasattr(plotter, "renderer"):
-        raise ValidationError(f"expected a pyvista.Plotter, got {type(plotter).__name__}")
-    if len(renderers) > 1:
-        raise ValidationError(f"the plotter has {len(renderers)} renderers (subplots); shadekit reads one")
-    renderer = plotter.renderer
-    items = [
-        (name, prop)
-        for name, prop in renderer.actors.items()
-        if isinstance(prop, vtkActor) and prop.GetVisibility() and prop.GetMapper() is not None
-    ]
-    if not items:
-        raise ValidationError("the plotter has no visible mesh actor")
-    problems = [p for name, actor in items for p in _unsupported(name, actor)]
-    if problems:
-        raise ValidationError("shadekit cannot represent these VTK settings: " + "; ".join(problems))
-    actors = [_mesh_actor(name, actor) for name, actor in items]
-    window_size = (int(plotter.window_size[0]), int(plotter.window_size[1]))
-    return PlotterParts(
-        mesh=actors,
-        lights=_lights(renderer),
-        camera=_camera(renderer, window_size),
-        window_size=window_size,
-        background=tuple(renderer.GetBackground()),
-    )
+    return read_renderer(plotter, renderer).parts

@@ -150,28 +150,36 @@ class Scene:
         return (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]), float(lo[2]), float(hi[2]))
 
     @classmethod
-    def from_plotter(cls, plotter: Any) -> Scene:
-        """Read a ``pyvista.Plotter`` (its active renderer) into a Scene.
+    def from_plotter(cls, plotter: Any, renderer: int | tuple[int, int] | None = None) -> Scene:
+        """Read a ``pyvista.Plotter`` (one of its renderers) into a Scene.
 
-        See :mod:`shadekit.plotter_import` for what is read and the caveats.
+        See :mod:`shadekit.plotter_import` for what is read and the caveats. Props a
+        Scene cannot hold (2D actors, translucent, unlit, textured or PBR actors, points
+        and lines, volumes) are left out, as are the edges of ``show_edges=True``:
+        :func:`shadekit.crosscheck` lists them in its report and, in a window check,
+        leaves their pixels out of the comparison.
 
         Parameters
         ----------
         plotter : pyvista.Plotter
-            A plotter with one renderer (no subplots) and at least one visible mesh.
+            A plotter with at least one visible mesh a Scene can hold.
+        renderer : (row, col) or int, optional
+            Which subplot to read, by its place in ``plotter.shape`` or its index in
+            ``plotter.renderers``; ``None`` reads the plotter's only renderer. The Scene's
+            window is that renderer's viewport.
 
         Returns
         -------
         Scene
             The meshes, lights (with ``AmbientLight((1, 1, 1), 1.0)`` first), camera, window
-            size and background of the plotter.
+            size and background of the renderer.
 
         Raises
         ------
         ValidationError
-            For subplots, a plotter without a visible mesh, or actor settings a Scene
-            cannot represent (wireframe, opacity, edges, lighting off, PBR, textures, backface
-            properties, face culling); the message lists them all.
+            For subplots without ``renderer``, a renderer that is not one of the plotter's,
+            or one without a visible mesh a Scene can hold (the message says what each
+            visible prop is and why it is left out).
 
         Examples
         --------
@@ -182,8 +190,13 @@ class Scene:
         >>> scene.window_size, len(scene.actors), [type(lt).__name__ for lt in scene.lights][:3]
         ((64, 48), 1, ['AmbientLight', 'Headlight', 'DirectionalLight'])
         >>> pl.close()
+        >>> pl = pv.Plotter(off_screen=True, window_size=(200, 100), shape=(1, 2))
+        >>> _ = pl.add_mesh(pv.Sphere())
+        >>> sk.Scene.from_plotter(pl, renderer=(0, 0)).window_size
+        (100, 100)
+        >>> pl.close()
         """
-        parts = plotter_parts(plotter)
+        parts = plotter_parts(plotter, renderer)
         return cls(
             parts.mesh,
             lights=parts.lights,

@@ -192,16 +192,35 @@ def test_interpolate_before_map_differs_inside_triangles_only_where_colours_are_
     assert np.all(gb.actor_id[diff > 1] == 0)
 
 
-def test_refuses_what_a_scene_cannot_hold() -> None:
+def test_leaves_out_what_a_scene_cannot_hold_and_names_it() -> None:
+    from shadekit.plotter_import import read_renderer
+
     pl = _plotter()
-    pl.add_mesh(pv.Sphere(), show_edges=True, opacity=0.5)
-    with pytest.raises(sk.ValidationError, match="opacity 0.5") as err:
-        sk.Scene.from_plotter(pl)
-    assert "show_edges=True" in str(err.value)
+    pl.add_mesh(pv.Sphere(), show_edges=True, name="ball")
+    pl.add_mesh(pv.Cube(center=(2, 0, 0)), opacity=0.5)
+    pl.add_mesh(pv.Cube(center=(-2, 0, 0)), style="wireframe")
+    pl.add_mesh(pv.Line())
+    pl.add_floor()
+    pl.add_text("title", name="title")
+    read = read_renderer(pl)
+    assert len(read.parts.mesh) == 1 and read.shadings == ("flat",)
+    assert [(item.what, item.reason, item.detail) for item in read.left_out] == [
+        ("actor 0 ('ball', 1680 cells)", "edges", "show_edges=True"),
+        ("actor 1 (6 cells)", "translucent", "opacity 0.5"),
+        ("actor 2 (6 cells)", "points_lines", "style 'wireframe'"),
+        ("actor 3 (1 cells)", "points_lines", "0 polygons, 1 lines, 0 vertices"),
+        ("actor 4 (vtkScalarBarActor)", "2d", "vtkScalarBarActor"),  # the line's scalars
+        ("actor 5 ('Floor(-z)', 100 cells)", "unlit", "lighting=False"),
+        ("actor 6 ('title', CornerAnnotation)", "2d", "CornerAnnotation"),
+    ]
+    assert len(sk.Scene.from_plotter(pl).actors) == 1
     pl.close()
-    pl = pv.Plotter(off_screen=True, shape=(1, 2))
-    pl.add_mesh(pv.Sphere())
-    with pytest.raises(sk.ValidationError, match="subplots"):
+
+
+def test_refuses_a_plotter_with_nothing_a_scene_can_hold() -> None:
+    pl = _plotter()
+    pl.add_mesh(pv.Sphere(), opacity=0.5)
+    with pytest.raises(sk.ValidationError, match=r"no visible mesh a Scene can hold \(actor 0 \(1680 cells\): opacity 0.5"):
         sk.Scene.from_plotter(pl)
     pl.close()
     pl = _plotter()
@@ -210,6 +229,23 @@ def test_refuses_what_a_scene_cannot_hold() -> None:
     pl.close()
     with pytest.raises(sk.ValidationError, match="pyvista.Plotter"):
         sk.Scene.from_plotter(pv.Sphere())
+
+
+def test_a_subplot_is_read_by_its_place_or_index() -> None:
+    pl = pv.Plotter(off_screen=True, shape=(1, 2), window_size=(301, 200))
+    pl.add_mesh(pv.Sphere())
+    pl.subplot(0, 1)
+    pl.add_mesh(pv.Cube(), color="red")
+    with pytest.raises(sk.ValidationError, match=r"2 renderers \(subplots of shape \(1, 2\)\); pass renderer=\(row, col\)"):
+        sk.Scene.from_plotter(pl)
+    with pytest.raises(sk.ValidationError, match=r"renderer must be a \(row, col\).*got \(1, 0\)"):
+        sk.Scene.from_plotter(pl, renderer=(1, 0))
+    right = sk.Scene.from_plotter(pl, renderer=(0, 1))
+    assert right.actors[0].mesh.n_cells == 6 and right.window_size == (150, 200)
+    assert sk.Scene.from_plotter(pl, renderer=0).window_size == (151, 200)
+    pl.render()
+    assert [(r.GetOrigin(), r.GetSize()) for r in pl.renderers] == [((0, 0), (151, 200)), ((151, 0), (150, 200))]
+    pl.close()
 
 
 def test_plotter_parts_are_the_keywords_of_a_scene() -> None:
