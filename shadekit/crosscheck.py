@@ -11,10 +11,8 @@ interpolate, and its lit "Gouraud" is measured apart.
 
 from __future__ import annotations
 
-import functools
 import time
 from collections.abc import Iterable
-from dataclasses import asdict
 from typing import TYPE_CHECKING, Any, NamedTuple, Union
 
 import numpy as np
@@ -27,12 +25,15 @@ from .errors import ValidationError
 from .light_packing import pack_lights
 from .measurement import Measurement, PixelMasks, measure_masked, pixel_masks
 from .metrics import to_levels
+from .plotter_import import LEFT_OUT_REASONS, read_renderer
 from .raster import GBuffer, rasterize, shade
 from .raster.fragments import interpolated
 from .raster.shaders import compose, fragment_surface
 from .report import CrossCheckReport
-from .scene import Scene, describe_mesh
+from .scene import Scene
+from .scene_summary import float32_notes, gl_info_once, scene_summary
 from .shading import SHADINGS, point_illumination
+from .window_check import window_crosscheck
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     import pyvista
@@ -96,24 +97,40 @@ class _VertexColors(NamedTuple):
     back: list[np.ndarray]
 
 
-@functools.lru_cache(maxsize=1)
-def _gl_info() -> dict[str, str]:
-    """:func:`shadekit.gl_info`, asked once per process (it opens a window of its own)."""
-    from .vtk_bridge import gl_info
-
-    return gl_info()
-
-
-def _as_scene(scene_or_plotter: SceneOrPlotter) -> Scene:
+def _as_scene(scene_or_plotter: SceneOrPlotter) -> tuple[Scene, tuple[tuple[str, str], ...]]:
+    """The scene to check, and what a plotter held that the scene leaves out (as ``(what, why)`` notes)."""
     if isinstance(scene_or_plotter, Scene):
-        return scene_or_plotter
+        return scene_or_plotter, ()
+    read = read_renderer(scene_or_plotter)
+    parts = read.parts
+    scene = Scene(
+        parts.mesh, lights=parts.lights, camera=parts.camera, window_size=parts.window_size, background=parts.background
+    )
+    notes = tuple((f"{LEFT_OUT_REASONS[item.reason]} (not in the scene)", str(item)) for item in read.left_out)
+    return scene, notes
+
+
+#: Where a cross-check's VTK image comes from: the plotter's own window, or VTK rendering the scene again.
+SOURCES = ("window", "scene")
+
+
+def _source(scene_or_plotter: SceneOrPlotter, source: str | None) -> str:
     import pyvista as pv
 
-    if isinstance(scene_or_plotter, pv.Plotter):
-        return Scene.from_plotter(scene_or_plotter)
-    raise ValidationError(
-        f"crosscheck takes a shadekit Scene or a pyvista.Plotter, got {type(scene_or_plotter).__name__}"
-    )
+    if not isinstance(scene_or_plotter, (Scene, pv.Plotter)):
+        raise ValidationError(
+            f"crosscheck takes a shadekit Scene or a pyvista.Plotter, got {type(scene_or_plotter).__name__}"
+        )
+    if source is None:
+        return "scene" if isinstance(scene_or_plotter, Scene) else "window"
+    if source not in SOURCES:
+        raise ValidationError(f"source must be 'window' (a plotter's own screenshot) or 'scene', got {source!r}")
+    if source == "window" and isinstance(scene_or_plotter, Scene):
+        raise ValidationError(
+            "source='window' compares a plotter's own screenshot, and a Scene has no window: pass the "
+            "pyvista.Plotter, or use source='scene'"
+        )
+    return source
 
 
 def _shadings(shadings: str | Iterable[str]) -> tuple[str, ...]:
@@ -201,81 +218,20 @@ def _gouraud_checks(
     ]
 
 
-def _scene_summary(scene: Scene) -> dict[str, Any]:
-    def plain(x: Any) -> Any:
-        if isinstance(x, (tuple, list)):
-            return [plain(i) for i in x]
-        return x
-
-    lights = [
-        dict({"type": type(lt).__name__}, **{k: plain(val) for k, val in asdict(lt).items()}) for lt in scene.lights
-    ]
-    meshes = [
-        {
-            "points": int(a.mesh.n_points),
-            "cells": int(a.mesh.n_cells),
-            "scalars": a.scalars is not None,
-            "material": {k: plain(val) for k, val in asdict(a.material).items()},
-        }
-        for a in scene.actors
-    ]
-    return {
-        "window_size": list(scene.window_size),
-        "background": list(scene.background),
-        "camera": {k: plain(val) for k, val in asdict(scene.camera).items()},
-        "meshes": meshes,
-        "lights": lights,
-    }
-
-
 #: Peak bytes per window pixel of a cross-check (VTK's window and value passes, both G-buffers, the images of
 #: every check): 582 measured on the built-in scene at 1200x900 (peak RSS against 400x300), rounded up.
 CROSSCHECK_BYTES_PER_PIXEL = 640
 
-#: A mesh whose float32 coordinates step by more than this fraction of its size gets a note in the report.
-FLOAT32_NOTE_FRACTION = 1e-4
-
-
-def float32_notes(scene: Scene) -> tuple[tuple[str, str], ...]:
-    """Say which meshes lie so far from the origin that VTK's float32 points move them visibly.
-
-    VTK hands points to OpenGL as float32; far from the origin their spacing is a large part
-    of a small mesh (a mesh of size 1 at 1e5 steps by 0.0078), and differences between the
-    two sides there come from that rounding, not from the lighting. Each note is a
-    ``(what, why)`` pair for :attr:`CrossCheckReport.not_checked`.
-
-    Examples
-    --------
-    >>> import pyvista as pv, shadekit as sk
-    >>> what, why = float32_notes(sk.Scene(pv.Sphere(center=(1e5, 0, 0), radius=0.5)))[0]
-    >>> what, why[:50]
-    ('float32 precision', 'mesh 0 (1680 cells) lies up to 1e+05 from the orig')
-    >>> float32_notes(sk.Scene(pv.Sphere()))
-    ()
-    """
-    notes = []
-    for k, actor in enumerate(scene.actors):
-        points = actor.surface().points
-        if points.size == 0:
-            continue
-        largest = float(np.abs(points).max())
-        size = float((points.max(axis=0) - points.min(axis=0)).max())
-        step = float(np.spacing(np.float32(largest)))
-        if size > 0 and step > FLOAT32_NOTE_FRACTION * size:
-            notes.append(
-                (
-                    "float32 precision",
-                    f"{describe_mesh(k, None, actor.mesh)} lies up to {largest:.3g} from the origin with size "
-                    f"{size:.3g}: VTK's float32 points step by {step:.3g} there ({100 * step / size:.2g} % of its "
-                    "size), so its triangles move by that much on VTK's side; differences on it can come from float32 "
-                    "rounding rather than the lighting (translate the mesh nearer the origin to check the lighting)",
-                )
-            )
-    return tuple(notes)
-
-
-def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] = SHADINGS) -> CrossCheckReport:
+def crosscheck(
+    scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] | None = None, source: str | None = None
+) -> CrossCheckReport:
     """Render a scene with VTK offscreen and with shadekit, and measure where and by how much they agree.
+
+    A ``pyvista.Plotter`` is checked by its own window by default (``source="window"``,
+    :func:`shadekit.window_check.window_crosscheck`): its screenshot, as the user set it
+    up, against shadekit's prediction, one ``"window"`` measurement per renderer.
+    ``source="scene"`` (the default for a :class:`Scene`) reads the plotter into a Scene
+    and lets VTK render that scene again, with the checks below.
 
     Per shading, three measurements (each with ``max_abs``, ``mean_abs``, ``within_1``
     and ``pixels``, see :class:`~shadekit.Measurement`):
@@ -303,9 +259,14 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     Parameters
     ----------
     scene_or_plotter : Scene or pyvista.Plotter
-        A Plotter is read with :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>`.
-    shadings : sequence of {"flat", "gouraud", "phong"}
-        Which shadings to check.
+        What to check.
+    shadings : sequence of {"flat", "gouraud", "phong"}, optional
+        Which shadings to check: all three by default. A window check predicts one
+        picture: ``"auto"`` (the default: each actor in the shading VTK gave it) or one shading.
+    source : {"window", "scene"}, optional
+        Compare with the plotter's own screenshot, or with VTK's render of the scene read
+        from it (:meth:`Scene.from_plotter <shadekit.Scene.from_plotter>`, whose left-out
+        props are listed in ``not_checked``).
 
     Returns
     -------
@@ -321,11 +282,13 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     from .vtk_bridge import VTKPipeline
 
     start = time.perf_counter()
-    scene = _as_scene(scene_or_plotter)
-    shadings = _shadings(shadings)
+    if _source(scene_or_plotter, source) == "window":
+        return window_crosscheck(scene_or_plotter, shadings)
+    scene, left_out = _as_scene(scene_or_plotter)
+    shadings = _shadings(SHADINGS if shadings is None else shadings)
     width, height = scene.window_size
     ensure_memory(f"a cross-check of {width}x{height} pixels", width * height * CROSSCHECK_BYTES_PER_PIXEL)
-    gl = _gl_info()
+    gl = gl_info_once()
     seconds = {"vtk": 0.0, "shadekit": 0.0}
     t0 = time.perf_counter()
     ours = rasterize(scene)  # visibility does not depend on the shading: once for all
@@ -377,4 +340,4 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
         seconds["shadekit"] += time.perf_counter() - t0
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start
-    return CrossCheckReport(tuple(measurements), _scene_summary(scene), gl, seconds, float32_notes(scene))
+    return CrossCheckReport(tuple(measurements), scene_summary(scene), gl, seconds, left_out + float32_notes(scene))

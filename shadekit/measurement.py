@@ -118,6 +118,13 @@ class Measurement:
         The two images (uint8, and floats in [0, 1]).
     compared, silhouette_mask, coverage_mismatch, id_mismatch, discontinuity_mask : (H, W) bool
         The pixel masks.
+    left_out : tuple of (str, (H, W) bool)
+        Pixels a window check leaves out, by reason (``"2D actors (text, scalar bars,
+        annotations)"``): drawn by what shadekit does not model, measured from VTK itself.
+    extra : tuple of (str, float, int)
+        Further metrics as ``(name, value, pixels)``: a window check's ``interior_max_abs``
+        (over the compared pixels away from edges) and ``compared_fraction`` (of the covered
+        pixels, those compared).
 
     Examples
     --------
@@ -144,6 +151,16 @@ class Measurement:
     id_mismatch: np.ndarray
     discontinuity: DifferenceMetrics
     discontinuity_mask: np.ndarray
+    left_out: tuple[tuple[str, np.ndarray], ...] = ()
+    extra: tuple[tuple[str, float, int], ...] = ()
+
+    @property
+    def left_out_mask(self) -> np.ndarray:
+        """(H, W) bool: the pixels left out of the comparison, whatever the reason (:attr:`left_out`)."""
+        out = np.zeros(self.compared.shape, dtype=bool)
+        for _, where in self.left_out:
+            out |= where
+        return out
 
     @property
     def passed(self) -> bool:
@@ -154,8 +171,15 @@ class Measurement:
     def pixel_counts(self) -> dict[str, int]:
         """How many pixels are compared (and of those, on the silhouette), mismatched, or background."""
         total = self.compared.size
-        cov, ids, cmp_, disc = (
-            int(m.sum()) for m in (self.coverage_mismatch, self.id_mismatch, self.compared, self.discontinuity_mask)
+        cov, ids, cmp_, disc, left = (
+            int(m.sum())
+            for m in (
+                self.coverage_mismatch,
+                self.id_mismatch,
+                self.compared,
+                self.discontinuity_mask,
+                self.left_out_mask,
+            )
         )
         return {
             "total": total,
@@ -164,7 +188,8 @@ class Measurement:
             "coverage_mismatch": cov,
             "id_mismatch": ids,
             "discontinuity": disc,
-            "background": total - cov - ids - cmp_ - disc,
+            "left_out": left,
+            "background": total - cov - ids - cmp_ - disc - left,
         }
 
     def to_dict(self) -> dict[str, Any]:
@@ -176,6 +201,10 @@ class Measurement:
         out["coverage_agreement"] = self.coverage_agreement
         out["id_agreement"] = self.id_agreement
         out["pixel_counts"] = self.pixel_counts
+        if self.left_out:
+            out["left_out"] = {why: int(where.sum()) for why, where in self.left_out}
+        for name, value, pixels in self.extra:
+            out[name] = {"value": value, "pixels": pixels}
         out["bars"] = [bar.to_dict() for bar in self.bars]
         out["passed"] = self.passed
         return out
@@ -303,8 +332,13 @@ def measure_masked(
     masks: PixelMasks,
     bars: tuple[tuple[str, str, float], ...],
     levels: tuple[np.ndarray, np.ndarray] | None = None,
+    left_out: tuple[tuple[str, np.ndarray], ...] = (),
+    extra: tuple[tuple[str, float, int], ...] = (),
 ) -> Measurement:
     """Measure as :func:`measure` does, with the pixel masks made; ``levels`` are the two images in levels when known.
+
+    ``left_out`` and ``extra`` become the :class:`Measurement`'s own; a bar may name an
+    ``extra`` metric.
 
     Examples
     --------
@@ -323,12 +357,15 @@ def measure_masked(
     metrics = level_metrics(ref, cand, masks.compared)
     disc = masks.discontinuity if masks.discontinuity is not None else frozen(np.zeros_like(masks.compared))
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)
+    values.update((name, value) for name, value, _ in extra)
+    extra_pixels = {name: pixels for name, _, pixels in extra}
     made = []
     for metric, op, limit in bars:
         value = values.get(metric)
         if value is None or op not in _OPS:
             raise ValidationError(f"cannot apply bar {metric} {op} {limit} to a {check!r} measurement")
         pixels = metrics.pixels if metric in DifferenceMetrics.__dataclass_fields__ else masks.compared.size
+        pixels = extra_pixels.get(metric, pixels)
         made.append(Threshold(metric, op, float(limit), float(value), int(pixels)))
     return Measurement(
         shading=shading,
@@ -347,4 +384,6 @@ def measure_masked(
         id_mismatch=masks.id_mismatch,
         discontinuity=level_metrics(ref, cand, disc),
         discontinuity_mask=disc,
+        left_out=tuple((why, frozen(where)) for why, where in left_out),
+        extra=tuple((name, float(value), int(pixels)) for name, value, pixels in extra),
     )

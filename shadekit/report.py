@@ -114,6 +114,9 @@ class CrossCheckReport:
     not_checked : tuple of (str, str)
         What this cross-check did not check, and why, as ``(what, why)``; :meth:`caveats`
         adds what follows from the measurements themselves.
+    diagnosis : tuple of str
+        For a failed window check: where the worst pixels lie and which term of the
+        lighting (ambient, or which light's diffuse or specular) explains most of the difference.
 
     Examples
     --------
@@ -128,11 +131,12 @@ class CrossCheckReport:
     gl: dict
     seconds: dict
     not_checked: tuple[tuple[str, str], ...] = ()
+    diagnosis: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
-        """Whether every bar of every measurement passed."""
-        return all(m.passed for m in self.measurements)
+        """Whether every bar of every measurement passed (and there was at least one measurement)."""
+        return bool(self.measurements) and all(m.passed for m in self.measurements)
 
     @property
     def shadings(self) -> tuple[str, ...]:
@@ -158,7 +162,7 @@ class CrossCheckReport:
         >>> sk.CrossCheckReport((m,), {}, {}, {}).failures()
         ['flat gbuffer: max_abs <= 1 (got 25.5 over 2 px)']
         """
-        out = []
+        out = [] if self.measurements else ["nothing was compared"]
         for m in self.measurements:
             for bar in m.bars:
                 if not bar.passed:
@@ -222,7 +226,7 @@ class CrossCheckReport:
                     "where VTK may land on either side",
                 )
             )
-        for shading in SHADINGS:
+        for shading in () if any(m.check == "window" for m in self.measurements) else SHADINGS:
             if shading not in self.shadings:
                 out.append((f"{shading} shading", "not asked for in this run"))
         return out
@@ -252,6 +256,7 @@ class CrossCheckReport:
             "scene": self.scene,
             "shadings": shadings,
             "not_checked": [{"what": what, "why": why} for what, why in self.caveats()],
+            "diagnosis": list(self.diagnosis),
             "seconds": dict(self.seconds),
         }
 

@@ -30,6 +30,7 @@ MASK_COLORS = {
     "id mismatch": (255, 170, 0),
     "coverage mismatch": (230, 30, 30),
     "discontinuity": (40, 150, 255),
+    "left out": (170, 70, 210),
 }
 _HEAT_CMAP = "inferno"
 
@@ -54,6 +55,7 @@ def mask_image(measurement: Measurement) -> np.ndarray:
         ("id mismatch", m.id_mismatch),
         ("coverage mismatch", m.coverage_mismatch),
         ("discontinuity", m.discontinuity_mask),
+        ("left out", m.left_out_mask),
     ):
         category[where] = names.index(name)
     return np.take(np.array(list(MASK_COLORS.values()), dtype=np.uint8), category, axis=0)
@@ -251,6 +253,7 @@ def _mask(m: Measurement) -> Any:
         "id mismatch": counts["id_mismatch"],
         "coverage mismatch": counts["coverage_mismatch"],
         "discontinuity": counts["discontinuity"],
+        "left out": counts["left_out"],
     }
     top = 26
     canvas = Image.new("RGB", (_MARGIN + w + 230, top + max(h, 20 * len(MASK_COLORS)) + _MARGIN), "white")

@@ -70,6 +70,7 @@ def assert_report_passed(report: Any, save_to: str | Path | None = None) -> Any:
         return report
     lines = ["shadekit's prediction of VTK's lighting failed:"]
     lines += [f"  - {failure}" for failure in report.failures()]
+    lines += [f"  {line}" for line in report.diagnosis]
     lines += [f"  note ({what}): {why}" for what, why in report.not_checked]  # e.g. float32 far from the origin
     lines += ["", report.table()]
     if save_to is not None:

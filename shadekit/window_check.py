@@ -1,0 +1,332 @@
+"""The window check: shadekit's prediction of a plotter's own screenshot, pixel by pixel.
+
+:func:`window_crosscheck` (``sk.crosscheck(plotter)``, ``source="window"``) compares the
+picture a ``pyvista.Plotter`` really makes, as its user set it up, with what shadekit
+predicts from the plotter's own meshes, materials, lights and camera:
+
+1. **The screenshot**, ``plotter.screenshot()``, with the plotter's settings as they are
+   (multisampling included).
+2. **What shadekit does not model**, measured from VTK itself: the props a Scene cannot
+   hold (:data:`~shadekit.plotter_import.LEFT_OUT_REASONS`: 2D actors, overlay renderers
+   such as orientation widgets, edges, unlit, translucent, textured or PBR actors, points
+   and lines) are switched off one group at a time and the window rendered again; the
+   pixels that change are theirs. Every setting is put back and the window rendered once
+   more before the check returns. Those pixels are counted by reason, shown in the mask
+   image and left out of the comparison; a renderer with a render pass (SSAA, shadows,
+   eye-dome lighting, SSAO), FXAA or a gradient or textured background is not modelled
+   and its viewport is left out, with the reason.
+3. **The prediction**: each renderer's meshes rendered by shadekit in its viewport with
+   VTK's exact model (``model="vtk"``), the shading VTK used for each actor (flat, or
+   Phong for VTK's Gouraud and Phong, which VTK 9.7 both lights per fragment), and the
+   window's multisampling as the driver does it (:mod:`shadekit.raster.multisample`).
+4. **The measurement**, one per renderer, check ``"window"``: every pixel of the viewport
+   not left out is compared. Thresholds (:data:`WINDOW_THRESHOLDS`): ``within_1 >= 0.999``
+   of the compared pixels; ``interior_max_abs <= 1`` over the compared pixels away from
+   edges (pixels whose samples all see the same mesh, and their neighbours too); and
+   ``compared_fraction >= 0.5``: of the pixels covered (by a mesh shadekit predicts, or by
+   something left out), at least half compared, so that a check that compares little of
+   the picture fails rather than passes.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterable
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from .errors import ValidationError
+from .measurement import Measurement, PixelMasks, measure_masked
+from .metrics import silhouette_mask
+from .plotter_import import LEFT_OUT_REASONS, LeftOut, RendererParts, read_renderer
+from .raster import rasterize, shade
+from .raster.shaders import compose
+from .scene import Scene
+from .scene_summary import float32_notes, gl_info_once, scene_summary
+from .shading import SHADINGS
+
+#: The thresholds of a window check (metric, op, limit).
+WINDOW_THRESHOLDS = (
+    ("within_1", ">=", 0.999),
+    ("interior_max_abs", "<=", 1.0),
+    ("compared_fraction", ">=", 0.5),
+)
+#: What a window check compares.
+WINDOW_DESCRIPTION = (
+    "shadekit's prediction (model='vtk', the plotter's shadings and multisampling) vs the plotter's own screenshot"
+)
+
+
+class _Renderer(NamedTuple):
+    """One renderer of the window being checked: what was read from it and where it draws."""
+
+    read: RendererParts | None  # None: nothing a Scene can hold (then ``why`` says so)
+    renderer: Any
+    why: str  # why its whole viewport is left out, "" if it is checked
+
+
+def _whole_viewport_reason(renderer: Any) -> str:
+    """Why a renderer's pixels cannot be predicted at all ("" when they can)."""
+    render_pass = renderer.GetPass()
+    if render_pass is not None:
+        return f"a render pass ({type(render_pass).__name__}: SSAA, shadows, eye-dome lighting, SSAO or a custom pass)"
+    if renderer.GetUseFXAA():
+        return "FXAA (anti-aliasing by a post-processing filter)"
+    if renderer.GetUseSSAO():
+        return "SSAO (screen-space ambient occlusion)"
+    if renderer.GetGradientBackground() or renderer.GetTexturedBackground():
+        return "a gradient or textured background"
+    return ""
+
+
+def _overlays(plotter: Any) -> list[Any]:
+    """The window's drawn renderers that are not the plotter's (orientation widgets, axes) and show something."""
+    ours = {id(r) for r in plotter.renderers}
+    collection = plotter.ren_win.GetRenderers()
+    out = []
+    for k in range(collection.GetNumberOfItems()):
+        ren = collection.GetItemAsObject(k)
+        if id(ren) in ours or not ren.GetDraw():
+            continue
+        props = ren.GetViewProps()
+        if any(props.GetItemAsObject(i).GetVisibility() for i in range(props.GetNumberOfItems())):
+            out.append(ren)
+    return out
+
+
+class _Switch(NamedTuple):
+    """A group of props switched off together to measure their pixels: ``off()`` does it, ``on()`` undoes it."""
+
+    reason: str
+    items: tuple[str, ...]
+    off: Callable[[], None]
+    on: Callable[[], None]
+
+
+def _switches(plotter: Any, renderers: list[_Renderer]) -> list[_Switch]:
+    """One switch per reason of :data:`LEFT_OUT_REASONS` that the window holds, in that order."""
+    by_reason: dict[str, list[LeftOut]] = {}
+    for r in renderers:
+        for item in r.read.left_out if r.read is not None else ():
+            by_reason.setdefault(item.reason, []).append(item)
+    out = []
+    overlays = _overlays(plotter)
+    if overlays:
+        out.append(
+            _Switch(
+                LEFT_OUT_REASONS["overlay"],
+                tuple(f"overlay renderer {k} ({type(ren).__name__})" for k, ren in enumerate(overlays)),
+                lambda: [ren.SetDraw(False) for ren in overlays],  # type: ignore[func-returns-value]
+                lambda: [ren.SetDraw(True) for ren in overlays],  # type: ignore[func-returns-value]
+            )
+        )
+    for reason, text in LEFT_OUT_REASONS.items():
+        items = by_reason.get(reason)
+        if not items:
+            continue
+        props = [item.prop for item in items]
+        if reason == "edges":
+            off = lambda props=props: [p.GetProperty().SetEdgeVisibility(False) for p in props]  # noqa: E731
+            on = lambda props=props: [p.GetProperty().SetEdgeVisibility(True) for p in props]  # noqa: E731
+        else:
+            off = lambda props=props: [p.SetVisibility(False) for p in props]  # noqa: E731
+            on = lambda props=props: [p.SetVisibility(True) for p in props]  # noqa: E731
+        out.append(_Switch(text, tuple(map(str, items)), off, on))
+    return out
+
+
+def _screenshot(plotter: Any) -> np.ndarray:
+    """The window's pixels now, as the user's ``plotter.screenshot()`` gives them: (H, W, 3) uint8, row 0 at the top.
+
+    ``plotter.render()`` first: PyVista's screenshot renders only the first time.
+    """
+    plotter.render()
+    image = np.asarray(plotter.screenshot(return_img=True, transparent_background=False, scale=1))
+    return np.ascontiguousarray(image[..., :3], dtype=np.uint8)
+
+
+def _left_out_pixels(plotter: Any, switches: list[_Switch], first: np.ndarray) -> list[tuple[str, np.ndarray]]:
+    """Switch each group off in turn, render, and keep the pixels that changed; then put everything back."""
+    masks = []
+    done: list[_Switch] = []
+    seen = np.zeros(first.shape[:2], dtype=bool)
+    previous = first
+    try:
+        for switch in switches:
+            switch.off()
+            done.append(switch)
+            now = _screenshot(plotter)
+            changed = (now != previous).any(axis=-1) & ~seen
+            masks.append((switch.reason, changed))
+            seen |= changed
+            previous = now
+    finally:
+        for switch in reversed(done):
+            switch.on()
+        if done:
+            plotter.render()
+    return masks
+
+
+def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """shadekit's image of ``scene`` (uint8), its covered pixels and its edge pixels, each actor in its shading."""
+    from .colors import image_to_uint8
+
+    if samples > 1:
+        raise ValidationError(f"multisampling with {samples} samples is not modelled yet")
+    gbuffer = rasterize(scene)
+    frag = gbuffer.fragments
+    rgb = np.empty((frag.index.size, 3))
+    for shading in dict.fromkeys(shadings):
+        chosen = np.isin(frag.actor, [k for k, s in enumerate(shadings) if s == shading])
+        rgb[chosen] = shade(gbuffer, scene, shading, "vtk")[0][chosen]
+    w, h = scene.window_size
+    image = np.empty((h * w, 3))
+    compose(frag.index, np.clip(rgb, 0.0, 1.0), np.asarray(scene.background, dtype=np.float64), image)
+    covered = gbuffer.mask
+    edge = silhouette_mask(np.where(covered, gbuffer.actor, -1))
+    return image_to_uint8(image.reshape(h, w, 3)), covered, edge
+
+
+def _check_shadings(shadings: str, read: RendererParts) -> tuple[str, ...]:
+    if shadings == "auto":
+        return read.shadings
+    return (shadings,) * len(read.shadings)
+
+
+def _label(shadings: tuple[str, ...], read: RendererParts, several: bool) -> str:
+    label = "+".join(dict.fromkeys(shadings))
+    return f"{label} {read.location}" if several else label
+
+
+def window_shadings(shadings: str | Iterable[str] | None) -> str:
+    """Check the ``shadings`` of a window check: ``"auto"`` (the default) or one shading for every actor."""
+    if shadings is None or shadings == "auto":
+        return "auto"
+    if isinstance(shadings, str) and shadings in SHADINGS:
+        return shadings
+    items = tuple(shadings) if not isinstance(shadings, str) else (shadings,)
+    if len(items) == 1 and items[0] in SHADINGS:
+        return str(items[0])
+    raise ValidationError(
+        "a window check predicts one picture: shadings must be 'auto' (each actor's own) or one of "
+        f"{', '.join(map(repr, SHADINGS))}, got {shadings!r}"
+    )
+
+
+def _measure(
+    read: RendererParts, scene: Scene, shadings: tuple[str, ...], shot: np.ndarray, left: list, several: bool, samples: int
+) -> Measurement:
+    x, y, w, h = read.viewport
+    top = shot.shape[0] - (y + h)
+    crop = np.ascontiguousarray(shot[top : top + h, x : x + w])
+    crop_left = [(why, np.ascontiguousarray(mask[top : top + h, x : x + w])) for why, mask in left]
+    image, covered, edge = _predict(scene, shadings, samples)
+    left_mask = np.zeros((h, w), dtype=bool)
+    for _, mask in crop_left:
+        left_mask |= mask
+    compared = ~left_mask
+    edge = edge | silhouette_mask(left_mask)  # next to what is left out, samples mix with it
+    interior = compared & ~edge
+    diff = np.abs(crop.astype(np.int16) - image.astype(np.int16)).max(axis=-1)
+    drawn = covered | left_mask
+    extra = (
+        ("interior_max_abs", float(diff[interior].max()) if interior.any() else 0.0, int(interior.sum())),
+        (
+            "compared_fraction",
+            float((drawn & compared).sum() / drawn.sum()) if drawn.any() else 0.0,
+            int(drawn.sum()),
+        ),
+    )
+    none = np.zeros((h, w), dtype=bool)
+    masks = PixelMasks(compared, edge, none, none, None, None)
+    return measure_masked(
+        _label(shadings, read, several),
+        "window",
+        WINDOW_DESCRIPTION,
+        crop,
+        image,
+        masks,
+        WINDOW_THRESHOLDS,
+        left_out=tuple((why, mask) for why, mask in crop_left if mask.any()),
+        extra=extra,
+    )
+
+
+def window_crosscheck(plotter: Any, shadings: str | Iterable[str] | None = "auto") -> Any:
+    """Check a plotter's own screenshot against shadekit's prediction (``sk.crosscheck(plotter)``).
+
+    See the module documentation for what is compared and left out, and the thresholds.
+
+    Parameters
+    ----------
+    plotter : pyvista.Plotter
+        An open plotter (offscreen or not), as the user set it up; it is rendered, and left
+        as it was.
+    shadings : "auto" or one of {"flat", "gouraud", "phong"}
+        ``"auto"``: each actor in the shading VTK gave it (flat, or phong for smooth
+        shading); one shading: every actor predicted in it (a flat-shaded plotter checked as
+        ``"phong"`` fails).
+
+    Returns
+    -------
+    CrossCheckReport
+        One ``"window"`` measurement per renderer (labelled with its ``(row, col)`` when the
+        plotter has subplots), with what was left out in ``not_checked``.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> pl = pv.Plotter(off_screen=True, window_size=(120, 90), multi_samples=0)
+    >>> _ = pl.add_mesh(pv.Sphere(), color="tan", specular=0.4, smooth_shading=True)
+    >>> report = window_crosscheck(pl)
+    >>> report.passed, [m.check for m in report.measurements]
+    (True, ['window'])
+    >>> pl.close()
+    """
+    from .report import CrossCheckReport
+
+    start = time.perf_counter()
+    shading = window_shadings(shadings)
+    if getattr(plotter, "ren_win", None) is None or getattr(plotter, "_closed", False):
+        raise ValidationError("the plotter is closed: check it before plotter.close() (or in before_close_callback)")
+    shot = _screenshot(plotter)
+    samples = int(plotter.ren_win.GetMultiSamples())
+    renderers = []
+    not_checked: list[tuple[str, str]] = []
+    for k, ren in enumerate(plotter.renderers):
+        why = _whole_viewport_reason(ren)
+        try:
+            read = read_renderer(plotter, k)
+        except ValidationError as error:
+            read, why = None, why or str(error)
+        renderers.append(_Renderer(read, ren, why))
+    several = len(renderers) > 1
+    t0 = time.perf_counter()
+    switches = _switches(plotter, renderers)
+    left = _left_out_pixels(plotter, switches, shot)
+    seconds = {"vtk": time.perf_counter() - t0}
+    for switch, (_, mask) in zip(switches, left):
+        not_checked.append((f"{switch.reason}: {int(mask.sum())} pixels left out", "; ".join(switch.items)))
+    measurements = []
+    summaries = []
+    t0 = time.perf_counter()
+    for r in renderers:
+        where = f"renderer {r.read.location}" if r.read is not None and several else "the renderer"
+        if r.read is None or r.why:
+            not_checked.append((f"{where}: whole viewport not checked", r.why))
+            if r.read is None:
+                continue
+        read = r.read
+        scene = Scene(read.parts.mesh, **{k: v for k, v in read.parts._asdict().items() if k != "mesh"})
+        own = _check_shadings(shading, read)
+        whole = [] if not r.why else [(r.why, np.ones(shot.shape[:2], dtype=bool))]
+        measurements.append(_measure(read, scene, own, shot, left + whole, several, samples))
+        summaries.append(dict(scene_summary(scene), renderer=list(read.location), shadings=list(own)))
+        not_checked += list(float32_notes(scene))
+    seconds["shadekit"] = time.perf_counter() - t0
+    seconds["total"] = time.perf_counter() - start
+    summary = {"source": "window", "window_size": list(shot.shape[1::-1]), "multi_samples": samples}
+    summary.update(summaries[0] if len(summaries) == 1 else {"renderers": summaries})
+    return CrossCheckReport(tuple(measurements), summary, gl_info_once(), seconds, tuple(not_checked))
