@@ -14,13 +14,20 @@ The stages follow the fixed part of the OpenGL pipeline that VTK draws through:
    and rounds positions to a fixed-point grid of ``1 / 2**FIXED_ORDER`` pixel
    (``lp_setup_tri.c``: ``subpixel_snap``, round to nearest even). Coverage is decided
    on that grid with exact integer edge functions (see :mod:`shadekit.raster.scan`).
+5. **Multisampling** (:func:`move_to_sample`): with multisampling on, llvmpipe evaluates
+   the edge functions and the depth plane at each sample's position in the pixel instead of
+   its centre (``lp_rast_tri.c``, ``scene->fixed_sample_pos``). Those positions are
+   multiples of 1/256 pixel, so moving every snapped vertex by minus the sample's offset
+   from the centre, after snapping, puts the sample where the centre was, exactly, and the
+   same scan conversion gives the sample's coverage and depth.
 
 The kernels
     :func:`project_points` projects a mesh's points into a :class:`Projected` record
     (clip coordinates, outcode, window coordinates, snapped position);
     :func:`clip_triangles` cuts the triangles that cross the view volume into pieces
     inside it, with a :class:`Projected` record of the pieces' new vertices.
-    :func:`project` is the call a frame makes. :mod:`shadekit.raster.reference` says the
+    :func:`project` is the call a frame makes; :func:`move_to_sample` moves its result (and
+    the clipped pieces') so that a frame is rasterized at one sample of each pixel. :mod:`shadekit.raster.reference` says the
     same in plain Python, one point at a time.
 
 How closely this agrees with VTK's own pixels is in ``docs/vtk_departures.md``
@@ -114,6 +121,33 @@ def clip_matrix(camera, aspect: float) -> np.ndarray:
     array([0.        , 0.        , 3.88888889, 5.        ])
     """
     return camera.projection_matrix(aspect) @ camera.view_matrix()
+
+
+def move_to_sample(projected: Projected, offset: tuple[int, int]) -> Projected:
+    """Move projected points by minus ``offset`` (subpixel units) so that pixel centres fall on a sample, in place.
+
+    ``offset`` is the sample's position relative to the pixel centre in units of
+    ``1 / FIXED_ONE`` pixel (x right, y up as OpenGL's window). The snapped position and
+    the float32 window coordinates move together; the float32 subtraction is exact (a
+    multiple of 1/256 off a window coordinate below 2**16). Points outside the view
+    volume keep their zero positions. Returns ``projected``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from shadekit.raster.clip import SX, SY, XW, project, move_to_sample
+    >>> p = move_to_sample(project(np.zeros((1, 3)), np.diag([1.0, 1.0, -1.0, 1.0]), 4, 4), (-32, -96))
+    >>> p.screen[0, [SX, SY]].tolist(), float(p.screen_f[0, XW])  # 384 + 32, 384 + 96; 2 + 0.125
+    ([416, 480], 2.125)
+    """
+    dx, dy = int(offset[0]), int(offset[1])
+    inside = projected.screen[:, CODE] == 0
+    screen, screen_f = projected.screen, projected.screen_f
+    screen[inside, SX] -= dx
+    screen[inside, SY] -= dy
+    screen_f[inside, XW] -= np.float32(dx / FIXED_ONE)
+    screen_f[inside, YW] -= np.float32(dy / FIXED_ONE)
+    return projected
 
 
 @jit(inline="always")

@@ -22,7 +22,7 @@ from .._memory import available_memory, ensure_memory
 from ..errors import MeshError, ValidationError
 from ..scene import Scene, check_scene
 from ..surface import Surface, surface_counts
-from .clip import clip_matrix, clip_triangles, project
+from .clip import FIXED_ONE, clip_matrix, clip_triangles, move_to_sample, project
 from .fragments import Fragments, fragment_normals, fragment_positions
 from .scan import (
     BAND_ROWS,
@@ -269,8 +269,14 @@ def ensure_raster_memory(scene: Scene, width: int, height: int, what: str, per_p
 _COLLECT_BLOCKS = 64
 
 
-def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tuple[Frame, list]:
-    """Rasterize every mesh of the scene, in order, into one frame (each mesh's clipped pieces after its others)."""
+def _draw_scene(
+    scene: Scene, width: int, height: int, count_mode: bool, offset: tuple[int, int] | None = None
+) -> tuple[Frame, list]:
+    """Rasterize every mesh of the scene, in order, into one frame (each mesh's clipped pieces after its others).
+
+    With ``offset`` (a sample's position from the pixel centre, in subpixel units) the
+    frame is rasterized at that sample of each pixel (:func:`~shadekit.raster.clip.move_to_sample`).
+    """
     matrix = clip_matrix(scene.camera, width / height)
     frame = Frame.cleared(width, height, count_mode)
     drawn = []
@@ -278,6 +284,8 @@ def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tupl
         surf = actor.surface()
         packed = _packed(surf)
         proj = project(surf.points, matrix, width, height)
+        if offset is not None:  # the clip coordinates, which the fragments are resolved from, stay
+            move_to_sample(proj, offset)
         state = _draw(frame, DrawCall(packed.triangles, proj, _NO_SOURCE), a)
         crossing = np.flatnonzero(state == 2)
         if crossing.size:
@@ -287,6 +295,8 @@ def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tupl
                 "move the camera away from the mesh, or decimate the mesh",
             )
             source, pieces, vertices = clip_triangles(crossing, packed.triangles, proj.clip, width, height)
+            if offset is not None:
+                move_to_sample(vertices, offset)
             if source.size:
                 _draw(frame, DrawCall(pieces, vertices, source), a)
         drawn.append((surf, packed, proj))
@@ -302,7 +312,21 @@ def _size(scene: Scene, window_size: Any) -> tuple[int, int]:
     return int(size[0]), int(size[1])
 
 
-def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GBuffer:
+def _sample_offset(sample: Any) -> tuple[int, int] | None:
+    """A sample position in the pixel (pixels from its lower left corner) as an offset from the centre in subpixel units."""
+    if sample is None:
+        return None
+    pos = v.finite_array("sample", sample, (2,))
+    fixed = pos * FIXED_ONE
+    if pos.min() < 0 or pos.max() >= 1 or np.any(fixed != np.round(fixed)):
+        raise ValidationError(
+            f"sample must be a position (x, y) in the pixel, each in [0, 1) and a multiple of 1/{FIXED_ONE} "
+            f"(llvmpipe's subpixel grid), got {tuple(pos.tolist())}"
+        )
+    return int(fixed[0]) - FIXED_ONE // 2, int(fixed[1]) - FIXED_ONE // 2
+
+
+def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None, sample: Any = None) -> GBuffer:
     """Rasterize a scene into a :class:`GBuffer`, as OpenGL (Mesa's llvmpipe) would.
 
     Parameters
@@ -312,6 +336,14 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     window_size : (width, height), optional
         Render at another size than ``scene.window_size`` (the camera is unchanged;
         the aspect follows the size, as when a VTK window is resized).
+    sample : (x, y), optional
+        Rasterize one sample of each pixel of a multisampled window: coverage and the depth
+        test at this position in the pixel (pixels from its lower left corner, y up as
+        OpenGL's window, multiples of 1/256; :data:`shadekit.raster.multisample.SAMPLE_POSITIONS`
+        has llvmpipe's). The fragments are the pixels whose sample is covered, with the
+        barycentric weights and depth of the pixel centre, where OpenGL interpolates a
+        fragment's attributes without sample shading (extrapolated where the triangle misses
+        the centre). ``None`` (the default): the pixel centre, a window without multisampling.
 
     Returns
     -------
@@ -328,8 +360,9 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     """
     scene = check_scene(scene)
     width, height = _size(scene, window_size)
+    offset = _sample_offset(sample)
     ensure_raster_memory(scene, width, height, "rasterizing", 0, FRAGMENT_BYTES)
-    frame, drawn = _draw_scene(scene, width, height, count_mode=False)
+    frame, drawn = _draw_scene(scene, width, height, False, offset)
     covered = int(np.count_nonzero(frame.code >= 0))
     ensure_memory(f"the G-buffer of {covered} covered pixels", covered * FRAGMENT_BYTES)
     pixels, triangle, front, actor = collect_fragments(frame, _COLLECT_BLOCKS)
@@ -375,5 +408,5 @@ def coverage_count(scene: Scene, *, window_size: tuple[int, int] | None = None) 
     scene = check_scene(scene)
     width, height = _size(scene, window_size)
     ensure_raster_memory(scene, width, height, "counting coverage of", 8, 0)  # the frame and two int32 counts
-    frame, _ = _draw_scene(scene, width, height, count_mode=True)
+    frame, _ = _draw_scene(scene, width, height, True)
     return frame.counts[0].reshape(height, width), frame.counts[1].reshape(height, width)

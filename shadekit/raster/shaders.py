@@ -23,6 +23,7 @@ lighting does. The total is clamped to [0, 1] as the framebuffer clamps it; the 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any, NamedTuple
 
 import numba
@@ -30,7 +31,6 @@ import numpy as np
 
 from .. import _validate as v
 from .._jit import jit
-from .._memory import ensure_memory
 from ..errors import ValidationError
 from ..light_packing import PackedLights, pack_lights
 from ..material import PointMaterial
@@ -38,7 +38,7 @@ from ..reflection import MODELS, illuminate
 from ..scene import MeshActor, Scene, check_scene
 from ..shading import SHADINGS, point_illumination
 from .fragments import Fragments, fragment_normals, fragment_positions, interpolated
-from .gbuffer import FRAGMENT_BYTES, MAX_SAMPLES_PER_SIDE, GBuffer, ensure_raster_memory, rasterize
+from .gbuffer import GBuffer
 
 #: Largest supersampling factor (n x n samples per pixel).
 MAX_SUPERSAMPLE = 8
@@ -61,17 +61,21 @@ class RenderedImage(np.ndarray):
         With supersampling, counted over the samples.
     gbuffer : GBuffer
         The visibility and attributes the image was shaded from (at the sample resolution).
-    shading, model : str
-        The shading algorithm and reflection model used.
+    shading : str or tuple of str
+        The shading algorithm used (one per actor where the render was given one per actor).
+    model : str
+        The reflection model used.
     """
 
     # set by render(); a view or slice of a render keeps them (__array_finalize__)
     overflow: int
     gbuffer: GBuffer
-    shading: str
+    shading: str | tuple[str, ...]
     model: str
 
-    def __new__(cls, image: np.ndarray, overflow: int, gbuffer: GBuffer, shading: str, model: str) -> RenderedImage:
+    def __new__(
+        cls, image: np.ndarray, overflow: int, gbuffer: GBuffer, shading: str | tuple[str, ...], model: str
+    ) -> RenderedImage:
         obj = np.asarray(image).view(cls)
         obj.overflow, obj.gbuffer, obj.shading, obj.model = int(overflow), gbuffer, shading, model
         return obj
@@ -202,8 +206,31 @@ def _shade_gouraud(actor: MeshActor, frag: Fragments, scene: Scene, lights: Pack
 _SHADERS = {"flat": _shade_flat, "gouraud": _shade_gouraud, "phong": _shade_phong}
 
 
-def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "phong") -> tuple[np.ndarray, int]:
-    """Shade the covered pixels of a G-buffer (the second half of :func:`render`).
+def shadings_per_actor(shading: Any, n_actors: int) -> tuple[str, ...]:
+    """One shading name per actor: a name for all of them, or a sequence of one name per actor (checked).
+
+    Examples
+    --------
+    >>> shadings_per_actor("phong", 2), shadings_per_actor(["flat", "phong"], 2)
+    (('phong', 'phong'), ('flat', 'phong'))
+    """
+    if isinstance(shading, str):
+        return (v.choice("shading", shading, SHADINGS),) * n_actors
+    try:
+        names = tuple(shading)
+    except TypeError:
+        raise ValidationError(
+            f"shading must be one of {', '.join(SHADINGS)} or a sequence of them, one per actor, got {shading!r}"
+        ) from None
+    if len(names) != n_actors:
+        raise ValidationError(f"shading has {len(names)} names for a scene of {n_actors} actors: give one per actor")
+    return tuple(v.choice(f"shading[{k}]", name, SHADINGS) for k, name in enumerate(names))
+
+
+def shade(
+    gbuffer: GBuffer, scene: Scene, shading: str | Sequence[str] = "phong", model: str = "phong"
+) -> tuple[np.ndarray, int]:
+    """Shade the covered pixels of a G-buffer (the second half of :func:`~shadekit.render`).
 
     Parameters
     ----------
@@ -211,8 +238,11 @@ def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "
         :func:`~shadekit.rasterize` of ``scene`` (at any window size).
     scene : Scene
         The scene the G-buffer was rasterized from: materials, lights and camera.
-    shading, model : str
-        As in :func:`render`.
+    shading : str or sequence of str
+        As in :func:`~shadekit.render`: one shading for every actor, or one per actor of the scene
+        (in ``scene.actors`` order), as a plotter holds flat and smooth actors side by side.
+    model : str
+        As in :func:`~shadekit.render`.
 
     Returns
     -------
@@ -230,10 +260,12 @@ def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "
     >>> rgb, overflow = shade(gbuffer, scene, "gouraud")
     >>> rgb.shape == (gbuffer.fragments.index.size, 3), overflow
     (True, 0)
+    >>> bool((shade(gbuffer, scene, ["flat"])[0] == shade(gbuffer, scene, "flat")[0]).all())
+    True
     """
-    shader = _SHADERS[v.choice("shading", shading, SHADINGS)]
-    model = v.choice("model", model, MODELS)
     scene = check_scene(scene)
+    shaders = [_SHADERS[name] for name in shadings_per_actor(shading, len(scene.actors))]
+    model = v.choice("model", model, MODELS)
     if (
         not isinstance(gbuffer, GBuffer)
         or len(gbuffer.surfaces) != len(scene.actors)
@@ -244,7 +276,7 @@ def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "
     frag = gbuffer.fragments
     rgb = np.empty((frag.index.shape[0], 3))
     overflow = 0
-    for a, actor in enumerate(scene.actors):
+    for a, (actor, shader) in enumerate(zip(scene.actors, shaders)):
         sel = np.flatnonzero(frag.actor == a) if len(scene.actors) > 1 else None
         part = frag.subset(sel)
         if part.index.shape[0] == 0:
@@ -256,72 +288,3 @@ def shade(gbuffer: GBuffer, scene: Scene, shading: str = "phong", model: str = "
         else:
             rgb[sel] = total
     return rgb, overflow
-
-
-def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supersample: int = 1) -> RenderedImage:
-    """Render a scene with shadekit's own rasterizer: flat, Gouraud or Phong shading.
-
-    Parameters
-    ----------
-    scene : Scene
-        Meshes, materials, lights, camera, window size and background.
-    shading : {"flat", "gouraud", "phong"}
-        The shading algorithm (see the module docstring).
-    model : {"phong", "blinn-phong", "vtk"}
-        The reflection model (:func:`~shadekit.illuminate`).
-    supersample : int
-        ``n`` renders ``n x n`` samples per pixel and averages them (a box filter), for
-        smooth edges; 1 (the default) samples pixel centres only, as OpenGL without
-        multisampling, so that images compare pixel for pixel with VTK's.
-
-    Returns
-    -------
-    RenderedImage
-        ``(H, W, 3)`` float array in [0, 1], row 0 at the top as
-        ``pyvista.Plotter.screenshot()``, the background where nothing is drawn, with
-        ``overflow`` and ``gbuffer`` attributes.
-
-    Raises
-    ------
-    ValidationError
-        For a bad argument, or, before anything is drawn, a render the memory cannot
-        hold: the message gives the GiB needed and the GiB available.
-
-    Examples
-    --------
-    >>> import pyvista as pv, shadekit as sk
-    >>> material = sk.Material(color="gold", diffuse=0.6, specular=0.3, specular_power=20)
-    >>> scene = sk.Scene(pv.Sphere(), material, [sk.Headlight()], window_size=(64, 48))
-    >>> image = sk.render(scene, shading="phong")
-    >>> image.shape, image.overflow
-    ((48, 64, 3), 0)
-    >>> image[0, 0].tolist()  # the background
-    [0.0, 0.0, 0.0]
-    """
-    scene = check_scene(scene)
-    v.choice("shading", shading, SHADINGS)
-    v.choice("model", model, MODELS)
-    n = v.integer("supersample", supersample, 1, MAX_SUPERSAMPLE)
-    width, height = scene.window_size
-    if max(width, height) * n > MAX_SAMPLES_PER_SIDE:
-        raise ValidationError(
-            f"supersample={n} on a {width}x{height} window needs {width * n}x{height * n} samples; "
-            f"at most {MAX_SAMPLES_PER_SIDE} per side are rasterized"
-        )
-    samples = width * n * height * n
-    # the peak, before anything is drawn: the frame buffers and the meshes' raster records, the G-buffer and the
-    # shading of every pixel the meshes may cover, and the float64 image (measured: 212 bytes per sample for a
-    # window the mesh covers, 84 for a sphere covering a quarter of it; counted: 242 and 86)
-    ensure_raster_memory(scene, width * n, height * n, "rendering", IMAGE_BYTES, FRAGMENT_BYTES + SHADING_BYTES)
-    gbuffer = rasterize(scene, window_size=(width * n, height * n))
-    ensure_memory(
-        f"shading {gbuffer.fragments.index.size} covered pixels",
-        gbuffer.fragments.index.size * SHADING_BYTES + samples * IMAGE_BYTES,
-    )
-    rgb, overflow = shade(gbuffer, scene, shading, model)
-    image = np.empty((samples, 3))
-    compose(gbuffer.fragments.index, rgb, np.asarray(scene.background, dtype=np.float64), image)
-    image = image.reshape(height * n, width * n, 3)
-    if n > 1:
-        image = image.reshape(height, n, width, n, 3).mean(axis=(1, 3))
-    return RenderedImage(image, overflow, gbuffer, shading, model)

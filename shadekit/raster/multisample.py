@@ -1,0 +1,353 @@
+"""Images of a scene as a window makes them: one sample per pixel, supersampled, or multisampled as llvmpipe does.
+
+:func:`render` is shadekit's picture of a scene. Without multisampling it shades each
+pixel centre; ``supersample=n`` averages ``n x n`` sub-pixels (a box filter, shadekit's own
+smoothing); ``multisamples=n`` models the anti-aliasing of a multisampled OpenGL window on
+Mesa's llvmpipe, which is what PyVista's default plotter asks for. :func:`render_multisampled`
+gives the multisampled image with what made it (:class:`MultisampledImage`).
+
+Multisample anti-aliasing, step by step (OpenGL without sample shading)
+    1. **Samples**: each pixel has ``n`` sample positions (:data:`SAMPLE_POSITIONS`).
+       Coverage and the depth test are decided per sample: the scene is rasterized once per
+       sample position (:func:`~shadekit.rasterize` with ``sample=``), on the same
+       fixed-point grid and with the same fill rule as pixel centres.
+    2. **Shading once per pixel and primitive**: a triangle that covers some samples of a
+       pixel is shaded once, with its attributes interpolated at the pixel centre (also when
+       the centre lies outside the triangle: the weights are extrapolated), and that colour
+       is stored, as 8 bits, in each covered sample that passes the depth test. Samples no
+       triangle covers keep the background.
+    3. **Resolve**: VTK resolves the multisampled framebuffer with its own shader
+       (``vtkOpenGLRenderWindow``'s resolve pass), a gamma-2.2 average of the samples:
+       ``out = (sum_k c_k ** 2.2 / n) ** (1 / 2.2)`` per channel on [0, 1] values, then
+       8 bits again.
+
+What was read and what was measured (VTK 9.7 wheel, Mesa llvmpipe through EGL)
+    llvmpipe has one pattern, four samples (``lp_sample_pos_4x`` in ``lp_rast.c``): (0.375,
+    0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875) pixels from the pixel's corner,
+    turned into 1/256 units (``lp_scene.c``). Rendering rectangles whose corners lie at known
+    sub-pixel offsets shows that y is measured upwards from the pixel's lower edge in
+    OpenGL's window (the rows of ``glReadPixels``, the bottom row of a screenshot first), and
+    that a window asked for 2 or 3 samples (``GetMultiSamples()`` says 2 or 3) is
+    rasterized with the same pattern and resolved over its first 2 or 3 samples only, while
+    one asked for more than 4 gets 4 (PyVista's theme asks for 8). ``GetMultiSamples()``
+    after a render tells the count a window really uses: pass it as ``samples``. Attributes
+    are interpolated at the pixel centre, not at the covered samples: a smooth-shaded edge
+    pixel matches only the centre's (extrapolated) colour. ``tests/raster/test_multisample.py``
+    renders each of these with VTK.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .. import _validate as v
+from .._memory import ensure_memory
+from ..errors import ValidationError
+from ..reflection import MODELS
+from ..scene import Scene, check_scene
+from .fragments import Fragments
+from .gbuffer import FRAGMENT_BYTES, MAX_SAMPLES_PER_SIDE, GBuffer, ensure_raster_memory, rasterize
+from .shaders import IMAGE_BYTES, MAX_SUPERSAMPLE, SHADING_BYTES, RenderedImage, compose, shade, shadings_per_actor
+
+_LLVMPIPE_4X = ((0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875))
+#: llvmpipe's sample positions for each sample count a window reports, ``(x, y)`` in pixels from
+#: the pixel's lower left corner (y up, as OpenGL's window): its one 4x pattern, of which a window
+#: of 2 or 3 samples resolves the first 2 or 3.
+SAMPLE_POSITIONS: dict[int, tuple[tuple[float, float], ...]] = {n: _LLVMPIPE_4X[:n] for n in (2, 3, 4)}
+#: The exponent of VTK's resolve of a multisampled framebuffer.
+RESOLVE_GAMMA = 2.2
+# Bytes per pixel and per sample of the per-sample images (actor, triangle, facing, 8-bit colour),
+# and per pixel of the float64 resolve.
+_SAMPLE_PIXEL_BYTES = 14
+_RESOLVE_BYTES = 48
+
+
+@dataclass(frozen=True, eq=False)
+class MultisampledImage:
+    """A multisampled render: the resolved 8-bit image, and per pixel what its samples hold.
+
+    Images are row 0 at the top, as ``pyvista.Plotter.screenshot()``.
+
+    Attributes
+    ----------
+    image : (H, W, 3) uint8
+        The resolved image, level for level what the window's screenshot holds.
+    covered : (H, W) uint8
+        How many of the pixel's samples a triangle covers.
+    edge : (H, W) bool
+        Pixels whose samples do not all show the same actor (the background counting as one):
+        where the resolve mixes surfaces. Pixels off it show one actor in every sample (the
+        triangles of one mesh can still meet there).
+    samples : int
+        The sample count.
+    sample_colors : (samples, H, W, 3) uint8
+        The 8-bit colour each sample holds before the resolve.
+    gbuffers : tuple of GBuffer
+        The G-buffer of each sample position (fragments with pixel-centre weights).
+    overflow : int
+        Channel values above 1 before clamping, over the fragments shaded (one per pixel and
+        primitive).
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> from shadekit.raster.multisample import render_multisampled
+    >>> ms = render_multisampled(sk.Scene(pv.Sphere(), window_size=(40, 30)), samples=4)
+    >>> ms.image.dtype, ms.image.shape, int(ms.covered.max()), bool(ms.edge[15, 20]), bool(ms.edge.any())
+    (dtype('uint8'), (30, 40, 3), 4, False, True)
+    """
+
+    image: np.ndarray
+    covered: np.ndarray
+    edge: np.ndarray
+    samples: int
+    sample_colors: np.ndarray
+    gbuffers: tuple[GBuffer, ...]
+    overflow: int
+
+
+def sample_count(samples: Any) -> int:
+    """Check a multisample count: one of :data:`SAMPLE_POSITIONS` (what ``GetMultiSamples()`` reports).
+
+    Examples
+    --------
+    >>> sample_count(4)
+    4
+    """
+    n = v.integer("samples", samples)
+    if n not in SAMPLE_POSITIONS:
+        raise ValidationError(
+            f"samples must be one of {', '.join(map(str, SAMPLE_POSITIONS))} (the counts llvmpipe resolves), got {n}; "
+            "a window asked for more than 4 uses 4: pass ren_win.GetMultiSamples() after a render"
+        )
+    return n
+
+
+def to_levels(rgb: np.ndarray) -> np.ndarray:
+    """Colours in [0, 1] (clamped first) as the 8-bit levels the framebuffer stores: ``floor(255 c + 0.5)``.
+
+    Examples
+    --------
+    >>> to_levels(np.array([0.5, -1.0, 2.0, 0.1])).tolist()
+    [128, 0, 255, 26]
+    """
+    return np.floor(np.clip(rgb, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+
+
+def resolve(sample_colors: np.ndarray) -> np.ndarray:
+    """Resolve 8-bit samples as VTK's resolve shader does: the gamma-2.2 average, back to 8 bits.
+
+    Parameters
+    ----------
+    sample_colors : (n, ...) uint8
+        The samples along the first axis.
+
+    Examples
+    --------
+    >>> resolve(np.array([[255], [0], [0], [0]], np.uint8)).tolist()  # a quarter white on black
+    [136]
+    >>> resolve(np.array([[128], [128]], np.uint8)).tolist()  # equal samples stay
+    [128]
+    """
+    table = (np.arange(256) / 255.0) ** RESOLVE_GAMMA
+    mean = table[sample_colors].mean(axis=0)
+    return to_levels(mean ** (1.0 / RESOLVE_GAMMA))
+
+
+def _earlier_same(gbuffers: Sequence[GBuffer], s: int, images: list[tuple[np.ndarray, ...]]) -> np.ndarray:
+    """For each fragment of sample ``s``: the first earlier sample of its pixel with the same primitive, else -1."""
+    frag = gbuffers[s].fragments
+    earlier = np.full(frag.index.shape[0], -1, np.int64)
+    for j in range(s):
+        actor, triangle, front = (image[frag.index] for image in images[j])
+        same = (earlier < 0) & (actor == frag.actor) & (triangle == frag.triangle) & (front == frag.front_facing)
+        earlier[same] = j
+    return earlier
+
+
+def _join(parts: list[Fragments]) -> Fragments:
+    return Fragments(*(np.concatenate(columns) for columns in zip(*parts)))
+
+
+def render_multisampled(
+    scene: Scene, shading: str | Sequence[str] = "phong", model: str = "vtk", samples: int = 4
+) -> MultisampledImage:
+    """Render a scene as a multisampled llvmpipe window shows it (see the module docstring).
+
+    Parameters
+    ----------
+    scene : Scene
+        Meshes, materials, lights, camera, window size and background.
+    shading : str or sequence of str
+        The shading, or one per actor (as :func:`~shadekit.raster.shade`).
+    model : {"vtk", "phong", "blinn-phong"}
+        The reflection model; ``"vtk"`` (the default) is VTK's.
+    samples : int
+        The window's sample count (``ren_win.GetMultiSamples()`` after a render), a key of
+        :data:`SAMPLE_POSITIONS`.
+
+    Returns
+    -------
+    MultisampledImage
+
+    Raises
+    ------
+    ValidationError
+        For a bad argument, or, before anything is drawn, a render the memory cannot hold.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Cube(), [sk.Material(color="white", ambient=1.0, diffuse=0.0)], [], window_size=(40, 30))
+    >>> ms = render_multisampled(scene, "flat", samples=4)
+    >>> sorted(set(ms.image[ms.edge, 0].tolist()) - {0, 255}) <= [136, 186, 224]  # 1, 2 or 3 of 4 samples lit
+    True
+    """
+    scene = check_scene(scene)
+    shadings = shadings_per_actor(shading, len(scene.actors))
+    model = v.choice("model", model, MODELS)
+    n = sample_count(samples)
+    width, height = scene.window_size
+    pixels = width * height
+    ensure_raster_memory(
+        scene,
+        width,
+        height,
+        f"rendering {n} samples of",
+        n * _SAMPLE_PIXEL_BYTES + _RESOLVE_BYTES,
+        n * (FRAGMENT_BYTES + SHADING_BYTES),
+    )
+    gbuffers = tuple(rasterize(scene, sample=position) for position in SAMPLE_POSITIONS[n])
+    images = [(gb.actor.ravel(), gb.triangle.ravel(), gb.front_facing.ravel()) for gb in gbuffers]
+    earlier = [_earlier_same(gbuffers, s, images) for s in range(n)]
+    # shade each (pixel, primitive) once: the fragments no earlier sample of their pixel has
+    new = [gb.fragments.subset(np.flatnonzero(e < 0)) for gb, e in zip(gbuffers, earlier)]
+    shaded = _join(new)
+    ensure_memory(f"shading {shaded.index.size} fragments", shaded.index.size * SHADING_BYTES)
+    rgb, overflow = shade(GBuffer((width, height), shaded, gbuffers[0].surfaces), scene, shadings, model)
+    levels = to_levels(rgb)
+    colors = np.empty((n, pixels, 3), np.uint8)
+    colors[:] = to_levels(np.asarray(scene.background, dtype=np.float64))
+    start = 0
+    for s, (gb, e) in enumerate(zip(gbuffers, earlier)):
+        index = gb.fragments.index
+        fresh = e < 0
+        colors[s, index[fresh]] = levels[start : start + int(np.count_nonzero(fresh))]
+        start += int(np.count_nonzero(fresh))
+        for j in range(s):
+            at = index[e == j]
+            colors[s, at] = colors[j, at]
+    actor = np.stack([image[0] for image in images])
+    return MultisampledImage(
+        image=resolve(colors).reshape(height, width, 3),
+        covered=np.count_nonzero(actor >= 0, axis=0).astype(np.uint8).reshape(height, width),
+        edge=np.any(actor != actor[0], axis=0).reshape(height, width),
+        samples=n,
+        sample_colors=colors.reshape(n, height, width, 3),
+        gbuffers=gbuffers,
+        overflow=overflow,
+    )
+
+
+def render(
+    scene: Scene,
+    shading: str | Sequence[str] = "phong",
+    model: str = "phong",
+    *,
+    supersample: int = 1,
+    multisamples: int = 0,
+) -> RenderedImage:
+    """Render a scene with shadekit's own rasterizer: flat, Gouraud or Phong shading.
+
+    Parameters
+    ----------
+    scene : Scene
+        Meshes, materials, lights, camera, window size and background.
+    shading : {"flat", "gouraud", "phong"} or a sequence of them
+        The shading algorithm (see :mod:`shadekit.raster.shaders`), or one per actor of the
+        scene (flat for a plotter's flat-shaded actors, phong for its smooth ones).
+    model : {"phong", "blinn-phong", "vtk"}
+        The reflection model (:func:`~shadekit.illuminate`).
+    supersample : int
+        ``n`` renders ``n x n`` samples per pixel and averages them (a box filter), for
+        smooth edges; 1 (the default) samples pixel centres only, as OpenGL without
+        multisampling, so that images compare pixel for pixel with VTK's.
+    multisamples : int
+        The anti-aliasing of a multisampled VTK window on llvmpipe (:func:`render_multisampled`):
+        the window's sample count (``ren_win.GetMultiSamples()`` after a render; 4 for
+        PyVista's default plotter), one of :data:`SAMPLE_POSITIONS`. The image is then the
+        resolved 8-bit levels divided by 255, to compare with the window's screenshot level
+        for level. 0 or 1 (the default 0): no multisampling. Not with ``supersample``.
+
+    Returns
+    -------
+    RenderedImage
+        ``(H, W, 3)`` float array in [0, 1], row 0 at the top as
+        ``pyvista.Plotter.screenshot()``, the background where nothing is drawn, with
+        ``overflow`` and ``gbuffer`` attributes (multisampled: the G-buffer of the first
+        sample position).
+
+    Raises
+    ------
+    ValidationError
+        For a bad argument, or, before anything is drawn, a render the memory cannot
+        hold: the message gives the GiB needed and the GiB available.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> material = sk.Material(color="gold", diffuse=0.6, specular=0.3, specular_power=20)
+    >>> scene = sk.Scene(pv.Sphere(), material, [sk.Headlight()], window_size=(64, 48))
+    >>> image = sk.render(scene, shading="phong")
+    >>> image.shape, image.overflow
+    ((48, 64, 3), 0)
+    >>> image[0, 0].tolist()  # the background
+    [0.0, 0.0, 0.0]
+    >>> smooth = sk.render(scene, "phong", "vtk", multisamples=4)
+    >>> bool(((smooth * 255).round() == smooth * 255).all())  # 8-bit levels, as a screenshot
+    True
+    """
+    scene = check_scene(scene)
+    shadings = shadings_per_actor(shading, len(scene.actors))
+    shading_name = shadings[0] if isinstance(shading, str) else shadings
+    v.choice("model", model, MODELS)
+    n = v.integer("supersample", supersample, 1, MAX_SUPERSAMPLE)
+    ms = v.integer("multisamples", multisamples)
+    if ms not in (0, 1):
+        if n > 1:
+            raise ValidationError(f"multisamples={ms} and supersample={n} cannot be combined: choose one")
+        if ms not in SAMPLE_POSITIONS:
+            raise ValidationError(
+                f"multisamples must be 0 or 1 (off) or one of {', '.join(map(str, SAMPLE_POSITIONS))} (the counts "
+                f"llvmpipe resolves), got {ms}; a window asked for more than 4 uses 4: pass "
+                "ren_win.GetMultiSamples() after a render"
+            )
+        multi = render_multisampled(scene, shadings, model, ms)
+        return RenderedImage(multi.image / 255.0, multi.overflow, multi.gbuffers[0], shading_name, model)
+    width, height = scene.window_size
+    if max(width, height) * n > MAX_SAMPLES_PER_SIDE:
+        raise ValidationError(
+            f"supersample={n} on a {width}x{height} window needs {width * n}x{height * n} samples; "
+            f"at most {MAX_SAMPLES_PER_SIDE} per side are rasterized"
+        )
+    samples = width * n * height * n
+    # the peak, before anything is drawn: the frame buffers and the meshes' raster records, the G-buffer and the
+    # shading of every pixel the meshes may cover, and the float64 image (measured: 212 bytes per sample for a
+    # window the mesh covers, 84 for a sphere covering a quarter of it; counted: 242 and 86)
+    ensure_raster_memory(scene, width * n, height * n, "rendering", IMAGE_BYTES, FRAGMENT_BYTES + SHADING_BYTES)
+    gbuffer = rasterize(scene, window_size=(width * n, height * n))
+    ensure_memory(
+        f"shading {gbuffer.fragments.index.size} covered pixels",
+        gbuffer.fragments.index.size * SHADING_BYTES + samples * IMAGE_BYTES,
+    )
+    rgb, overflow = shade(gbuffer, scene, shadings, model)
+    image = np.empty((samples, 3))
+    compose(gbuffer.fragments.index, rgb, np.asarray(scene.background, dtype=np.float64), image)
+    image = image.reshape(height * n, width * n, 3)
+    if n > 1:
+        image = image.reshape(height, n, width, n, 3).mean(axis=(1, 3))
+    return RenderedImage(image, overflow, gbuffer, shading_name, model)
