@@ -2,12 +2,14 @@
 
 When a plotter's screenshot differs from shadekit's prediction, :func:`explain_difference`
 splits the prediction into its terms (the ambient term, and each direct light's diffuse and
-specular term, with VTK's model) and finds the one that best explains the difference by
-least squares: for a term image ``T`` and the difference ``D`` (screenshot minus
-prediction) over the pixels away from edges, the best multiple ``a T`` removes the share
-``<D, T>^2 / (<T, T> <D, D>)`` of ``D``'s energy, and the screenshot holds about
-``1 + a`` times that term. A light 5 % dimmer shows as its diffuse term at 0.95x; a
-different specular power as a specular term.
+specular term, with VTK's model) and fits the difference ``D`` (screenshot minus
+prediction, over the pixels away from edges, channels clamped at 0 or 255 on either side
+left out) by least squares with one multiple ``a T`` of each term image ``T`` in turn:
+that multiple removes the share ``<D, T>^2 / (<T, T> <D, D>)`` of ``D``'s energy, and the
+screenshot holds about ``1 + a`` times that term. The terms are the ambient term, and
+each direct light's diffuse term, specular term, and the two together (what a change of
+the light's intensity or colour scales). A light 5 % dimmer shows as its terms at 0.95x;
+another specular power as a specular term.
 
 :func:`worst_pixels` says where the largest differences lie.
 """
@@ -42,7 +44,9 @@ def _term_images(scene: Scene, shadings: tuple[str, ...]) -> list[tuple[str, np.
     ambient = [light for light in scene.lights if isinstance(light, AmbientLight)]
     direct = [(k, light) for k, light in enumerate(scene.lights) if not isinstance(light, AmbientLight)]
     names = ["the ambient term"] + [
-        f"the {term} term of light {k} ({type(light).__name__})" for k, light in direct for term in ("diffuse", "specular")
+        f"the {term} of light {k} ({type(light).__name__})"
+        for k, light in direct
+        for term in ("diffuse term", "specular term", "diffuse and specular terms")
     ]
     images = np.zeros((len(names), h * w, 3))
     for a, actor in enumerate(scene.actors):
@@ -57,8 +61,9 @@ def _term_images(scene: Scene, shadings: tuple[str, ...]) -> list[tuple[str, np.
         images[0, part.index] = lit(ambient).ambient
         for j, (_, light) in enumerate(direct):
             one = lit([*ambient, light])
-            images[1 + 2 * j, part.index] = one.diffuse
-            images[2 + 2 * j, part.index] = one.specular
+            images[1 + 3 * j, part.index] = one.diffuse
+            images[2 + 3 * j, part.index] = one.specular
+            images[3 + 3 * j, part.index] = one.diffuse + one.specular
     return [(name, image.reshape(h, w, 3)) for name, image in zip(names, images)]
 
 
@@ -93,18 +98,19 @@ def explain_difference(
     >>> best.name, round(best.factor, 2)
     ('the diffuse term of light 1 (Headlight)', 0.9)
     """
-    difference = (screenshot.astype(np.float64) - prediction.astype(np.float64))[where] / 255.0
-    energy = float((difference**2).sum())
+    # channels clamped at 0 or 255 on either side carry no term linearly: fit the others
+    unclamped = where[..., None] & (screenshot > 0) & (screenshot < 255) & (prediction > 0) & (prediction < 255)
+    difference = (screenshot.astype(np.float64) - prediction.astype(np.float64))[unclamped] / 255.0
+    energy = float(difference @ difference)
     if energy == 0.0:
         return []
+    named = [(name, image[unclamped]) for name, image in _term_images(scene, shadings)]
     terms = []
-    for name, image in _term_images(scene, shadings):
-        t = image[where]
-        norm = float((t**2).sum())
-        if norm == 0.0:
-            continue
-        dot = float((difference * t).sum())
-        terms.append(Term(name, min(dot * dot / (norm * energy), 1.0), 1.0 + dot / norm))
+    for name, t in named:
+        norm = float(t @ t)
+        if norm > 0.0:
+            dot = float(difference @ t)
+            terms.append(Term(name, min(dot * dot / (norm * energy), 1.0), 1.0 + dot / norm))
     return sorted(terms, key=lambda term: -term.share)
 
 

@@ -33,7 +33,9 @@ class Expectation(NamedTuple):
 def _materials(value: Any) -> tuple[Material, ...]:
     items = (value,) if isinstance(value, Material) else tuple(value)
     if not items or not all(isinstance(m, Material) for m in items):
-        raise ValidationError(f"expected materials must be a shadekit Material or a sequence of them, got {v.short(value)}")
+        raise ValidationError(
+            f"expected materials must be a shadekit Material or a sequence of them, got {v.short(value)}"
+        )
     return items
 
 

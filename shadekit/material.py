@@ -117,7 +117,7 @@ class Material:
         """The ambient colour in use: ``ambient_color``, or ``color`` when that is ``None``."""
         return self.color if self.ambient_color is None else self.ambient_color
 
-    def per_point(self, n_points: int = 1, colors: ArrayLike | None = None) -> PointMaterial:
+    def per_point(self, n_points: int = 1, colors: ArrayLike | None = None, *, in_unit_range: bool = True) -> PointMaterial:
         """Expand to the per-point arrays of :class:`PointMaterial`.
 
         Parameters
@@ -128,6 +128,10 @@ class Material:
             ``(N, 3)`` per-point base colours (from scalars or an RGB array). As in
             VTK's default scalar material mode, they replace both the diffuse and
             the ambient colour.
+        in_unit_range : bool
+            Refuse colours outside [0, 1] (the default). ``False`` accepts any finite
+            non-negative colours: vertex colours interpolated at a pixel centre outside
+            their triangle (a multisampled edge pixel) leave [0, 1], as OpenGL's do.
 
         Examples
         --------
@@ -143,7 +147,7 @@ class Material:
             diffuse = (kd * np.asarray(self.color))[None, :]
         else:
             colors = v.finite_array("per-point colors", colors, (n_points, 3))
-            if np.any(colors < 0) or np.any(colors > 1):
+            if np.any(colors < 0) or (in_unit_range and np.any(colors > 1)):
                 raise ValidationError(
                     f"per-point colors must be RGB values in [0, 1], got values in [{colors.min():g}, {colors.max():g}]"
                 )

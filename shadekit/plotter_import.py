@@ -41,6 +41,7 @@ Caveats, where the shadekit scene cannot hold what VTK does:
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -65,7 +66,6 @@ LEFT_OUT_REASONS = {
     "overlay": "overlay renderers (orientation widgets, axes)",
     "2d": "2D actors (text, scalar bars, annotations)",
     "edges": "edges (show_edges=True)",
-    "unlit": "unlit actors (lighting=False, such as add_floor)",
     "translucent": "translucent actors (opacity < 1)",
     "points_lines": "points and lines (style 'points' or 'wireframe', line and vertex cells)",
     "texture": "textures",
@@ -118,13 +118,15 @@ def _left_out_reason(actor: vtkActor) -> tuple[str, str] | None:
     if prop.GetRepresentation() != _VTK_SURFACE:
         return "points_lines", f"style {prop.GetRepresentationAsString().lower()!r}"
     if hasattr(data, "GetNumberOfLines"):
-        polys, lines, verts = data.GetNumberOfPolys() + data.GetNumberOfStrips(), data.GetNumberOfLines(), data.GetNumberOfVerts()
+        polys, lines, verts = (
+            data.GetNumberOfPolys() + data.GetNumberOfStrips(),
+            data.GetNumberOfLines(),
+            data.GetNumberOfVerts(),
+        )
         if lines or verts or not polys:
             return "points_lines", f"{polys} polygons, {lines} lines, {verts} vertices"
     if prop.GetOpacity() < 1:
         return "translucent", f"opacity {prop.GetOpacity():g}"
-    if not prop.GetLighting():
-        return "unlit", "lighting=False"
     if prop.GetInterpolation() == _VTK_PBR:
         return "pbr", "pbr=True"
     if actor.GetTexture() is not None or prop.GetNumberOfTextures():
@@ -152,6 +154,32 @@ def _vertex_colors(mapper: Any, data: Any) -> tuple[str, np.ndarray] | None:
     return ("cell" if int(cell_flag) == 1 else "point"), vtk_to_numpy(colors)[:, :3].copy()
 
 
+def unlit_material(material: Material) -> Material:
+    """The material that, lit by VTK's ambient term alone, gives VTK's colour of an actor with ``lighting=False``.
+
+    Unlit, VTK's shader writes ``ambient * ambient_color + diffuse * color`` (its light
+    complexity 0; scalar colours replace both colours). A material with that as its
+    ambient term and no diffuse or specular term gives the same colour under any lights
+    whose ambient radiance is 1, as a plotter's (:mod:`shadekit.plotter_import`).
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> m = unlit_material(sk.Material(color=(0.5, 0.5, 0.5), ambient=0.2, diffuse=1.0, specular=0.7))
+    >>> m.ambient, m.ambient_color, m.diffuse, m.specular
+    (1.2, (0.5, 0.5, 0.5), 0.0, 0.0)
+    """
+    ka = np.broadcast_to(np.asarray(material.ambient, dtype=np.float64), (3,))
+    kd = np.broadcast_to(np.asarray(material.diffuse, dtype=np.float64), (3,))
+    total = ka + kd
+    mixed = ka * np.asarray(material.effective_ambient_color) + kd * np.asarray(material.color)
+    color = np.divide(mixed, total, out=np.zeros(3), where=total > 0)
+    ambient = float(total[0]) if np.all(total == total[0]) else tuple(float(c) for c in total)
+    return dataclasses.replace(
+        material, ambient=ambient, ambient_color=tuple(float(c) for c in color), diffuse=0.0, specular=0.0
+    )
+
+
 def _mesh_actor(what: str, actor: vtkActor) -> MeshActor:
     mapper = actor.GetMapper()
     data = pv.wrap(mapper.GetInput())
@@ -165,9 +193,10 @@ def _mesh_actor(what: str, actor: vtkActor) -> MeshActor:
     normals = data.GetPointData().GetNormals()
     if normals is not None:
         data.point_data["Normals"] = vtk_to_numpy(normals)
+    material = Material.from_vtk(actor.GetProperty())
     return MeshActor(
         data,
-        Material.from_vtk(actor.GetProperty()),
+        material if actor.GetProperty().GetLighting() else unlit_material(material),
         scalars=None if colors is None else _COLORS,
         rgb=True,
         preference="point" if colors is None else colors[0],
@@ -338,13 +367,13 @@ def read_renderer(plotter: Any, renderer: int | tuple[int, int] | None = None) -
     >>> _ = pl.add_floor()
     >>> read = read_renderer(pl)
     >>> read.shadings, [str(item) for item in read.left_out]
-    (('phong',), ['actor 0 (1680 cells): show_edges=True', "actor 1 ('Floor(-z)', 100 cells): lighting=False"])
+    (('phong', 'flat'), ['actor 0 (1680 cells): show_edges=True'])
     >>> pl.close()
     """
     renderers = _renderers(plotter)
     index = renderer_index(plotter, renderer)
     ren = renderers[index]
-    names = {id(prop): name for name, prop in ren.actors.items()}
+    names = {prop.__this__: name for name, prop in ren.actors.items()}  # by the VTK object, not the wrapper
     meshes: list[MeshActor] = []
     shadings: list[str] = []
     left_out: list[LeftOut] = []
@@ -353,7 +382,7 @@ def read_renderer(plotter: Any, renderer: int | tuple[int, int] | None = None) -
         prop = props.GetItemAsObject(k)
         if not prop.GetVisibility():
             continue
-        what = _describe(k, names.get(id(prop), ""), prop)
+        what = _describe(k, names.get(prop.__this__, ""), prop)
         if not isinstance(prop, vtkActor) or prop.GetMapper() is None:
             reason = "2d" if isinstance(prop, vtkActor2D) else "other"
             left_out.append(LeftOut(what, reason, type(prop).__name__, prop))

@@ -95,5 +95,3 @@ def float32_notes(scene: Scene) -> tuple[tuple[str, str], ...]:
                 )
             )
     return tuple(notes)
-
-

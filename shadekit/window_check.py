@@ -36,12 +36,15 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from . import _validate as v
+from .attribution import explain_difference, worst_pixels
 from .errors import ValidationError
+from .expectation import expectation, expected_scene
 from .measurement import Measurement, PixelMasks, measure_masked
-from .metrics import silhouette_mask
+from .metrics import silhouette_mask, to_levels
 from .plotter_import import LEFT_OUT_REASONS, LeftOut, RendererParts, read_renderer
-from .raster import rasterize, shade
-from .raster.shaders import compose
+from .raster import render
+from .raster.multisample import render_multisampled, to_levels
 from .scene import Scene
 from .scene_summary import float32_notes, gl_info_once, scene_summary
 from .shading import SHADINGS
@@ -82,12 +85,12 @@ def _whole_viewport_reason(renderer: Any) -> str:
 
 def _overlays(plotter: Any) -> list[Any]:
     """The window's drawn renderers that are not the plotter's (orientation widgets, axes) and show something."""
-    ours = {id(r) for r in plotter.renderers}
+    ours = {r.__this__ for r in plotter.renderers}
     collection = plotter.ren_win.GetRenderers()
     out = []
     for k in range(collection.GetNumberOfItems()):
         ren = collection.GetItemAsObject(k)
-        if id(ren) in ours or not ren.GetDraw():
+        if ren.__this__ in ours or not ren.GetDraw():
             continue
         props = ren.GetViewProps()
         if any(props.GetItemAsObject(i).GetVisibility() for i in range(props.GetNumberOfItems())):
@@ -169,24 +172,22 @@ def _left_out_pixels(plotter: Any, switches: list[_Switch], first: np.ndarray) -
     return masks
 
 
-def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """shadekit's image of ``scene`` (uint8), its covered pixels and its edge pixels, each actor in its shading."""
-    from .colors import image_to_uint8
+class _Prediction(NamedTuple):
+    """shadekit's picture of one renderer: the 8-bit image, the pixels a mesh covers, and the edge pixels."""
 
+    image: np.ndarray  # (H, W, 3) uint8
+    covered: np.ndarray  # (H, W) bool: some sample covered
+    edge: np.ndarray  # (H, W) bool: samples (or neighbours) see different meshes or the background
+
+
+def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Prediction:
+    """Render ``scene`` as the window does: each mesh in its shading, VTK's model, the window's multisampling."""
     if samples > 1:
-        raise ValidationError(f"multisampling with {samples} samples is not modelled yet")
-    gbuffer = rasterize(scene)
-    frag = gbuffer.fragments
-    rgb = np.empty((frag.index.size, 3))
-    for shading in dict.fromkeys(shadings):
-        chosen = np.isin(frag.actor, [k for k, s in enumerate(shadings) if s == shading])
-        rgb[chosen] = shade(gbuffer, scene, shading, "vtk")[0][chosen]
-    w, h = scene.window_size
-    image = np.empty((h * w, 3))
-    compose(frag.index, np.clip(rgb, 0.0, 1.0), np.asarray(scene.background, dtype=np.float64), image)
-    covered = gbuffer.mask
-    edge = silhouette_mask(np.where(covered, gbuffer.actor, -1))
-    return image_to_uint8(image.reshape(h, w, 3)), covered, edge
+        ms = render_multisampled(scene, shadings, "vtk", samples)
+        return _Prediction(ms.image, ms.covered > 0, ms.edge | silhouette_mask(ms.edge))
+    image = render(scene, shadings, model="vtk")
+    covered = image.gbuffer.mask
+    return _Prediction(to_levels(image), covered, silhouette_mask(np.where(covered, image.gbuffer.actor, -1)))
 
 
 def _check_shadings(shadings: str, read: RendererParts) -> tuple[str, ...]:
@@ -215,46 +216,72 @@ def window_shadings(shadings: str | Iterable[str] | None) -> str:
     )
 
 
+def _bars(tolerance: float) -> tuple[tuple[str, str, float], ...]:
+    if tolerance == 1.0:
+        return WINDOW_THRESHOLDS
+    return (("within_tolerance", ">=", 0.999), ("interior_max_abs", "<=", tolerance), WINDOW_THRESHOLDS[2])
+
+
 def _measure(
-    read: RendererParts, scene: Scene, shadings: tuple[str, ...], shot: np.ndarray, left: list, several: bool, samples: int
-) -> Measurement:
+    read: RendererParts,
+    scene: Scene,
+    shadings: tuple[str, ...],
+    shot: np.ndarray,
+    left: list[tuple[str, np.ndarray]],
+    several: bool,
+    samples: int,
+    tolerance: float,
+) -> tuple[Measurement, list[str]]:
+    """Measure one renderer's viewport; on failure, also say where and which term of the lighting explains it."""
     x, y, w, h = read.viewport
     top = shot.shape[0] - (y + h)
     crop = np.ascontiguousarray(shot[top : top + h, x : x + w])
     crop_left = [(why, np.ascontiguousarray(mask[top : top + h, x : x + w])) for why, mask in left]
-    image, covered, edge = _predict(scene, shadings, samples)
+    predicted = _predict(scene, shadings, samples)
     left_mask = np.zeros((h, w), dtype=bool)
     for _, mask in crop_left:
         left_mask |= mask
     compared = ~left_mask
-    edge = edge | silhouette_mask(left_mask)  # next to what is left out, samples mix with it
+    edge = predicted.edge | silhouette_mask(left_mask)  # next to what is left out, samples mix with it
     interior = compared & ~edge
-    diff = np.abs(crop.astype(np.int16) - image.astype(np.int16)).max(axis=-1)
-    drawn = covered | left_mask
-    extra = (
+    diff = np.abs(crop.astype(np.int16) - predicted.image.astype(np.int16)).max(axis=-1)
+    drawn = predicted.covered | left_mask
+    extra = [
         ("interior_max_abs", float(diff[interior].max()) if interior.any() else 0.0, int(interior.sum())),
-        (
-            "compared_fraction",
-            float((drawn & compared).sum() / drawn.sum()) if drawn.any() else 0.0,
-            int(drawn.sum()),
-        ),
-    )
+        ("compared_fraction", float((drawn & compared).sum() / drawn.sum()) if drawn.any() else 0.0, int(drawn.sum())),
+    ]
+    if tolerance != 1.0:
+        within = float((diff[compared] <= tolerance).mean()) if compared.any() else 0.0
+        extra.append(("within_tolerance", within, int(compared.sum())))
     none = np.zeros((h, w), dtype=bool)
-    masks = PixelMasks(compared, edge, none, none, None, None)
-    return measure_masked(
-        _label(shadings, read, several),
+    label = _label(shadings, read, several)
+    m = measure_masked(
+        label,
         "window",
         WINDOW_DESCRIPTION,
         crop,
-        image,
-        masks,
-        WINDOW_THRESHOLDS,
+        predicted.image,
+        PixelMasks(compared, edge, none, none, None, None),
+        _bars(tolerance),
         left_out=tuple((why, mask) for why, mask in crop_left if mask.any()),
-        extra=extra,
+        extra=tuple(extra),
     )
+    if m.passed:
+        return m, []
+    where = f"{label} window" if several else "window"
+    lines = [f"{where}: {worst_pixels(diff, compared, tolerance)}"]
+    terms = [t for t in explain_difference(scene, shadings, crop, predicted.image, interior)[:2] if t.share >= 0.05]
+    if terms:
+        said = "; ".join(
+            f"{t.name} ({100 * t.share:.0f} %, the screenshot holds about {t.factor:.3g}x of it)" for t in terms
+        )
+        lines.append(f"{where}: the terms of the lighting that explain most of the difference away from edges: {said}")
+    return m, lines
 
 
-def window_crosscheck(plotter: Any, shadings: str | Iterable[str] | None = "auto") -> Any:
+def window_crosscheck(
+    plotter: Any, shadings: str | Iterable[str] | None = "auto", expected: Any = None, tolerance: float = 1.0
+) -> Any:
     """Check a plotter's own screenshot against shadekit's prediction (``sk.crosscheck(plotter)``).
 
     See the module documentation for what is compared and left out, and the thresholds.
@@ -268,6 +295,13 @@ def window_crosscheck(plotter: Any, shadings: str | Iterable[str] | None = "auto
         ``"auto"``: each actor in the shading VTK gave it (flat, or phong for smooth
         shading); one shading: every actor predicted in it (a flat-shaded plotter checked as
         ``"phong"`` fails).
+    expected : Scene, lights, materials or mapping, optional
+        Predict from these lights and/or materials instead of the plotter's own
+        (:func:`shadekit.expectation.expectation`); the geometry, normals, colours, camera
+        and window still come from the plotter.
+    tolerance : float
+        The largest difference, in 8-bit levels, allowed away from edges (and on 99.9 % of
+        the compared pixels): 1 by default, VTK's rounding.
 
     Returns
     -------
@@ -289,6 +323,8 @@ def window_crosscheck(plotter: Any, shadings: str | Iterable[str] | None = "auto
 
     start = time.perf_counter()
     shading = window_shadings(shadings)
+    tolerance = v.non_negative("tolerance", tolerance)
+    wanted = None if expected is None else expectation(expected)
     if getattr(plotter, "ren_win", None) is None or getattr(plotter, "_closed", False):
         raise ValidationError("the plotter is closed: check it before plotter.close() (or in before_close_callback)")
     shot = _screenshot(plotter)
@@ -310,6 +346,7 @@ def window_crosscheck(plotter: Any, shadings: str | Iterable[str] | None = "auto
     for switch, (_, mask) in zip(switches, left):
         not_checked.append((f"{switch.reason}: {int(mask.sum())} pixels left out", "; ".join(switch.items)))
     measurements = []
+    diagnosis: list[str] = []
     summaries = []
     t0 = time.perf_counter()
     for r in renderers:
@@ -319,14 +356,18 @@ def window_crosscheck(plotter: Any, shadings: str | Iterable[str] | None = "auto
             if r.read is None:
                 continue
         read = r.read
-        scene = Scene(read.parts.mesh, **{k: v for k, v in read.parts._asdict().items() if k != "mesh"})
+        scene = Scene(read.parts.mesh, **{k: x for k, x in read.parts._asdict().items() if k != "mesh"})
+        if wanted is not None:
+            scene = expected_scene(scene, wanted)
         own = _check_shadings(shading, read)
         whole = [] if not r.why else [(r.why, np.ones(shot.shape[:2], dtype=bool))]
-        measurements.append(_measure(read, scene, own, shot, left + whole, several, samples))
+        m, lines = _measure(read, scene, own, shot, left + whole, several, samples, tolerance)
+        measurements.append(m)
+        diagnosis += lines
         summaries.append(dict(scene_summary(scene), renderer=list(read.location), shadings=list(own)))
         not_checked += list(float32_notes(scene))
     seconds["shadekit"] = time.perf_counter() - t0
     seconds["total"] = time.perf_counter() - start
     summary = {"source": "window", "window_size": list(shot.shape[1::-1]), "multi_samples": samples}
     summary.update(summaries[0] if len(summaries) == 1 else {"renderers": summaries})
-    return CrossCheckReport(tuple(measurements), summary, gl_info_once(), seconds, tuple(not_checked))
+    return CrossCheckReport(tuple(measurements), summary, gl_info_once(), seconds, tuple(not_checked), tuple(diagnosis))

@@ -203,17 +203,16 @@ def test_leaves_out_what_a_scene_cannot_hold_and_names_it() -> None:
     pl.add_floor()
     pl.add_text("title", name="title")
     read = read_renderer(pl)
-    assert len(read.parts.mesh) == 1 and read.shadings == ("flat",)
+    assert len(read.parts.mesh) == 2 and read.shadings == ("flat", "flat")  # the sphere, and the unlit floor
     assert [(item.what, item.reason, item.detail) for item in read.left_out] == [
         ("actor 0 ('ball', 1680 cells)", "edges", "show_edges=True"),
         ("actor 1 (6 cells)", "translucent", "opacity 0.5"),
         ("actor 2 (6 cells)", "points_lines", "style 'wireframe'"),
         ("actor 3 (1 cells)", "points_lines", "0 polygons, 1 lines, 0 vertices"),
         ("actor 4 (vtkScalarBarActor)", "2d", "vtkScalarBarActor"),  # the line's scalars
-        ("actor 5 ('Floor(-z)', 100 cells)", "unlit", "lighting=False"),
         ("actor 6 ('title', CornerAnnotation)", "2d", "CornerAnnotation"),
     ]
-    assert len(sk.Scene.from_plotter(pl).actors) == 1
+    assert len(sk.Scene.from_plotter(pl).actors) == 2
     pl.close()
 
 

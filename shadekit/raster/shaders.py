@@ -111,14 +111,20 @@ def _oriented(normals: np.ndarray, frag: Fragments) -> np.ndarray:
 
 
 def _pixel_colors(actor: MeshActor, frag: Fragments) -> np.ndarray | None:
-    """Base colour of each fragment: point colours interpolated, cell colours looked up."""
+    """Base colour of each fragment: point colours interpolated, cell colours looked up.
+
+    Interpolated colours are not clamped above: at a pixel centre outside its triangle
+    (a multisampled edge pixel) they extrapolate, and OpenGL lights the extrapolated
+    colour and clamps only the result. Below 0 they are clamped (shadekit's materials
+    are not negative), which can brighten such a pixel where VTK's would go darker.
+    """
     colors = actor.colors()
     if colors is None:
         return None
     assoc, rgb = colors
     if assoc == "cell":
         return rgb[frag.cell]
-    return np.clip(interpolated(frag, actor.surface().triangles, rgb), 0.0, 1.0)
+    return np.maximum(interpolated(frag, actor.surface().triangles, rgb), 0.0)
 
 
 class FragmentSurface(NamedTuple):
@@ -150,7 +156,7 @@ def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> Fragmen
     return FragmentSurface(
         fragment_positions(frag, surf),
         _oriented(normals, frag),
-        actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag)),
+        actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag), in_unit_range=False),
     )
 
 
