@@ -41,10 +41,11 @@ from .attribution import explain_difference, worst_pixels
 from .errors import ValidationError
 from .expectation import expectation, expected_scene
 from .measurement import Measurement, PixelMasks, measure_masked
-from .metrics import silhouette_mask, to_levels
+from .metrics import silhouette_mask
 from .plotter_import import LEFT_OUT_REASONS, LeftOut, RendererParts, read_renderer
 from .raster import render
-from .raster.multisample import render_multisampled, to_levels
+from .raster.multisample import render_multisampled
+from .raster.multisample import to_levels as to_8bit
 from .scene import Scene
 from .scene_summary import float32_notes, gl_info_once, scene_summary
 from .shading import SHADINGS
@@ -187,7 +188,7 @@ def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Predicti
         return _Prediction(ms.image, ms.covered > 0, ms.edge | silhouette_mask(ms.edge))
     image = render(scene, shadings, model="vtk")
     covered = image.gbuffer.mask
-    return _Prediction(to_levels(image), covered, silhouette_mask(np.where(covered, image.gbuffer.actor, -1)))
+    return _Prediction(to_8bit(image), covered, silhouette_mask(np.where(covered, image.gbuffer.actor, -1)))
 
 
 def _check_shadings(shadings: str, read: RendererParts) -> tuple[str, ...]:
