@@ -345,7 +345,9 @@ def window_crosscheck(
     left = _left_out_pixels(plotter, switches, shot)
     seconds = {"vtk": time.perf_counter() - t0}
     for switch, (_, mask) in zip(switches, left):
-        not_checked.append((f"{switch.reason}: {int(mask.sum())} pixels left out", "; ".join(switch.items)))
+        count = int(mask.sum())
+        hint = "" if count else " (switching it off changes no pixel: it is hidden, or not drawn at all)"
+        not_checked.append((f"{switch.reason}: {count} pixels left out", "; ".join(switch.items) + hint))
     measurements = []
     diagnosis: list[str] = []
     summaries = []
