@@ -97,8 +97,19 @@ class _VertexColors(NamedTuple):
     back: list[np.ndarray]
 
 
-def _as_scene(scene_or_plotter: SceneOrPlotter) -> tuple[Scene, tuple[tuple[str, str], ...]]:
-    """The scene to check, and what a plotter held that the scene leaves out (as ``(what, why)`` notes)."""
+def scene_and_left_out(scene_or_plotter: SceneOrPlotter) -> tuple[Scene, tuple[tuple[str, str], ...]]:
+    """The scene to check, and what a plotter held that the scene leaves out, as ``(what, why)`` notes.
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True, window_size=(64, 48))
+    >>> _ = pl.add_mesh(pv.Cube(), show_edges=True)
+    >>> scene, notes = scene_and_left_out(pl)
+    >>> len(scene.actors), notes
+    (1, (('edges (show_edges=True) (not in the scene)', 'actor 0 (6 cells): show_edges=True'),))
+    >>> pl.close()
+    """
     if isinstance(scene_or_plotter, Scene):
         return scene_or_plotter, ()
     read = read_renderer(scene_or_plotter)
@@ -284,7 +295,7 @@ def crosscheck(
     start = time.perf_counter()
     if _source(scene_or_plotter, source) == "window":
         return window_crosscheck(scene_or_plotter, shadings)
-    scene, left_out = _as_scene(scene_or_plotter)
+    scene, left_out = scene_and_left_out(scene_or_plotter)
     shadings = _shadings(SHADINGS if shadings is None else shadings)
     width, height = scene.window_size
     ensure_memory(f"a cross-check of {width}x{height} pixels", width * height * CROSSCHECK_BYTES_PER_PIXEL)

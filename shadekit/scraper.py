@@ -35,7 +35,7 @@ from collections.abc import Iterable
 from typing import Any
 
 from ._files import write_atomic
-from .crosscheck import crosscheck
+from .crosscheck import crosscheck, scene_and_left_out
 from .errors import ShadekitError, ValidationError
 from .report import CrossCheckReport
 from .report_images import _font, _png_of, side_by_side_png
@@ -222,13 +222,11 @@ class Scraper:
         """The figure of one plotter (written), as reST; a note where it cannot be cross-checked."""
         from sphinx_gallery.scrapers import figure_rst
 
-        from .scene import Scene
-
         shadings = plotter_shadings(plotter)
         if not shadings:
             return ""  # nothing lit to compare (a chart, text)
         try:
-            scene = Scene.from_plotter(plotter)
+            scene, left_out = scene_and_left_out(plotter)
             w, h = scene.window_size
             if w > self.max_width:
                 scene = scene.replace(window_size=(self.max_width, max(1, round(h * self.max_width / w))))
@@ -237,7 +235,9 @@ class Scraper:
             return f"\n.. note::\n\n   shadekit did not cross-check this plotter: {_rst_line(str(err))}\n\n"
         path = next(block_vars["image_path_iterator"])
         write_atomic(path, comparison_png(report, self.check))
-        return figure_rst([path], gallery_conf["src_dir"]) + _rst_table(report, shadings)
+        note = "; ".join(why for _, why in left_out)
+        note = f"\n.. note::\n\n   shadekit left these out of the check: {_rst_line(note)}\n\n" if note else ""
+        return figure_rst([path], gallery_conf["src_dir"]) + _rst_table(report, shadings) + note
 
 
 def _rst_table(report: CrossCheckReport, shadings: tuple[str, ...]) -> str:

@@ -313,7 +313,7 @@ def window_crosscheck(
     Examples
     --------
     >>> import pyvista as pv, shadekit as sk
-    >>> pl = pv.Plotter(off_screen=True, window_size=(120, 90), multi_samples=0)
+    >>> pl = pv.Plotter(off_screen=True, window_size=(120, 90))
     >>> _ = pl.add_mesh(pv.Sphere(), color="tan", specular=0.4, smooth_shading=True)
     >>> report = window_crosscheck(pl)
     >>> report.passed, [m.check for m in report.measurements]
@@ -328,6 +328,12 @@ def window_crosscheck(
     wanted = None if expected is None else expectation(expected)
     if getattr(plotter, "ren_win", None) is None or getattr(plotter, "_closed", False):
         raise ValidationError("the plotter is closed: check it before plotter.close() (or in before_close_callback)")
+    if getattr(plotter, "_first_time", False) and not getattr(plotter, "off_screen", True):
+        raise ValidationError(
+            "the plotter has no picture yet: it is not off_screen and has not been shown; make it "
+            "pv.Plotter(off_screen=True), call plotter.show(auto_close=False) first, or check the scene it holds "
+            "with source='scene'"
+        )
     shot = _screenshot(plotter)
     samples = int(plotter.ren_win.GetMultiSamples())
     renderers = []

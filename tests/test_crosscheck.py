@@ -43,7 +43,7 @@ def assert_bars(report: sk.CrossCheckReport, min_pixels: int = 300) -> None:
             assert m.metrics.within_1 >= 0.999 and m.coverage_agreement >= 0.995, detail
             assert m.metrics.pixels >= min_pixels, detail
         counts = m.pixel_counts  # every pixel in exactly one category, none dropped
-        parts = ("compared", "coverage_mismatch", "id_mismatch", "discontinuity", "background")
+        parts = ("compared", "coverage_mismatch", "id_mismatch", "discontinuity", "left_out", "background")
         assert sum(counts[k] for k in parts) == counts["total"] == m.compared.size
 
 

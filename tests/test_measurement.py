@@ -41,6 +41,7 @@ def test_measure_puts_every_pixel_in_one_category():
         "coverage_mismatch": 1,
         "id_mismatch": 1,
         "discontinuity": 0,
+        "left_out": 0,
         "background": 1,
     }
     assert m.metrics.pixels == 2 and m.metrics.max_abs == pytest.approx(2.5)

@@ -103,10 +103,18 @@ def test_after_pyvistas_scraper_it_says_to_swap_them(tmp_path, sphinx_gallery):
     pl.close()
 
 
-def test_a_plotter_it_cannot_represent_gets_a_note(tmp_path, sphinx_gallery):
+def test_what_a_scene_leaves_out_gets_a_note(tmp_path, sphinx_gallery):
     pl = _plotter(show_edges=True)
     rst, paths = _call(Scraper(), tmp_path, ("shadekit", "pyvista"), sphinx_gallery)
-    assert paths == [] and ".. note::" in rst and "show\\_edges=True" in rst
+    assert len(paths) == 1 and ".. note::" in rst and "left these out" in rst and "show\\_edges=True" in rst
+    pl.close()
+
+
+def test_a_plotter_it_cannot_represent_gets_a_note(tmp_path, sphinx_gallery):
+    pl = pv.Plotter(off_screen=True, window_size=(80, 60))
+    pl.add_mesh(pv.Sphere(), opacity=0.5)
+    rst, paths = _call(Scraper(), tmp_path, ("shadekit", "pyvista"), sphinx_gallery)
+    assert paths == [] and ".. note::" in rst and "opacity 0.5" in rst
     pl.close()
 
 

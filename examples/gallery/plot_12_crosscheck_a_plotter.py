@@ -44,7 +44,7 @@ if not pv.BUILDING_GALLERY:
 
     from shadekit.scraper import comparison_png, plotter_shadings
 
-    report = sk.crosscheck(pl, shadings=plotter_shadings(pl))
+    report = sk.crosscheck(pl, shadings=plotter_shadings(pl), source="scene")  # the scraper's check
     print(report.table())
     figure = Path(__file__).with_suffix(".png")
     figure.write_bytes(comparison_png(report))
