@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pyvista as pv
@@ -20,8 +20,29 @@ from .surface import Surface, check_surface, surface_of
 NORMAL_SOURCES = ("pymeshlab", "mesh")
 
 
-#: Private name of the colour array carried through ``polygons`` (surface extraction, dropping lines).
+#: Private names of the arrays carried through ``polygons`` (surface extraction, dropping lines).
 _CARRIED = "_shadekit_rgb"
+_CARRIED_S = "_shadekit_texture_s"
+
+
+class ColorTexture(NamedTuple):
+    """VTK's colouring of point scalars interpolated before mapping (``interpolate_before_map=True``).
+
+    VTK then interpolates a texture coordinate ``s`` per fragment and looks its colour up in
+    a one-row texture of the colormap, nearest texel, instead of interpolating vertex colours
+    (``vtkMapper::MapScalars``: its ``ColorCoordinates`` and ``ColorTextureMap``).
+
+    Attributes
+    ----------
+    s : (P,) float array
+        The texture coordinate of each point of the mesh as given, in [0, 1].
+    table : (W, 3) float array
+        The texture's colours in [0, 1]; a fragment at ``s`` takes
+        ``table[clip(floor(s * W), 0, W - 1)]``.
+    """
+
+    s: np.ndarray
+    table: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,6 +81,11 @@ class MeshActor:
     feature_angle : float, optional
         Split the surface along edges sharper than this many degrees (see
         :func:`shadekit.split_sharp_edges`), so hard edges stay hard under smooth shading.
+    color_texture : ColorTexture, optional
+        Colour each fragment as VTK does for point scalars interpolated before mapping
+        (:class:`ColorTexture`; :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>`
+        reads it for a window check). The ``scalars`` still give the vertex colours, which
+        Gouraud shading and VTK's side of a scene check use.
 
     Attributes
     ----------
@@ -85,7 +111,9 @@ class MeshActor:
     normals: str = "pymeshlab"
     weighting: str = "angle"
     feature_angle: float | None = None
+    color_texture: ColorTexture | None = field(default=None, repr=False)
     _colors: tuple[str, np.ndarray] | None = field(default=None, init=False, repr=False)
+    _texture: ColorTexture | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.material, Material):
@@ -103,11 +131,18 @@ class MeshActor:
         assoc, rgb = self._resolve_colors(given)
         carrier = given.copy(deep=False)
         (carrier.point_data if assoc == "point" else carrier.cell_data)[_CARRIED] = rgb
+        texture = self.color_texture
+        if texture is not None:
+            texture = _check_texture(texture, given.n_points, assoc)
+            carrier.point_data[_CARRIED_S] = texture.s
         mesh = self._split(polygons(carrier))
         data = mesh.point_data if assoc == "point" else mesh.cell_data
         rgb = np.asarray(data.pop(_CARRIED), dtype=np.float64)
+        if texture is not None:
+            texture = ColorTexture(np.asarray(mesh.point_data.pop(_CARRIED_S), dtype=np.float64), texture.table)
         object.__setattr__(self, "mesh", mesh)
         object.__setattr__(self, "_colors", (assoc, rgb))
+        object.__setattr__(self, "_texture", texture)
         check_surface(mesh, self.normals)
 
     def _split(self, mesh: pv.PolyData) -> pv.PolyData:
@@ -117,6 +152,10 @@ class MeshActor:
     def surface(self) -> Surface:
         """Return the cached camera-independent arrays of this mesh (see :class:`shadekit.surface.Surface`)."""
         return surface_of(self.mesh, self.weighting, self.normals)
+
+    def texture(self) -> ColorTexture | None:
+        """Return the :class:`ColorTexture` per point of :attr:`mesh` (carried to its polygons), or ``None``."""
+        return self._texture
 
     def colors(self) -> tuple[str, np.ndarray] | None:
         """Return the colours ``(association, (N, 3) RGB in [0, 1])`` per point or cell of :attr:`mesh`, or ``None`` without scalars."""
@@ -205,3 +244,16 @@ class MeshActor:
         if values.ndim == 2:
             values = np.linalg.norm(values, axis=1)  # PyVista and VTK colour vectors by magnitude
         return assoc, map_scalars(values, self.cmap, self.clim)
+
+
+def _check_texture(texture: Any, n_points: int, assoc: str) -> ColorTexture:
+    """Check a :class:`ColorTexture` against the mesh as given and the association of the scalars."""
+    if not isinstance(texture, ColorTexture):
+        raise ValidationError(f"color_texture must be a shadekit ColorTexture, got {v.short(texture)}")
+    if assoc != "point":
+        raise ValidationError("color_texture colours point scalars; these scalars are cell data")
+    s = v.finite_array("color_texture s", texture.s, (n_points,))
+    table = v.finite_array("color_texture table", texture.table, (None, 3))
+    if table.shape[0] == 0 or np.any(table < 0) or np.any(table > 1) or np.any(s < 0) or np.any(s > 1):
+        raise ValidationError("color_texture needs s in [0, 1] and a non-empty table of colours in [0, 1]")
+    return ColorTexture(s, table)

@@ -55,7 +55,7 @@ from .camera import Camera
 from .errors import ValidationError
 from .lights import AmbientLight, Headlight, Light
 from .material import Material
-from .mesh_actor import MeshActor
+from .mesh_actor import ColorTexture, MeshActor
 
 _COLORS = "vtk_colors"
 _VTK_SURFACE, _VTK_PBR = 2, 3
@@ -154,6 +154,24 @@ def _vertex_colors(mapper: Any, data: Any) -> tuple[str, np.ndarray] | None:
     return ("cell" if int(cell_flag) == 1 else "point"), vtk_to_numpy(colors)[:, :3].copy()
 
 
+def _color_texture(mapper: Any, data: Any) -> ColorTexture | None:
+    """VTK's colour texture of point scalars interpolated before mapping, or None where VTK colours vertices."""
+    if not mapper.GetScalarVisibility() or not mapper.GetInterpolateScalarsBeforeMapping():
+        return None
+    texture_mapper = vtkPolyDataMapper()
+    texture_mapper.ShallowCopy(mapper)  # the same lookup table, range and array
+    texture_mapper.MapScalars(data, 1.0)  # sets ColorCoordinates and ColorTextureMap where VTK uses them
+    coords, image = texture_mapper.GetColorCoordinates(), texture_mapper.GetColorTextureMap()
+    if coords is None or image is None:
+        return None
+    st = vtk_to_numpy(coords)
+    if st.shape[0] != data.GetNumberOfPoints() or np.any(st[:, 1] != np.float32(0.49)):
+        return None  # NaN scalars (t = 1): left to the vertex colours
+    width = image.GetDimensions()[0]
+    table = vtk_to_numpy(image.GetPointData().GetScalars())[:width, :3] / 255.0
+    return ColorTexture(st[:, 0].astype(np.float64), table)
+
+
 def unlit_material(material: Material) -> Material:
     """The material that, lit by VTK's ambient term alone, gives VTK's colour of an actor with ``lighting=False``.
 
@@ -180,12 +198,13 @@ def unlit_material(material: Material) -> Material:
     )
 
 
-def _mesh_actor(what: str, actor: vtkActor) -> MeshActor:
+def _mesh_actor(what: str, actor: vtkActor, color_texture: bool) -> MeshActor:
     mapper = actor.GetMapper()
     data = pv.wrap(mapper.GetInput())
     if data is None or data.n_points == 0:
         raise ValidationError(f"{what} has no mesh on its mapper")
     colors = _vertex_colors(mapper, data)
+    texture = _color_texture(mapper, data) if color_texture and colors is not None and colors[0] == "point" else None
     matrix = pv.array_from_vtkmatrix(actor.GetMatrix())
     data = data.copy(deep=False) if np.allclose(matrix, np.eye(4)) else data.transform(matrix, inplace=False)
     if colors is not None:
@@ -201,6 +220,7 @@ def _mesh_actor(what: str, actor: vtkActor) -> MeshActor:
         rgb=True,
         preference="point" if colors is None else colors[0],
         normals="mesh" if normals is not None else "pymeshlab",
+        color_texture=texture,
     )
 
 
@@ -351,13 +371,19 @@ def viewport_pixels(viewport: Any, window_size: tuple[int, int]) -> tuple[int, i
     return x0, y0, x1 - x0, y1 - y0
 
 
-def read_renderer(plotter: Any, renderer: int | tuple[int, int] | None = None) -> RendererParts:
+def read_renderer(
+    plotter: Any, renderer: int | tuple[int, int] | None = None, color_texture: bool = False
+) -> RendererParts:
     """Read one renderer of a ``pyvista.Plotter`` for a check: a Scene's parts and what is left out of it.
 
     Every visible prop is either a mesh of the Scene or left out with its reason
     (:data:`LEFT_OUT_REASONS`); a mesh with ``show_edges=True`` is both: its surface is
     read and its edges are left out. A renderer with nothing a Scene can hold is refused
-    with what was left out and why.
+    with what was left out and why. With ``color_texture``, point scalars that VTK
+    interpolates before mapping (PyVista's default) get VTK's colour texture
+    (:class:`~shadekit.mesh_actor.ColorTexture`), so that shadekit colours each fragment
+    as VTK does; without it they are vertex colours, which VTK's side of a scene check
+    renders the same way.
 
     Examples
     --------
@@ -392,7 +418,7 @@ def read_renderer(plotter: Any, renderer: int | tuple[int, int] | None = None) -
         if why is not None:
             left_out.append(LeftOut(what, *why, prop))
             continue
-        meshes.append(_mesh_actor(what, prop))
+        meshes.append(_mesh_actor(what, prop, color_texture))
         shadings.append(_PREDICTED_SHADING.get(prop.GetProperty().GetInterpolation(), "phong"))
         if prop.GetProperty().GetEdgeVisibility():
             left_out.append(LeftOut(what, "edges", "show_edges=True", prop))

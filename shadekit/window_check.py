@@ -22,7 +22,8 @@ predicts from the plotter's own meshes, materials, lights and camera:
 4. **The measurement**, one per renderer, check ``"window"``: every pixel of the viewport
    not left out is compared. Thresholds (:data:`WINDOW_THRESHOLDS`): ``within_1 >= 0.999``
    of the compared pixels; ``interior_max_abs <= 1`` over the compared pixels away from
-   edges (pixels whose samples all see the same mesh, and their neighbours too); and
+   edges (pixels whose samples all see the same triangle, and whose neighbours' samples
+   all see the same mesh); and
    ``compared_fraction >= 0.5``: of the pixels covered (by a mesh shadekit predicts, or by
    something left out), at least half compared, so that a check that compares little of
    the picture fails rather than passes.
@@ -178,14 +179,24 @@ class _Prediction(NamedTuple):
 
     image: np.ndarray  # (H, W, 3) uint8
     covered: np.ndarray  # (H, W) bool: some sample covered
-    edge: np.ndarray  # (H, W) bool: samples (or neighbours) see different meshes or the background
+    edge: np.ndarray  # (H, W) bool: see _predict
 
 
 def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Prediction:
-    """Render ``scene`` as the window does: each mesh in its shading, VTK's model, the window's multisampling."""
+    """Render ``scene`` as the window does: each mesh in its shading, VTK's model, the window's multisampling.
+
+    Edge pixels are those whose samples see different meshes (or a mesh and the
+    background), with their neighbours, and those whose samples see different triangles:
+    there the colour of a triangle that misses the pixel centre is extrapolated to it, in
+    float32 on VTK's side, and a sample can fall on either side of a shared edge.
+    """
     if samples > 1:
         ms = render_multisampled(scene, shadings, "vtk", samples)
-        return _Prediction(ms.image, ms.covered > 0, ms.edge | silhouette_mask(ms.edge))
+        first = ms.gbuffers[0]
+        triangles = np.zeros(ms.edge.shape, dtype=bool)
+        for gb in ms.gbuffers[1:]:
+            triangles |= (gb.actor != first.actor) | (gb.triangle != first.triangle)
+        return _Prediction(ms.image, ms.covered > 0, ms.edge | silhouette_mask(ms.edge) | triangles)
     image = render(scene, shadings, model="vtk")
     covered = image.gbuffer.mask
     return _Prediction(to_8bit(image), covered, silhouette_mask(np.where(covered, image.gbuffer.actor, -1)))
@@ -341,7 +352,7 @@ def window_crosscheck(
     for k, ren in enumerate(plotter.renderers):
         why = _whole_viewport_reason(ren)
         try:
-            read = read_renderer(plotter, k)
+            read = read_renderer(plotter, k, color_texture=True)
         except ValidationError as error:
             read, why = None, why or str(error)
         renderers.append(_Renderer(read, ren, why))

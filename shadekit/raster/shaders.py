@@ -117,6 +117,9 @@ def _pixel_colors(actor: MeshActor, frag: Fragments) -> np.ndarray | None:
     (a multisampled edge pixel) they extrapolate, and OpenGL lights the extrapolated
     colour and clamps only the result. Below 0 they are clamped (shadekit's materials
     are not negative), which can brighten such a pixel where VTK's would go darker.
+    With a :class:`~shadekit.mesh_actor.ColorTexture` the fragment takes the colour of
+    the texel at its interpolated coordinate (nearest, clamped to the edge), as VTK does
+    for scalars interpolated before mapping.
     """
     colors = actor.colors()
     if colors is None:
@@ -124,7 +127,13 @@ def _pixel_colors(actor: MeshActor, frag: Fragments) -> np.ndarray | None:
     assoc, rgb = colors
     if assoc == "cell":
         return rgb[frag.cell]
-    return np.maximum(interpolated(frag, actor.surface().triangles, rgb), 0.0)
+    texture = actor.texture()
+    triangles = actor.surface().triangles
+    if texture is not None:
+        s = interpolated(frag, triangles, texture.s[:, None])[:, 0]
+        width = texture.table.shape[0]
+        return texture.table[np.clip(np.floor(s * width), 0, width - 1).astype(np.intp)]
+    return np.maximum(interpolated(frag, triangles, rgb), 0.0)
 
 
 class FragmentSurface(NamedTuple):
