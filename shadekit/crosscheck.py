@@ -201,6 +201,26 @@ def _gouraud_checks(
     ]
 
 
+def _measured(shading: str, checks: list[_Check]) -> list[Measurement]:
+    """The measurements of one shading's checks, with their descriptions and thresholds."""
+    out = []
+    for check in checks:
+        key = f"{shading}:{check.name}" if f"{shading}:{check.name}" in DESCRIPTIONS else check.name
+        out.append(
+            measure_masked(
+                shading,
+                check.name,
+                DESCRIPTIONS[key],
+                check.vtk.image,
+                check.shadekit.image,
+                check.masks,
+                THRESHOLDS.get(check.name, ()),
+                (check.vtk.levels, check.shadekit.levels),
+            )
+        )
+    return out
+
+
 def _scene_summary(scene: Scene) -> dict[str, Any]:
     def plain(x: Any) -> Any:
         if isinstance(x, (tuple, list)):
@@ -335,46 +355,38 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     first = "gouraud" if "gouraud" in shadings else shadings[0]
     vtk: _VTKPixels | None = None
     measurements: list[Measurement] = []
-    for shading in (first, *tuple(s for s in shadings if s != first)):
-        if shading == "gouraud":  # the vertex colours VTK will be handed
+    t0 = time.perf_counter()
+    with VTKPipeline(scene, first) as pipe:  # one window for every shading: passes switched, not rebuilt
+        seconds["vtk"] += time.perf_counter() - t0
+        for shading in (first, *tuple(s for s in shadings if s != first)):
+            if shading == "gouraud":  # the vertex colours VTK will be handed
+                t0 = time.perf_counter()
+                colors = _vertex_colors(scene, "vtk")
+                seconds["shadekit"] += time.perf_counter() - t0
             t0 = time.perf_counter()
-            colors = _vertex_colors(scene, "vtk")
-            seconds["shadekit"] += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        with VTKPipeline(scene, shading) as pipe:
+            pipe.set_shading(shading)
             lit = pipe.lit()
             if vtk is None:
                 vgb = pipe.gbuffer(normals=False)
             if shading == "gouraud":
                 unlit = pipe.vertex_colors(colors.front, colors.back)
-        seconds["vtk"] += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        if vtk is None:
-            vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
-            vtk = _VTKPixels(
-                vgb.to_gbuffer(scene),
-                pixel_masks(vtk_ids, None, shape),
-                pixel_masks(vtk_ids, (ours.actor, ours.cell), shape),
-            )
-        if shading == "gouraud":
-            checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
-        else:
-            checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
-        for check in checks:
-            key = f"{shading}:{check.name}" if f"{shading}:{check.name}" in DESCRIPTIONS else check.name
-            measurements.append(
-                measure_masked(
-                    shading,
-                    check.name,
-                    DESCRIPTIONS[key],
-                    check.vtk.image,
-                    check.shadekit.image,
-                    check.masks,
-                    THRESHOLDS.get(check.name, ()),
-                    (check.vtk.levels, check.shadekit.levels),
+            seconds["vtk"] += time.perf_counter() - t0
+            t0 = time.perf_counter()
+            if vtk is None:
+                vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
+                vtk = _VTKPixels(
+                    vgb.to_gbuffer(scene),
+                    pixel_masks(vtk_ids, None, shape),
+                    pixel_masks(vtk_ids, (ours.actor, ours.cell), shape),
                 )
-            )
-        seconds["shadekit"] += time.perf_counter() - t0
+            if shading == "gouraud":
+                checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
+            else:
+                checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
+            measurements.extend(_measured(shading, checks))
+            seconds["shadekit"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+    seconds["vtk"] += time.perf_counter() - t0  # closing the window
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start
     return CrossCheckReport(tuple(measurements), _scene_summary(scene), gl, seconds, float32_notes(scene))

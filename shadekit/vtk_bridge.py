@@ -2,8 +2,10 @@
 
 This is the only module of shadekit that renders with VTK. One pipeline
 (:class:`VTKPipeline`: a ``vtkRenderWindow`` with ``SetOffScreenRendering(1)``, a
-``vtkRenderer``, one ``vtkPolyDataMapper`` and ``vtkActor`` per mesh) is built per call
-and reused by every pass:
+``vtkRenderer``, one ``vtkActor`` per mesh with a ``vtkPolyDataMapper`` per kind of
+normals) is built per call and reused by every pass, and by every shading
+(:meth:`VTKPipeline.set_shading` switches the lit pass; the cross-check renders all its
+shadings in one window):
 
 * the lit render (:func:`render_vtk`), VTK's own lighting of the scene;
 * unlit renders of given colours (:meth:`VTKPipeline.vertex_colors`, and the cell-id pass);
@@ -26,6 +28,7 @@ automatically, so every pixel comes from exactly one fragment of the scene.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from collections.abc import Sequence
 from typing import Any
@@ -155,45 +158,62 @@ def _vtk_property(material: Material, ambient_radiance: np.ndarray, scalar_color
     return prop
 
 
-class _VTKActor:
-    """One mesh of the scene in VTK: its polydata (with shadekit's normals), mapper, actor and properties."""
+_INTERPOLATION = {
+    "flat": "SetInterpolationToFlat",
+    "gouraud": "SetInterpolationToGouraud",
+    "phong": "SetInterpolationToPhong",
+}
 
-    def __init__(self, actor: MeshActor, shading: str, ambient_radiance: np.ndarray) -> None:
-        surf = actor.surface()
-        data = pv.PolyData()
-        data.points = surf.points
-        data.SetPolys(actor.mesh.GetPolys())
-        data.point_data[_POSITION] = surf.points
-        if shading == "flat":  # flat shading never needs point normals
-            data.cell_data["Normals"] = surf.cell_normals
-            data.GetCellData().SetActiveNormals("Normals")
-        else:
-            data.point_data[_NORMAL] = surf.point_normals
-            data.point_data["Normals"] = surf.point_normals
-            data.GetPointData().SetActiveNormals("Normals")
+
+class _VTKActor:
+    """One mesh of the scene in VTK: its polydata (with shadekit's normals), mappers, actor and properties.
+
+    Flat shading gets polydata with cell normals only, Gouraud and Phong one with point
+    normals (a flat render never sees point normals); each is built, with its own mapper
+    (and so its own buffers on the GPU), the first time a shading needs it, and
+    :meth:`set_shading` switches between them without rebuilding either.
+    """
+
+    def __init__(self, actor: MeshActor, ambient_radiance: np.ndarray) -> None:
+        self.source = actor
+        self.surface = actor.surface()
         colors = actor.colors()
         self.color_association = None if colors is None else colors[0]
-        if colors is not None:
-            (data.point_data if colors[0] == _POINT else data.cell_data)[_RGB] = rgb_to_uint8(colors[1])
-        self.data = data
-        self.surface = surf
-        self.mapper = vtkPolyDataMapper()
-        self.mapper.SetInputData(data)
+        self._rgb = None if colors is None else rgb_to_uint8(colors[1])
+        self._variants: dict[bool, tuple[pv.PolyData, vtkPolyDataMapper]] = {}
         self.actor = vtkActor()
-        self.actor.SetMapper(self.mapper)
         self.lit_property = _vtk_property(actor.material, ambient_radiance, colors is not None)
-        getattr(
-            self.lit_property,
-            {
-                "flat": "SetInterpolationToFlat",
-                "gouraud": "SetInterpolationToGouraud",
-                "phong": "SetInterpolationToPhong",
-            }[shading],
-        )()
         self.unlit_property = vtkProperty()  # lighting off outputs ambient + diffuse colour: exactly the colour
         self.unlit_property.LightingOff()
         self.unlit_property.SetAmbient(0.0)
         self.unlit_property.SetDiffuse(1.0)
+
+    def _variant(self, flat: bool) -> tuple[pv.PolyData, vtkPolyDataMapper]:
+        if flat not in self._variants:
+            surf = self.surface
+            data = pv.PolyData()
+            data.points = surf.points
+            data.SetPolys(self.source.mesh.GetPolys())
+            data.point_data[_POSITION] = surf.points
+            if flat:  # flat shading never needs point normals
+                data.cell_data["Normals"] = surf.cell_normals
+                data.GetCellData().SetActiveNormals("Normals")
+            else:
+                data.point_data[_NORMAL] = surf.point_normals
+                data.point_data["Normals"] = surf.point_normals
+                data.GetPointData().SetActiveNormals("Normals")
+            if self._rgb is not None:
+                (data.point_data if self.color_association == _POINT else data.cell_data)[_RGB] = self._rgb
+            mapper = vtkPolyDataMapper()
+            mapper.SetInputData(data)
+            self._variants[flat] = data, mapper
+        return self._variants[flat]
+
+    def set_shading(self, shading: str) -> None:
+        """Light with VTK's interpolation for ``shading``, on the polydata that shading needs."""
+        self.data, self.mapper = self._variant(shading == "flat")
+        self.actor.SetMapper(self.mapper)
+        getattr(self.lit_property, _INTERPOLATION[shading])()
 
     def show_colors(self, association: str | None, name: str | None, lit: bool) -> None:
         """Colour by the uint8 RGB array ``name`` of ``association`` data (or not at all), lit or unlit."""
@@ -239,7 +259,7 @@ class VTKPipeline:
 
     def __init__(self, scene: Scene, shading: str = "phong") -> None:
         check_scene(scene)
-        self.shading = v.choice("shading", shading, SHADINGS)
+        shading = v.choice("shading", shading, SHADINGS)
         self.scene = scene
         n_cells = sum(a.mesh.n_cells for a in scene.actors)
         if n_cells > MAX_CELLS:
@@ -256,7 +276,7 @@ class VTKPipeline:
         self.actors = []
         for k, a in enumerate(scene.actors):
             try:
-                self.actors.append(_VTKActor(a, self.shading, ambient))
+                self.actors.append(_VTKActor(a, ambient))
             except ShadekitError as error:  # e.g. a material VTK cannot hold: say which mesh has it
                 raise type(error)(f"{describe_mesh(k, None, a.mesh)}: {error}") from None
         self.window = _start_window(scene.window_size)
@@ -270,6 +290,31 @@ class VTKPipeline:
             self.renderer.AddActor(a.actor)
         self.window.AddRenderer(self.renderer)
         self._gbuffer: VTKGBuffer | None = None
+        self.set_shading(shading)
+
+    def set_shading(self, shading: str) -> None:
+        """Switch the lit pass to another shading, in the same window (nothing is rebuilt that was built once).
+
+        VTK rasterizes the same pixels whatever the shading, so the ids and positions of
+        :meth:`gbuffer` read before are kept; its normals (which depend on the shading) are
+        read again when asked for.
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> scene = sk.Scene(pv.Sphere(), lights=sk.Headlight(), window_size=(64, 48))
+        >>> with sk.VTKPipeline(scene, "flat") as pipe:
+        ...     flat = pipe.lit()
+        ...     pipe.set_shading("phong")
+        ...     bool((pipe.lit() == sk.render_vtk(scene, "phong")).all())
+        True
+        """
+        self.shading = v.choice("shading", shading, SHADINGS)
+        for a in self.actors:
+            a.set_shading(self.shading)
+        known = self._gbuffer
+        if known is not None and known.shading != self.shading:
+            self._gbuffer = dataclasses.replace(known, normal=None, shading=self.shading)
 
     def __enter__(self) -> VTKPipeline:
         return self
