@@ -26,7 +26,7 @@ from .discontinuity import near_discontinuity
 from .errors import ValidationError
 from .light_packing import pack_lights
 from .measurement import Measurement, PixelMasks, measure_masked, pixel_masks
-from .metrics import to_levels
+from .metrics import LEVELS, to_levels
 from .raster import GBuffer, rasterize, shade
 from .raster.fragments import interpolated
 from .raster.shaders import compose, fragment_surface
@@ -139,22 +139,26 @@ def _discontinuity(gbuffer: GBuffer, scene: Scene, shading: str) -> np.ndarray:
     return out.reshape(h, w)
 
 
-def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> np.ndarray:
-    """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere."""
+def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> _Image:
+    """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere.
+
+    Made here, clamped to [0, 1] and frozen where it is made, it is in levels without :func:`to_levels`'s checks.
+    """
     w, h = gbuffer.window_size
-    image = np.empty((h * w, 3))
+    image = np.empty((h, w, 3))
     compose(
         gbuffer.fragments.index,
         np.ascontiguousarray(rgb, dtype=np.float64),
         np.asarray(background, dtype=np.float64),
-        image,
+        image.reshape(h * w, 3),
     )
-    return image.reshape(h, w, 3)
+    image.flags.writeable = False
+    return _Image(image, image * LEVELS)
 
 
 def _shaded(gbuffer: GBuffer, scene: Scene, shading: str, model: str) -> _Image:
     """shadekit's shaders on the fragments of ``gbuffer``, as an image."""
-    return _image(_image_of(gbuffer, shade(gbuffer, scene, shading, model)[0], scene.background))
+    return _image_of(gbuffer, shade(gbuffer, scene, shading, model)[0], scene.background)
 
 
 def _vertex_colors(scene: Scene, model: str) -> _VertexColors:
@@ -191,7 +195,7 @@ def _gouraud_checks(
     scene: Scene, lit: _Image, unlit: _Image, colors: _VertexColors, vtk: _VTKPixels, ours: GBuffer
 ) -> list[_Check]:
     """Gouraud: VTK's interpolation of shadekit's vertex colours against shadekit's, and VTK's lit "Gouraud"."""
-    on_vtk = _image(_image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background))
+    on_vtk = _image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background)
     raster = _shaded(ours, scene, "gouraud", "vtk")
     return [
         _Check("gbuffer", unlit, on_vtk, vtk.alone),

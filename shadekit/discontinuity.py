@@ -84,22 +84,30 @@ def near_discontinuity(
         raise ValidationError(f"material must be a shadekit Material or PointMaterial, got {type(material).__name__}")
     packed = lights if isinstance(lights, PackedLights) else pack_lights(lights, camera)
     mat = material.per_point() if isinstance(material, Material) else material
-    view = unit_rows(eye_pos - points)
     diffuse, specular = mat.diffuse.max(axis=1), mat.specular.max(axis=1)
     near = np.zeros(points.shape[0], dtype=bool)
+    # the steps are weighed only at the few points near a discontinuity (the same values, element by element)
     for k in range(packed.positional.shape[0]):
         radiance = packed.radiance[k].max()
         to_light, att, cone_dot = light_rays(points, packed, k)
         att = att[:, 0]
+        n_dot_l = np.sum(normals * to_light, axis=1)
         if cone_dot is not None:
-            at_edge = np.abs(cone_dot - packed.cos_cone[k]) < tolerance
-            lit = np.maximum(0.0, np.sum(normals * to_light, axis=1))
-            step = (diffuse * lit + specular) * radiance * att * max(packed.cos_cone[k], 0.0) ** packed.exponent[k]
-            near |= at_edge & (step > _HALF_LEVEL)
+            at = np.flatnonzero(np.abs(cone_dot - packed.cos_cone[k]) < tolerance)  # at the cone's edge
+            lit = np.maximum(0.0, n_dot_l[at])
+            cone = max(packed.cos_cone[k], 0.0) ** packed.exponent[k]
+            step = (_at(diffuse, at) * lit + _at(specular, at)) * radiance * att[at] * cone
+            near[at[step > _HALF_LEVEL]] = True
             att = att * (cone_dot >= packed.cos_cone[k] - tolerance)
-        at_terminator = np.abs(np.sum(normals * to_light, axis=1)) < tolerance
+        at = np.flatnonzero(np.abs(n_dot_l) < tolerance)  # at the terminator
         # at n.l = 0 the reflected ray is -l: the specular term steps by k_s L (max(r.v, 0))^alpha
-        rv = np.maximum(0.0, -np.sum(to_light * view, axis=1))
-        step = specular * radiance * att * rv**mat.specular_power
-        near |= at_terminator & (step > _HALF_LEVEL)
+        view = unit_rows(eye_pos - points[at])
+        rv = np.maximum(0.0, -np.sum(to_light[at] * view, axis=1))
+        step = _at(specular, at) * radiance * att[at] * rv ** _at(mat.specular_power, at)
+        near[at[step > _HALF_LEVEL]] = True
     return near
+
+
+def _at(values: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """``values`` at ``index``: per-point values picked, one value for all points kept."""
+    return values if values.shape[0] == 1 else values[index]

@@ -25,7 +25,7 @@ import numpy as np
 from ._arrays import frozen
 from ._typing import ArrayLike
 from .errors import ValidationError
-from .metrics import DifferenceMetrics, coverage_agreement, level_metrics, silhouette_mask, to_levels
+from .metrics import DifferenceMetrics, coverage_agreement, row_metrics, silhouette_mask, to_levels
 
 _OPS = {"<=": lambda value, limit: value <= limit, ">=": lambda value, limit: value >= limit}
 
@@ -320,8 +320,15 @@ def measure_masked(
         raise ValidationError(f"the images must have the same shape, got {ref.shape} and {cand.shape}")
     if masks.compared.shape != ref.shape[:2]:
         raise ValidationError(f"the ids have shape {masks.compared.shape}, the images {ref.shape[:2]}")
-    metrics = level_metrics(ref, cand, masks.compared)
     disc = masks.discontinuity if masks.discontinuity is not None else frozen(np.zeros_like(masks.compared))
+    # the differences of the pixels any of the three masks holds, taken once, in the images' order
+    rows = np.flatnonzero(masks.compared | disc)
+    diff = np.abs(ref.reshape(-1, 3)[rows] - cand.reshape(-1, 3)[rows])
+
+    def metrics_of(mask: np.ndarray) -> DifferenceMetrics:
+        return row_metrics(diff[mask.ravel()[rows]])
+
+    metrics = metrics_of(masks.compared)
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)
     made = []
     for metric, op, limit in bars:
@@ -335,7 +342,7 @@ def measure_masked(
         check=check,
         description=description,
         metrics=metrics,
-        silhouette=level_metrics(ref, cand, masks.compared & masks.silhouette),
+        silhouette=metrics_of(masks.compared & masks.silhouette),
         coverage_agreement=masks.coverage_agreement,
         id_agreement=masks.id_agreement,
         bars=tuple(made),
@@ -345,6 +352,6 @@ def measure_masked(
         silhouette_mask=masks.silhouette,
         coverage_mismatch=masks.coverage_mismatch,
         id_mismatch=masks.id_mismatch,
-        discontinuity=level_metrics(ref, cand, disc),
+        discontinuity=metrics_of(disc),
         discontinuity_mask=disc,
     )

@@ -190,7 +190,18 @@ def level_metrics(levels_true: np.ndarray, levels_test: np.ndarray, mask: np.nda
     >>> level_metrics(np.zeros((1, 2, 3)), np.full((1, 2, 3), 2.0), np.array([[True, False]])).max_abs
     2.0
     """
-    diff = np.abs(levels_true[mask] - levels_test[mask])  # (n, 3)
+    return row_metrics(np.abs(levels_true[mask] - levels_test[mask]))
+
+
+def row_metrics(diff: np.ndarray) -> DifferenceMetrics:
+    """Compute :class:`DifferenceMetrics` from ``(n, 3)`` absolute differences in levels, one row per pixel compared.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> row_metrics(np.array([[2.0, 0.0, 0.0], [0.5, 0.5, 0.5]])).within_1
+    0.5
+    """
     n = int(diff.shape[0])
     if n == 0:
         return DifferenceMetrics(0.0, 0.0, 1.0, 0)
