@@ -12,6 +12,14 @@ changes nothing that other code in the process sees:
 - **A corrupt cache.** A cache file that cannot be read back (truncated, overwritten, from a
   crashed writer) is a cache miss: the kernel is compiled again and the entry written anew,
   instead of numba's ``UnpicklingError`` (see :class:`_TolerantCacheFile`).
+- **Processes that start together** (pytest-xdist workers, parallel CI jobs sharing the
+  folder): a kernel is compiled and saved under a file lock of its own, and the cache is
+  read again once the lock is held, so that no process compiles what another has just
+  written, and no two processes rewrite one kernel's index at once (see :class:`_Dispatcher`).
+- **One compile per kernel.** numba compiles a kernel called from another kernel once per
+  *literal* value of a constant argument (``_load_rgb(s, 28, ...)`` and ``_load_rgb(s, 31, ...)``
+  would be two compiles); here such calls are typed by the argument's plain type, so each
+  kernel is compiled once per combination of array types.
 - **The threads.** numba starts its worker threads once per process. When shadekit is the first
   to start them (and the user chose no threading layer), it starts them with OpenMP, passively
   waiting: pymeshlab bundles a TBB too old for numba (a warning on every parallel start), and
@@ -24,13 +32,22 @@ changes nothing that other code in the process sees:
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import numba
-from numba.core import caching
+from numba.core import caching, sigutils, types
+from numba.core.compiler_lock import global_compiler_lock
+from numba.core.registry import CPUDispatcher
 from numba.np.ufunc import parallel as _parallel
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - Windows: no file lock; numba's own atomic writes remain
+    fcntl = None  # type: ignore[assignment]
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 _config: Any = numba.config  # numba's settings are set from the environment at import: untyped
@@ -130,12 +147,72 @@ def _start_threads() -> None:
 _start_threads()
 
 
+#: How long a process waits for another's compile of one kernel before it compiles the kernel itself.
+LOCK_TIMEOUT_S = 600.0
+
+
+@contextmanager
+def _file_lock(path: str, timeout: float = LOCK_TIMEOUT_S) -> Iterator[bool]:
+    """Hold an exclusive lock on ``path`` (created if missing) while inside; yields whether it is held.
+
+    A lock that cannot be had (no ``fcntl``, a folder that cannot be written, or another
+    process holding it past ``timeout``) yields ``False`` and the work goes ahead unlocked:
+    the cache's files are written atomically, so the worst case is a compile done twice. A
+    process that dies holding the lock releases it with its file descriptors.
+    """
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644) if fcntl is not None else -1
+    except OSError:
+        fd = -1
+    held = False
+    try:
+        deadline = time.monotonic() + timeout
+        while fd >= 0 and not held:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                held = True
+            except OSError:
+                if time.monotonic() > deadline:
+                    break
+                time.sleep(0.02)
+        yield held
+    finally:
+        if fd >= 0:
+            os.close(fd)  # releases the lock
+
+
+class _Dispatcher(CPUDispatcher):
+    """numba's CPU dispatcher, compiling under a per-kernel file lock and with constants typed plainly.
+
+    :meth:`compile` holds the kernel's lock file in the cache folder (after numba's own
+    in-process compiler lock, so threads and processes take the locks in one order); numba's
+    ``compile`` then loads the cache first, so that a kernel another process compiled while
+    this one waited is read, not compiled again. :meth:`get_call_template` (a call from
+    another kernel) drops the literal types of constant arguments.
+    """
+
+    def compile(self, sig: Any) -> Any:
+        args, _ = sigutils.normalize_signature(sig)
+        cache_path = getattr(self._cache, "_cache_path", None)
+        if tuple(args) in self.overloads or cache_path is None:
+            return super().compile(sig)
+        lock = os.path.join(cache_path, f"{self._cache._impl.filename_base}.lock")
+        with global_compiler_lock, _file_lock(lock):
+            return super().compile(sig)
+
+    def get_call_template(self, args: Any, kws: Any) -> Any:
+        return super().get_call_template(
+            tuple(types.unliteral(a) for a in args), {k: types.unliteral(a) for k, a in kws.items()}
+        )
+
+
 def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
     """``numba.njit`` with shadekit's on-disk cache: the decorator of every shadekit kernel.
 
     Kernels must live in shadekit's own source files (the cache is keyed by them). The cache
     is numba's, reading its files with :class:`_TolerantCacheFile` (set where numba's
-    ``Dispatcher.enable_caching`` sets its own, the dispatcher's one cache attribute).
+    ``Dispatcher.enable_caching`` sets its own, the dispatcher's one cache attribute), and
+    compiling through :class:`_Dispatcher`. Nothing is compiled until a kernel's first call.
 
     Examples
     --------
@@ -145,7 +222,7 @@ def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
     """
 
     def decorate(func: Callable[..., Any]) -> Any:
-        dispatcher = numba.njit(**options)(func)
+        dispatcher = _Dispatcher(py_func=func, locals={}, targetoptions={**options, "nopython": True, "boundscheck": None})
         dispatcher._cache = _TolerantFunctionCache(dispatcher.py_func)
         return dispatcher
 

@@ -1,0 +1,106 @@
+"""shadekit._jit: the kernel cache shared by processes that start together, and one compile per kernel."""
+
+from __future__ import annotations
+
+import fcntl
+import json
+import os
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from shadekit import _jit
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# A child that waits for the start file, then runs one small kernel and prints how many times it compiled it.
+_CHILD = textwrap.dedent(
+    """
+    import json, os, sys, time
+    import numpy as np
+    from numba.core import event
+    from shadekit.raster.shaders import compose
+
+    compiles = []
+    class Count(event.Listener):
+        def on_start(self, ev):
+            if ev.data["dispatcher"] is compose:
+                compiles.append(1)
+        def on_end(self, ev):
+            pass
+    event.register("numba:compile", Count())
+    while not os.path.exists(sys.argv[1]):
+        time.sleep(0.005)
+    out = np.empty((4, 3))
+    compose(np.array([1, 2]), np.full((2, 3), 0.5), np.zeros(3), out)
+    print(json.dumps({"compiles": len(compiles), "out": out.tolist()}))
+    """
+)
+
+
+def test_processes_that_start_together_compile_a_kernel_once(tmp_path):
+    """Two processes call one kernel at the same moment on an empty cache: one compiles it, the other reads it."""
+    cache, start = tmp_path / "cache", tmp_path / "start"
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache), PYTHONPATH=str(ROOT))
+    children = [
+        subprocess.Popen(
+            [sys.executable, "-c", _CHILD, str(start)],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for _ in range(2)
+    ]
+    time.sleep(3)  # both imported and waiting (the start file lets them go together)
+    start.touch()
+    results = []
+    for child in children:
+        out, err = child.communicate(timeout=600)
+        assert child.returncode == 0, err
+        results.append(json.loads(out))
+    assert sorted(r["compiles"] for r in results) == [0, 1]
+    expected = [[0.0, 0.0, 0.0], [0.5, 0.5, 0.5], [0.5, 0.5, 0.5], [0.0, 0.0, 0.0]]
+    assert all(r["out"] == expected for r in results)
+
+
+def test_a_lock_held_elsewhere_past_the_timeout_lets_the_work_go_ahead(tmp_path):
+    path = str(tmp_path / "k.lock")
+    fd = os.open(path, os.O_RDWR | os.O_CREAT)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)  # another open file: flock locks are per open file, as another process's
+        t0 = time.monotonic()
+        with _jit._file_lock(path, timeout=0.1) as held:
+            assert held is False
+        assert time.monotonic() - t0 >= 0.1
+    finally:
+        os.close(fd)
+    with _jit._file_lock(path) as held:  # released: taken at once
+        assert held is True
+
+
+def test_a_lock_in_a_folder_that_cannot_be_written_is_not_taken_and_not_fatal(tmp_path):
+    with _jit._file_lock(str(tmp_path / "missing" / "k.lock")) as held:
+        assert held is False
+
+
+@pytest.mark.slow
+def test_constant_arguments_do_not_compile_a_kernel_once_per_value(tmp_path):
+    """``_load_rgb`` is called with three constant rows (28, 31, 34): one signature, not three (on an empty cache)."""
+    code = textwrap.dedent(
+        """
+        import json
+        import shadekit as sk
+        from shadekit import _reflection_kernel as k
+        out = sk.illuminate([[0, 0, 0]], [[0, 0, 1]], (0, 0, 5), sk.DirectionalLight((0, 0, -1)))
+        print(json.dumps([out.diffuse.tolist()] + [len(f.signatures) for f in (k._load_rgb, k._store_rgb, k._power)]))
+        """
+    )
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path), PYTHONPATH=str(ROOT))
+    run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout) == [[[1.0, 1.0, 1.0]], 1, 1, 1]
