@@ -305,9 +305,10 @@ class Camera:
         >>> sk.Camera.from_vtk(vtk.vtkCamera()).position
         (0.0, 0.0, 1.0)
         """
-        import vtk
+        # vtkmodules, not ``vtk``: importing ``vtk`` loads every VTK module (over a second)
+        from vtkmodules.vtkRenderingCore import vtkCamera
 
-        if not isinstance(cam, vtk.vtkCamera):
+        if not isinstance(cam, vtkCamera):
             raise ValidationError(f"Camera.from_vtk needs a vtkCamera or pyvista.Camera, got {type(cam).__name__}")
         unsupported = {
             "UseHorizontalViewAngle on": cam.GetUseHorizontalViewAngle(),
@@ -340,9 +341,9 @@ class Camera:
         >>> sk.Camera(position=(0, 0, 5)).to_vtk().GetPosition()
         (0.0, 0.0, 5.0)
         """
-        import vtk
+        from vtkmodules.vtkRenderingCore import vtkCamera
 
-        cam = vtk.vtkCamera()
+        cam = vtkCamera()
         cam.SetPosition(*self.position)
         cam.SetFocalPoint(*self.focal_point)
         cam.SetViewUp(*self.view_up)

@@ -461,9 +461,10 @@ LIGHT_CLASSES = (AmbientLight, DirectionalLight, Headlight, PointLight, SpotLigh
 
 
 def _vtk_light(light: Any, position: Any, focal_point: Any, positional: bool) -> Any:
-    import vtk
+    # vtkmodules, not ``vtk``: importing ``vtk`` loads every VTK module (over a second)
+    from vtkmodules.vtkRenderingCore import vtkLight
 
-    out = vtk.vtkLight()
+    out = vtkLight()
     if getattr(light, "frame", "world") == "camera":
         out.SetLightTypeToCameraLight()
     else:
@@ -478,9 +479,9 @@ def _vtk_light(light: Any, position: Any, focal_point: Any, positional: bool) ->
 
 def _read_vtk_light(vtk_light: Any) -> DirectionalLight | Headlight | PointLight | SpotLight:
     """The shadekit light of a ``vtkLight``, in its own frame (see :meth:`Light.from_vtk`)."""
-    import vtk
+    from vtkmodules.vtkRenderingCore import vtkLight
 
-    if not isinstance(vtk_light, vtk.vtkLight):
+    if not isinstance(vtk_light, vtkLight):
         raise ValidationError(f"expected a vtkLight or pyvista.Light, got {type(vtk_light).__name__}")
     if not vtk_light.GetSwitch():
         raise ValidationError("this vtkLight is switched off, so VTK does not use it: leave it out")

@@ -176,13 +176,14 @@ class Material:
         >>> sk.Material.from_vtk(prop).specular
         0.4
         """
-        import vtk
+        # vtkmodules, not ``vtk``: importing ``vtk`` loads every VTK module (over a second)
+        from vtkmodules.vtkRenderingCore import VTK_PBR, vtkProperty
 
-        if not isinstance(prop, vtk.vtkProperty):
+        if not isinstance(prop, vtkProperty):
             raise ValidationError(
                 f"Material.from_vtk needs a vtkProperty or pyvista.Property, got {type(prop).__name__}"
             )
-        if prop.GetInterpolation() == vtk.VTK_PBR:
+        if prop.GetInterpolation() == VTK_PBR:
             raise ValidationError(
                 "Material.from_vtk reads Phong-model properties; this vtkProperty uses PBR interpolation"
             )
@@ -220,7 +221,7 @@ class Material:
         >>> prop.GetDiffuse(), prop.GetDiffuseColor()
         (1.0, (0.5, 0.5, 0.0))
         """
-        import vtk
+        from vtkmodules.vtkRenderingCore import vtkProperty
 
         for name in ("ambient", "diffuse", "specular"):
             if np.max(getattr(self, name)) > 1:
@@ -232,7 +233,7 @@ class Material:
                 f"Material specular_power={self.specular_power!r} cannot go to VTK: "
                 f"vtkProperty clamps it to [0, {VTK_MAX_SPECULAR_POWER:g}]"
             )
-        prop = vtk.vtkProperty()
+        prop = vtkProperty()
         for coeff, colour, set_coeff, set_colour in (
             (self.ambient, self.effective_ambient_color, prop.SetAmbient, prop.SetAmbientColor),
             (self.diffuse, self.color, prop.SetDiffuse, prop.SetDiffuseColor),
