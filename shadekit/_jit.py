@@ -4,7 +4,8 @@ Every compiled module of shadekit decorates its kernels with :func:`jit`; import
 changes nothing that other code in the process sees:
 
 - **The cache.** Compiled kernels are cached on disk in :func:`cache_dir`
-  (``$XDG_CACHE_HOME/shadekit/numba``, by default ``~/.cache/shadekit/numba``), not in the
+  (``$SHADEKIT_CACHE_DIR/numba``, else ``$XDG_CACHE_HOME/shadekit/numba``, by default
+  ``~/.cache/shadekit/numba``), not in the
   installed package: files written there at run time would outlive ``pip uninstall`` and turn the
   leftover folder into a namespace package that shadows a later (editable) install. A cache
   locator that answers only for shadekit's own source files does this; numba's global
@@ -26,7 +27,8 @@ changes nothing that other code in the process sees:
   spinning OpenMP threads take the cores from VTK's CPU renderer in the same process. The
   environment variable and numba's layer priority are restored right after, so child processes
   and numba's later settings are as the user left them. This is the one process-wide effect:
-  numba's thread pool is one per process by design.
+  numba's thread pool is one per process by design. In a pytest-xdist worker the kernels run
+  on one thread (:func:`_one_thread_per_worker`).
 """
 
 from __future__ import annotations
@@ -59,8 +61,25 @@ _UserProvidedCacheLocator: Any = (
 )
 
 
+#: The environment variable that moves all of shadekit's caches (compiled kernels and meshes read before).
+CACHE_ENV = "SHADEKIT_CACHE_DIR"
+
+
+def cache_root() -> Path:
+    """The folder of shadekit's caches: ``$SHADEKIT_CACHE_DIR``, else ``$XDG_CACHE_HOME/shadekit`` (``~/.cache/shadekit``).
+
+    Examples
+    --------
+    >>> cache_root().is_absolute()
+    True
+    """
+    if os.environ.get(CACHE_ENV):
+        return Path(os.environ[CACHE_ENV]).absolute()
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "shadekit"
+
+
 def cache_dir() -> Path:
-    """The folder of shadekit's compiled-kernel cache (``$NUMBA_CACHE_DIR`` when the user set it).
+    """The folder of shadekit's compiled-kernel cache: ``cache_root() / "numba"`` (``$NUMBA_CACHE_DIR`` when set).
 
     Examples
     --------
@@ -69,7 +88,7 @@ def cache_dir() -> Path:
     """
     if _config.CACHE_DIR:
         return Path(_config.CACHE_DIR)
-    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "shadekit" / "numba"
+    return cache_root() / "numba"
 
 
 class _ShadekitCacheLocator(_UserProvidedCacheLocator):
@@ -147,6 +166,21 @@ def _start_threads() -> None:
 _start_threads()
 
 
+def _one_thread_per_worker() -> None:
+    """Under pytest-xdist, run the kernels on one thread: the workers already share the cores between them.
+
+    Two workers on two cores, each running kernels on two threads beside llvmpipe's own,
+    oversubscribe the machine; one numba thread per worker keeps each worker on its core.
+    Applies to the importing thread (numba's thread count is per thread) and only when the
+    user set no ``NUMBA_NUM_THREADS``; results are the same on any thread count.
+    """
+    if os.environ.get("PYTEST_XDIST_WORKER") and "NUMBA_NUM_THREADS" not in os.environ:
+        numba.set_num_threads(1)
+
+
+_one_thread_per_worker()
+
+
 #: How long a process waits for another's compile of one kernel before it compiles the kernel itself.
 LOCK_TIMEOUT_S = 600.0
 
@@ -222,7 +256,9 @@ def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
     """
 
     def decorate(func: Callable[..., Any]) -> Any:
-        dispatcher = _Dispatcher(py_func=func, locals={}, targetoptions={**options, "nopython": True, "boundscheck": None})
+        dispatcher = _Dispatcher(
+            py_func=func, locals={}, targetoptions={**options, "nopython": True, "boundscheck": None}
+        )
         dispatcher._cache = _TolerantFunctionCache(dispatcher.py_func)
         return dispatcher
 

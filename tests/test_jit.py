@@ -104,3 +104,40 @@ def test_constant_arguments_do_not_compile_a_kernel_once_per_value(tmp_path):
     run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout) == [[[1.0, 1.0, 1.0]], 1, 1, 1]
+
+
+@pytest.mark.slow
+def test_warmup_fills_what_compare_and_a_plotter_check_use(tmp_path):
+    """After ``shadekit warmup`` on an empty cache, ``compare`` and a plotter's cross-check compile nothing."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT))
+    warm = subprocess.run(
+        [sys.executable, "-m", "shadekit.cli", "warmup"], env=env, capture_output=True, text=True, timeout=900
+    )
+    assert warm.returncode == 0, warm.stderr
+    code = textwrap.dedent(
+        """
+        import json, sys
+        from numba.core import event
+        compiled = []
+        class Count(event.Listener):
+            def on_start(self, ev):
+                compiled.append(ev.data["dispatcher"].py_func.__qualname__)
+            def on_end(self, ev):
+                pass
+        event.register("numba:compile", Count())
+        import pyvista as pv
+        import shadekit as sk
+        from shadekit.cli import main
+        status = main(["compare", "--out", sys.argv[1]])
+        plotter = pv.Plotter(off_screen=True, window_size=(60, 45))
+        plotter.add_mesh(pv.Sphere(), color="tan", smooth_shading=True)
+        plotter.add_mesh(pv.Cube(center=(1, 0, 0)), scalars=list(range(6)), specular=0.3)
+        sk.crosscheck(plotter)
+        print(json.dumps({"status": status, "compiled": compiled}))
+        """
+    )
+    run = subprocess.run(
+        [sys.executable, "-c", code, str(tmp_path / "out")], env=env, capture_output=True, text=True, timeout=900
+    )
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout.strip().splitlines()[-1]) == {"status": 0, "compiled": []}
