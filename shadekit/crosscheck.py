@@ -24,7 +24,7 @@ from .discontinuity import near_discontinuity
 from .errors import ValidationError
 from .light_packing import pack_lights
 from .measurement import Measurement, PixelMasks, measure_masked, pixel_masks
-from .metrics import to_levels
+from .metrics import LEVELS, to_levels
 from .plotter_import import LEFT_OUT_REASONS, read_renderer
 from .raster import GBuffer, rasterize, shade
 from .raster.fragments import interpolated
@@ -167,22 +167,26 @@ def _discontinuity(gbuffer: GBuffer, scene: Scene, shading: str) -> np.ndarray:
     return out.reshape(h, w)
 
 
-def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> np.ndarray:
-    """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere."""
+def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> _Image:
+    """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere.
+
+    Made here, clamped to [0, 1] and frozen where it is made, it is in levels without :func:`to_levels`'s checks.
+    """
     w, h = gbuffer.window_size
-    image = np.empty((h * w, 3))
+    image = np.empty((h, w, 3))
     compose(
         gbuffer.fragments.index,
         np.ascontiguousarray(rgb, dtype=np.float64),
         np.asarray(background, dtype=np.float64),
-        image,
+        image.reshape(h * w, 3),
     )
-    return image.reshape(h, w, 3)
+    image.flags.writeable = False
+    return _Image(image, image * LEVELS)
 
 
 def _shaded(gbuffer: GBuffer, scene: Scene, shading: str, model: str) -> _Image:
     """shadekit's shaders on the fragments of ``gbuffer``, as an image."""
-    return _image(_image_of(gbuffer, shade(gbuffer, scene, shading, model)[0], scene.background))
+    return _image_of(gbuffer, shade(gbuffer, scene, shading, model)[0], scene.background)
 
 
 def _vertex_colors(scene: Scene, model: str) -> _VertexColors:
@@ -219,7 +223,7 @@ def _gouraud_checks(
     scene: Scene, lit: _Image, unlit: _Image, colors: _VertexColors, vtk: _VTKPixels, ours: GBuffer
 ) -> list[_Check]:
     """Gouraud: VTK's interpolation of shadekit's vertex colours against shadekit's, and VTK's lit "Gouraud"."""
-    on_vtk = _image(_image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background))
+    on_vtk = _image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background)
     raster = _shaded(ours, scene, "gouraud", "vtk")
     return [
         _Check("gbuffer", unlit, on_vtk, vtk.alone),
@@ -227,6 +231,26 @@ def _gouraud_checks(
         _Check("lit_gouraud", lit, raster, vtk.both),
         _Check("textbook", lit, _shaded(ours, scene, "gouraud", "phong"), vtk.both),
     ]
+
+
+def _measured(shading: str, checks: list[_Check]) -> list[Measurement]:
+    """The measurements of one shading's checks, with their descriptions and thresholds."""
+    out = []
+    for check in checks:
+        key = f"{shading}:{check.name}" if f"{shading}:{check.name}" in DESCRIPTIONS else check.name
+        out.append(
+            measure_masked(
+                shading,
+                check.name,
+                DESCRIPTIONS[key],
+                check.vtk.image,
+                check.shadekit.image,
+                check.masks,
+                THRESHOLDS.get(check.name, ()),
+                (check.vtk.levels, check.shadekit.levels),
+            )
+        )
+    return out
 
 
 #: Peak bytes per window pixel of a cross-check (VTK's window and value passes, both G-buffers, the images of
@@ -309,46 +333,38 @@ def crosscheck(
     first = "gouraud" if "gouraud" in shadings else shadings[0]
     vtk: _VTKPixels | None = None
     measurements: list[Measurement] = []
-    for shading in (first, *tuple(s for s in shadings if s != first)):
-        if shading == "gouraud":  # the vertex colours VTK will be handed
+    t0 = time.perf_counter()
+    with VTKPipeline(scene, first) as pipe:  # one window for every shading: passes switched, not rebuilt
+        seconds["vtk"] += time.perf_counter() - t0
+        for shading in (first, *tuple(s for s in shadings if s != first)):
+            if shading == "gouraud":  # the vertex colours VTK will be handed
+                t0 = time.perf_counter()
+                colors = _vertex_colors(scene, "vtk")
+                seconds["shadekit"] += time.perf_counter() - t0
             t0 = time.perf_counter()
-            colors = _vertex_colors(scene, "vtk")
-            seconds["shadekit"] += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        with VTKPipeline(scene, shading) as pipe:
+            pipe.set_shading(shading)
             lit = pipe.lit()
             if vtk is None:
                 vgb = pipe.gbuffer(normals=False)
             if shading == "gouraud":
                 unlit = pipe.vertex_colors(colors.front, colors.back)
-        seconds["vtk"] += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        if vtk is None:
-            vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
-            vtk = _VTKPixels(
-                vgb.to_gbuffer(scene),
-                pixel_masks(vtk_ids, None, shape),
-                pixel_masks(vtk_ids, (ours.actor, ours.cell), shape),
-            )
-        if shading == "gouraud":
-            checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
-        else:
-            checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
-        for check in checks:
-            key = f"{shading}:{check.name}" if f"{shading}:{check.name}" in DESCRIPTIONS else check.name
-            measurements.append(
-                measure_masked(
-                    shading,
-                    check.name,
-                    DESCRIPTIONS[key],
-                    check.vtk.image,
-                    check.shadekit.image,
-                    check.masks,
-                    THRESHOLDS.get(check.name, ()),
-                    (check.vtk.levels, check.shadekit.levels),
+            seconds["vtk"] += time.perf_counter() - t0
+            t0 = time.perf_counter()
+            if vtk is None:
+                vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
+                vtk = _VTKPixels(
+                    vgb.to_gbuffer(scene),
+                    pixel_masks(vtk_ids, None, shape),
+                    pixel_masks(vtk_ids, (ours.actor, ours.cell), shape),
                 )
-            )
-        seconds["shadekit"] += time.perf_counter() - t0
+            if shading == "gouraud":
+                checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
+            else:
+                checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
+            measurements.extend(_measured(shading, checks))
+            seconds["shadekit"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+    seconds["vtk"] += time.perf_counter() - t0  # closing the window
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start
     return CrossCheckReport(tuple(measurements), scene_summary(scene), gl, seconds, left_out + float32_notes(scene))
