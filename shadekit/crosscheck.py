@@ -20,15 +20,14 @@ import numpy as np
 from ._arrays import frozen
 from ._memory import ensure_memory
 from .colors import rgb_to_uint8
-from .discontinuity import near_discontinuity
+from .discontinuity import fragment_discontinuity
 from .errors import ValidationError
-from .light_packing import pack_lights
 from .measurement import Measurement, PixelMasks, measure_masked, pixel_masks
 from .metrics import LEVELS, to_levels
 from .plotter_import import LEFT_OUT_REASONS, read_renderer
 from .raster import GBuffer, rasterize, shade
 from .raster.fragments import interpolated
-from .raster.shaders import compose, fragment_surface
+from .raster.shaders import compose
 from .report import CrossCheckReport
 from .scene import Scene
 from .scene_summary import float32_notes, gl_info_once, scene_summary
@@ -41,10 +40,18 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 #: What :func:`crosscheck` takes: a shadekit Scene, or a pyvista.Plotter to read one from.
 SceneOrPlotter = Union[Scene, "pyvista.Plotter"]
 
-#: The thresholds of the checks (metric, op, limit); "textbook" and "lit_gouraud" have none.
+#: The thresholds of the checks (metric, op, limit); "textbook" and "lit_gouraud" have none. shadekit's
+#: rasterizer gives VTK's (mesh, cell) ids on every pixel of the test suite's scenes (id_agreement 1.0) and
+#: leaves at most 0.1 % of the covered pixels uncompared (at a discontinuity); a mesh 1e5 from the origin
+#: gets 0.92 (float32), which the id and compared-fraction bars fail rather than pass on what is left.
 THRESHOLDS = {
     "gbuffer": (("max_abs", "<=", 1.0),),
-    "raster": (("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995)),
+    "raster": (
+        ("within_1", ">=", 0.999),
+        ("coverage_agreement", ">=", 0.995),
+        ("id_agreement", ">=", 0.99),
+        ("compared_fraction", ">=", 0.99),
+    ),
 }
 #: What each check compares, by check or by ``"shading:check"`` where the shading changes it.
 DESCRIPTIONS = {
@@ -154,19 +161,6 @@ def _shadings(shadings: str | Iterable[str]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(items))
 
 
-def _discontinuity(gbuffer: GBuffer, scene: Scene, shading: str) -> np.ndarray:
-    """(H, W) bool: fragments lit within rounding of a discontinuity of the model (:mod:`shadekit.discontinuity`)."""
-    frag = gbuffer.fragments
-    w, h = gbuffer.window_size
-    out = np.zeros(h * w, dtype=bool)
-    lights = pack_lights(scene.lights, scene.camera)
-    for k, actor in enumerate(scene.actors):
-        part = frag.subset(frag.actor == k)
-        at = fragment_surface(actor, part, shading)  # what the shaders light it with
-        out[part.index] = near_discontinuity(at.position, at.normal, scene.camera, lights, at.material)
-    return out.reshape(h, w)
-
-
 def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> _Image:
     """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere.
 
@@ -210,8 +204,8 @@ def _interpolated(gb: GBuffer, colors: _VertexColors) -> np.ndarray:
 
 def _per_fragment_checks(scene: Scene, shading: str, lit: _Image, vtk: _VTKPixels, ours: GBuffer) -> list[_Check]:
     """Flat and Phong: VTK's lit render against shadekit's shaders on VTK's pixels and on its own."""
-    vtk_disc = _discontinuity(vtk.gbuffer, scene, shading)
-    disc = vtk_disc | _discontinuity(ours, scene, shading)
+    vtk_disc = fragment_discontinuity(vtk.gbuffer, scene, shading)
+    disc = vtk_disc | fragment_discontinuity(ours, scene, shading)
     return [
         _Check("gbuffer", lit, _shaded(vtk.gbuffer, scene, shading, "vtk"), vtk.alone.without(vtk_disc)),
         _Check("raster", lit, _shaded(ours, scene, shading, "vtk"), vtk.both.without(disc)),
@@ -280,7 +274,9 @@ def crosscheck(
         shadekit's rasterizer with ``model="vtk"`` against VTK's lit render, with
         ``coverage_agreement`` and ``id_agreement``; pixels whose (mesh, cell) ids differ
         are counted, not compared. Thresholds: ``within_1 >= 0.999`` of the pixels whose
-        ids agree, ``coverage_agreement >= 0.995``.
+        ids agree, ``coverage_agreement >= 0.995``, ``id_agreement >= 0.99`` and
+        ``compared_fraction >= 0.99`` (of the pixels either side covers, those compared:
+        a check that compares little of the picture fails).
     ``textbook``
         shadekit's textbook model (``model="phong"``) against VTK: how far VTK departs
         from it. No threshold.

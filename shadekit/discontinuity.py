@@ -7,6 +7,9 @@ The reflection model is discontinuous in two places:
 * the terminator ``n.l = 0`` of a light, where the specular term switches on with
   ``sign(df)`` (or ``n.l > 0``) at a value that need not be 0.
 
+And VTK's colouring of scalars interpolated before mapping jumps from one texel of its
+colour texture to the next (:class:`~shadekit.mesh_actor.ColorTexture`).
+
 VTK evaluates its shader in float32 and shadekit in float64, so a pixel whose surface point
 lies within float32 rounding of one of these can come out on the other side in VTK: both
 answers are right, and they differ by the step of the discontinuity. The cross-check counts such
@@ -16,6 +19,7 @@ pixels apart (never silently dropping them) instead of failing on them.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -33,6 +37,10 @@ from .reflection import light_rays
 #: hundred float32 epsilons, well above what VTK's float32 view-space arithmetic moves a
 #: dot product of unit vectors, and far below anything a real lighting bug would hide in.
 TOLERANCE = 1e-5
+#: How close (in texels) to the border of two texels of a colour texture a fragment's coordinate must be to
+#: count as "at" it: VTK interpolates the coordinate in float32 (relative error some 1e-7, times a texture of
+#: 258 texels), with a margin of ten.
+TEXEL_TOLERANCE = 1e-3
 #: A step smaller than half an 8-bit level cannot change a pixel.
 _HALF_LEVEL = 0.5 / 255
 
@@ -111,3 +119,39 @@ def near_discontinuity(
 def _at(values: np.ndarray, index: np.ndarray) -> np.ndarray:
     """``values`` at ``index``: per-point values picked, one value for all points kept."""
     return values if values.shape[0] == 1 else values[index]
+
+
+def fragment_discontinuity(gbuffer: Any, scene: Any, shadings: str | Sequence[str]) -> np.ndarray:
+    """(H, W) bool: the pixels whose fragment lies within rounding of a discontinuity (see the module docstring).
+
+    Each mesh is lit as its shading lights it (one shading for all, or one per mesh):
+    a spot's cone edge or a light's terminator, and for a mesh with a colour texture, the
+    border between two texels.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Sphere(), lights=[sk.DirectionalLight((0, 0, -1))], window_size=(40, 30))
+    >>> fragment_discontinuity(sk.rasterize(scene), scene, "phong").shape
+    (30, 40)
+    """
+    from .raster.fragments import interpolated
+    from .raster.shaders import fragment_surface, shadings_per_actor
+
+    per_actor = shadings_per_actor(shadings, len(scene.actors))
+    frag = gbuffer.fragments
+    w, h = gbuffer.window_size
+    out = np.zeros(h * w, dtype=bool)
+    lights = pack_lights(scene.lights, scene.camera)
+    for k, actor in enumerate(scene.actors):
+        part = frag.subset(np.flatnonzero(frag.actor == k))
+        if part.index.size == 0:
+            continue
+        at = fragment_surface(actor, part, per_actor[k])  # what the shaders light it with
+        near = near_discontinuity(at.position, at.normal, scene.camera, lights, at.material)
+        texture = actor.texture()
+        if texture is not None:
+            texels = interpolated(part, actor.surface().triangles, texture.s[:, None])[:, 0] * texture.table.shape[0]
+            near |= np.abs(texels - np.round(texels)) < TEXEL_TOLERANCE
+        out[part.index] = near
+    return out.reshape(h, w)

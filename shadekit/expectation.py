@@ -16,6 +16,8 @@ import dataclasses
 from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple
 
+import numpy as np
+
 from . import _validate as v
 from .errors import ValidationError
 from .lights import Light, validate_lights
@@ -103,3 +105,55 @@ def expected_scene(scene: Scene, expected: Expectation) -> Scene:
         per_mesh = materials * len(actors) if len(materials) == 1 else materials
         actors = tuple(dataclasses.replace(actor, material=m) for actor, m in zip(actors, per_mesh))
     return scene.replace(mesh=actors, lights=scene.lights if expected.lights is None else expected.lights)
+
+
+def _fields(item: Any) -> dict[str, Any]:
+    return {f.name: getattr(item, f.name) for f in dataclasses.fields(item)}
+
+
+def _differs(a: Any, b: Any) -> bool:
+    if a is None or b is None:
+        return (a is None) != (b is None)
+    try:
+        return not np.allclose(np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64), rtol=1e-9, atol=1e-12)
+    except (TypeError, ValueError):
+        return a != b
+
+
+def _short(value: Any) -> str:
+    if isinstance(value, tuple):
+        return "(" + ", ".join(f"{x:.4g}" if isinstance(x, float) else str(x) for x in value) + ")"
+    return f"{value:.4g}" if isinstance(value, float) else repr(value)
+
+
+def settings_differences(own: Scene, expected: Scene) -> list[str]:
+    """Say how the expected lights and materials differ from the plotter's own, setting by setting.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> own = sk.Scene(pv.Sphere(), lights=[sk.Headlight(intensity=0.8)])
+    >>> settings_differences(own, own.replace(lights=[sk.Headlight(intensity=0.76)]))
+    ['light 0 (Headlight): intensity 0.8 in the plotter, 0.76 expected']
+    """
+    out = []
+    if len(own.lights) != len(expected.lights):
+        out.append(f"the plotter has {len(own.lights)} lights, {len(expected.lights)} are expected")
+    for k, (a, b) in enumerate(zip(own.lights, expected.lights)):
+        if type(a) is not type(b):
+            out.append(f"light {k}: a {type(a).__name__} in the plotter, a {type(b).__name__} expected")
+            continue
+        fa, fb = _fields(a), _fields(b)
+        out += [
+            f"light {k} ({type(a).__name__}): {name} {_short(fa[name])} in the plotter, {_short(fb[name])} expected"
+            for name in fa
+            if _differs(fa[name], fb[name])
+        ]
+    for k, (a, b) in enumerate(zip(own.actors, expected.actors)):
+        fa, fb = _fields(a.material), _fields(b.material)
+        out += [
+            f"mesh {k}: material {name} {_short(fa[name])} in the plotter, {_short(fb[name])} expected"
+            for name in fa
+            if _differs(fa[name], fb[name])
+        ]
+    return out

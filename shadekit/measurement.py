@@ -338,7 +338,8 @@ def measure_masked(
     """Measure as :func:`measure` does, with the pixel masks made; ``levels`` are the two images in levels when known.
 
     ``left_out`` and ``extra`` become the :class:`Measurement`'s own; a bar may name an
-    ``extra`` metric.
+    ``extra`` metric, or ``compared_fraction``: the compared share of the pixels either
+    side covers (compared, coverage or id mismatch, discontinuity) unless ``extra`` gives it.
 
     Examples
     --------
@@ -364,8 +365,12 @@ def measure_masked(
 
     metrics = metrics_of(masks.compared)
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)
+    covered = masks.compared | masks.coverage_mismatch | masks.id_mismatch | disc
+    n_covered = int(np.count_nonzero(covered))
+    values["compared_fraction"] = float(np.count_nonzero(masks.compared)) / n_covered if n_covered else 0.0
     values.update((name, value) for name, value, _ in extra)
-    extra_pixels = {name: pixels for name, _, pixels in extra}
+    extra_pixels = {"compared_fraction": n_covered}
+    extra_pixels.update((name, pixels) for name, _, pixels in extra)
     made = []
     for metric, op, limit in bars:
         value = values.get(metric)

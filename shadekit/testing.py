@@ -77,7 +77,7 @@ def assert_lighting_matches(
     >>> assert_lighting_matches(pl, expected)
     Traceback (most recent call last):
     ...
-    AssertionError: shadekit's prediction of VTK's lighting failed:
+    AssertionError: the plotter's screenshot does not show the expected lighting:
     ...
     >>> assert_lighting_matches(pl).passed
     True
@@ -86,7 +86,12 @@ def assert_lighting_matches(
     from .window_check import window_crosscheck
 
     report = window_crosscheck(plotter, shadings, expected=expected, tolerance=tolerance)
-    return assert_report_passed(report, save_to)
+    headline = (
+        "the plotter's screenshot does not show the expected lighting:"
+        if expected is not None
+        else "the plotter's screenshot differs from shadekit's prediction of its own settings:"
+    )
+    return assert_report_passed(report, save_to, headline)
 
 
 def assert_lighting_matches_vtk(
@@ -132,10 +137,13 @@ def assert_lighting_matches_vtk(
     return assert_report_passed(crosscheck(scene_or_plotter, shadings=shadings, source="scene"), save_to)
 
 
-def assert_report_passed(report: Any, save_to: str | Path | None = None) -> Any:
+def assert_report_passed(
+    report: Any, save_to: str | Path | None = None, headline: str = "shadekit's prediction of VTK's lighting failed:"
+) -> Any:
     """Return ``report`` if every bar passed; else save it to ``save_to`` and raise AssertionError.
 
-    The message lists each failed bar, the metrics table and where the images went.
+    The message, after ``headline``, lists each failed bar, the diagnosis (for a window
+    check), the metrics table and where the images went.
 
     Examples
     --------
@@ -147,7 +155,7 @@ def assert_report_passed(report: Any, save_to: str | Path | None = None) -> Any:
     """
     if report.passed:
         return report
-    lines = ["shadekit's prediction of VTK's lighting failed:"]
+    lines = [headline]
     lines += [f"  - {failure}" for failure in report.failures()]
     lines += [f"  {line}" for line in report.diagnosis]
     lines += [f"  note ({what}): {why}" for what, why in report.not_checked]  # e.g. float32 far from the origin

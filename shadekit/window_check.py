@@ -20,7 +20,9 @@ predicts from the plotter's own meshes, materials, lights and camera:
    Phong for VTK's Gouraud and Phong, which VTK 9.7 both lights per fragment), and the
    window's multisampling as the driver does it (:mod:`shadekit.raster.multisample`).
 4. **The measurement**, one per renderer, check ``"window"``: every pixel of the viewport
-   not left out is compared. Thresholds (:data:`WINDOW_THRESHOLDS`): ``within_1 >= 0.999``
+   not left out is compared, but those within rounding of a discontinuity (a spot's cone
+   edge, a terminator, the border of two texels of a colour texture:
+   :mod:`shadekit.discontinuity`), which are counted apart as in a scene check. Thresholds (:data:`WINDOW_THRESHOLDS`): ``within_1 >= 0.999``
    of the compared pixels; ``interior_max_abs <= 1`` over the compared pixels away from
    edges (pixels whose samples all see the same triangle, and whose neighbours' samples
    all see the same mesh); and
@@ -39,8 +41,9 @@ import numpy as np
 
 from . import _validate as v
 from .attribution import explain_difference, worst_pixels
+from .discontinuity import fragment_discontinuity
 from .errors import ValidationError
-from .expectation import expectation, expected_scene
+from .expectation import expectation, expected_scene, settings_differences
 from .measurement import Measurement, PixelMasks, measure_masked
 from .metrics import silhouette_mask
 from .plotter_import import LEFT_OUT_REASONS, LeftOut, RendererParts, read_renderer
@@ -180,6 +183,7 @@ class _Prediction(NamedTuple):
     image: np.ndarray  # (H, W, 3) uint8
     covered: np.ndarray  # (H, W) bool: some sample covered
     edge: np.ndarray  # (H, W) bool: see _predict
+    discontinuity: np.ndarray  # (H, W) bool: the first sample's fragment within rounding of a discontinuity
 
 
 def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Prediction:
@@ -189,6 +193,8 @@ def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Predicti
     background), with their neighbours, and those whose samples see different triangles:
     there the colour of a triangle that misses the pixel centre is extrapolated to it, in
     float32 on VTK's side, and a sample can fall on either side of a shared edge.
+    Discontinuity pixels (:func:`~shadekit.discontinuity.fragment_discontinuity`) are
+    those of the first sample's fragments (away from edges, every sample's).
     """
     if samples > 1:
         ms = render_multisampled(scene, shadings, "vtk", samples)
@@ -196,10 +202,12 @@ def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Predicti
         triangles = np.zeros(ms.edge.shape, dtype=bool)
         for gb in ms.gbuffers[1:]:
             triangles |= (gb.actor != first.actor) | (gb.triangle != first.triangle)
-        return _Prediction(ms.image, ms.covered > 0, ms.edge | silhouette_mask(ms.edge) | triangles)
+        edge = ms.edge | silhouette_mask(ms.edge) | triangles
+        return _Prediction(ms.image, ms.covered > 0, edge, fragment_discontinuity(first, scene, shadings))
     image = render(scene, shadings, model="vtk")
-    covered = image.gbuffer.mask
-    return _Prediction(to_8bit(image), covered, silhouette_mask(np.where(covered, image.gbuffer.actor, -1)))
+    gbuffer = image.gbuffer
+    edge = silhouette_mask(np.where(gbuffer.mask, gbuffer.actor, -1))
+    return _Prediction(to_8bit(image), gbuffer.mask, edge, fragment_discontinuity(gbuffer, scene, shadings))
 
 
 def _check_shadings(shadings: str, read: RendererParts) -> tuple[str, ...]:
@@ -253,7 +261,8 @@ def _measure(
     left_mask = np.zeros((h, w), dtype=bool)
     for _, mask in crop_left:
         left_mask |= mask
-    compared = ~left_mask
+    disc = predicted.discontinuity & ~left_mask
+    compared = ~left_mask & ~disc
     edge = predicted.edge | silhouette_mask(left_mask)  # next to what is left out, samples mix with it
     interior = compared & ~edge
     diff = np.abs(crop.astype(np.int16) - predicted.image.astype(np.int16)).max(axis=-1)
@@ -273,7 +282,7 @@ def _measure(
         WINDOW_DESCRIPTION,
         crop,
         predicted.image,
-        PixelMasks(compared, edge, none, none, None, None),
+        PixelMasks(compared, edge, none, none, None, None, disc),
         _bars(tolerance),
         left_out=tuple((why, mask) for why, mask in crop_left if mask.any()),
         extra=tuple(extra),
@@ -282,12 +291,15 @@ def _measure(
         return m, []
     where = f"{label} window" if several else "window"
     lines = [f"{where}: {worst_pixels(diff, compared, tolerance)}"]
-    terms = [t for t in explain_difference(scene, shadings, crop, predicted.image, interior)[:2] if t.share >= 0.05]
+    terms = explain_difference(scene, shadings, crop, predicted.image, interior)[:2]
     if terms:
-        said = "; ".join(
-            f"{t.name} ({100 * t.share:.0f} %, the screenshot holds about {t.factor:.3g}x of it)" for t in terms
-        )
+        said = "; ".join(f"{t.name} ({100 * t.share:.0f} %, the screenshot holds about {t.factor:.3g}x of it)" for t in terms)
         lines.append(f"{where}: the terms of the lighting that explain most of the difference away from edges: {said}")
+        if terms[0].share < 0.5:
+            lines.append(
+                f"{where}: no one term explains most of it: a light that moved, or a term whose shape changed "
+                "(a specular power), rather than one that is brighter or darker"
+            )
     return m, lines
 
 
@@ -377,12 +389,16 @@ def window_crosscheck(
                 continue
         read = r.read
         scene = Scene(read.parts.mesh, **{k: x for k, x in read.parts._asdict().items() if k != "mesh"})
+        own_scene = scene
         if wanted is not None:
             scene = expected_scene(scene, wanted)
         own = _check_shadings(shading, read)
         whole = [] if not r.why else [(r.why, np.ones(shot.shape[:2], dtype=bool))]
         m, lines = _measure(read, scene, own, shot, left + whole, several, samples, tolerance)
         measurements.append(m)
+        if lines and wanted is not None:  # after where the worst pixels are, before which term explains them
+            where = f"renderer {read.location}" if several else "the plotter"
+            lines[1:1] = [f"{where} differs from the expectation: {d}" for d in settings_differences(own_scene, scene)]
         diagnosis += lines
         summaries.append(dict(scene_summary(scene), renderer=list(read.location), shadings=list(own)))
         not_checked += list(float32_notes(scene))

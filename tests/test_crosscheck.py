@@ -6,7 +6,7 @@ asserts the bars of the issue:
 
 * ``gbuffer``: ``max_abs <= 1`` on every pixel VTK covers;
 * ``raster``: ``within_1 >= 0.999`` of the pixels whose cell ids agree, and
-  ``coverage_agreement >= 0.995``;
+  ``coverage_agreement >= 0.995``, ``id_agreement >= 0.99``, ``compared_fraction >= 0.99``;
 
 and that enough pixels were compared for the bars to mean something.
 """
@@ -41,6 +41,7 @@ def assert_bars(report: sk.CrossCheckReport, min_pixels: int = 300) -> None:
             assert m.metrics.pixels >= min_pixels, detail
         elif m.check == "raster":
             assert m.metrics.within_1 >= 0.999 and m.coverage_agreement >= 0.995, detail
+            assert m.id_agreement >= 0.99 and dict((b.metric, b.value) for b in m.bars)["compared_fraction"] >= 0.99
             assert m.metrics.pixels >= min_pixels, detail
         counts = m.pixel_counts  # every pixel in exactly one category, none dropped
         parts = ("compared", "coverage_mismatch", "id_mismatch", "discontinuity", "left_out", "background")
