@@ -186,8 +186,10 @@ def main() -> None:
             print(f"{'':36}left out: {'; '.join(r['left_out'])}")
     checks = [r["check_s"] for r in rows]
     warm = [r["render_warm_s"] for r in rows]
-    print(f"median check {statistics.median(checks):.2f} s; median warm render {statistics.median(warm):.3f} s; "
-          f"ratio {statistics.median(c / w for c, w in zip(checks, warm)):.1f}x")
+    print(
+        f"median check {statistics.median(checks):.2f} s; median warm render {statistics.median(warm):.3f} s; "
+        f"ratio {statistics.median(c / w for c, w in zip(checks, warm)):.1f}x"
+    )
 
 
 if __name__ == "__main__":

@@ -222,8 +222,8 @@ class CrossCheckReport:
                 (
                     f"pixels counted, not compared ({'; '.join(left_out)})",
                     "shown in the masks: there the two sides cover different meshes or cells, or the pixel lies "
-                    "within float32 rounding of a jump of the model (a spot cone's edge, a light's horizon), "
-                    "where VTK may land on either side",
+                    "within float32 rounding of a jump of the model (a spot cone's edge, a light's horizon, the "
+                    "border of two texels of a colour texture), where VTK may land on either side",
                 )
             )
         for shading in () if any(m.check == "window" for m in self.measurements) else SHADINGS:

@@ -264,7 +264,7 @@ def report_section(
     report: CrossCheckReport,
     images: Mapping[str, str],
     json_file: str | None = None,
-    title: str = "shadekit vs VTK cross-check",
+    title: str | None = None,
     level: int = 2,
 ) -> str:
     """Return one report as an HTML fragment: a ``<section>`` whose headings start at ``<h{level}>``.
@@ -278,7 +278,8 @@ def report_section(
     json_file : str, optional
         Relative URL of the report's JSON, linked when given.
     title, level
-        The section's heading and its level (a summary page of many reports uses 3).
+        The section's heading (by default, what was compared with what) and its level (a
+        summary page of many reports uses 3).
 
     Examples
     --------
@@ -297,9 +298,13 @@ def report_section(
         if gl.get("vtk_version")
         else ""
     )
+    title = title or default_title(report)
     out = ['<section class="shadekit-report">', f"<h{level}>{_e(title)} {verdict}</h{level}>", f"<p>{_e(summary)}</p>"]
     if failures:
         out.append("<ul>" + "".join(f'<li class="bad">{_e(line)}</li>' for line in failures) + "</ul>")
+    diagnosis = getattr(report, "diagnosis", ())
+    if diagnosis:
+        out.append("<p>Where, and why:</p><ul>" + "".join(f"<li>{_e(line)}</li>" for line in diagnosis) + "</ul>")
     sub = level + 1
     out += [
         f"<h{sub}>Metrics</h{sub}>",
@@ -318,11 +323,25 @@ def report_section(
     return "\n".join(out)
 
 
+def default_title(report: CrossCheckReport) -> str:
+    """What a report compared: a plotter's window with shadekit's prediction, or VTK's render of a scene.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> default_title(sk.CrossCheckReport((), {}, {}, {}))
+    'shadekit vs VTK cross-check'
+    """
+    if any(m.check == "window" for m in report.measurements):
+        return "shadekit's prediction vs the plotter's screenshot"
+    return "shadekit vs VTK cross-check"
+
+
 def report_page(
     report: CrossCheckReport,
     images: Mapping[str, str],
     json_file: str | None = None,
-    title: str = "shadekit vs VTK cross-check",
+    title: str | None = None,
 ) -> str:
     """Return a whole HTML page of one report (:func:`report_section` with the inline :data:`STYLE`).
 
@@ -335,6 +354,7 @@ def report_page(
     True
     """
     verdict = "PASS" if report.passed else "FAIL"
+    title = title or default_title(report)
     return _page(f"{title}: {verdict}", report_section(report, images, json_file, title, level=1))
 
 

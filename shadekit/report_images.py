@@ -295,7 +295,7 @@ def _side_by_side(m: Measurement, heat: np.ndarray) -> Any:
     x0, top = SIDE_BY_SIDE_ORIGIN
     canvas = Image.new("RGB", (x0 + 3 * (w + _GAP) + bar.width + _MARGIN, top + max(h, bar.height) + _MARGIN), "white")
     panels = (
-        ("VTK", image_to_uint8(m.vtk_image)),
+        ("the plotter's screenshot" if m.check == "window" else "VTK", image_to_uint8(m.vtk_image)),
         ("shadekit", image_to_uint8(m.shadekit_image)),
         ("|difference| on compared pixels", heat),
     )

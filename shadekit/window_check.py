@@ -293,7 +293,9 @@ def _measure(
     lines = [f"{where}: {worst_pixels(diff, compared, tolerance)}"]
     terms = explain_difference(scene, shadings, crop, predicted.image, interior)[:2]
     if terms:
-        said = "; ".join(f"{t.name} ({100 * t.share:.0f} %, the screenshot holds about {t.factor:.3g}x of it)" for t in terms)
+        said = "; ".join(
+            f"{t.name} ({100 * t.share:.0f} %, the screenshot holds about {t.factor:.3g}x of it)" for t in terms
+        )
         lines.append(f"{where}: the terms of the lighting that explain most of the difference away from edges: {said}")
         if terms[0].share < 0.5:
             lines.append(

@@ -19,8 +19,13 @@ from shadekit.testing import assert_lighting_matches, assert_lighting_matches_vt
 @pytest.fixture
 def plotter():
     pl = pv.Plotter(off_screen=True, window_size=(200, 150))
-    pl.add_mesh(pv.Sphere(theta_resolution=48, phi_resolution=48), color="tan", specular=0.5, specular_power=25,
-                smooth_shading=True)
+    pl.add_mesh(
+        pv.Sphere(theta_resolution=48, phi_resolution=48),
+        color="tan",
+        specular=0.5,
+        specular_power=25,
+        smooth_shading=True,
+    )
     pl.remove_all_lights()
     pl.add_light(pv.Light(position=(2, -1, 1.5), light_type="scene light", intensity=0.8))
     pl.add_light(pv.Light(light_type="headlight", intensity=0.3))

@@ -55,7 +55,9 @@ def test_the_plotter_is_left_as_it_was() -> None:
     window_crosscheck(pl)
     pl.render()
     assert np.array_equal(pl.screenshot(return_img=True), before)
-    assert [(a.GetVisibility(), getattr(a, "GetProperty", lambda: None)()) for a in pl.renderer.actors.values()] == props
+    assert [
+        (a.GetVisibility(), getattr(a, "GetProperty", lambda: None)()) for a in pl.renderer.actors.values()
+    ] == props
     assert next(iter(pl.renderer.actors.values())).GetProperty().GetEdgeVisibility()
     pl.close()
 
@@ -171,7 +173,10 @@ def test_what_changes_the_whole_viewport_is_reported_not_checked_and_fails(featu
                 texture=pv.Texture((np.random.default_rng(0).random((8, 8, 3)) * 255).astype(np.uint8)),
             ),
         ),
-        ("other props (volumes", lambda pl: pl.add_volume(examples.load_uniform(), opacity="linear", show_scalar_bar=False)),
+        (
+            "other props (volumes",
+            lambda pl: pl.add_volume(examples.load_uniform(), opacity="linear", show_scalar_bar=False),
+        ),
     ],
 )
 def test_each_prop_a_scene_cannot_hold_is_left_out_with_its_reason(reason, add) -> None:
