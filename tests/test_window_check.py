@@ -128,7 +128,7 @@ def test_a_far_from_origin_terrain_with_scalars() -> None:
     notes = [what for what, _ in report.not_checked]
     assert "float32 precision" in notes
     assert report.passed or any("float32" in why for _, why in report.not_checked)
-    assert _bars(report)["compared_fraction"] == 1.0
+    assert _bars(report)["compared_fraction"] >= 0.99  # all but texel borders
 
 
 @pytest.mark.parametrize(
