@@ -158,7 +158,9 @@ def resolve(sample_colors: np.ndarray) -> np.ndarray:
     return to_levels(mean ** (1.0 / RESOLVE_GAMMA))
 
 
-def _earlier_same(gbuffers: Sequence[GBuffer], s: int, images: list[tuple[np.ndarray, ...]]) -> np.ndarray:
+def _earlier_same(
+    gbuffers: Sequence[GBuffer], s: int, images: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]]
+) -> np.ndarray:
     """For each fragment of sample ``s``: the first earlier sample of its pixel with the same primitive, else -1."""
     frag = gbuffers[s].fragments
     earlier = np.full(frag.index.shape[0], -1, np.int64)
@@ -202,10 +204,11 @@ def render_multisampled(
     Examples
     --------
     >>> import pyvista as pv, shadekit as sk
-    >>> scene = sk.Scene(pv.Cube(), [sk.Material(color="white", ambient=1.0, diffuse=0.0)], [], window_size=(40, 30))
+    >>> white = sk.Material(color="white", ambient=1.0, diffuse=0.0, specular=0.0)
+    >>> scene = sk.Scene(pv.Cube(), white, [sk.AmbientLight()], window_size=(40, 30))
     >>> ms = render_multisampled(scene, "flat", samples=4)
-    >>> sorted(set(ms.image[ms.edge, 0].tolist()) - {0, 255}) <= [136, 186, 224]  # 1, 2 or 3 of 4 samples lit
-    True
+    >>> sorted(set(ms.image[ms.edge, 0].tolist()))  # 1, 2 or 3 of 4 samples white on black, resolved
+    [136, 186, 224]
     """
     scene = check_scene(scene)
     shadings = shadings_per_actor(shading, len(scene.actors))
