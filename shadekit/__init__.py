@@ -39,11 +39,13 @@ from .normals import WEIGHTINGS, GeometryWarning, cell_normals, point_cloud_norm
 from .raster import (
     Fragments,
     GBuffer,
+    MultisampledImage,
     RenderedImage,
     coverage_count,
     rasterize,
     rasterize_reference,
     render,
+    render_multisampled,
     save_image,
 )
 from .reflection import MODELS, Illumination, illuminate, illuminate_reference
@@ -74,8 +76,8 @@ __all__ = [
     # colours
     "map_scalars", "colormap_table", "direct_rgb", "rgb_to_uint8",
     # images: shadekit's rasterizer
-    "render", "RenderedImage", "rasterize", "GBuffer", "Fragments", "coverage_count", "rasterize_reference",
-    "save_image", "SHADINGS",
+    "render", "RenderedImage", "render_multisampled", "MultisampledImage", "rasterize", "GBuffer", "Fragments",
+    "coverage_count", "rasterize_reference", "save_image", "SHADINGS",
     # VTK
     "render_vtk", "render_vtk_colors", "vtk_gbuffer", "VTKGBuffer", "VTKPipeline", "gl_info",
     # comparing with VTK

@@ -42,10 +42,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 
 from .. import _validate as v
+from .._jit import jit
 from .._memory import ensure_memory
+from ..colors import rgb_to_uint8
 from ..errors import ValidationError
 from ..reflection import MODELS
 from ..scene import Scene, check_scene
@@ -60,6 +63,8 @@ _LLVMPIPE_4X = ((0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875))
 SAMPLE_POSITIONS: dict[int, tuple[tuple[float, float], ...]] = {n: _LLVMPIPE_4X[:n] for n in (2, 3, 4)}
 #: The exponent of VTK's resolve of a multisampled framebuffer.
 RESOLVE_GAMMA = 2.2
+# each 8-bit level in the resolve's linear space
+_GAMMA_TABLE = (np.arange(256) / 255.0) ** RESOLVE_GAMMA
 # Bytes per pixel and per sample of the per-sample images (actor, triangle, facing, 8-bit colour),
 # and per pixel of the float64 resolve.
 _SAMPLE_PIXEL_BYTES = 14
@@ -127,15 +132,27 @@ def sample_count(samples: Any) -> int:
     return n
 
 
-def to_levels(rgb: np.ndarray) -> np.ndarray:
-    """Colours in [0, 1] (clamped first) as the 8-bit levels the framebuffer stores: ``floor(255 c + 0.5)``.
+def _stored(rgb: np.ndarray) -> np.ndarray:
+    """Colours as the 8-bit framebuffer stores them: clamped to [0, 1], then :func:`~shadekit.rgb_to_uint8`."""
+    return rgb_to_uint8(np.clip(rgb, 0.0, 1.0).reshape(-1, 3))
 
-    Examples
-    --------
-    >>> to_levels(np.array([0.5, -1.0, 2.0, 0.1])).tolist()
-    [128, 0, 255, 26]
-    """
-    return np.floor(np.clip(rgb, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+
+@jit(parallel=True, nogil=True)
+def _resolve_kernel(samples, table, inv_gamma, out):  # pragma: no cover - compiled
+    """``out[p, c]``: the gamma average of ``samples[:, p, c]`` (levels), a level itself where they are all equal."""
+    n = samples.shape[0]
+    for p in numba.prange(samples.shape[1]):
+        for c in range(3):
+            first = samples[0, p, c]
+            same = True
+            acc = 0.0
+            for s in range(n):
+                acc += table[samples[s, p, c]]
+                same = same and samples[s, p, c] == first
+            if same:  # every level comes back through the gamma round trip: equal samples stay
+                out[p, c] = first
+            else:  # to 8 bits as rgb_to_uint8 rounds
+                out[p, c] = np.uint8(np.floor(min((acc / n) ** inv_gamma, 1.0) * 255.0 + 0.5))
 
 
 def resolve(sample_colors: np.ndarray) -> np.ndarray:
@@ -143,19 +160,26 @@ def resolve(sample_colors: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    sample_colors : (n, ...) uint8
-        The samples along the first axis.
+    sample_colors : (n, ..., 3) uint8
+        RGB samples along the first axis.
+
+    Returns
+    -------
+    (..., 3) uint8
 
     Examples
     --------
-    >>> resolve(np.array([[255], [0], [0], [0]], np.uint8)).tolist()  # a quarter white on black
-    [136]
-    >>> resolve(np.array([[128], [128]], np.uint8)).tolist()  # equal samples stay
-    [128]
+    >>> white, black, grey = [255, 255, 255], [0, 0, 0], [128, 128, 128]
+    >>> resolve(np.array([white, black, black, black], np.uint8)).tolist()  # a quarter white on black
+    [136, 136, 136]
+    >>> resolve(np.array([grey, grey], np.uint8)).tolist()  # equal samples stay
+    [128, 128, 128]
     """
-    table = (np.arange(256) / 255.0) ** RESOLVE_GAMMA
-    mean = table[sample_colors].mean(axis=0)
-    return to_levels(mean ** (1.0 / RESOLVE_GAMMA))
+    samples = np.asarray(sample_colors, dtype=np.uint8)
+    flat = np.ascontiguousarray(samples.reshape(samples.shape[0], -1, 3))
+    out = np.empty(flat.shape[1:], np.uint8)
+    _resolve_kernel(flat, _GAMMA_TABLE, 1.0 / RESOLVE_GAMMA, out)
+    return out.reshape(samples.shape[1:])
 
 
 def _earlier_same(
@@ -232,9 +256,9 @@ def render_multisampled(
     shaded = _join(new)
     ensure_memory(f"shading {shaded.index.size} fragments", shaded.index.size * SHADING_BYTES)
     rgb, overflow = shade(GBuffer((width, height), shaded, gbuffers[0].surfaces), scene, shadings, model)
-    levels = to_levels(rgb)
+    levels = _stored(rgb)
     colors = np.empty((n, pixels, 3), np.uint8)
-    colors[:] = to_levels(np.asarray(scene.background, dtype=np.float64))
+    colors[:] = _stored(np.asarray(scene.background, dtype=np.float64))
     start = 0
     for s, (gb, e) in enumerate(zip(gbuffers, earlier)):
         index = gb.fragments.index

@@ -100,8 +100,8 @@ def test_the_resolve_is_vtks_gamma_average():
     # measured on this machine's VTK (../shared/facts): 0.5 on black and 0.8 on 0.2, 1 to 3 of 4 samples
     for fg, bg, expected in [(128, 0, [68, 93, 112]), (204, 51, [115, 152, 180])]:
         for k, level in zip((1, 2, 3), expected):
-            samples = np.array([[fg]] * k + [[bg]] * (4 - k), np.uint8)
-            assert resolve(samples).tolist() == [level]
+            samples = np.array([[fg, bg, fg]] * k + [[bg, fg, bg]] * (4 - k), np.uint8)
+            assert resolve(samples)[[0, 2]].tolist() == [level, level]
 
 
 # -- meshes as plotters hold them ---------------------------------------------------------------------
