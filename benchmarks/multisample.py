@@ -49,42 +49,43 @@ def plotters():
     ]
 
 
+def measure(label: str, shading, build, size, requested: int, repeats: int) -> str:
+    """One plotter with ``requested`` samples: the agreement with its screenshot and the times, as a table row."""
+    p = pv.Plotter(window_size=size) if size else pv.Plotter()
+    if requested != 4:
+        p.ren_win.SetMultiSamples(requested)  # before the first render (changing it later does nothing)
+    build(p)
+    shot = p.screenshot(return_img=True)[..., :3].astype(int)
+    n = p.ren_win.GetMultiSamples()
+    scene = sk.Scene.from_plotter(p)
+    multi = sk.render_multisampled(scene, shading, "vtk", n)
+    diff = np.abs(multi.image.astype(int) - shot).max(axis=2)
+    fns = [
+        lambda: sk.render(scene, shading, "vtk"),
+        lambda: sk.render(scene, shading, "vtk", multisamples=n),
+        lambda: (p.render(), p.screenshot(return_img=True)),
+    ]
+    cols = list(zip(*(interleaved(fns, 1) for _ in range(repeats))))
+    p.close()
+    timing = "  ".join(f"{statistics.median(c) * 1e3:7.1f} ({min(c) * 1e3:6.1f})" for c in cols)
+    return (
+        f"{label:36s} {n:7d}  {np.mean(diff <= 1) * 100:7.3f} %  {diff.max():4d}  "
+        f"{np.count_nonzero((diff > 1) & ~multi.edge):12d} | {timing}"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    header = "plotter                              samples  within 1   max  bad off edge | ms: n=1 (best)   n (best)   VTK (best)"
-    print(header)
+    print(
+        "plotter                              samples  within 1   max  bad off edge | "
+        "ms: n=1 (best)   n (best)   VTK (best)"
+    )
     for label, shading, build, size in plotters():
         for requested in (4, 2):
-            p = pv.Plotter(window_size=size) if size else pv.Plotter()
-            if requested != 4:
-                p.ren_win.SetMultiSamples(requested)  # before the first render (changing it later does nothing)
-            build(p)
-            shot = p.screenshot(return_img=True)[..., :3].astype(int)
-            n = p.ren_win.GetMultiSamples()
-            scene = sk.Scene.from_plotter(p)
-            multi = sk.render_multisampled(scene, shading, "vtk", n)
-            diff = np.abs(multi.image.astype(int) - shot).max(axis=2)
-            runs = [
-                interleaved(
-                    [
-                        lambda: sk.render(scene, shading, "vtk"),
-                        lambda: sk.render(scene, shading, "vtk", multisamples=n),
-                        lambda: (p.render(), p.screenshot(return_img=True)),
-                    ],
-                    1,
-                )
-                for _ in range(args.repeats)
-            ]
-            cols = list(zip(*runs))
-            timing = "  ".join(f"{statistics.median(c) * 1e3:7.1f} ({min(c) * 1e3:6.1f})" for c in cols)
-            print(
-                f"{label:36s} {n:7d}  {np.mean(diff <= 1) * 100:7.3f} %  {diff.max():4d}  "
-                f"{np.count_nonzero((diff > 1) & ~multi.edge):12d} | {timing}"
-            )
-            p.close()
+            print(measure(label, shading, build, size, requested, args.repeats))
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 

@@ -27,8 +27,8 @@ The kernels
     :func:`clip_triangles` cuts the triangles that cross the view volume into pieces
     inside it, with a :class:`Projected` record of the pieces' new vertices.
     :func:`project` is the call a frame makes; :func:`move_to_sample` moves its result (and
-    the clipped pieces') so that a frame is rasterized at one sample of each pixel. :mod:`shadekit.raster.reference` says the
-    same in plain Python, one point at a time.
+    the clipped pieces') so that a frame is rasterized at one sample of each pixel.
+    :mod:`shadekit.raster.reference` says the same in plain Python, one point at a time.
 
 How closely this agrees with VTK's own pixels is in ``docs/vtk_departures.md``
 ("Rasterizer agreement").

@@ -27,13 +27,16 @@ What was read and what was measured (VTK 9.7 wheel, Mesa llvmpipe through EGL)
     turned into 1/256 units (``lp_scene.c``). Rendering rectangles whose corners lie at known
     sub-pixel offsets shows that y is measured upwards from the pixel's lower edge in
     OpenGL's window (the rows of ``glReadPixels``, the bottom row of a screenshot first), and
-    that a window asked for 2 or 3 samples (``GetMultiSamples()`` says 2 or 3) is
-    rasterized with the same pattern and resolved over its first 2 or 3 samples only, while
-    one asked for more than 4 gets 4 (PyVista's theme asks for 8). ``GetMultiSamples()``
-    after a render tells the count a window really uses: pass it as ``samples``. Attributes
-    are interpolated at the pixel centre, not at the covered samples: a smooth-shaded edge
-    pixel matches only the centre's (extrapolated) colour. ``tests/raster/test_multisample.py``
-    renders each of these with VTK.
+    that a window asked for 2 or 3 samples (``GetMultiSamples()`` says 2 or 3) shows the
+    first 2 or 3 samples of that pattern, averaged over 2 or 3, while one asked for more
+    than 4 gets 4 (PyVista's theme asks for 8). ``GetMultiSamples()`` after a render tells
+    the count a window uses: pass it as ``samples`` (``SetMultiSamples`` after the window's
+    first render changes what it reports, not the image). Attributes are interpolated at
+    the pixel centre, not at the covered samples: with the weights at the samples a smooth
+    ant at 400 x 300 is within 1 level on 98.5 % of pixels (max 59), at the centre on 100 %
+    (max 1). ``tests/raster/test_multisample.py`` renders each of these with VTK;
+    ``benchmarks/multisample.py`` measures plotters (100 % within 1 level on each, with 4
+    and 2 samples).
 """
 
 from __future__ import annotations
@@ -59,8 +62,11 @@ from .shaders import IMAGE_BYTES, MAX_SUPERSAMPLE, SHADING_BYTES, RenderedImage,
 _LLVMPIPE_4X = ((0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875))
 #: llvmpipe's sample positions for each sample count a window reports, ``(x, y)`` in pixels from
 #: the pixel's lower left corner (y up, as OpenGL's window): its one 4x pattern, of which a window
-#: of 2 or 3 samples resolves the first 2 or 3.
-SAMPLE_POSITIONS: dict[int, tuple[tuple[float, float], ...]] = {n: _LLVMPIPE_4X[:n] for n in (2, 3, 4)}
+#: of 2 or 3 samples resolves the first 2 or 3; and 1, the pixel centre (no multisampling).
+SAMPLE_POSITIONS: dict[int, tuple[tuple[float, float], ...]] = {
+    1: ((0.5, 0.5),),
+    **{n: _LLVMPIPE_4X[:n] for n in (2, 3, 4)},
+}
 #: The exponent of VTK's resolve of a multisampled framebuffer.
 RESOLVE_GAMMA = 2.2
 # each 8-bit level in the resolve's linear space
@@ -86,7 +92,8 @@ class MultisampledImage:
     edge : (H, W) bool
         Pixels whose samples do not all show the same actor (the background counting as one):
         where the resolve mixes surfaces. Pixels off it show one actor in every sample (the
-        triangles of one mesh can still meet there).
+        triangles of one mesh can still meet there). Not dilated: on every plotter measured
+        (``benchmarks/multisample.py``) each pixel off it agreed within 1 level.
     samples : int
         The sample count.
     sample_colors : (samples, H, W, 3) uint8
@@ -115,21 +122,21 @@ class MultisampledImage:
     overflow: int
 
 
-def sample_count(samples: Any) -> int:
-    """Check a multisample count: one of :data:`SAMPLE_POSITIONS` (what ``GetMultiSamples()`` reports).
+def sample_count(samples: Any, name: str = "samples") -> int:
+    """Check a sample count, as ``ren_win.GetMultiSamples()`` reports it after a render: 0 (no multisampling) is 1.
 
     Examples
     --------
-    >>> sample_count(4)
-    4
+    >>> sample_count(4), sample_count(0)
+    (4, 1)
     """
-    n = v.integer("samples", samples)
-    if n not in SAMPLE_POSITIONS:
+    n = v.integer(name, samples)
+    if n != 0 and n not in SAMPLE_POSITIONS:
         raise ValidationError(
-            f"samples must be one of {', '.join(map(str, SAMPLE_POSITIONS))} (the counts llvmpipe resolves), got {n}; "
-            "a window asked for more than 4 uses 4: pass ren_win.GetMultiSamples() after a render"
+            f"{name} must be 0 or one of {', '.join(map(str, SAMPLE_POSITIONS))} (the counts llvmpipe resolves), "
+            f"got {n}; a window asked for more than 4 uses 4: pass ren_win.GetMultiSamples() after a render"
         )
-    return n
+    return max(n, 1)
 
 
 def _stored(rgb: np.ndarray) -> np.ndarray:
@@ -214,7 +221,8 @@ def render_multisampled(
         The reflection model; ``"vtk"`` (the default) is VTK's.
     samples : int
         The window's sample count (``ren_win.GetMultiSamples()`` after a render), a key of
-        :data:`SAMPLE_POSITIONS`.
+        :data:`SAMPLE_POSITIONS`, or 0 as 1: no multisampling (the image is then
+        :func:`render`'s, in 8 bits, and no pixel is an edge).
 
     Returns
     -------
@@ -308,7 +316,8 @@ def render(
         the window's sample count (``ren_win.GetMultiSamples()`` after a render; 4 for
         PyVista's default plotter), one of :data:`SAMPLE_POSITIONS`. The image is then the
         resolved 8-bit levels divided by 255, to compare with the window's screenshot level
-        for level. 0 or 1 (the default 0): no multisampling. Not with ``supersample``.
+        for level. 0 or 1 (the default 0): no multisampling, the float image as before. Not
+        with ``supersample``.
 
     Returns
     -------
@@ -343,16 +352,10 @@ def render(
     shading_name = shadings[0] if isinstance(shading, str) else shadings
     v.choice("model", model, MODELS)
     n = v.integer("supersample", supersample, 1, MAX_SUPERSAMPLE)
-    ms = v.integer("multisamples", multisamples)
-    if ms not in (0, 1):
+    ms = sample_count(multisamples, "multisamples")
+    if ms > 1:
         if n > 1:
             raise ValidationError(f"multisamples={ms} and supersample={n} cannot be combined: choose one")
-        if ms not in SAMPLE_POSITIONS:
-            raise ValidationError(
-                f"multisamples must be 0 or 1 (off) or one of {', '.join(map(str, SAMPLE_POSITIONS))} (the counts "
-                f"llvmpipe resolves), got {ms}; a window asked for more than 4 uses 4: pass "
-                "ren_win.GetMultiSamples() after a render"
-            )
         multi = render_multisampled(scene, shadings, model, ms)
         return RenderedImage(multi.image / 255.0, multi.overflow, multi.gbuffers[0], shading_name, model)
     width, height = scene.window_size

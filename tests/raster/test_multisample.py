@@ -158,6 +158,19 @@ def test_sample_none_is_the_pixel_centre_bit_for_bit():
         assert np.array_equal(a, b)
 
 
+def test_one_sample_is_the_render_without_multisampling(make_plotter):
+    pl = _plotter(make_plotter, 0)
+    pl.add_mesh(pv.Sphere(), color="tan", specular=0.4, smooth_shading=True)
+    diff, multi, n = _agreement(pl, "phong")
+    assert n == 0 and multi.samples == 1 and diff.max() <= 1
+    scene = sk.Scene.from_plotter(pl)
+    assert np.array_equal(
+        multi.image,
+        sk.rgb_to_uint8(np.asarray(sk.render(scene, "phong", "vtk")).reshape(-1, 3)).reshape(multi.image.shape),
+    )
+    assert not multi.edge.any() and np.array_equal(multi.covered == 1, sk.rasterize(scene).mask)
+
+
 def test_a_sample_sees_its_own_position():
     """A triangle edge at window x = 10.3 covers pixel 10's samples left of 0.3 and keeps the centre's weights."""
     width, height = 20, 10
