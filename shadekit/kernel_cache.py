@@ -54,7 +54,7 @@ def warmup() -> dict[str, Any]:
     """Compile every shadekit kernel into the on-disk cache, by rendering and shading tiny scenes.
 
     Renders a small scene (every kind of light) in every shading and reflection model, and
-    shades it per cell and per point; returns :func:`kernel_cache` afterwards.
+    multisampled, and shades it per cell and per point; returns :func:`kernel_cache` afterwards.
 
     Examples
     --------
@@ -89,6 +89,7 @@ def warmup() -> dict[str, Any]:
     for shading in SHADINGS:
         for model in MODELS:
             render(scene, shading=shading, model=model)
+    render(scene, multisamples=2)  # the resolve of the samples
     shade_cells(scene)
     shade_points(scene)
     return kernel_cache()

@@ -127,10 +127,11 @@ def move_to_sample(projected: Projected, offset: tuple[int, int]) -> Projected:
     """Move projected points by minus ``offset`` (subpixel units) so that pixel centres fall on a sample, in place.
 
     ``offset`` is the sample's position relative to the pixel centre in units of
-    ``1 / FIXED_ONE`` pixel (x right, y up as OpenGL's window). The snapped position and
-    the float32 window coordinates move together; the float32 subtraction is exact (a
-    multiple of 1/256 off a window coordinate below 2**16). Points outside the view
-    volume keep their zero positions. Returns ``projected``.
+    ``1 / FIXED_ONE`` pixel (x right, y up as OpenGL's window). The snapped position moves
+    exactly, so coverage is the sample's; the float32 window coordinates (which the depth
+    plane is set up from) move too, exactly but where the moved coordinate crosses a power
+    of two (then rounded to float32, by at most a 1/512 pixel below 2**16). Points outside
+    the view volume keep their zero positions. Returns ``projected``.
 
     Examples
     --------
