@@ -71,10 +71,10 @@ SAMPLE_POSITIONS: dict[int, tuple[tuple[float, float], ...]] = {
 RESOLVE_GAMMA = 2.2
 # each 8-bit level in the resolve's linear space
 _GAMMA_TABLE = (np.arange(256) / 255.0) ** RESOLVE_GAMMA
-# Bytes per pixel and per sample of the per-sample images (actor, triangle, facing, 8-bit colour),
-# and per pixel of the float64 resolve.
-_SAMPLE_PIXEL_BYTES = 14
-_RESOLVE_BYTES = 48
+# Bytes per pixel and per sample of the per-sample images (actor twice, triangle, facing, a comparison,
+# 8-bit colour), and per pixel of the results (resolved image, covered count, edge mask).
+_SAMPLE_PIXEL_BYTES = 17
+_PIXEL_BYTES = 5
 
 
 @dataclass(frozen=True, eq=False)
@@ -253,7 +253,7 @@ def render_multisampled(
         width,
         height,
         f"rendering {n} samples of",
-        n * _SAMPLE_PIXEL_BYTES + _RESOLVE_BYTES,
+        n * _SAMPLE_PIXEL_BYTES + _PIXEL_BYTES,
         n * (FRAGMENT_BYTES + SHADING_BYTES),
     )
     gbuffers = tuple(rasterize(scene, sample=position) for position in SAMPLE_POSITIONS[n])

@@ -238,3 +238,14 @@ def test_bad_samples_are_refused():
     for sample in [(1.0, 0.5), (0.3, 0.5), (-0.125, 0.5), (0.5,), "centre"]:
         with pytest.raises(sk.ValidationError, match="sample"):
             sk.rasterize(scene, sample=sample)
+
+
+def test_a_multisampled_render_the_memory_cannot_hold_is_refused_before_drawing():
+    from shadekit._memory import available_memory
+
+    scene = sk.Scene(pv.Plane(i_size=10, j_size=10), window_size=(16384, 16384))
+    have = available_memory()
+    if have is None or have > 16384**2 * 100:  # the frame buffers and per-sample images alone: ~90 bytes a pixel
+        pytest.skip("this machine could hold the render")
+    with pytest.raises(sk.ValidationError, match=r"rendering 4 samples of 16384x16384 pixels .* GiB"):
+        sk.render(scene, multisamples=4)
