@@ -189,9 +189,7 @@ def resolve(sample_colors: np.ndarray) -> np.ndarray:
     return out.reshape(samples.shape[1:])
 
 
-def _earlier_same(
-    gbuffers: Sequence[GBuffer], s: int, images: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]]
-) -> np.ndarray:
+def _earlier_same(gbuffers: Sequence[GBuffer], s: int, images: Sequence[tuple[np.ndarray, ...]]) -> np.ndarray:
     """For each fragment of sample ``s``: the first earlier sample of its pixel with the same primitive, else -1."""
     frag = gbuffers[s].fragments
     earlier = np.full(frag.index.shape[0], -1, np.int64)
@@ -257,7 +255,18 @@ def render_multisampled(
         n * (FRAGMENT_BYTES + SHADING_BYTES),
     )
     gbuffers = tuple(rasterize(scene, sample=position) for position in SAMPLE_POSITIONS[n])
-    images = [(gb.actor.ravel(), gb.triangle.ravel(), gb.front_facing.ravel()) for gb in gbuffers]
+    # each sample's primitive per pixel (made here rather than as the G-buffers' cached images, which they would keep)
+    images = [
+        tuple(
+            gb._image(values, fill, values.dtype).ravel()
+            for values, fill in (
+                (gb.fragments.actor, -1),
+                (gb.fragments.triangle, -1),
+                (gb.fragments.front_facing, False),
+            )
+        )
+        for gb in gbuffers
+    ]
     earlier = [_earlier_same(gbuffers, s, images) for s in range(n)]
     # shade each (pixel, primitive) once: the fragments no earlier sample of their pixel has
     new = [gb.fragments.subset(np.flatnonzero(e < 0)) for gb, e in zip(gbuffers, earlier)]
