@@ -357,6 +357,9 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None, sampl
     >>> gb = sk.rasterize(sk.Scene(pv.Cube(), window_size=(80, 60)))
     >>> sorted(set(gb.cell[gb.mask].tolist()))  # the three faces seen from PyVista's default view
     [1, 3, 5]
+    >>> at_sample = sk.rasterize(sk.Scene(pv.Cube(), window_size=(80, 60)), sample=(0.375, 0.125))
+    >>> int(gb.mask.sum()), int(at_sample.mask.sum())  # the silhouette's pixels at the centre, at a sample
+    (1956, 1951)
     """
     scene = check_scene(scene)
     width, height = _size(scene, window_size)
