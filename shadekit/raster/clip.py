@@ -27,8 +27,8 @@ The kernels
     :func:`clip_triangles` cuts the triangles that cross the view volume into pieces
     inside it, with a :class:`Projected` record of the pieces' new vertices.
     :func:`project` is the call a frame makes; :func:`move_to_sample` moves its result (and
-    the clipped pieces') so that a frame is rasterized at one sample of each pixel. :mod:`shadekit.raster.reference` says the
-    same in plain Python, one point at a time.
+    the clipped pieces') so that a frame is rasterized at one sample of each pixel.
+    :mod:`shadekit.raster.reference` says the same in plain Python, one point at a time.
 
 How closely this agrees with VTK's own pixels is in ``docs/vtk_departures.md``
 ("Rasterizer agreement").
@@ -127,10 +127,11 @@ def move_to_sample(projected: Projected, offset: tuple[int, int]) -> Projected:
     """Move projected points by minus ``offset`` (subpixel units) so that pixel centres fall on a sample, in place.
 
     ``offset`` is the sample's position relative to the pixel centre in units of
-    ``1 / FIXED_ONE`` pixel (x right, y up as OpenGL's window). The snapped position and
-    the float32 window coordinates move together; the float32 subtraction is exact (a
-    multiple of 1/256 off a window coordinate below 2**16). Points outside the view
-    volume keep their zero positions. Returns ``projected``.
+    ``1 / FIXED_ONE`` pixel (x right, y up as OpenGL's window). The snapped position moves
+    exactly, so coverage is the sample's; the float32 window coordinates (which the depth
+    plane is set up from) move too, exactly but where the moved coordinate crosses a power
+    of two (then rounded to float32, by at most a 1/512 pixel below 2**16). Points outside
+    the view volume keep their zero positions. Returns ``projected``.
 
     Examples
     --------

@@ -27,13 +27,16 @@ What was read and what was measured (VTK 9.7 wheel, Mesa llvmpipe through EGL)
     turned into 1/256 units (``lp_scene.c``). Rendering rectangles whose corners lie at known
     sub-pixel offsets shows that y is measured upwards from the pixel's lower edge in
     OpenGL's window (the rows of ``glReadPixels``, the bottom row of a screenshot first), and
-    that a window asked for 2 or 3 samples (``GetMultiSamples()`` says 2 or 3) is
-    rasterized with the same pattern and resolved over its first 2 or 3 samples only, while
-    one asked for more than 4 gets 4 (PyVista's theme asks for 8). ``GetMultiSamples()``
-    after a render tells the count a window really uses: pass it as ``samples``. Attributes
-    are interpolated at the pixel centre, not at the covered samples: a smooth-shaded edge
-    pixel matches only the centre's (extrapolated) colour. ``tests/raster/test_multisample.py``
-    renders each of these with VTK.
+    that a window asked for 2 or 3 samples (``GetMultiSamples()`` says 2 or 3) shows the
+    first 2 or 3 samples of that pattern, averaged over 2 or 3, while one asked for more
+    than 4 gets 4 (PyVista's theme asks for 8). ``GetMultiSamples()`` after a render tells
+    the count a window uses: pass it as ``samples`` (``SetMultiSamples`` after the window's
+    first render changes what it reports, not the image). Attributes are interpolated at
+    the pixel centre, not at the covered samples: with the weights at the samples a smooth
+    ant at 400 x 300 is within 1 level on 98.5 % of pixels (max 59), at the centre on 100 %
+    (max 1). ``tests/raster/test_multisample.py`` renders each of these with VTK;
+    ``benchmarks/multisample.py`` measures plotters (100 % within 1 level on each, with 4
+    and 2 samples).
 """
 
 from __future__ import annotations
@@ -42,10 +45,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 
 from .. import _validate as v
+from .._jit import jit
 from .._memory import ensure_memory
+from ..colors import rgb_to_uint8
 from ..errors import ValidationError
 from ..reflection import MODELS
 from ..scene import Scene, check_scene
@@ -56,14 +62,19 @@ from .shaders import IMAGE_BYTES, MAX_SUPERSAMPLE, SHADING_BYTES, RenderedImage,
 _LLVMPIPE_4X = ((0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875))
 #: llvmpipe's sample positions for each sample count a window reports, ``(x, y)`` in pixels from
 #: the pixel's lower left corner (y up, as OpenGL's window): its one 4x pattern, of which a window
-#: of 2 or 3 samples resolves the first 2 or 3.
-SAMPLE_POSITIONS: dict[int, tuple[tuple[float, float], ...]] = {n: _LLVMPIPE_4X[:n] for n in (2, 3, 4)}
+#: of 2 or 3 samples resolves the first 2 or 3; and 1, the pixel centre (no multisampling).
+SAMPLE_POSITIONS: dict[int, tuple[tuple[float, float], ...]] = {
+    1: ((0.5, 0.5),),
+    **{n: _LLVMPIPE_4X[:n] for n in (2, 3, 4)},
+}
 #: The exponent of VTK's resolve of a multisampled framebuffer.
 RESOLVE_GAMMA = 2.2
-# Bytes per pixel and per sample of the per-sample images (actor, triangle, facing, 8-bit colour),
-# and per pixel of the float64 resolve.
-_SAMPLE_PIXEL_BYTES = 14
-_RESOLVE_BYTES = 48
+# each 8-bit level in the resolve's linear space
+_GAMMA_TABLE = (np.arange(256) / 255.0) ** RESOLVE_GAMMA
+# Bytes per pixel and per sample of the per-sample images (actor twice, triangle, facing, a comparison,
+# 8-bit colour), and per pixel of the results (resolved image, covered count, edge mask).
+_SAMPLE_PIXEL_BYTES = 17
+_PIXEL_BYTES = 5
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,7 +92,8 @@ class MultisampledImage:
     edge : (H, W) bool
         Pixels whose samples do not all show the same actor (the background counting as one):
         where the resolve mixes surfaces. Pixels off it show one actor in every sample (the
-        triangles of one mesh can still meet there).
+        triangles of one mesh can still meet there). Not dilated: on every plotter measured
+        (``benchmarks/multisample.py``) each pixel off it agreed within 1 level.
     samples : int
         The sample count.
     sample_colors : (samples, H, W, 3) uint8
@@ -110,32 +122,44 @@ class MultisampledImage:
     overflow: int
 
 
-def sample_count(samples: Any) -> int:
-    """Check a multisample count: one of :data:`SAMPLE_POSITIONS` (what ``GetMultiSamples()`` reports).
+def sample_count(samples: Any, name: str = "samples") -> int:
+    """Check a sample count, as ``ren_win.GetMultiSamples()`` reports it after a render: 0 (no multisampling) is 1.
 
     Examples
     --------
-    >>> sample_count(4)
-    4
+    >>> sample_count(4), sample_count(0)
+    (4, 1)
     """
-    n = v.integer("samples", samples)
-    if n not in SAMPLE_POSITIONS:
+    n = v.integer(name, samples)
+    if n != 0 and n not in SAMPLE_POSITIONS:
         raise ValidationError(
-            f"samples must be one of {', '.join(map(str, SAMPLE_POSITIONS))} (the counts llvmpipe resolves), got {n}; "
-            "a window asked for more than 4 uses 4: pass ren_win.GetMultiSamples() after a render"
+            f"{name} must be 0 or one of {', '.join(map(str, SAMPLE_POSITIONS))} (the counts llvmpipe resolves), "
+            f"got {n}; a window asked for more than 4 uses 4: pass ren_win.GetMultiSamples() after a render"
         )
-    return n
+    return max(n, 1)
 
 
-def to_levels(rgb: np.ndarray) -> np.ndarray:
-    """Colours in [0, 1] (clamped first) as the 8-bit levels the framebuffer stores: ``floor(255 c + 0.5)``.
+def _stored(rgb: np.ndarray) -> np.ndarray:
+    """Colours as the 8-bit framebuffer stores them: clamped to [0, 1], then :func:`~shadekit.rgb_to_uint8`."""
+    return rgb_to_uint8(np.clip(rgb, 0.0, 1.0).reshape(-1, 3))
 
-    Examples
-    --------
-    >>> to_levels(np.array([0.5, -1.0, 2.0, 0.1])).tolist()
-    [128, 0, 255, 26]
-    """
-    return np.floor(np.clip(rgb, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+
+@jit(parallel=True, nogil=True)
+def _resolve_kernel(samples, table, inv_gamma, out):  # pragma: no cover - compiled
+    """``out[p, c]``: the gamma average of ``samples[:, p, c]`` (levels), a level itself where they are all equal."""
+    n = samples.shape[0]
+    for p in numba.prange(samples.shape[1]):
+        for c in range(3):
+            first = samples[0, p, c]
+            same = True
+            acc = 0.0
+            for s in range(n):
+                acc += table[samples[s, p, c]]
+                same = same and samples[s, p, c] == first
+            if same:  # every level comes back through the gamma round trip: equal samples stay
+                out[p, c] = first
+            else:  # to 8 bits as rgb_to_uint8 rounds
+                out[p, c] = np.uint8(np.floor(min((acc / n) ** inv_gamma, 1.0) * 255.0 + 0.5))
 
 
 def resolve(sample_colors: np.ndarray) -> np.ndarray:
@@ -143,22 +167,29 @@ def resolve(sample_colors: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    sample_colors : (n, ...) uint8
-        The samples along the first axis.
+    sample_colors : (n, ..., 3) uint8
+        RGB samples along the first axis.
+
+    Returns
+    -------
+    (..., 3) uint8
 
     Examples
     --------
-    >>> resolve(np.array([[255], [0], [0], [0]], np.uint8)).tolist()  # a quarter white on black
-    [136]
-    >>> resolve(np.array([[128], [128]], np.uint8)).tolist()  # equal samples stay
-    [128]
+    >>> white, black, grey = [255, 255, 255], [0, 0, 0], [128, 128, 128]
+    >>> resolve(np.array([white, black, black, black], np.uint8)).tolist()  # a quarter white on black
+    [136, 136, 136]
+    >>> resolve(np.array([grey, grey], np.uint8)).tolist()  # equal samples stay
+    [128, 128, 128]
     """
-    table = (np.arange(256) / 255.0) ** RESOLVE_GAMMA
-    mean = table[sample_colors].mean(axis=0)
-    return to_levels(mean ** (1.0 / RESOLVE_GAMMA))
+    samples = np.asarray(sample_colors, dtype=np.uint8)
+    flat = np.ascontiguousarray(samples.reshape(samples.shape[0], -1, 3))
+    out = np.empty(flat.shape[1:], np.uint8)
+    _resolve_kernel(flat, _GAMMA_TABLE, 1.0 / RESOLVE_GAMMA, out)
+    return out.reshape(samples.shape[1:])
 
 
-def _earlier_same(gbuffers: Sequence[GBuffer], s: int, images: list[tuple[np.ndarray, ...]]) -> np.ndarray:
+def _earlier_same(gbuffers: Sequence[GBuffer], s: int, images: Sequence[tuple[np.ndarray, ...]]) -> np.ndarray:
     """For each fragment of sample ``s``: the first earlier sample of its pixel with the same primitive, else -1."""
     frag = gbuffers[s].fragments
     earlier = np.full(frag.index.shape[0], -1, np.int64)
@@ -188,7 +219,8 @@ def render_multisampled(
         The reflection model; ``"vtk"`` (the default) is VTK's.
     samples : int
         The window's sample count (``ren_win.GetMultiSamples()`` after a render), a key of
-        :data:`SAMPLE_POSITIONS`.
+        :data:`SAMPLE_POSITIONS`, or 0 as 1: no multisampling (the image is then
+        :func:`render`'s, in 8 bits, and no pixel is an edge).
 
     Returns
     -------
@@ -202,10 +234,11 @@ def render_multisampled(
     Examples
     --------
     >>> import pyvista as pv, shadekit as sk
-    >>> scene = sk.Scene(pv.Cube(), [sk.Material(color="white", ambient=1.0, diffuse=0.0)], [], window_size=(40, 30))
+    >>> white = sk.Material(color="white", ambient=1.0, diffuse=0.0, specular=0.0)
+    >>> scene = sk.Scene(pv.Cube(), white, [sk.AmbientLight()], window_size=(40, 30))
     >>> ms = render_multisampled(scene, "flat", samples=4)
-    >>> sorted(set(ms.image[ms.edge, 0].tolist()) - {0, 255}) <= [136, 186, 224]  # 1, 2 or 3 of 4 samples lit
-    True
+    >>> sorted(set(ms.image[ms.edge, 0].tolist()))  # 1, 2 or 3 of 4 samples white on black, resolved
+    [136, 186, 224]
     """
     scene = check_scene(scene)
     shadings = shadings_per_actor(shading, len(scene.actors))
@@ -218,20 +251,31 @@ def render_multisampled(
         width,
         height,
         f"rendering {n} samples of",
-        n * _SAMPLE_PIXEL_BYTES + _RESOLVE_BYTES,
+        n * _SAMPLE_PIXEL_BYTES + _PIXEL_BYTES,
         n * (FRAGMENT_BYTES + SHADING_BYTES),
     )
     gbuffers = tuple(rasterize(scene, sample=position) for position in SAMPLE_POSITIONS[n])
-    images = [(gb.actor.ravel(), gb.triangle.ravel(), gb.front_facing.ravel()) for gb in gbuffers]
+    # each sample's primitive per pixel (made here rather than as the G-buffers' cached images, which they would keep)
+    images = [
+        tuple(
+            gb._image(values, fill, values.dtype).ravel()
+            for values, fill in (
+                (gb.fragments.actor, -1),
+                (gb.fragments.triangle, -1),
+                (gb.fragments.front_facing, False),
+            )
+        )
+        for gb in gbuffers
+    ]
     earlier = [_earlier_same(gbuffers, s, images) for s in range(n)]
     # shade each (pixel, primitive) once: the fragments no earlier sample of their pixel has
     new = [gb.fragments.subset(np.flatnonzero(e < 0)) for gb, e in zip(gbuffers, earlier)]
     shaded = _join(new)
     ensure_memory(f"shading {shaded.index.size} fragments", shaded.index.size * SHADING_BYTES)
     rgb, overflow = shade(GBuffer((width, height), shaded, gbuffers[0].surfaces), scene, shadings, model)
-    levels = to_levels(rgb)
+    levels = _stored(rgb)
     colors = np.empty((n, pixels, 3), np.uint8)
-    colors[:] = to_levels(np.asarray(scene.background, dtype=np.float64))
+    colors[:] = _stored(np.asarray(scene.background, dtype=np.float64))
     start = 0
     for s, (gb, e) in enumerate(zip(gbuffers, earlier)):
         index = gb.fragments.index
@@ -281,7 +325,8 @@ def render(
         the window's sample count (``ren_win.GetMultiSamples()`` after a render; 4 for
         PyVista's default plotter), one of :data:`SAMPLE_POSITIONS`. The image is then the
         resolved 8-bit levels divided by 255, to compare with the window's screenshot level
-        for level. 0 or 1 (the default 0): no multisampling. Not with ``supersample``.
+        for level. 0 or 1 (the default 0): no multisampling, the float image as before. Not
+        with ``supersample``.
 
     Returns
     -------
@@ -316,16 +361,10 @@ def render(
     shading_name = shadings[0] if isinstance(shading, str) else shadings
     v.choice("model", model, MODELS)
     n = v.integer("supersample", supersample, 1, MAX_SUPERSAMPLE)
-    ms = v.integer("multisamples", multisamples)
-    if ms not in (0, 1):
+    ms = sample_count(multisamples, "multisamples")
+    if ms > 1:
         if n > 1:
             raise ValidationError(f"multisamples={ms} and supersample={n} cannot be combined: choose one")
-        if ms not in SAMPLE_POSITIONS:
-            raise ValidationError(
-                f"multisamples must be 0 or 1 (off) or one of {', '.join(map(str, SAMPLE_POSITIONS))} (the counts "
-                f"llvmpipe resolves), got {ms}; a window asked for more than 4 uses 4: pass "
-                "ren_win.GetMultiSamples() after a render"
-            )
         multi = render_multisampled(scene, shadings, model, ms)
         return RenderedImage(multi.image / 255.0, multi.overflow, multi.gbuffers[0], shading_name, model)
     width, height = scene.window_size

@@ -100,8 +100,8 @@ def test_the_resolve_is_vtks_gamma_average():
     # measured on this machine's VTK (../shared/facts): 0.5 on black and 0.8 on 0.2, 1 to 3 of 4 samples
     for fg, bg, expected in [(128, 0, [68, 93, 112]), (204, 51, [115, 152, 180])]:
         for k, level in zip((1, 2, 3), expected):
-            samples = np.array([[fg]] * k + [[bg]] * (4 - k), np.uint8)
-            assert resolve(samples).tolist() == [level]
+            samples = np.array([[fg, bg, fg]] * k + [[bg, fg, bg]] * (4 - k), np.uint8)
+            assert resolve(samples)[[0, 2]].tolist() == [level, level]
 
 
 # -- meshes as plotters hold them ---------------------------------------------------------------------
@@ -156,6 +156,19 @@ def test_sample_none_is_the_pixel_centre_bit_for_bit():
     centre, at_half = sk.rasterize(scene), sk.rasterize(scene, sample=(0.5, 0.5))
     for a, b in zip(centre.fragments, at_half.fragments):
         assert np.array_equal(a, b)
+
+
+def test_one_sample_is_the_render_without_multisampling(make_plotter):
+    pl = _plotter(make_plotter, 0)
+    pl.add_mesh(pv.Sphere(), color="tan", specular=0.4, smooth_shading=True)
+    diff, multi, n = _agreement(pl, "phong")
+    assert n == 0 and multi.samples == 1 and diff.max() <= 1
+    scene = sk.Scene.from_plotter(pl)
+    assert np.array_equal(
+        multi.image,
+        sk.rgb_to_uint8(np.asarray(sk.render(scene, "phong", "vtk")).reshape(-1, 3)).reshape(multi.image.shape),
+    )
+    assert not multi.edge.any() and np.array_equal(multi.covered == 1, sk.rasterize(scene).mask)
 
 
 def test_a_sample_sees_its_own_position():
@@ -225,3 +238,14 @@ def test_bad_samples_are_refused():
     for sample in [(1.0, 0.5), (0.3, 0.5), (-0.125, 0.5), (0.5,), "centre"]:
         with pytest.raises(sk.ValidationError, match="sample"):
             sk.rasterize(scene, sample=sample)
+
+
+def test_a_multisampled_render_the_memory_cannot_hold_is_refused_before_drawing():
+    from shadekit._memory import available_memory
+
+    scene = sk.Scene(pv.Plane(i_size=10, j_size=10), window_size=(16384, 16384))
+    have = available_memory()
+    if have is None or have > 16384**2 * 100:  # the frame buffers and per-sample images alone: ~90 bytes a pixel
+        pytest.skip("this machine could hold the render")
+    with pytest.raises(sk.ValidationError, match=r"rendering 4 samples of 16384x16384 pixels .* GiB"):
+        sk.render(scene, multisamples=4)
