@@ -89,9 +89,10 @@ def float32_notes(scene: Scene) -> tuple[tuple[str, str], ...]:
                 (
                     "float32 precision",
                     f"{describe_mesh(k, None, actor.mesh)} lies up to {largest:.3g} from the origin with size "
-                    f"{size:.3g}: VTK's float32 points step by {step:.3g} there ({100 * step / size:.2g} % of its "
-                    "size), so its triangles move by that much on VTK's side; differences on it can come from float32 "
-                    "rounding rather than the lighting (translate the mesh nearer the origin to check the lighting)",
+                    f"{size:.3g}: float32 world positions step by {step:.3g} there ({100 * step / size:.2g} % of its "
+                    "size). VTK draws it shifted to its centre (as shadekit's rasterizer models), but the positions "
+                    "its value passes give the gbuffer check are float32 world coordinates: differences there can "
+                    "come from that rounding rather than the lighting (translate the mesh nearer the origin)",
                 )
             )
     return tuple(notes)

@@ -41,6 +41,7 @@ import numpy as np
 
 from . import _validate as v
 from .attribution import explain_difference, worst_pixels
+from .colors import image_to_uint8
 from .discontinuity import fragment_discontinuity
 from .errors import ValidationError
 from .expectation import expectation, expected_scene, settings_differences
@@ -49,9 +50,8 @@ from .metrics import silhouette_mask
 from .plotter_import import LEFT_OUT_REASONS, LeftOut, RendererParts, read_renderer
 from .raster import render
 from .raster.multisample import render_multisampled
-from .raster.multisample import to_levels as to_8bit
 from .scene import Scene
-from .scene_summary import float32_notes, gl_info_once, scene_summary
+from .scene_summary import gl_info_once, scene_summary
 from .shading import SHADINGS
 
 #: The thresholds of a window check (metric, op, limit).
@@ -207,7 +207,7 @@ def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Predicti
     image = render(scene, shadings, model="vtk")
     gbuffer = image.gbuffer
     edge = silhouette_mask(np.where(gbuffer.mask, gbuffer.actor, -1))
-    return _Prediction(to_8bit(image), gbuffer.mask, edge, fragment_discontinuity(gbuffer, scene, shadings))
+    return _Prediction(image_to_uint8(image), gbuffer.mask, edge, fragment_discontinuity(gbuffer, scene, shadings))
 
 
 def _check_shadings(shadings: str, read: RendererParts) -> tuple[str, ...]:
@@ -403,7 +403,6 @@ def window_crosscheck(
             lines[1:1] = [f"{where} differs from the expectation: {d}" for d in settings_differences(own_scene, scene)]
         diagnosis += lines
         summaries.append(dict(scene_summary(scene), renderer=list(read.location), shadings=list(own)))
-        not_checked += list(float32_notes(scene))
     seconds["shadekit"] = time.perf_counter() - t0
     seconds["total"] = time.perf_counter() - start
     summary = {"source": "window", "window_size": list(shot.shape[1::-1]), "multi_samples": samples}

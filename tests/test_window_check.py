@@ -125,9 +125,7 @@ def test_a_far_from_origin_terrain_with_scalars() -> None:
     pl.add_mesh(hills, scalars="Elevation", cmap="viridis", smooth_shading=True, show_scalar_bar=False)
     report = window_crosscheck(pl)
     pl.close()
-    notes = [what for what, _ in report.not_checked]
-    assert "float32 precision" in notes
-    assert report.passed or any("float32" in why for _, why in report.not_checked)
+    assert report.passed, report.failures()  # VTK draws it shifted to its centre, and so does shadekit
     assert _bars(report)["compared_fraction"] >= 0.99  # all but texel borders
 
 

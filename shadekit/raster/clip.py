@@ -4,7 +4,9 @@ The stages follow the fixed part of the OpenGL pipeline that VTK draws through:
 
 1. **Clip coordinates** ``c = MCDC @ (x, y, z, 1)``, with VTK's ``MCDCMatrix``
    (projection x view, computed in double and handed to the shader as float32) and the
-   shader's float32 arithmetic, so that vertex positions round as VTK's do.
+   shader's float32 arithmetic, so that vertex positions round as VTK's do; far from the
+   origin (or at sizes far from 1) VTK shifts and scales the points it uploads, and folds
+   the inverse into the matrix, and so does :func:`vertex_buffer`.
 2. **Outcodes** against the six planes ``-w <= x, y, z <= w``. llvmpipe clips against
    all six (it has no guard band), so a triangle that crosses any of them is clipped in
    homogeneous coordinates (:func:`clip_triangles`); one wholly outside one plane is dropped.
@@ -90,6 +92,46 @@ class Projected(NamedTuple):
     screen_f: np.ndarray
 
 
+def vertex_buffer(points: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The points and the world-to-clip matrix as VTK hands them to its vertex shader: shifted and scaled where VTK does.
+
+    VTK's polydata mapper uploads its points to the GPU as float32, and by default
+    (``AUTO_SHIFT_SCALE``, ``vtkOpenGLVertexBufferObject``) first shifts and scales them
+    when they lie far from the origin for their size (``|centre|^2 > 1e6 diagonal^2``),
+    when their size is far from 1 (``|log10 diagonal^2| > 3``), or when they are one point
+    far away: it uploads ``(p - shift) * scale``, ``shift`` the centre of their bounds and
+    ``scale`` one over their extent on each axis (1 where they are flat), and folds the
+    inverse into the matrix (in float64, rounded to float32 in the shader). The float32
+    clip coordinates of :func:`project_points` come from these; the float64 ones (for
+    interpolation) from ``points`` and ``matrix`` as given.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> far = np.array([[1e5, 0.0, 0.0], [1e5 + 1.0, 2.0, 0.0]])
+    >>> shifted, m = vertex_buffer(far, np.eye(4))
+    >>> shifted.tolist(), (m @ [*shifted[1], 1.0])[:3].tolist()
+    ([[-0.5, -0.5, 0.0], [0.5, 0.5, 0.0]], [100001.0, 2.0, 0.0])
+    >>> near = np.eye(3)
+    >>> vertex_buffer(near, np.eye(4))[0] is near  # near the origin, of size 1: as given
+    True
+    """
+    if points.shape[0] == 0:
+        return points, matrix
+    low, high = points.min(axis=0), points.max(axis=0)
+    delta = high - low
+    centre = 0.5 * (high + low)
+    diag2, dist2 = float(delta @ delta), float(centre @ centre)
+    far_or_odd = diag2 > 0 and (dist2 / diag2 > 1e6 or abs(np.log10(diag2)) > 3.0)
+    if not (far_or_odd or (diag2 == 0 and dist2 > 1e6)):
+        return points, matrix
+    scale = np.where(delta > 0, 1.0 / np.where(delta > 0, delta, 1.0), 1.0)
+    inverse = np.eye(4)
+    inverse[:3, :3] = np.diag(1.0 / scale)
+    inverse[:3, 3] = centre
+    return np.ascontiguousarray((points - centre) * scale), matrix @ inverse
+
+
 def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> Projected:
     """Project points (world coordinates) for a window of ``width`` x ``height`` pixels.
 
@@ -105,7 +147,7 @@ def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> 
     n = points.shape[0]
     screen = np.zeros((n, SCREEN_COLUMNS), np.int32)
     projected = Projected(np.empty((n, 4)), screen, screen.view(np.float32))
-    project_points(points, matrix, width, height, projected)
+    project_points(points, matrix, *vertex_buffer(points, matrix), width, height, projected)
     return projected
 
 
@@ -196,22 +238,23 @@ def _outcode(cx, cy, cz, cw):  # pragma: no cover - compiled
 
 
 @jit(parallel=True, nogil=True)
-def project_points(points, matrix, width, height, out):  # pragma: no cover - compiled
+def project_points(points, matrix, vbo_points, vbo_matrix, width, height, out):  # pragma: no cover - compiled
     """Fill the :class:`Projected` record ``out`` of points (world coordinates) for a ``width`` x ``height`` window.
 
     Clip coordinates are computed twice: in float64 with ``matrix`` (kept in
-    ``out.clip`` for interpolation), and in float32 with ``matrix`` rounded to float32,
-    as VTK's vertex shader computes the position that OpenGL rasterizes: the outcode,
-    window coordinates and snapped position of ``out.screen`` come from those.
+    ``out.clip`` for interpolation), and in float32 from ``vbo_points`` and ``vbo_matrix``
+    (:func:`vertex_buffer`) rounded to float32, as VTK's vertex shader computes the
+    position that OpenGL rasterizes: the outcode, window coordinates and snapped position
+    of ``out.screen`` come from those.
     """
     f32 = np.float32
-    m64, m32 = matrix, matrix.astype(np.float32)
+    m64, m32 = matrix, vbo_matrix.astype(np.float32)
     out_clip, screen, screen_f = out.clip, out.screen, out.screen_f
     for i in numba.prange(points.shape[0]):
         x, y, z = points[i, 0], points[i, 1], points[i, 2]
         for r in range(4):
             out_clip[i, r] = m64[r, 0] * x + m64[r, 1] * y + m64[r, 2] * z + m64[r, 3]
-        xs, ys, zs = f32(x), f32(y), f32(z)
+        xs, ys, zs = f32(vbo_points[i, 0]), f32(vbo_points[i, 1]), f32(vbo_points[i, 2])
         c0 = m32[0, 0] * xs + m32[0, 1] * ys + m32[0, 2] * zs + m32[0, 3]
         c1 = m32[1, 0] * xs + m32[1, 1] * ys + m32[1, 2] * zs + m32[1, 3]
         c2 = m32[2, 0] * xs + m32[2, 1] * ys + m32[2, 2] * zs + m32[2, 3]

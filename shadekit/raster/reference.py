@@ -32,7 +32,7 @@ import numpy as np
 from .. import _validate as v
 from .._typing import WindowSize
 from ..scene import Scene, check_scene
-from .clip import FIXED_ONE, FIXED_ORDER, clip_matrix
+from .clip import FIXED_ONE, FIXED_ORDER, clip_matrix, vertex_buffer
 from .fragments import Fragments
 
 
@@ -88,13 +88,18 @@ def rasterize_reference(scene: Scene, window_size: WindowSize | None = None) -> 
 
 
 def _clip_coordinates(points: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Clip coordinates ``M (x, y, z, 1)`` of the points, in float64 and in float32 arithmetic (rows of 4)."""
+    """Clip coordinates ``M (x, y, z, 1)`` of the points, in float64 and in float32 arithmetic (rows of 4).
+
+    The float32 ones from the points and matrix as VTK's vertex buffer holds them (shifted and scaled far
+    from the origin: :func:`~shadekit.raster.clip.vertex_buffer`).
+    """
 
     def transform(m, xyz):
         x, y, z = xyz.T
         return np.column_stack([row[0] * x + row[1] * y + row[2] * z + row[3] for row in m])
 
-    return transform(matrix, points), transform(matrix.astype(np.float32), points.astype(np.float32))
+    vbo_points, vbo_matrix = vertex_buffer(points, matrix)  # VTK's shift and scale far from the origin
+    return transform(matrix, points), transform(vbo_matrix.astype(np.float32), vbo_points.astype(np.float32))
 
 
 def _outcode(c: np.ndarray) -> int:
