@@ -184,7 +184,7 @@ def unlit_material(material: Material) -> Material:
     --------
     >>> import shadekit as sk
     >>> m = unlit_material(sk.Material(color=(0.5, 0.5, 0.5), ambient=0.2, diffuse=1.0, specular=0.7))
-    >>> m.ambient, m.ambient_color, m.diffuse, m.specular
+    >>> m.ambient, m.effective_ambient_color, m.diffuse, m.specular
     (1.2, (0.5, 0.5, 0.5), 0.0, 0.0)
     """
     ka = np.broadcast_to(np.asarray(material.ambient, dtype=np.float64), (3,))

@@ -277,7 +277,7 @@ def test_compare_several_scenes_prints_one_summary_and_a_folder_each(small_scene
     assert main(["compare", str(small_scene), str(small_scene), "--shading", "flat", "--out", str(out)]) == 0
     lines = capsys.readouterr().out.splitlines()
     rows = [line.split() for line in lines if line.startswith("small")]
-    assert [r[0] for r in rows] == ["small", "small-2"] and all(r[-1] == "PASS" and r[2] == "3/3" for r in rows)
+    assert [r[0] for r in rows] == ["small", "small-2"] and all(r[-1] == "PASS" and r[2] == "5/5" for r in rows)
     assert lines[-1] == "PASS: all 2 scenes passed every bar"
     for name in ("small", "small-2"):
         assert json.loads((out / name / "report.json").read_text())["passed"] is True

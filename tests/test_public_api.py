@@ -1,4 +1,5 @@
-"""The public API: every name of shadekit.__all__ is documented in docs/api.rst, in the same order, and nothing else is."""
+"""The public API: every name of shadekit.__all__ is documented in docs/api.rst, in the same order, and nothing else is
+(entries of submodules, `shadekit.x.name`, document those modules and are not flat names)."""
 
 from __future__ import annotations
 
@@ -10,14 +11,14 @@ import shadekit as sk
 
 def test_the_api_reference_documents_every_public_name():
     api = (Path(__file__).parents[1] / "docs" / "api.rst").read_text()
-    documented = set(re.findall(r"^\.\. (?:autofunction|autoclass|autodata|data):: (\w+)", api, flags=re.M))
+    documented = set(re.findall(r"^\.\. (?:autofunction|autoclass|autodata|data):: (\w+)\s*$", api, flags=re.M))
     assert sorted(set(sk.__all__) - documented) == []
     assert sorted(documented - set(sk.__all__)) == []
 
 
 def test_all_is_grouped_as_the_api_reference_groups_it():
     api = (Path(__file__).parents[1] / "docs" / "api.rst").read_text()
-    documented = re.findall(r"^\.\. (?:autofunction|autoclass|autodata|data):: (\w+)", api, flags=re.M)
+    documented = re.findall(r"^\.\. (?:autofunction|autoclass|autodata|data):: (\w+)\s*$", api, flags=re.M)
     assert list(sk.__all__) == documented
 
 
