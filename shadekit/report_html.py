@@ -338,12 +338,20 @@ def report_page(
     return _page(f"{title}: {verdict}", report_section(report, images, json_file, title, level=1))
 
 
-def summary_page(reports: Mapping[str, Mapping[str, Any]], title: str = "shadekit vs VTK: several scenes") -> str:
+def summary_page(
+    reports: Mapping[str, Mapping[str, Any]],
+    title: str = "shadekit vs VTK: several scenes",
+    captions: Mapping[str, str] | None = None,
+) -> str:
     """Return an HTML page that lists several reports, each linked to its own page ``<name>/index.html``.
 
     ``reports`` maps each report's folder (relative to the page) to the report as JSON
     (:meth:`~shadekit.CrossCheckReport.to_dict`, or a saved ``report.json``), so that a page
     can be made from reports of other processes (``shadekit compare --jobs``, pytest-xdist).
+    ``captions`` names the reports (by default their folders). A table lists them all; for
+    the reports saved with their pictures (a ``report.json`` lists them), each measurement
+    that has thresholds follows with its numbers and its side-by-side picture (VTK, shadekit
+    and their difference), the failed reports first.
 
     Examples
     --------
@@ -353,14 +361,14 @@ def summary_page(reports: Mapping[str, Mapping[str, Any]], title: str = "shadeki
     >>> 'href="bunny/index.html"' in summary_page({"bunny": sk.CrossCheckReport((m,), {}, {}, {}).to_dict()})
     True
     """
+    captions = captions or {}
     rows, classes = [], []
     for name, report in reports.items():
-        checks = [check for by_check in report.get("shadings", {}).values() for check in by_check.values()]
-        bars = [bar for check in checks for bar in check.get("bars", [])]
+        bars = [bar for check in _checks_of(report) for bar in check.get("bars", [])]
         passed = bool(report.get("passed"))
         rows.append(
             [
-                f'<td><a href="{_e(quote(name))}/index.html">{_e(name)}</a></td>',
+                f'<td><a href="{_e(quote(name))}/index.html">{_e(captions.get(name, name))}</a></td>',
                 f"<td>{_e(' '.join(report.get('shadings', {})))}</td>",
                 f'<td class="num">{sum(bool(b.get("passed")) for b in bars)}/{len(bars)}</td>',
                 f'<td class="{"ok" if passed else "bad"}">{"PASS" if passed else "FAIL"}</td>',
@@ -368,12 +376,66 @@ def summary_page(reports: Mapping[str, Mapping[str, Any]], title: str = "shadeki
         )
         classes.append("" if passed else "failed")
     n_passed = sum(bool(r.get("passed")) for r in reports.values())
-    body = (
-        f"<h1>{_e(title)}</h1>\n<p>{n_passed} of {len(reports)} passed every threshold; each report (metrics, "
-        "images, scene) is on its own page.</p>\n"
-        + _table(("report", "shadings", "thresholds passed", "result"), rows, classes)
-    )
-    return _page(title, body)
+    body = [f"<h1>{_e(title)}</h1>"]
+    if not reports:
+        body.append("<p>No cross-check ran.</p>")
+    else:
+        body.append(
+            f"<p>{n_passed} of {len(reports)} passed every threshold; each report (all metrics, the heat maps "
+            "and pixel masks, the scene, versions and OpenGL) is on its own page.</p>"
+        )
+        body.append(_table(("report", "shadings", "thresholds passed", "result"), rows, classes))
+    in_order = sorted(reports.items(), key=lambda item: bool(item[1].get("passed")))  # stable: failed ones first
+    body += [
+        _summary_section(name, captions.get(name, name), report) for name, report in in_order if "images" in report
+    ]
+    return _page(title, "\n".join(body))
+
+
+def _checks_of(report: Mapping[str, Any]) -> list[Mapping[str, Any]]:
+    """The measurements of a report's JSON, shading by shading."""
+    return [check for by_check in report.get("shadings", {}).values() for check in by_check.values()]
+
+
+def _summary_section(name: str, caption: str, report: Mapping[str, Any]) -> str:
+    """One saved report on a summary page: its verdict, failures, and each thresholded measurement's picture."""
+    passed = bool(report.get("passed"))
+    verdict = '<span class="verdict pass">PASS</span>' if passed else '<span class="verdict fail">FAIL</span>'
+    out = [
+        '<section class="shadekit-report">',
+        f'<h2>{_e(caption)} {verdict} <a class="muted" href="{_e(quote(name))}/index.html">full report</a></h2>',
+    ]
+    if report.get("failures"):
+        out.append("<ul>" + "".join(f'<li class="bad">{_e(line)}</li>' for line in report["failures"]) + "</ul>")
+    images, figures = report["images"], []
+    for check in _checks_of(report):
+        if not check.get("bars"):
+            continue  # informative measurements are on the report's own page
+        key = f"{check.get('shading')}-{check.get('check')}"
+        numbers = ", ".join(
+            f"{metric} {check[metric]:{spec}}"
+            for metric, spec in (("max_abs", ".2f"), ("mean_abs", ".3f"), ("within_1", ".4f"))
+            if isinstance(check.get(metric), (int, float))
+        )
+        bars = "; ".join(
+            f"{bar.get('metric')} {bar.get('op')} {bar.get('limit'):g}: "
+            + ("no pixel compared" if not bar.get("pixels") else f"{bar.get('value'):.4g}")
+            + (" ok" if bar.get("passed") else " FAIL")
+            for bar in check["bars"]
+        )
+        picture = images.get(f"{key}-side-by-side")
+        figures.append(
+            _figure(
+                None if picture is None else f"{name}/{picture}",
+                f"{caption}, {key}: VTK, shadekit and their difference",
+                f"{check.get('shading')} / {check.get('check')}: {numbers} over {check.get('pixels', '?')} px; "
+                f"thresholds: {bars}",
+            )
+            if picture is not None
+            else f"<p>{_e(key)}: {_e(numbers)}; thresholds: {_e(bars)}</p>"
+        )
+    out += ['<div class="pair">', *figures, "</div>", "</section>"]
+    return "\n".join(out)
 
 
 def _page(title: str, body: str) -> str:

@@ -68,10 +68,7 @@ def assert_report_passed(report: Any, save_to: str | Path | None = None) -> Any:
     """
     if report.passed:
         return report
-    lines = ["shadekit's prediction of VTK's lighting failed:"]
-    lines += [f"  - {failure}" for failure in report.failures()]
-    lines += [f"  note ({what}): {why}" for what, why in report.not_checked]  # e.g. float32 far from the origin
-    lines += ["", report.table()]
+    lines = [_failure_message(report, "shadekit's prediction of VTK's lighting failed")]
     if save_to is not None:
         try:
             report.save(save_to)
@@ -80,3 +77,22 @@ def assert_report_passed(report: Any, save_to: str | Path | None = None) -> Any:
         else:
             lines.append(f"report and difference images saved in {save_to}")
     raise AssertionError("\n".join(lines))
+
+
+def _failure_message(report: Any, what: str) -> str:
+    """The text of a failed check: ``what``, each failed threshold, the notes and the metrics table.
+
+    Shared by :func:`assert_report_passed` and the pytest plugin's fixtures.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> report = sk.crosscheck(sk.default_scene(window_size=(80, 60)), shadings="flat")
+    >>> print(_failure_message(report, "the check failed").splitlines()[0])
+    the check failed:
+    """
+    lines = [f"{what}:"]
+    lines += [f"  - {failure}" for failure in report.failures()]
+    lines += [f"  note ({item}): {why}" for item, why in report.not_checked]  # e.g. float32 far from the origin
+    lines += ["", report.table()]
+    return "\n".join(lines)
