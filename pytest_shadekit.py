@@ -157,7 +157,7 @@ def _folder_of(nodeid: str) -> str:
     two folders, and a long parametrisation stays within the file system's name length.
 
     >>> _folder_of("tests/test_a.py::test_b[x y]")
-    'tests_test_a.py_test_b_x_y-ba81ac27'
+    'tests_test_a.py_test_b_x_y-a1e8ff05'
     """
     safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", nodeid).strip("_")[:120]
     return f"{safe}-{hashlib.sha256(nodeid.encode()).hexdigest()[:8]}"
@@ -368,7 +368,7 @@ class _Verifier:
             render(plotter)
             verifier.watch(plotter)
 
-        self.pv.plotting.plotter.BasePlotter.render = render_and_watch  # type: ignore[method-assign]
+        self.pv.plotting.plotter.BasePlotter.render = render_and_watch  # type: ignore[method-assign,assignment]
 
     def uninstall(self) -> None:
         self.pv.plotting.plotter.BasePlotter.render = self.render  # type: ignore[method-assign]
