@@ -238,7 +238,7 @@ class _NodeChecks:
             replace_folder(folder, write, _owned_in_test_folder(folder))
         finally:
             shutil.rmtree(staging, ignore_errors=True)
-            self.staging = None
+            self.staging, self.count = None, 0  # a test run again (a re-run plugin) starts at check-0
         self.item.user_properties.append((OUT_PROPERTY, folder.name))
 
 

@@ -167,7 +167,7 @@ def test_the_automatic_mode_checks_every_rendered_plotter_without_an_assertion(c
         closed = []
 
         def remember(plotter):  # the user's own theme callback: still called, and put back afterwards
-            closed.append(plotter)
+            closed.append(plotter.render_window is not None)  # called with the window still open
 
         pv.global_theme.before_close_callback = remember
 
@@ -210,7 +210,7 @@ def test_the_automatic_mode_checks_every_rendered_plotter_without_an_assertion(c
         def test_afterwards_the_theme_and_render_are_as_before():
             assert pv.global_theme.before_close_callback is remember
             assert not hasattr(pv.Plotter.render, "__wrapped__")
-            assert len(closed) == 4  # the four shown plotters
+            assert closed == [True] * 4  # the four shown plotters
         """
     )
     result = run(child)

@@ -103,3 +103,37 @@ def test_the_section_is_a_fragment_for_other_pages(report):
     assert "<html" not in section and "<style" not in section and "<h3>" in section
     assert 'src="run1/flat-raster-mask.png"' in section
     assert "flat-raster-heatmap" not in section  # a picture not given is left out
+
+
+def test_a_summary_page_shows_each_saved_report_with_its_pictures_the_failed_first(report, tmp_path):
+    import json
+
+    from shadekit.report_html import summary_page
+
+    report.save(tmp_path / "a<1>")
+    passed = json.loads((tmp_path / "a<1>" / "report.json").read_text())
+    failed = dict(passed, passed=False, failures=["flat raster: max_abs <= 1 (got 3 over 1200 px)"])
+    page = summary_page(
+        {"a<1>": passed, "b": failed, "c": report.to_dict()},
+        title="all",
+        captions={"a<1>": "test_a.py::test_x[<1>] (check-0)"},
+    )
+    assert "2 of 3 passed every threshold" in page and "http" not in page
+    parser = Links()
+    parser.feed(page)
+    # the table links every report; the saved ones follow with their thresholded measurement's picture
+    assert [link for link in parser.links if link.endswith("index.html")] == [
+        "a%3C1%3E/index.html",
+        "b/index.html",
+        "c/index.html",
+        "b/index.html",
+        "a%3C1%3E/index.html",
+    ]
+    assert [link for link in parser.links if link.endswith(".png")] == [
+        "b/flat-raster-side-by-side.png",
+        "a%3C1%3E/flat-raster-side-by-side.png",
+    ]  # the informative textbook measurement is on the report's own page only
+    assert (tmp_path / "a<1>" / "flat-raster-side-by-side.png").is_file()
+    assert "test_a.py::test_x[&lt;1&gt;] (check-0)" in page and "[<1>]" not in page
+    assert "max_abs &lt;= 1: 0 ok" in page and "(got 3 over 1200 px)" in page
+    assert "No cross-check ran" in summary_page({})
