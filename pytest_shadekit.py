@@ -81,7 +81,7 @@ def pytest_configure(config: Any) -> None:
         "when it closes (options go to shadekit.crosscheck, e.g. shadings=('phong',)); the test fails with the "
         "measurements of each plotter that fails",
     )
-    root = config.getoption("--shadekit-out", default=None)
+    root = getattr(config, "workerinput", {}).get(OUT_PROPERTY) or config.getoption("--shadekit-out", default=None)
     session = _Session(config, None if root is None else Path(root).expanduser().resolve())
     config.stash[_SESSION] = session
     config.pluginmanager.register(session, "shadekit-session")
@@ -124,6 +124,12 @@ class _Session:
             from shadekit._files import replace_folder
 
             replace_folder(self.root, lambda tmp: None, _owned_in_root(self.root))
+
+    @pytest.hookimpl(optionalhook=True)
+    def pytest_configure_node(self, node: Any) -> None:
+        """Give each pytest-xdist worker the folder as the main process resolved it."""
+        if self.root is not None:
+            node.workerinput[OUT_PROPERTY] = str(self.root)
 
     def pytest_runtest_logreport(self, report: Any) -> None:
         if report.when == "teardown":

@@ -189,6 +189,12 @@ def test_the_automatic_mode_checks_every_rendered_plotter_without_an_assertion(c
             wrong().show()
 
         @pytest.mark.shadekit(shadings="phong")
+        def test_right_shown_with_its_own_callback():
+            mine = []
+            right().show(before_close_callback=lambda plotter: mine.append(plotter.render_window is not None))
+            assert mine == [True]
+
+        @pytest.mark.shadekit(shadings="phong")
         def test_wrong_screenshot_left_open():
             wrong().screenshot()
 
@@ -214,7 +220,7 @@ def test_the_automatic_mode_checks_every_rendered_plotter_without_an_assertion(c
         """
     )
     result = run(child)
-    result.assert_outcomes(passed=4, failed=4, errors=1)
+    result.assert_outcomes(passed=5, failed=4, errors=1)
     out = result.stdout.str()
     failed = ("test_wrong_shown", "test_wrong_shown_with_the_fixture", "test_wrong_screenshot_left_open")
     result.stdout.fnmatch_lines_random(
