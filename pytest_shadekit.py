@@ -292,9 +292,16 @@ def _skip_without_gl() -> None:
 
 
 def _failure_text(report: Any, what: str, saved: str | None) -> str:
-    from shadekit.testing import _failure_message
+    """The message of a failed check: shadekit.testing's (the failed thresholds, diagnosis, notes, table)."""
+    from shadekit.testing import assert_report_passed
 
-    return _failure_message(report, what) + (f"\nreport and difference images: {saved}" if saved else "")
+    try:
+        assert_report_passed(report, headline=f"{what}:")
+    except AssertionError as err:
+        text = str(err)
+    else:  # pragma: no cover - called for failed reports only
+        text = what
+    return text + (f"\nreport and difference images: {saved}" if saved else "")
 
 
 @pytest.fixture
@@ -331,9 +338,9 @@ def shadekit_crosscheck(request: Any) -> Callable[..., Any]:
 
     checks = _node_checks(request)
 
-    def check(plotter_or_scene: Any, **options: Any) -> Any:
+    def check(plotter_or_scene: Any, *args: Any, **options: Any) -> Any:
         __tracebackhide__ = True
-        report = crosscheck(plotter_or_scene, **options)
+        report = crosscheck(plotter_or_scene, *args, **options)
         saved = checks.record(report)
         if not report.passed:
             pytest.fail(_failure_text(report, "shadekit's cross-check failed", saved), pytrace=False)

@@ -11,10 +11,8 @@ interpolate, and its lit "Gouraud" is measured apart.
 
 from __future__ import annotations
 
-import functools
 import time
 from collections.abc import Iterable
-from dataclasses import asdict
 from typing import TYPE_CHECKING, Any, NamedTuple, Union
 
 import numpy as np
@@ -22,17 +20,19 @@ import numpy as np
 from ._arrays import frozen
 from ._memory import ensure_memory
 from .colors import rgb_to_uint8
-from .discontinuity import near_discontinuity
+from .discontinuity import fragment_discontinuity
 from .errors import ValidationError
-from .light_packing import pack_lights
 from .measurement import Measurement, PixelMasks, measure_masked, pixel_masks
-from .metrics import to_levels
+from .metrics import LEVELS, to_levels
+from .plotter_import import LEFT_OUT_REASONS, read_renderer
 from .raster import GBuffer, rasterize, shade
 from .raster.fragments import interpolated
-from .raster.shaders import compose, fragment_surface
+from .raster.shaders import compose
 from .report import CrossCheckReport
-from .scene import Scene, describe_mesh
+from .scene import Scene
+from .scene_summary import float32_notes, gl_info_once, scene_summary
 from .shading import SHADINGS, point_illumination
+from .window_check import window_crosscheck
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     import pyvista
@@ -40,10 +40,18 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 #: What :func:`crosscheck` takes: a shadekit Scene, or a pyvista.Plotter to read one from.
 SceneOrPlotter = Union[Scene, "pyvista.Plotter"]
 
-#: The thresholds of the checks (metric, op, limit); "textbook" and "lit_gouraud" have none.
+#: The thresholds of the checks (metric, op, limit); "textbook" and "lit_gouraud" have none. shadekit's
+#: rasterizer gives VTK's (mesh, cell) ids on every pixel of the test suite's scenes (id_agreement 1.0) and
+#: leaves at most 0.1 % of the covered pixels uncompared (at a discontinuity); a mesh 1e5 from the origin
+#: gets 0.92 (float32), which the id and compared-fraction bars fail rather than pass on what is left.
 THRESHOLDS = {
     "gbuffer": (("max_abs", "<=", 1.0),),
-    "raster": (("within_1", ">=", 0.999), ("coverage_agreement", ">=", 0.995)),
+    "raster": (
+        ("within_1", ">=", 0.999),
+        ("coverage_agreement", ">=", 0.995),
+        ("id_agreement", ">=", 0.99),
+        ("compared_fraction", ">=", 0.99),
+    ),
 }
 #: What each check compares, by check or by ``"shading:check"`` where the shading changes it.
 DESCRIPTIONS = {
@@ -96,24 +104,51 @@ class _VertexColors(NamedTuple):
     back: list[np.ndarray]
 
 
-@functools.lru_cache(maxsize=1)
-def _gl_info() -> dict[str, str]:
-    """:func:`shadekit.gl_info`, asked once per process (it opens a window of its own)."""
-    from .vtk_bridge import gl_info
+def scene_and_left_out(scene_or_plotter: SceneOrPlotter) -> tuple[Scene, tuple[tuple[str, str], ...]]:
+    """The scene to check, and what a plotter held that the scene leaves out, as ``(what, why)`` notes.
 
-    return gl_info()
-
-
-def _as_scene(scene_or_plotter: SceneOrPlotter) -> Scene:
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True, window_size=(64, 48))
+    >>> _ = pl.add_mesh(pv.Cube(), show_edges=True)
+    >>> scene, notes = scene_and_left_out(pl)
+    >>> len(scene.actors), notes
+    (1, (('edges (show_edges=True) (not in the scene)', 'actor 0 (6 cells): show_edges=True'),))
+    >>> pl.close()
+    """
     if isinstance(scene_or_plotter, Scene):
-        return scene_or_plotter
+        return scene_or_plotter, ()
+    read = read_renderer(scene_or_plotter)
+    parts = read.parts
+    scene = Scene(
+        parts.mesh, lights=parts.lights, camera=parts.camera, window_size=parts.window_size, background=parts.background
+    )
+    notes = tuple((f"{LEFT_OUT_REASONS[item.reason]} (not in the scene)", str(item)) for item in read.left_out)
+    return scene, notes
+
+
+#: Where a cross-check's VTK image comes from: the plotter's own window, or VTK rendering the scene again.
+SOURCES = ("window", "scene")
+
+
+def _source(scene_or_plotter: SceneOrPlotter, source: str | None) -> str:
     import pyvista as pv
 
-    if isinstance(scene_or_plotter, pv.Plotter):
-        return Scene.from_plotter(scene_or_plotter)
-    raise ValidationError(
-        f"crosscheck takes a shadekit Scene or a pyvista.Plotter, got {type(scene_or_plotter).__name__}"
-    )
+    if not isinstance(scene_or_plotter, (Scene, pv.Plotter)):
+        raise ValidationError(
+            f"crosscheck takes a shadekit Scene or a pyvista.Plotter, got {type(scene_or_plotter).__name__}"
+        )
+    if source is None:
+        return "scene" if isinstance(scene_or_plotter, Scene) else "window"
+    if source not in SOURCES:
+        raise ValidationError(f"source must be 'window' (a plotter's own screenshot) or 'scene', got {source!r}")
+    if source == "window" and isinstance(scene_or_plotter, Scene):
+        raise ValidationError(
+            "source='window' compares a plotter's own screenshot, and a Scene has no window: pass the "
+            "pyvista.Plotter, or use source='scene'"
+        )
+    return source
 
 
 def _shadings(shadings: str | Iterable[str]) -> tuple[str, ...]:
@@ -126,35 +161,26 @@ def _shadings(shadings: str | Iterable[str]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(items))
 
 
-def _discontinuity(gbuffer: GBuffer, scene: Scene, shading: str) -> np.ndarray:
-    """(H, W) bool: fragments lit within rounding of a discontinuity of the model (:mod:`shadekit.discontinuity`)."""
-    frag = gbuffer.fragments
-    w, h = gbuffer.window_size
-    out = np.zeros(h * w, dtype=bool)
-    lights = pack_lights(scene.lights, scene.camera)
-    for k, actor in enumerate(scene.actors):
-        part = frag.subset(frag.actor == k)
-        at = fragment_surface(actor, part, shading)  # what the shaders light it with
-        out[part.index] = near_discontinuity(at.position, at.normal, scene.camera, lights, at.material)
-    return out.reshape(h, w)
+def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> _Image:
+    """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere.
 
-
-def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> np.ndarray:
-    """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere."""
+    Made here, clamped to [0, 1] and frozen where it is made, it is in levels without :func:`to_levels`'s checks.
+    """
     w, h = gbuffer.window_size
-    image = np.empty((h * w, 3))
+    image = np.empty((h, w, 3))
     compose(
         gbuffer.fragments.index,
         np.ascontiguousarray(rgb, dtype=np.float64),
         np.asarray(background, dtype=np.float64),
-        image,
+        image.reshape(h * w, 3),
     )
-    return image.reshape(h, w, 3)
+    image.flags.writeable = False
+    return _Image(image, image * LEVELS)
 
 
 def _shaded(gbuffer: GBuffer, scene: Scene, shading: str, model: str) -> _Image:
     """shadekit's shaders on the fragments of ``gbuffer``, as an image."""
-    return _image(_image_of(gbuffer, shade(gbuffer, scene, shading, model)[0], scene.background))
+    return _image_of(gbuffer, shade(gbuffer, scene, shading, model)[0], scene.background)
 
 
 def _vertex_colors(scene: Scene, model: str) -> _VertexColors:
@@ -178,8 +204,8 @@ def _interpolated(gb: GBuffer, colors: _VertexColors) -> np.ndarray:
 
 def _per_fragment_checks(scene: Scene, shading: str, lit: _Image, vtk: _VTKPixels, ours: GBuffer) -> list[_Check]:
     """Flat and Phong: VTK's lit render against shadekit's shaders on VTK's pixels and on its own."""
-    vtk_disc = _discontinuity(vtk.gbuffer, scene, shading)
-    disc = vtk_disc | _discontinuity(ours, scene, shading)
+    vtk_disc = fragment_discontinuity(vtk.gbuffer, scene, shading)
+    disc = vtk_disc | fragment_discontinuity(ours, scene, shading)
     return [
         _Check("gbuffer", lit, _shaded(vtk.gbuffer, scene, shading, "vtk"), vtk.alone.without(vtk_disc)),
         _Check("raster", lit, _shaded(ours, scene, shading, "vtk"), vtk.both.without(disc)),
@@ -191,7 +217,7 @@ def _gouraud_checks(
     scene: Scene, lit: _Image, unlit: _Image, colors: _VertexColors, vtk: _VTKPixels, ours: GBuffer
 ) -> list[_Check]:
     """Gouraud: VTK's interpolation of shadekit's vertex colours against shadekit's, and VTK's lit "Gouraud"."""
-    on_vtk = _image(_image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background))
+    on_vtk = _image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background)
     raster = _shaded(ours, scene, "gouraud", "vtk")
     return [
         _Check("gbuffer", unlit, on_vtk, vtk.alone),
@@ -201,81 +227,40 @@ def _gouraud_checks(
     ]
 
 
-def _scene_summary(scene: Scene) -> dict[str, Any]:
-    def plain(x: Any) -> Any:
-        if isinstance(x, (tuple, list)):
-            return [plain(i) for i in x]
-        return x
-
-    lights = [
-        dict({"type": type(lt).__name__}, **{k: plain(val) for k, val in asdict(lt).items()}) for lt in scene.lights
-    ]
-    meshes = [
-        {
-            "points": int(a.mesh.n_points),
-            "cells": int(a.mesh.n_cells),
-            "scalars": a.scalars is not None,
-            "material": {k: plain(val) for k, val in asdict(a.material).items()},
-        }
-        for a in scene.actors
-    ]
-    return {
-        "window_size": list(scene.window_size),
-        "background": list(scene.background),
-        "camera": {k: plain(val) for k, val in asdict(scene.camera).items()},
-        "meshes": meshes,
-        "lights": lights,
-    }
+def _measured(shading: str, checks: list[_Check]) -> list[Measurement]:
+    """The measurements of one shading's checks, with their descriptions and thresholds."""
+    out = []
+    for check in checks:
+        key = f"{shading}:{check.name}" if f"{shading}:{check.name}" in DESCRIPTIONS else check.name
+        out.append(
+            measure_masked(
+                shading,
+                check.name,
+                DESCRIPTIONS[key],
+                check.vtk.image,
+                check.shadekit.image,
+                check.masks,
+                THRESHOLDS.get(check.name, ()),
+                (check.vtk.levels, check.shadekit.levels),
+            )
+        )
+    return out
 
 
 #: Peak bytes per window pixel of a cross-check (VTK's window and value passes, both G-buffers, the images of
 #: every check): 582 measured on the built-in scene at 1200x900 (peak RSS against 400x300), rounded up.
 CROSSCHECK_BYTES_PER_PIXEL = 640
 
-#: A mesh whose float32 coordinates step by more than this fraction of its size gets a note in the report.
-FLOAT32_NOTE_FRACTION = 1e-4
-
-
-def float32_notes(scene: Scene) -> tuple[tuple[str, str], ...]:
-    """Say which meshes lie so far from the origin that VTK's float32 points move them visibly.
-
-    VTK hands points to OpenGL as float32; far from the origin their spacing is a large part
-    of a small mesh (a mesh of size 1 at 1e5 steps by 0.0078), and differences between the
-    two sides there come from that rounding, not from the lighting. Each note is a
-    ``(what, why)`` pair for :attr:`CrossCheckReport.not_checked`.
-
-    Examples
-    --------
-    >>> import pyvista as pv, shadekit as sk
-    >>> what, why = float32_notes(sk.Scene(pv.Sphere(center=(1e5, 0, 0), radius=0.5)))[0]
-    >>> what, why[:50]
-    ('float32 precision', 'mesh 0 (1680 cells) lies up to 1e+05 from the orig')
-    >>> float32_notes(sk.Scene(pv.Sphere()))
-    ()
-    """
-    notes = []
-    for k, actor in enumerate(scene.actors):
-        points = actor.surface().points
-        if points.size == 0:
-            continue
-        largest = float(np.abs(points).max())
-        size = float((points.max(axis=0) - points.min(axis=0)).max())
-        step = float(np.spacing(np.float32(largest)))
-        if size > 0 and step > FLOAT32_NOTE_FRACTION * size:
-            notes.append(
-                (
-                    "float32 precision",
-                    f"{describe_mesh(k, None, actor.mesh)} lies up to {largest:.3g} from the origin with size "
-                    f"{size:.3g}: VTK's float32 points step by {step:.3g} there ({100 * step / size:.2g} % of its "
-                    "size), so its triangles move by that much on VTK's side; differences on it can come from float32 "
-                    "rounding rather than the lighting (translate the mesh nearer the origin to check the lighting)",
-                )
-            )
-    return tuple(notes)
-
-
-def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] = SHADINGS) -> CrossCheckReport:
+def crosscheck(
+    scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] | None = None, source: str | None = None
+) -> CrossCheckReport:
     """Render a scene with VTK offscreen and with shadekit, and measure where and by how much they agree.
+
+    A ``pyvista.Plotter`` is checked by its own window by default (``source="window"``,
+    :func:`shadekit.window_check.window_crosscheck`): its screenshot, as the user set it
+    up, against shadekit's prediction, one ``"window"`` measurement per renderer.
+    ``source="scene"`` (the default for a :class:`Scene`) reads the plotter into a Scene
+    and lets VTK render that scene again, with the checks below.
 
     Per shading, three measurements (each with ``max_abs``, ``mean_abs``, ``within_1``
     and ``pixels``, see :class:`~shadekit.Measurement`):
@@ -289,7 +274,9 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
         shadekit's rasterizer with ``model="vtk"`` against VTK's lit render, with
         ``coverage_agreement`` and ``id_agreement``; pixels whose (mesh, cell) ids differ
         are counted, not compared. Thresholds: ``within_1 >= 0.999`` of the pixels whose
-        ids agree, ``coverage_agreement >= 0.995``.
+        ids agree, ``coverage_agreement >= 0.995``, ``id_agreement >= 0.99`` and
+        ``compared_fraction >= 0.99`` (of the pixels either side covers, those compared:
+        a check that compares little of the picture fails).
     ``textbook``
         shadekit's textbook model (``model="phong"``) against VTK: how far VTK departs
         from it. No threshold.
@@ -303,9 +290,14 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     Parameters
     ----------
     scene_or_plotter : Scene or pyvista.Plotter
-        A Plotter is read with :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>`.
-    shadings : sequence of {"flat", "gouraud", "phong"}
-        Which shadings to check.
+        What to check.
+    shadings : sequence of {"flat", "gouraud", "phong"}, optional
+        Which shadings to check: all three by default. A window check predicts one
+        picture: ``"auto"`` (the default: each actor in the shading VTK gave it) or one shading.
+    source : {"window", "scene"}, optional
+        Compare with the plotter's own screenshot, or with VTK's render of the scene read
+        from it (:meth:`Scene.from_plotter <shadekit.Scene.from_plotter>`, whose left-out
+        props are listed in ``not_checked``).
 
     Returns
     -------
@@ -321,11 +313,13 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     from .vtk_bridge import VTKPipeline
 
     start = time.perf_counter()
-    scene = _as_scene(scene_or_plotter)
-    shadings = _shadings(shadings)
+    if _source(scene_or_plotter, source) == "window":
+        return window_crosscheck(scene_or_plotter, shadings)
+    scene, left_out = scene_and_left_out(scene_or_plotter)
+    shadings = _shadings(SHADINGS if shadings is None else shadings)
     width, height = scene.window_size
     ensure_memory(f"a cross-check of {width}x{height} pixels", width * height * CROSSCHECK_BYTES_PER_PIXEL)
-    gl = _gl_info()
+    gl = gl_info_once()
     seconds = {"vtk": 0.0, "shadekit": 0.0}
     t0 = time.perf_counter()
     ours = rasterize(scene)  # visibility does not depend on the shading: once for all
@@ -335,46 +329,38 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     first = "gouraud" if "gouraud" in shadings else shadings[0]
     vtk: _VTKPixels | None = None
     measurements: list[Measurement] = []
-    for shading in (first, *tuple(s for s in shadings if s != first)):
-        if shading == "gouraud":  # the vertex colours VTK will be handed
+    t0 = time.perf_counter()
+    with VTKPipeline(scene, first) as pipe:  # one window for every shading: passes switched, not rebuilt
+        seconds["vtk"] += time.perf_counter() - t0
+        for shading in (first, *tuple(s for s in shadings if s != first)):
+            if shading == "gouraud":  # the vertex colours VTK will be handed
+                t0 = time.perf_counter()
+                colors = _vertex_colors(scene, "vtk")
+                seconds["shadekit"] += time.perf_counter() - t0
             t0 = time.perf_counter()
-            colors = _vertex_colors(scene, "vtk")
-            seconds["shadekit"] += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        with VTKPipeline(scene, shading) as pipe:
+            pipe.set_shading(shading)
             lit = pipe.lit()
             if vtk is None:
                 vgb = pipe.gbuffer(normals=False)
             if shading == "gouraud":
                 unlit = pipe.vertex_colors(colors.front, colors.back)
-        seconds["vtk"] += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        if vtk is None:
-            vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
-            vtk = _VTKPixels(
-                vgb.to_gbuffer(scene),
-                pixel_masks(vtk_ids, None, shape),
-                pixel_masks(vtk_ids, (ours.actor, ours.cell), shape),
-            )
-        if shading == "gouraud":
-            checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
-        else:
-            checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
-        for check in checks:
-            key = f"{shading}:{check.name}" if f"{shading}:{check.name}" in DESCRIPTIONS else check.name
-            measurements.append(
-                measure_masked(
-                    shading,
-                    check.name,
-                    DESCRIPTIONS[key],
-                    check.vtk.image,
-                    check.shadekit.image,
-                    check.masks,
-                    THRESHOLDS.get(check.name, ()),
-                    (check.vtk.levels, check.shadekit.levels),
+            seconds["vtk"] += time.perf_counter() - t0
+            t0 = time.perf_counter()
+            if vtk is None:
+                vtk_ids, shape = (vgb.actor_id, vgb.cell_id), lit.shape[:2]
+                vtk = _VTKPixels(
+                    vgb.to_gbuffer(scene),
+                    pixel_masks(vtk_ids, None, shape),
+                    pixel_masks(vtk_ids, (ours.actor, ours.cell), shape),
                 )
-            )
-        seconds["shadekit"] += time.perf_counter() - t0
+            if shading == "gouraud":
+                checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
+            else:
+                checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
+            measurements.extend(_measured(shading, checks))
+            seconds["shadekit"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+    seconds["vtk"] += time.perf_counter() - t0  # closing the window
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start
-    return CrossCheckReport(tuple(measurements), _scene_summary(scene), gl, seconds, float32_notes(scene))
+    return CrossCheckReport(tuple(measurements), scene_summary(scene), gl, seconds, left_out + float32_notes(scene))

@@ -117,7 +117,7 @@ class Material:
         """The ambient colour in use: ``ambient_color``, or ``color`` when that is ``None``."""
         return self.color if self.ambient_color is None else self.ambient_color
 
-    def per_point(self, n_points: int = 1, colors: ArrayLike | None = None) -> PointMaterial:
+    def per_point(self, n_points: int = 1, colors: ArrayLike | None = None, *, in_unit_range: bool = True) -> PointMaterial:
         """Expand to the per-point arrays of :class:`PointMaterial`.
 
         Parameters
@@ -128,6 +128,10 @@ class Material:
             ``(N, 3)`` per-point base colours (from scalars or an RGB array). As in
             VTK's default scalar material mode, they replace both the diffuse and
             the ambient colour.
+        in_unit_range : bool
+            Refuse colours outside [0, 1] (the default). ``False`` accepts any finite
+            non-negative colours: vertex colours interpolated at a pixel centre outside
+            their triangle (a multisampled edge pixel) leave [0, 1], as OpenGL's do.
 
         Examples
         --------
@@ -143,7 +147,7 @@ class Material:
             diffuse = (kd * np.asarray(self.color))[None, :]
         else:
             colors = v.finite_array("per-point colors", colors, (n_points, 3))
-            if np.any(colors < 0) or np.any(colors > 1):
+            if np.any(colors < 0) or (in_unit_range and np.any(colors > 1)):
                 raise ValidationError(
                     f"per-point colors must be RGB values in [0, 1], got values in [{colors.min():g}, {colors.max():g}]"
                 )
@@ -176,13 +180,14 @@ class Material:
         >>> sk.Material.from_vtk(prop).specular
         0.4
         """
-        import vtk
+        # vtkmodules, not ``vtk``: importing ``vtk`` loads every VTK module (over a second)
+        from vtkmodules.vtkRenderingCore import VTK_PBR, vtkProperty
 
-        if not isinstance(prop, vtk.vtkProperty):
+        if not isinstance(prop, vtkProperty):
             raise ValidationError(
                 f"Material.from_vtk needs a vtkProperty or pyvista.Property, got {type(prop).__name__}"
             )
-        if prop.GetInterpolation() == vtk.VTK_PBR:
+        if prop.GetInterpolation() == VTK_PBR:
             raise ValidationError(
                 "Material.from_vtk reads Phong-model properties; this vtkProperty uses PBR interpolation"
             )
@@ -220,7 +225,7 @@ class Material:
         >>> prop.GetDiffuse(), prop.GetDiffuseColor()
         (1.0, (0.5, 0.5, 0.0))
         """
-        import vtk
+        from vtkmodules.vtkRenderingCore import vtkProperty
 
         for name in ("ambient", "diffuse", "specular"):
             if np.max(getattr(self, name)) > 1:
@@ -232,7 +237,7 @@ class Material:
                 f"Material specular_power={self.specular_power!r} cannot go to VTK: "
                 f"vtkProperty clamps it to [0, {VTK_MAX_SPECULAR_POWER:g}]"
             )
-        prop = vtk.vtkProperty()
+        prop = vtkProperty()
         for coeff, colour, set_coeff, set_colour in (
             (self.ambient, self.effective_ambient_color, prop.SetAmbient, prop.SetAmbientColor),
             (self.diffuse, self.color, prop.SetDiffuse, prop.SetDiffuseColor),

@@ -1,8 +1,8 @@
 """The pytest plugin and shadekit.testing, run for real: child pytest sessions (pytester), real VTK renders.
 
-The wrong plotter of these tests is one far from the origin (centre 1e5): VTK's float32 points move its
-triangles, and shadekit's prediction of the lighting on VTK's pixels misses by 34 levels (the ``gbuffer``
-threshold is 1). The right one is the same sphere at the origin.
+The wrong plotter of these tests is one whose window does not show what its settings say: a fragment
+shader replacement dims its sphere by 10 % (as a driver or VTK bug would), so the window check's
+prediction misses by up to 26 levels. The right one is the same sphere without it.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 import shadekit as sk
-from shadekit._jit import cache_dir
+from shadekit._jit import cache_root
 from shadekit.measurement import measure
 from shadekit.report import CrossCheckReport
 from shadekit.testing import assert_report_passed
@@ -25,38 +25,43 @@ from shadekit.testing import assert_report_passed
 pytest_plugins = ["pytester"]
 
 SIZE = (96, 72)
-#: Where shadekit's compiled kernels are cached, found before pytester gives its sessions a HOME of their own.
-KERNEL_CACHE = cache_dir()
+#: shadekit's caches, and the user's cache folder (matplotlib's), found before pytester gives its sessions a HOME.
+CACHE_ROOT, CACHE_HOME = cache_root(), os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
 #: The child sessions' conftest: offscreen PyVista and the two plotters of these tests (windows of 200 x 150).
 CHILD_CONFTEST = """
 import pyvista as pv
 
 pv.OFF_SCREEN = True
 
-def sphere(center=(0, 0, 0)):
+def dim(actor):  # its fragments dimmed by 10 % behind the plotter's back: the window no longer shows its settings
+    replacement = "//VTK::Light::Impl\\n  fragOutput0.rgb *= 0.9;\\n"
+    actor.GetShaderProperty().AddFragmentShaderReplacement("//VTK::Light::Impl", True, replacement, False)
+
+def sphere(dimmed):
     pl = pv.Plotter(off_screen=True, window_size=(200, 150))
-    pl.add_mesh(pv.Sphere(center=center), color="tan", specular=0.5, smooth_shading=True)
+    actor = pl.add_mesh(pv.Sphere(), color="tan", specular=0.5, smooth_shading=True)
+    if dimmed:
+        dim(actor)
     return pl
 
 def right():
-    return sphere()
+    return sphere(False)
 
 def wrong():
-    return sphere((1e5, 1e5, 0))
+    return sphere(True)
 """
-WRONG_BAR = "phong gbuffer: max_abs <= 1 (got "
+WRONG_BAR = "phong window: interior_max_abs <= 1 (got 2"
 
 
 @pytest.fixture
 def child(pytester, monkeypatch):
     """A pytester folder with the conftest above, whose sessions find shadekit's compiled kernels.
 
-    pytester gives its sessions a HOME of their own; shadekit's kernel cache (and matplotlib's) is
-    found through XDG_CACHE_HOME instead (unless NUMBA_CACHE_DIR names it), so that a child does not
-    compile the kernels again (a minute).
+    pytester gives its sessions a HOME of their own; shadekit's caches and matplotlib's are named
+    explicitly instead, so that a child does not compile the kernels again (a minute).
     """
-    if "NUMBA_CACHE_DIR" not in os.environ:
-        monkeypatch.setenv("XDG_CACHE_HOME", str(KERNEL_CACHE.parents[1]))
+    monkeypatch.setenv("SHADEKIT_CACHE_DIR", str(CACHE_ROOT))
+    monkeypatch.setenv("XDG_CACHE_HOME", CACHE_HOME)
     monkeypatch.setenv(
         "PYTHONPATH", os.pathsep.join([str(Path(__file__).parents[1]), os.environ.get("PYTHONPATH", "")])
     )
@@ -116,7 +121,7 @@ def test_the_fixtures_pass_a_right_plotter_and_fail_a_wrong_one_with_its_measure
         test_user="""
         import pyvista as pv
         import shadekit as sk
-        from conftest import right, wrong
+        from conftest import dim, right, wrong
 
         made = []
 
@@ -127,18 +132,18 @@ def test_the_fixtures_pass_a_right_plotter_and_fail_a_wrong_one_with_its_measure
             assert report["phong", "gbuffer"].metrics.max_abs <= 1
 
         def test_right_plotter(shadekit_crosscheck):
-            shadekit_crosscheck(right(), shadings="phong")
+            shadekit_crosscheck(right())
 
         def test_wrong_plotter(shadekit_crosscheck):
-            shadekit_crosscheck(wrong(), shadings="phong")
+            shadekit_crosscheck(wrong())
 
         def test_the_plotter_fixture(shadekit_plotter, shadekit_crosscheck):
             made.append(shadekit_plotter)
             assert shadekit_plotter.off_screen and shadekit_plotter.ren_win.GetMultiSamples() == 8 == pv.global_theme.multi_samples
             assert list(shadekit_plotter.window_size) == list(pv.global_theme.window_size)
             shadekit_plotter.window_size = (200, 150)
-            shadekit_plotter.add_mesh(pv.Sphere(center=(1e5, 1e5, 0)), smooth_shading=True)
-            shadekit_crosscheck(shadekit_plotter, shadings="phong")  # fails: the plotter is closed all the same
+            dim(shadekit_plotter.add_mesh(pv.Sphere(), smooth_shading=True))
+            shadekit_crosscheck(shadekit_plotter)  # fails: the plotter is closed all the same
 
         def test_the_failed_tests_plotter_was_closed():
             assert made and made[0]._closed
@@ -149,7 +154,7 @@ def test_the_fixtures_pass_a_right_plotter_and_fail_a_wrong_one_with_its_measure
     out = result.stdout.str()
     # the measurements, the note that explains them and where the report went; not the plugin's code
     assert out.count(WRONG_BAR) == 2 and out.count("max_abs  mean_abs  within_1") == 2, out
-    assert "float32" in out and "pytest_shadekit.py" not in out and "def check" not in out, out
+    assert "phong    window" in out and "pytest_shadekit.py" not in out and "def check" not in out, out
     for test in ("test_wrong_plotter", "test_the_plotter_fixture"):
         page = next(child.path.glob(f"runpytest-0/{test}0/shadekit-check-0/index.html"))
         assert f"report and difference images: {page}" in out, (page, out)
@@ -162,7 +167,7 @@ def test_the_automatic_mode_checks_every_rendered_plotter_without_an_assertion(c
         test_auto="""
         import pytest
         import pyvista as pv
-        from conftest import right, wrong
+        from conftest import dim, right, wrong
 
         closed = []
 
@@ -177,39 +182,39 @@ def test_the_automatic_mode_checks_every_rendered_plotter_without_an_assertion(c
             yield plotter
             plotter.show()
 
-        @pytest.mark.shadekit(shadings="phong")
+        @pytest.mark.shadekit
         def test_right_shown():
             right().show()
 
-        @pytest.mark.shadekit(shadings="phong")
+        @pytest.mark.shadekit(shadings="flat")  # the marker's options go to the check
         def test_wrong_shown():
             wrong().show()
 
         def test_wrong_shown_with_the_fixture(shadekit_verify):
             wrong().show()
 
-        @pytest.mark.shadekit(shadings="phong")
+        @pytest.mark.shadekit
         def test_right_shown_with_its_own_callback():
             mine = []
             right().show(before_close_callback=lambda plotter: mine.append(plotter.render_window is not None))
             assert mine == [True]
 
-        @pytest.mark.shadekit(shadings="phong")
+        @pytest.mark.shadekit
         def test_wrong_screenshot_left_open():
             wrong().screenshot()
 
-        @pytest.mark.shadekit(shadings="phong")
+        @pytest.mark.shadekit
         def test_wrong_never_rendered_is_not_checked():
             wrong().close()
 
-        @pytest.mark.shadekit(shadings="phong")
+        @pytest.mark.shadekit
         def test_wrong_in_the_plotter_fixture(shadekit_plotter):
             shadekit_plotter.window_size = (200, 150)
-            shadekit_plotter.add_mesh(pv.Sphere(center=(1e5, 1e5, 0)), smooth_shading=True)
+            dim(shadekit_plotter.add_mesh(pv.Sphere(), smooth_shading=True))
             shadekit_plotter.render()  # does nothing before the first show() or screenshot()
             shadekit_plotter.screenshot()
 
-        @pytest.mark.shadekit(shadings="phong")
+        @pytest.mark.shadekit
         def test_wrong_shown_by_a_fixture_at_teardown(shown_at_teardown):
             pass
 
@@ -228,9 +233,9 @@ def test_the_automatic_mode_checks_every_rendered_plotter_without_an_assertion(c
     )
     result.stdout.fnmatch_lines(["*ERROR at teardown of test_wrong_shown_by_a_fixture_at_teardown*"])
     assert out.count("shadekit's check of plotter 1 of this test (200 x 150 pixels) failed:") == 5, out
-    assert out.count(WRONG_BAR) == 5 and "pytest_shadekit.py" not in out, out
-    # the fixture without options checks the shadings of shadekit.crosscheck's default, once
-    assert out.count("flat     gbuffer") == 1, out
+    assert out.count(WRONG_BAR) == 4 and "pytest_shadekit.py" not in out, out
+    # the plotter's own shading by default; the marker's shadings="flat" once
+    assert out.count("phong    window") == 4 and out.count("flat     window") == 1, out
 
 
 @pytest.mark.slow
@@ -242,11 +247,11 @@ def test_the_output_folder_under_xdist_one_folder_per_test_replaced_per_session_
 
         @pytest.mark.parametrize("where", ["right", "wrong"])
         def test_plotter(shadekit_crosscheck, where):
-            shadekit_crosscheck({"right": right, "wrong": wrong}[where](), shadings="phong")
+            shadekit_crosscheck({"right": right, "wrong": wrong}[where]())
             if where == "right":
-                shadekit_crosscheck(right(), shadings="flat")
+                shadekit_crosscheck(right(), source="scene", shadings="flat")
 
-        @pytest.mark.shadekit(shadings="phong")
+        @pytest.mark.shadekit
         def test_auto():
             right().show()
             wrong().show()
@@ -273,7 +278,9 @@ def test_the_output_folder_under_xdist_one_folder_per_test_replaced_per_session_
             saved = json.loads((out / folder / name / "report.json").read_text())
             assert f'href="{folder}/{name}/index.html"' in page
             assert all((out / folder / name / png).is_file() for png in saved["images"].values())
-            assert f'src="{folder}/{name}/phong-gbuffer-side-by-side.png"' in page or "phong" not in saved["shadings"]
+            for shading, checks in saved["shadings"].items():
+                pictures = [saved["images"][f"{shading}-{c}-side-by-side"] for c, m in checks.items() if m["bars"]]
+                assert pictures and all(f'src="{folder}/{name}/{p}"' in page for p in pictures)
     # a second session with fewer tests and checks: the first session's folders and checks are gone
     (sub / "test_a.py").unlink()
     child.makepyfile(
@@ -281,7 +288,7 @@ def test_the_output_folder_under_xdist_one_folder_per_test_replaced_per_session_
         from conftest import right
 
         def test_plotter(shadekit_crosscheck):
-            shadekit_crosscheck(right(), shadings="flat")
+            shadekit_crosscheck(right())
         """
     )
     run(child, f"--shadekit-out={out}").assert_outcomes(passed=1)
