@@ -10,8 +10,9 @@ It adds
 - the fixture ``shadekit_plotter``: an offscreen ``pyvista.Plotter`` as the session's PyVista
   theme makes it (anti-aliasing included), closed after the test;
 - the fixture ``shadekit_crosscheck``: a function ``check(plotter_or_scene, **options)`` that
-  runs :func:`shadekit.crosscheck`, returns the report when every threshold passes and fails
-  the test with the failed thresholds and the metrics table otherwise;
+  runs :func:`shadekit.crosscheck` (a plotter's screenshot against shadekit's prediction; with
+  ``expected=...`` against the expected lighting, as ``shadekit.testing.assert_lighting_matches``),
+  returns the report when every threshold passes and fails the test with the measurements otherwise;
 - the automatic mode, the fixture ``shadekit_verify`` or the marker ``@pytest.mark.shadekit``:
   every plotter the test renders (``show()``, ``screenshot()``, ``render()``) is cross-checked
   when it closes (PyVista's ``before_close_callback``), or when the test ends if it is still
@@ -78,8 +79,8 @@ def pytest_configure(config: Any) -> None:
     config.addinivalue_line(
         "markers",
         f"{MARKER}(**options): cross-check every PyVista plotter the test renders against shadekit's prediction "
-        "when it closes (options go to shadekit.crosscheck, e.g. shadings=('phong',)); the test fails with the "
-        "measurements of each plotter that fails",
+        "when it closes (the options of the shadekit_crosscheck fixture: shadings=, expected=, tolerance=); the "
+        "test fails with the measurements of each plotter that fails",
     )
     root = getattr(config, "workerinput", {}).get(OUT_PROPERTY) or config.getoption("--shadekit-out", default=None)
     session = _Session(config, None if root is None else Path(root).expanduser().resolve())
@@ -328,25 +329,41 @@ def shadekit_plotter(request: Any) -> Iterator[Any]:
 def shadekit_crosscheck(request: Any) -> Callable[..., Any]:
     """A function that asserts a plotter or scene renders as shadekit predicts: ``check(plotter, **options)``.
 
-    The options go to :func:`shadekit.crosscheck` (``shadings=...``). Returns the report when
-    every threshold passed; fails the test with the failed thresholds and the metrics table
-    otherwise. With ``--shadekit-out DIR`` every check's report is saved (passed or not) under
+    The options go to :func:`shadekit.crosscheck` (``shadings=``, ``source=``): a plotter's
+    own screenshot against shadekit's prediction by default. With ``expected=`` (lights and/or
+    materials, or a Scene) or ``tolerance=`` it is the check of
+    :func:`shadekit.testing.assert_lighting_matches`: the screenshot against the expected
+    lighting. Returns the report when every threshold passed; fails the test with the failed
+    thresholds, the diagnosis and the metrics table otherwise. With ``--shadekit-out DIR`` every check's report is saved (passed or not) under
     ``DIR/<test folder>/check-<n>``; otherwise a failing check's report goes to the test's ``tmp_path``.
     """
     _skip_without_gl()
-    from shadekit.crosscheck import crosscheck
-
     checks = _node_checks(request)
 
     def check(plotter_or_scene: Any, *args: Any, **options: Any) -> Any:
         __tracebackhide__ = True
-        report = crosscheck(plotter_or_scene, *args, **options)
+        report = _check(plotter_or_scene, *args, **options)  # positional: shadings, as shadekit.crosscheck
         saved = checks.record(report)
         if not report.passed:
-            pytest.fail(_failure_text(report, "shadekit's cross-check failed", saved), pytrace=False)
+            what = "expected lighting" if options.get("expected") is not None else "cross-check"
+            pytest.fail(_failure_text(report, f"shadekit's {what} failed", saved), pytrace=False)
         return report
 
     return check
+
+
+def _check(
+    target: Any, shadings: Any = None, expected: Any = None, tolerance: float | None = None, **options: Any
+) -> Any:
+    """:func:`shadekit.crosscheck`; with ``expected`` or ``tolerance``, the window check of ``assert_lighting_matches``."""
+    if expected is None and tolerance is None:
+        from shadekit.crosscheck import crosscheck
+
+        return crosscheck(target, shadings, **options)
+    from shadekit.window_check import window_crosscheck
+
+    tolerance = 1.0 if tolerance is None else tolerance
+    return window_crosscheck(target, "auto" if shadings is None else shadings, expected, tolerance, **options)
 
 
 class _Verifier:
@@ -418,10 +435,8 @@ class _Verifier:
         self.checked.add(plotter)
         self.numbers.setdefault(plotter, len(self.numbers) + 1)
         what = f"plotter {self.numbers[plotter]} of this test ({' x '.join(map(str, plotter.window_size))} pixels)"
-        from shadekit.crosscheck import crosscheck
-
         try:
-            report = crosscheck(plotter, **self.options)
+            report = _check(plotter, **self.options)
             saved = self.checks.record(report)
         except Exception as err:  # the user's close() goes on; the test fails with the reason
             self.failures.append(f"shadekit could not check {what}: {type(err).__name__}: {err}")
@@ -457,8 +472,8 @@ class _Chained:
 def shadekit_verify(request: Any) -> Iterator[_Verifier]:
     """Cross-check every PyVista plotter this test renders, when it closes, without changing the test's code.
 
-    Also switched on by the marker ``@pytest.mark.shadekit(**options)``, whose options go to
-    :func:`shadekit.crosscheck`. A plotter left open is checked when the test ends; one closed
+    Also switched on by the marker ``@pytest.mark.shadekit(**options)``, whose options are
+    those of ``shadekit_crosscheck`` (``shadings=``, ``expected=``, ``tolerance=``). A plotter left open is checked when the test ends; one closed
     without ever being rendered is not checked. The test fails with the measurements of every
     plotter that failed (in its call phase, or at teardown for plotters closed by fixtures).
     The theme's earlier ``before_close_callback`` is called first and put back afterwards.

@@ -145,15 +145,30 @@ def test_the_fixtures_pass_a_right_plotter_and_fail_a_wrong_one_with_its_measure
             dim(shadekit_plotter.add_mesh(pv.Sphere(), smooth_shading=True))
             shadekit_crosscheck(shadekit_plotter)  # fails: the plotter is closed all the same
 
+        def headlit():
+            plotter = right()
+            plotter.remove_all_lights()
+            plotter.add_light(pv.Light(light_type="headlight"))
+            return plotter
+
+        def test_the_expected_lighting(shadekit_crosscheck):
+            shadekit_crosscheck(headlit(), expected=[sk.AmbientLight(intensity=1.0), sk.Headlight()])
+
+        def test_a_light_5_percent_dimmer_than_expected(shadekit_crosscheck):
+            shadekit_crosscheck(headlit(), expected=[sk.AmbientLight(intensity=1.0), sk.Headlight(intensity=1.05)])
+
         def test_the_failed_tests_plotter_was_closed():
             assert made and made[0]._closed
         """
     )
     result = run(child)
-    result.assert_outcomes(passed=3, failed=2)
+    result.assert_outcomes(passed=4, failed=3)
     out = result.stdout.str()
+    # a light 5 % dimmer than expected: which setting differs, and which term of the lighting explains it
+    assert "shadekit's expected lighting failed:" in out and "intensity 1 in the plotter, 1.05 expected" in out, out
+    assert "the diffuse and specular terms of light 1 (Headlight)" in out, out
     # the measurements, the note that explains them and where the report went; not the plugin's code
-    assert out.count(WRONG_BAR) == 2 and out.count("max_abs  mean_abs  within_1") == 2, out
+    assert out.count(WRONG_BAR) == 2 and out.count("max_abs  mean_abs  within_1") == 3, out
     assert "phong    window" in out and "pytest_shadekit.py" not in out and "def check" not in out, out
     for test in ("test_wrong_plotter", "test_the_plotter_fixture"):
         page = next(child.path.glob(f"runpytest-0/{test}0/shadekit-check-0/index.html"))
