@@ -305,7 +305,6 @@ class Camera:
         >>> sk.Camera.from_vtk(vtk.vtkCamera()).position
         (0.0, 0.0, 1.0)
         """
-        # vtkmodules, not ``vtk``: importing ``vtk`` loads every VTK module (over a second)
         from vtkmodules.vtkRenderingCore import vtkCamera
 
         if not isinstance(cam, vtkCamera):
@@ -341,6 +340,9 @@ class Camera:
         >>> sk.Camera(position=(0, 0, 5)).to_vtk().GetPosition()
         (0.0, 0.0, 5.0)
         """
+        # vtkmodules, not ``vtk`` (which loads every VTK module: over a second); vtkRenderingOpenGL2
+        # registers VTK's OpenGL classes, so that vtkCamera() is the class VTK renders with
+        import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
         from vtkmodules.vtkRenderingCore import vtkCamera
 
         cam = vtkCamera()

@@ -11,7 +11,6 @@ interpolate, and its lit "Gouraud" is measured apart.
 
 from __future__ import annotations
 
-import functools
 import time
 from collections.abc import Iterable
 from dataclasses import asdict
@@ -94,14 +93,6 @@ class _VertexColors(NamedTuple):
 
     front: list[np.ndarray]
     back: list[np.ndarray]
-
-
-@functools.lru_cache(maxsize=1)
-def _gl_info() -> dict[str, str]:
-    """:func:`shadekit.gl_info`, asked once per process (it opens a window of its own)."""
-    from .vtk_bridge import gl_info
-
-    return gl_info()
 
 
 def _as_scene(scene_or_plotter: SceneOrPlotter) -> Scene:
@@ -349,7 +340,6 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
     shadings = _shadings(shadings)
     width, height = scene.window_size
     ensure_memory(f"a cross-check of {width}x{height} pixels", width * height * CROSSCHECK_BYTES_PER_PIXEL)
-    gl = _gl_info()
     seconds = {"vtk": 0.0, "shadekit": 0.0}
     t0 = time.perf_counter()
     ours = rasterize(scene)  # visibility does not depend on the shading: once for all
@@ -390,6 +380,7 @@ def crosscheck(scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] =
             measurements.extend(_measured(shading, checks))
             seconds["shadekit"] += time.perf_counter() - t0
         t0 = time.perf_counter()
+        gl = pipe.gl_info()  # read from this window after its renders (no window of its own), once per process
     seconds["vtk"] += time.perf_counter() - t0  # closing the window
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start

@@ -461,7 +461,9 @@ LIGHT_CLASSES = (AmbientLight, DirectionalLight, Headlight, PointLight, SpotLigh
 
 
 def _vtk_light(light: Any, position: Any, focal_point: Any, positional: bool) -> Any:
-    # vtkmodules, not ``vtk``: importing ``vtk`` loads every VTK module (over a second)
+    # vtkmodules, not ``vtk`` (which loads every VTK module: over a second); vtkRenderingOpenGL2
+    # registers VTK's OpenGL classes, so that vtkLight() is the class VTK renders with
+    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
     from vtkmodules.vtkRenderingCore import vtkLight
 
     out = vtkLight()

@@ -176,7 +176,6 @@ class Material:
         >>> sk.Material.from_vtk(prop).specular
         0.4
         """
-        # vtkmodules, not ``vtk``: importing ``vtk`` loads every VTK module (over a second)
         from vtkmodules.vtkRenderingCore import VTK_PBR, vtkProperty
 
         if not isinstance(prop, vtkProperty):
@@ -221,6 +220,9 @@ class Material:
         >>> prop.GetDiffuse(), prop.GetDiffuseColor()
         (1.0, (0.5, 0.5, 0.0))
         """
+        # vtkmodules, not ``vtk`` (which loads every VTK module: over a second); vtkRenderingOpenGL2
+        # registers VTK's OpenGL classes, so that vtkProperty() is the class VTK renders with
+        import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
         from vtkmodules.vtkRenderingCore import vtkProperty
 
         for name in ("ambient", "diffuse", "specular"):

@@ -90,8 +90,15 @@ def _start_window(size: tuple[int, int]) -> vtkRenderWindow:
     return window
 
 
+#: What :func:`gl_info` found, once per process (a render window reports it; it does not change).
+_GL_INFO: dict[str, str] = {}
+
+
 def gl_info() -> dict[str, str]:
     """Report which OpenGL VTK renders with here: backend, window class, vendor, renderer, version.
+
+    Asked once per process: from a window of its own, or from the first
+    :class:`VTKPipeline` that reported it (:meth:`VTKPipeline.gl_info`).
 
     Raises
     ------
@@ -105,21 +112,27 @@ def gl_info() -> dict[str, str]:
     >>> sorted(info)
     ['backend', 'renderer', 'vendor', 'version', 'vtk_version', 'window']
     """
-    window = _start_window((1, 1))
-    window.AddRenderer(vtkRenderer())
-    window.Render()
+    if not _GL_INFO:
+        window = _start_window((1, 1))
+        window.AddRenderer(vtkRenderer())
+        window.Render()
+        _window_info(window)
+        window.Finalize()
+    return dict(_GL_INFO)
+
+
+def _window_info(window: vtkRenderWindow) -> None:
+    """Fill :data:`_GL_INFO` from a window that has rendered."""
     report = window.ReportCapabilities()
     found = dict(re.findall(r"OpenGL (vendor|renderer|version) string:\s*([^\n]*)", report))
-    info = {
-        "backend": window.GetRenderingBackend(),
-        "window": window.GetClassName(),
-        "vendor": found.get("vendor", "").strip(),
-        "renderer": found.get("renderer", "").strip(),
-        "version": found.get("version", "").strip(),
-        "vtk_version": vtkVersion.GetVTKVersion(),
-    }
-    window.Finalize()
-    return info
+    _GL_INFO.update(
+        backend=window.GetRenderingBackend(),
+        window=window.GetClassName(),
+        vendor=found.get("vendor", "").strip(),
+        renderer=found.get("renderer", "").strip(),
+        version=found.get("version", "").strip(),
+        vtk_version=vtkVersion.GetVTKVersion(),
+    )
 
 
 def _rgb3(value: Any) -> np.ndarray:
@@ -258,6 +271,8 @@ class VTKPipeline:
     """
 
     def __init__(self, scene: Scene, shading: str = "phong") -> None:
+        import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (before any VTK object: the OpenGL classes VTK renders)
+
         check_scene(scene)
         shading = v.choice("shading", shading, SHADINGS)
         self.scene = scene
@@ -315,6 +330,24 @@ class VTKPipeline:
         known = self._gbuffer
         if known is not None and known.shading != self.shading:
             self._gbuffer = dataclasses.replace(known, normal=None, shading=self.shading)
+
+    def gl_info(self) -> dict[str, str]:
+        """:func:`gl_info`, read from this pipeline's window when not known yet (no window of its own).
+
+        Ask it after the pipeline's renders: reading the capabilities can leave the
+        context so that later renders of the window draw nothing.
+
+        Examples
+        --------
+        >>> import pyvista as pv, shadekit as sk
+        >>> with sk.VTKPipeline(sk.Scene(pv.Sphere(), window_size=(16, 12))) as pipe:
+        ...     pipe.gl_info() == sk.gl_info()
+        True
+        """
+        if not _GL_INFO:
+            self.window.Render()
+            _window_info(self.window)
+        return dict(_GL_INFO)
 
     def __enter__(self) -> VTKPipeline:
         return self

@@ -56,3 +56,19 @@ def test_a_plotter_check_does_not_import_the_whole_of_vtk():
         """
     )
     assert out == {"passed": True, "vtk": False}
+
+
+def test_the_first_render_of_a_new_process_draws_the_scene():
+    """VTK's objects are its OpenGL classes even when nothing imported VTK's OpenGL module before shadekit."""
+    out = _child(
+        """
+        import json
+        import numpy as np
+        import shadekit as sk
+        scene = sk.Scene(sk.bunny(), lights=sk.Headlight(), window_size=(80, 60))
+        first = sk.render_vtk(scene)
+        print(json.dumps({"same": bool(np.array_equal(first, sk.render_vtk(scene))),
+                          "covered": int((first != first[0, 0]).any(axis=2).sum())}))
+        """
+    )
+    assert out["same"] and out["covered"] > 500
