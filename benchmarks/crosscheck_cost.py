@@ -1,24 +1,22 @@
 """Cost of a cross-check: ``sk.crosscheck`` on the default scene next to VTK rendering the same three lit images.
 
-The cross-check renders, per shading, VTK's lit image, VTK's G-buffer (an id pass and
-value passes for positions and normals), for Gouraud VTK's unlit render of the vertex
-colours, and shadekit's images; then it measures them. The baseline is what a render
-test does without shadekit: VTK's three lit renders (flat, Gouraud, Phong), timed two
-ways, both warm (after one untimed run of everything, so EGL is up and numba's cache
-is loaded):
+The cross-check renders, in one window, VTK's three lit images, its G-buffer (an id pass
+and a value pass per position component) and for Gouraud VTK's unlit render of the vertex
+colours, and shadekit's images; then it measures them. The baseline is what a render test
+does without shadekit: VTK's three lit renders (flat, Gouraud, Phong) with
+``sk.render_vtk``, a fresh offscreen window each. Everything runs warm (after one untimed
+run, so that numba's cache is loaded), in turn, ``--repeats`` times, each reported as its
+median (and best), so that a busy machine slows all of them alike; the load average is
+printed beside. Two settings, as issue 11 states its goals:
 
-The three are run in turn, ``--repeats`` times, and each reported as its median, so
-that a busy machine slows all of them alike.
+``alone``
+    nothing else open in the process (as in a test): each window is the only one, so
+    each start pays for the OpenGL display. Goal: ``crosscheck`` at most 1.5x ``render_vtk``.
+``beside open windows``
+    one already-open VTK window per shading kept open (``VTKPipeline``), whose re-renders
+    are also timed: the bare cost of VTK's drawing. Goal: at most 2x ``render_vtk``.
 
-``render_vtk``
-    ``sk.render_vtk(scene, shading)`` three times: a fresh offscreen window each, as a
-    test calls it.
-``re-render``
-    one already-open VTK window per shading re-rendering (``VTKPipeline.lit``): the
-    bare cost of VTK's drawing.
-
-The goal is ``crosscheck`` at most 5x the ``render_vtk`` baseline. Saving the report's
-PNGs (``report.save``) is timed apart: it is not part of a render test's check.
+Saving the report (``report.save``) is timed apart (``benchmarks/report_cost.py`` compares it).
 
 Run: ``python benchmarks/crosscheck_cost.py [--repeats R] [--window-size W H] [--json]``
 """
@@ -27,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import tempfile
 
@@ -36,7 +35,7 @@ import shadekit as sk
 from shadekit.vtk_bridge import VTKPipeline
 
 SHADINGS = ("flat", "gouraud", "phong")
-GOAL = 5.0
+GOALS = {"alone": 1.5, "beside": 2.0}
 
 
 def main() -> None:
@@ -52,59 +51,70 @@ def main() -> None:
         for shading in SHADINGS:
             sk.render_vtk(scene, shading)
 
+    splits = {"alone": [], "beside": []}
+
+    def check(setting):
+        return lambda: splits[setting].append(sk.crosscheck(scene, SHADINGS).seconds)
+
+    load_before = os.getloadavg()
+    report = sk.crosscheck(scene, SHADINGS)  # warm-up: numba's cache, pymeshlab normals of the mesh (cached on it)
+    vtk_renders()
+    t_alone = interleaved([vtk_renders, check("alone")], args.repeats, best=True)
     pipes = [VTKPipeline(scene, shading) for shading in SHADINGS]
 
     def vtk_rerenders():
         for pipe in pipes:
             pipe.lit()
 
-    def check():
-        return sk.crosscheck(scene, SHADINGS)
-
-    report = check()  # warm-up: EGL, numba cache, pymeshlab normals of the mesh (cached on the mesh)
-    vtk_renders()
     vtk_rerenders()
-    splits = []
-    t_vtk, t_rerender, t_check = interleaved(
-        [vtk_renders, vtk_rerenders, lambda: splits.append(check().seconds)], args.repeats
-    )
+    t_beside = interleaved([vtk_renders, vtk_rerenders, check("beside")], args.repeats, best=True)
     with tempfile.TemporaryDirectory() as folder:
         (t_save,) = interleaved([lambda: report.save(folder)], max(1, args.repeats // 2))
     for pipe in pipes:
         pipe.close()
+    load_after = os.getloadavg()
 
     w, h = scene.window_size
     result = {
         "scene": f"default scene ({scene.actors[0].mesh.n_cells} triangles, {len(scene.lights)} lights, {w}x{h})",
         "renderer": report.gl.get("renderer", "?"),
-        "crosscheck_s": t_check,
-        "crosscheck_vtk_s": statistics.median(x["vtk"] for x in splits),
-        "crosscheck_shadekit_s": statistics.median(x["shadekit"] for x in splits),
-        "vtk_render_vtk_s": t_vtk,
-        "vtk_rerender_s": t_rerender,
-        "ratio": t_check / t_vtk,
-        "ratio_to_rerender": t_check / t_rerender,
-        "goal_ratio": GOAL,
+        "load_average": [load_before, load_after],
         "save_s": t_save,
         "passed": report.passed,
     }
+    for setting, ((vtk_median, vtk_best), *_, (check_median, check_best)) in (("alone", t_alone), ("beside", t_beside)):
+        result[setting] = {
+            "crosscheck_s": check_median,
+            "crosscheck_best_s": check_best,
+            "crosscheck_vtk_s": statistics.median(x["vtk"] for x in splits[setting]),
+            "crosscheck_shadekit_s": statistics.median(x["shadekit"] for x in splits[setting]),
+            "render_vtk_s": vtk_median,
+            "render_vtk_best_s": vtk_best,
+            "ratio": check_median / vtk_median,
+            "goal_ratio": GOALS[setting],
+        }
+    result["beside"]["rerender_s"] = t_beside[1][0]
     if args.json:
         print(json.dumps(result, indent=2))
         return
-    print(f"{result['scene']}, VTK on {result['renderer']}, median of {args.repeats}, warm")
     print(
-        f"  crosscheck (3 shadings)                  {t_check * 1000:8.1f} ms   (VTK's passes "
-        f"{result['crosscheck_vtk_s'] * 1000:.0f} ms, shadekit and metrics {result['crosscheck_shadekit_s'] * 1000:.0f} ms)"
+        f"{result['scene']}, VTK on {result['renderer']}, median (best) of {args.repeats}, warm, load average "
+        f"{load_before[0]:.2f} -> {load_after[0]:.2f} (1 min)"
     )
-    print(
-        f"  VTK: 3 lit renders with sk.render_vtk    {t_vtk * 1000:8.1f} ms   ratio {result['ratio']:.2f}x "
-        f"(goal <= {GOAL:g}x: {'met' if result['ratio'] <= GOAL else 'NOT met'})"
-    )
-    print(
-        f"  VTK: 3 lit re-renders of open windows    {t_rerender * 1000:8.1f} ms   ratio "
-        f"{result['ratio_to_rerender']:.2f}x"
-    )
-    print(f"  report.save (PNGs + report.json, apart)  {t_save * 1000:8.1f} ms")
+    for setting, title in (("alone", "nothing else open"), ("beside", "beside 3 open VTK windows")):
+        r = result[setting]
+        print(f"  {title}:")
+        print(
+            f"    crosscheck (3 shadings)                {r['crosscheck_s'] * 1000:8.1f} ms ({r['crosscheck_best_s'] * 1000:.1f})"
+            f"   VTK's passes {r['crosscheck_vtk_s'] * 1000:.0f} ms, shadekit and metrics "
+            f"{r['crosscheck_shadekit_s'] * 1000:.0f} ms"
+        )
+        print(
+            f"    VTK: 3 lit renders with sk.render_vtk  {r['render_vtk_s'] * 1000:8.1f} ms ({r['render_vtk_best_s'] * 1000:.1f})"
+            f"   ratio {r['ratio']:.2f}x (goal <= {r['goal_ratio']:g}x: {'met' if r['ratio'] <= r['goal_ratio'] else 'NOT met'})"
+        )
+    print(f"    VTK: 3 lit re-renders of open windows  {result['beside']['rerender_s'] * 1000:8.1f} ms")
+    print(f"  report.save (PNGs, report.json, index.html; apart) {t_save * 1000:8.1f} ms")
     print(f"  bars {'passed' if report.passed else 'FAILED'}")
 
 

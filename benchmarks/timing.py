@@ -5,14 +5,18 @@ from __future__ import annotations
 import statistics
 import time
 from collections.abc import Callable, Sequence
+from typing import Any
 
 
-def interleaved(fns: Sequence[Callable[[], object]], repeats: int) -> list[float]:
-    """Median wall time of each of ``fns``, run in turn ``repeats`` times (so that a busy machine slows all alike)."""
+def interleaved(fns: Sequence[Callable[[], object]], repeats: int, best: bool = False) -> list[Any]:
+    """Median wall time of each of ``fns``, run in turn ``repeats`` times (so that a busy machine slows all alike).
+
+    With ``best``, each is a ``(median, best)`` pair.
+    """
     times: list[list[float]] = [[] for _ in fns]
     for _ in range(repeats):
         for fn, out in zip(fns, times):
             t0 = time.perf_counter()
             fn()
             out.append(time.perf_counter() - t0)
-    return [statistics.median(t) for t in times]
+    return [(statistics.median(t), min(t)) if best else statistics.median(t) for t in times]
