@@ -225,6 +225,8 @@ class _Dispatcher(CPUDispatcher):
     another kernel) drops the literal types of constant arguments.
     """
 
+    _cache: Any  # numba's cache of the dispatcher (untyped in numba)
+
     def compile(self, sig: Any) -> Any:
         args, _ = sigutils.normalize_signature(sig)
         cache_path = getattr(self._cache, "_cache_path", None)

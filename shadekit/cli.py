@@ -45,7 +45,7 @@ from pathlib import Path
 from typing import Any
 
 from ._validate import MAX_WINDOW_SIDE
-from .kernel_cache import kernel_cache, warmup
+from .kernel_cache import compiling_beside, kernel_cache, warmup
 from .raster.shaders import MAX_SUPERSAMPLE
 from .reflection import MODELS
 from .rig import BAKE_FORMATS
@@ -349,8 +349,12 @@ def _crosscheck_all(scenes: list[Any], shadings: tuple[str, ...], jobs: int) -> 
     from .batch import crosscheck_many
 
     jobs = _jobs(jobs)
-    _announce_compiling()
-    with _Progress("compare", len(scenes)) as progress, _executor(jobs, len(scenes)) as executor:
+    cold = _announce_compiling()
+    with (
+        compiling_beside(cold and jobs == 1),
+        _Progress("compare", len(scenes)) as progress,
+        _executor(jobs, len(scenes)) as executor,
+    ):
         return crosscheck_many(scenes, executor, shadings, on_done=lambda i, _: progress.advance())
 
 
@@ -457,10 +461,15 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
-def _announce_compiling(modules: Sequence[str] | None = None) -> None:
-    """One line on stderr before work that will compile kernels (a cold cache), instead of silent seconds."""
-    if not kernel_cache(modules)["warm"]:
+def _announce_compiling(modules: Sequence[str] | None = None) -> bool:
+    """One line on stderr before work that will compile kernels (a cold cache), instead of silent seconds.
+
+    Returns whether the cache is cold.
+    """
+    cold = not kernel_cache(modules)["warm"]
+    if cold:
         print(COMPILING, file=sys.stderr, flush=True)
+    return cold
 
 
 def _info_data() -> dict[str, Any]:

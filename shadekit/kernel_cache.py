@@ -2,13 +2,17 @@
 
 numba compiles each kernel the first time it runs and keeps it on disk (:func:`shadekit._jit.cache_dir`);
 a CI job that keeps that folder between runs, or runs :func:`warmup` first, never waits for a compile
-in its tests.
+in its tests. On a cold cache, :func:`compiling_beside` compiles the reflection model's kernels in a
+child process while this one compiles the rasterizer's (numba compiles on one core; the cache's
+per-kernel locks, :mod:`shadekit._jit`, let each process read what the other wrote).
 """
 
 from __future__ import annotations
 
+import subprocess
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 from .reflection import MODELS
@@ -50,25 +54,13 @@ def kernel_cache(modules: Sequence[str] | None = None) -> dict[str, Any]:
     return {"folder": str(_jit.cache_dir()), "kernels": len(kernels), "cold": cold, "warm": not cold}
 
 
-def warmup() -> dict[str, Any]:
-    """Compile every shadekit kernel into the on-disk cache, by rendering and shading tiny scenes.
-
-    Renders a small scene (every kind of light) in every shading and reflection model, and
-    shades it per cell and per point; returns :func:`kernel_cache` afterwards.
-
-    Examples
-    --------
-    >>> warmup()["warm"]
-    True
-    """
+def _scene() -> Any:
+    """A small scene with every kind of light, whose renders use every kernel."""
     import pyvista as pv
 
-    from .camera import Camera
     from .lights import AmbientLight, AreaLight, DirectionalLight, Headlight, PointLight, SpotLight
     from .material import Material
-    from .raster import rasterize, render
     from .scene import Scene
-    from .shading import shade_cells, shade_points
 
     lights = [
         AmbientLight(intensity=0.2),
@@ -78,17 +70,73 @@ def warmup() -> dict[str, Any]:
         SpotLight(position=(0, 2, 2), focal_point=(0, 0, 0), cone_angle=30, exponent=2),
         AreaLight(center=(0, 2, 0), edge1=(0.5, 0, 0), edge2=(0, 0, 0.5), samples=(2, 2)),
     ]
-    scene = Scene(
+    return Scene(
         pv.Sphere(theta_resolution=8, phi_resolution=8),
         Material(specular=0.5, specular_power=10),
         lights,
         window_size=(16, 12),
     )
-    inside = Camera(position=(0, 0, 0.3), focal_point=(0, 0, 0), clipping_range=(0.1, 2))  # clips triangles
-    rasterize(scene.replace(camera=inside))
-    for shading in SHADINGS:
-        for model in MODELS:
-            render(scene, shading=shading, model=model)
+
+
+def _warm_reflection() -> None:
+    """Compile the reflection model's kernels (per cell and per point, as every shading calls them)."""
+    from .shading import shade_cells, shade_points
+
+    scene = _scene()
     shade_cells(scene)
     shade_points(scene)
+
+
+@contextmanager
+def compiling_beside(cold: bool) -> Iterator[None]:
+    """While inside, and only when ``cold``, a child process compiles the reflection model's kernels.
+
+    This process meanwhile compiles the rasterizer's (a cross-check rasterizes first); when
+    it reaches the reflection kernel it waits for the child's lock on it and reads it from
+    the cache. The child is stopped on leaving (its cache entries are written atomically).
+
+    Examples
+    --------
+    >>> with compiling_beside(cold=False):  # a warm cache: no child
+    ...     pass
+    """
+    child = None
+    if cold:
+        child = subprocess.Popen(
+            [sys.executable, "-c", "from shadekit.kernel_cache import _warm_reflection; _warm_reflection()"],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    try:
+        yield
+    finally:
+        if child is not None:
+            child.terminate()
+            child.wait()
+
+
+def warmup() -> dict[str, Any]:
+    """Compile every shadekit kernel into the on-disk cache, by rendering and shading tiny scenes.
+
+    Renders a small scene (every kind of light) in every shading and reflection model, and
+    shades it per cell and per point (the reflection model's kernels in a child process
+    meanwhile, :func:`compiling_beside`); returns :func:`kernel_cache` afterwards.
+
+    Examples
+    --------
+    >>> warmup()["warm"]
+    True
+    """
+    from .camera import Camera
+    from .raster import rasterize, render
+
+    scene = _scene()
+    with compiling_beside(cold=not kernel_cache()["warm"]):
+        inside = Camera(position=(0, 0, 0.3), focal_point=(0, 0, 0), clipping_range=(0.1, 2))  # clips triangles
+        rasterize(scene.replace(camera=inside))
+        for shading in SHADINGS:
+            for model in MODELS:
+                render(scene, shading=shading, model=model)
+        _warm_reflection()
     return kernel_cache()

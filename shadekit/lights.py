@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -485,6 +485,7 @@ def _read_vtk_light(vtk_light: Any) -> DirectionalLight | Headlight | PointLight
 
     if not isinstance(vtk_light, vtkLight):
         raise ValidationError(f"expected a vtkLight or pyvista.Light, got {type(vtk_light).__name__}")
+    vtk_light = cast(Any, vtk_light)  # VTK's stubs type tuples loosely; the lights validate what they get
     if not vtk_light.GetSwitch():
         raise ValidationError("this vtkLight is switched off, so VTK does not use it: leave it out")
     color = vtk_light.GetDiffuseColor()

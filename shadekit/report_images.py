@@ -86,10 +86,37 @@ def _vmax(m: Measurement) -> float:
     return max(2.0, float(np.ceil(m.metrics.max_abs)))
 
 
+def _per_image(convert: Any) -> Any:
+    """``convert`` of a measurement's (frozen) image, remembered for the last few images.
+
+    The measurements of one shading share VTK's image (and two of Gouraud's share
+    shadekit's), so that each is converted once per report. An image is known by identity
+    and kept alive beside its result, so a new image never takes an old one's place.
+    """
+    known: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+    def converted(image: np.ndarray) -> np.ndarray:
+        hit = known.get(id(image))
+        if hit is not None and hit[0] is image and not image.flags.writeable:
+            return hit[1]
+        out = convert(image)
+        if not image.flags.writeable:
+            if len(known) >= 4:
+                known.pop(next(iter(known)))
+            known[id(image)] = (image, out)
+        return out
+
+    return converted
+
+
+@_per_image
 def _levels(image: np.ndarray) -> np.ndarray:
     """An image of a measurement in 8-bit levels, as :func:`shadekit.to_levels` gives it (``measure`` checked it)."""
     rgb = image[:, :, :3]
     return rgb.astype(np.float64) if rgb.dtype == np.uint8 else rgb.astype(np.float64) * LEVELS
+
+
+_uint8 = _per_image(image_to_uint8)
 
 
 def _heat_rgb(m: Measurement) -> np.ndarray:
@@ -292,8 +319,8 @@ def _side_by_side(m: Measurement, heat: np.ndarray) -> Any:
     x0, top = SIDE_BY_SIDE_ORIGIN
     canvas = Image.new("RGB", (x0 + 3 * (w + _GAP) + bar.width + _MARGIN, top + max(h, bar.height) + _MARGIN), "white")
     panels = (
-        ("VTK", image_to_uint8(m.vtk_image)),
-        ("shadekit", image_to_uint8(m.shadekit_image)),
+        ("VTK", _uint8(m.vtk_image)),
+        ("shadekit", _uint8(m.shadekit_image)),
         ("|difference| on compared pixels", heat),
     )
     for k, (label, image) in enumerate(panels):

@@ -109,3 +109,15 @@ def test_heat_map_is_the_difference_map_in_colour():
     vmax = max(2.0, float(np.ceil(off.metrics.max_abs)))
     expected = _heat_lut()[_heat_index(sk.difference_map(off.vtk_image, off.shadekit_image) / vmax)]
     assert np.array_equal(_heat_rgb(off), expected)
+
+
+def test_conversions_of_a_frozen_image_are_shared_and_a_writeable_one_is_converted_anew():
+    from shadekit._arrays import frozen
+    from shadekit.report_images import _levels
+
+    image = frozen(np.full((2, 2, 3), 0.5))
+    assert _levels(image) is _levels(image) and float(_levels(image)[0, 0, 0]) == 127.5
+    loose = np.full((2, 2, 3), 0.5)
+    first = _levels(loose)
+    loose[:] = 1.0
+    assert float(first[0, 0, 0]) == 127.5 and float(_levels(loose)[0, 0, 0]) == 255.0
