@@ -305,6 +305,7 @@ class VTKPipeline:
             self.renderer.AddActor(a.actor)
         self.window.AddRenderer(self.renderer)
         self._gbuffer: VTKGBuffer | None = None
+        self._value_passes: tuple[Any, ...] | None = None
         self.set_shading(shading)
 
     def set_shading(self, shading: str) -> None:
@@ -421,18 +422,28 @@ class VTKPipeline:
         return self._render(background)
 
     def _value_pass(self, name: str, component: int) -> np.ndarray:
-        """One ``vtkValuePass`` render of one component of a point-data array: ``(H, W)`` float32, NaN off it."""
-        from vtkmodules.vtkRenderingOpenGL2 import vtkCameraPass, vtkRenderPassCollection, vtkSequencePass, vtkValuePass
+        """One ``vtkValuePass`` render of one component of a point-data array: ``(H, W)`` float32, NaN off it.
 
-        value_pass = vtkValuePass()
+        The pass and its chain are built once per pipeline and pointed at each array and component in turn.
+        """
+        if self._value_passes is None:
+            from vtkmodules.vtkRenderingOpenGL2 import (
+                vtkCameraPass,
+                vtkRenderPassCollection,
+                vtkSequencePass,
+                vtkValuePass,
+            )
+
+            passes = vtkRenderPassCollection()
+            passes.AddItem(vtkValuePass())
+            sequence = vtkSequencePass()
+            sequence.SetPasses(passes)
+            camera_pass = vtkCameraPass()
+            camera_pass.SetDelegatePass(sequence)
+            self._value_passes = (passes.GetItemAsObject(0), camera_pass, passes, sequence)
+        value_pass, camera_pass = self._value_passes[:2]
         value_pass.SetInputArrayToProcess(_VALUE_PASS_POINT_DATA, name)
         value_pass.SetInputComponentToProcess(component)
-        passes = vtkRenderPassCollection()
-        passes.AddItem(value_pass)
-        sequence = vtkSequencePass()
-        sequence.SetPasses(passes)
-        camera_pass = vtkCameraPass()
-        camera_pass.SetDelegatePass(sequence)
         self.renderer.SetPass(camera_pass)
         try:
             self.window.Render()
