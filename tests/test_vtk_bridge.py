@@ -242,3 +242,21 @@ def test_bad_arguments() -> None:
         sk.render_vtk(scene, shading="smooth")
     with pytest.raises(sk.ValidationError, match="Scene"):
         sk.vtk_gbuffer(pv.Sphere())
+
+
+def test_switching_the_shading_of_one_pipeline_renders_as_a_pipeline_of_that_shading():
+    """set_shading in any order (flat's and the smooth polydata both built once) gives render_vtk's pixels."""
+    plotter = pv.Plotter(off_screen=True, window_size=(80, 60))
+    plotter.add_mesh(pv.Sphere(), color="tan", specular=0.4, smooth_shading=True)
+    plotter.add_mesh(pv.Cube(center=(1, 0, 0)), scalars=np.arange(6.0), show_scalar_bar=False)
+    scene = sk.Scene.from_plotter(plotter)
+    plotter.close()
+    with sk.VTKPipeline(scene, "gouraud") as pipe:
+        ids = pipe.gbuffer(normals=False)
+        for shading in ("flat", "phong", "flat", "gouraud"):
+            pipe.set_shading(shading)
+            assert np.array_equal(pipe.lit(), sk.render_vtk(scene, shading)), shading
+        assert pipe.gbuffer(normals=False).cell_id is ids.cell_id  # the ids are kept across shadings
+        read = pipe.gbuffer()  # the normals of the shading switched to last
+    fresh = sk.vtk_gbuffer(scene, "gouraud")
+    assert read.shading == "gouraud" and np.array_equal(read.normal, fresh.normal)
