@@ -30,7 +30,7 @@ from .raster.fragments import interpolated
 from .raster.shaders import compose
 from .report import CrossCheckReport
 from .scene import Scene
-from .scene_summary import float32_notes, gl_info_once, scene_summary
+from .scene_summary import float32_notes, scene_summary
 from .shading import SHADINGS, point_illumination
 from .window_check import window_crosscheck
 
@@ -319,7 +319,6 @@ def crosscheck(
     shadings = _shadings(SHADINGS if shadings is None else shadings)
     width, height = scene.window_size
     ensure_memory(f"a cross-check of {width}x{height} pixels", width * height * CROSSCHECK_BYTES_PER_PIXEL)
-    gl = gl_info_once()
     seconds = {"vtk": 0.0, "shadekit": 0.0}
     t0 = time.perf_counter()
     ours = rasterize(scene)  # visibility does not depend on the shading: once for all
@@ -360,6 +359,7 @@ def crosscheck(
             measurements.extend(_measured(shading, checks))
             seconds["shadekit"] += time.perf_counter() - t0
         t0 = time.perf_counter()
+        gl = pipe.gl_info()  # read from this window after its renders (no window of its own), once per process
     seconds["vtk"] += time.perf_counter() - t0  # closing the window
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start

@@ -1,22 +1,13 @@
-"""What a report says about the scene it checked: a summary of it, VTK's OpenGL, and float32 far from the origin."""
+"""What a report says about the scene it checked: a summary of it, and float32 far from the origin."""
 
 from __future__ import annotations
 
-import functools
 from dataclasses import asdict
 from typing import Any
 
 import numpy as np
 
 from .scene import Scene, describe_mesh
-
-
-@functools.lru_cache(maxsize=1)
-def gl_info_once() -> dict[str, str]:
-    """:func:`shadekit.gl_info`, asked once per process (it opens a window of its own)."""
-    from .vtk_bridge import gl_info
-
-    return gl_info()
 
 
 def scene_summary(scene: Scene) -> dict[str, Any]:

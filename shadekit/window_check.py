@@ -51,7 +51,7 @@ from .plotter_import import LEFT_OUT_REASONS, LeftOut, RendererParts, read_rende
 from .raster import render
 from .raster.multisample import render_multisampled
 from .scene import Scene
-from .scene_summary import gl_info_once, scene_summary
+from .scene_summary import scene_summary
 from .shading import SHADINGS
 
 #: The thresholds of a window check (metric, op, limit).
@@ -346,6 +346,7 @@ def window_crosscheck(
     >>> pl.close()
     """
     from .report import CrossCheckReport
+    from .vtk_bridge import gl_info
 
     start = time.perf_counter()
     shading = window_shadings(shadings)
@@ -407,4 +408,4 @@ def window_crosscheck(
     seconds["total"] = time.perf_counter() - start
     summary = {"source": "window", "window_size": list(shot.shape[1::-1]), "multi_samples": samples}
     summary.update(summaries[0] if len(summaries) == 1 else {"renderers": summaries})
-    return CrossCheckReport(tuple(measurements), summary, gl_info_once(), seconds, tuple(not_checked), tuple(diagnosis))
+    return CrossCheckReport(tuple(measurements), summary, gl_info(), seconds, tuple(not_checked), tuple(diagnosis))
