@@ -45,6 +45,44 @@ class ColorTexture(NamedTuple):
     table: np.ndarray
 
 
+@dataclass(frozen=True)
+class EdgeStyle:
+    """The edges VTK draws over a surface with ``show_edges=True``: colour, line width and opacity.
+
+    VTK draws them in the surface's own pass (:mod:`shadekit.raster.edges`): near each
+    polygon edge the fragment's ambient colour is mixed towards ``color`` and its diffuse
+    colour towards black, before lighting, by up to ``opacity``, over about ``line_width``
+    pixels across the edge (half of it on each side).
+
+    Parameters
+    ----------
+    color : RGB triple or colour name
+        ``edge_color`` (``vtkProperty.GetEdgeColor``).
+    line_width : float
+        ``line_width`` in pixels, >= 0 (``vtkProperty.GetLineWidth``).
+    opacity : float
+        ``edge_opacity`` in [0, 1] (``vtkProperty.GetEdgeOpacity``).
+
+    Examples
+    --------
+    >>> from shadekit.mesh_actor import EdgeStyle
+    >>> EdgeStyle("red", line_width=3)
+    EdgeStyle(color=(1.0, 0.0, 0.0), line_width=3.0, opacity=1.0)
+    """
+
+    color: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    line_width: float = 1.0
+    opacity: float = 1.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "color", v.rgb("EdgeStyle color", self.color))
+        object.__setattr__(self, "line_width", v.non_negative("EdgeStyle line_width", self.line_width))
+        opacity = v.non_negative("EdgeStyle opacity", self.opacity)
+        if opacity > 1:
+            raise ValidationError(f"EdgeStyle opacity must be in [0, 1], got {opacity!r}")
+        object.__setattr__(self, "opacity", opacity)
+
+
 @dataclass(frozen=True, eq=False)
 class MeshActor:
     """One mesh of a scene with its material and colouring, as one ``add_mesh`` call.
@@ -86,6 +124,10 @@ class MeshActor:
         (:class:`ColorTexture`; :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>`
         reads it for a window check). The ``scalars`` still give the vertex colours, which
         Gouraud shading and VTK's side of a scene check use.
+    edges : EdgeStyle, optional
+        Draw the polygons' edges over the surface as VTK does for ``show_edges=True``
+        (:class:`EdgeStyle`, :mod:`shadekit.raster.edges`), in the per-fragment shadings
+        (Phong, and flat with ``model="vtk"``); a window check reads it from the plotter.
 
     Attributes
     ----------
@@ -112,6 +154,7 @@ class MeshActor:
     weighting: str = "angle"
     feature_angle: float | None = None
     color_texture: ColorTexture | None = field(default=None, repr=False)
+    edges: EdgeStyle | None = None
     _colors: tuple[str, np.ndarray] | None = field(default=None, init=False, repr=False)
     _texture: ColorTexture | None = field(default=None, init=False, repr=False)
 
@@ -123,6 +166,8 @@ class MeshActor:
         v.choice("weighting", self.weighting, WEIGHTINGS)
         if self.rgb not in (None, True, False):
             raise ValidationError(f"rgb must be True, False or None, got {v.short(self.rgb)}")
+        if self.edges is not None and not isinstance(self.edges, EdgeStyle):
+            raise ValidationError(f"edges must be a shadekit.mesh_actor.EdgeStyle or None, got {v.short(self.edges)}")
         if self.scalars is None:
             object.__setattr__(self, "mesh", self._split(polygons(self.mesh)))
             check_surface(self.mesh, self.normals)

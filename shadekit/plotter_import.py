@@ -48,6 +48,7 @@ import numpy as np
 import pyvista as pv
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import reference
+from vtkmodules.vtkCommonDataModel import vtkDataSetAttributes
 from vtkmodules.vtkRenderingCore import vtkActor, vtkActor2D, vtkLight, vtkPolyDataMapper
 
 from ._typing import WindowSize
@@ -55,7 +56,7 @@ from .camera import Camera
 from .errors import ValidationError
 from .lights import AmbientLight, Headlight, Light
 from .material import Material
-from .mesh_actor import ColorTexture, MeshActor
+from .mesh_actor import ColorTexture, EdgeStyle, MeshActor
 
 _COLORS = "vtk_colors"
 _VTK_SURFACE, _VTK_PBR = 2, 3
@@ -198,7 +199,29 @@ def unlit_material(material: Material) -> Material:
     )
 
 
-def _mesh_actor(what: str, actor: vtkActor, color_texture: bool) -> MeshActor:
+def _edges_not_modelled(actor: vtkActor) -> str:
+    """Why the edges of a visible surface with ``show_edges=True`` are not modelled ("" when they are).
+
+    :mod:`shadekit.raster.edges` models VTK's edges of polygons; not its fake tubes, the
+    edge flags that hide some edges, or the edges inside triangle strips.
+    """
+    prop = actor.GetProperty()
+    data = actor.GetMapper().GetInput()
+    if prop.GetRenderLinesAsTubes():
+        return "show_edges=True with render_lines_as_tubes=True"
+    if data.GetPointData().GetAttribute(vtkDataSetAttributes.EDGEFLAG) is not None:
+        return "show_edges=True with edge flags (vtkDataSetAttributes EDGEFLAG)"
+    if hasattr(data, "GetNumberOfStrips") and data.GetNumberOfStrips():
+        return "show_edges=True on triangle strips"
+    return ""
+
+
+def _edge_style(actor: vtkActor) -> EdgeStyle:
+    prop = actor.GetProperty()
+    return EdgeStyle(prop.GetEdgeColor(), prop.GetLineWidth(), prop.GetEdgeOpacity())
+
+
+def _mesh_actor(what: str, actor: vtkActor, color_texture: bool, edges: bool = False) -> MeshActor:
     mapper = actor.GetMapper()
     data = pv.wrap(mapper.GetInput())
     if data is None or data.n_points == 0:
@@ -221,6 +244,7 @@ def _mesh_actor(what: str, actor: vtkActor, color_texture: bool) -> MeshActor:
         preference="point" if colors is None else colors[0],
         normals="mesh" if normals is not None else "pymeshlab",
         color_texture=texture,
+        edges=_edge_style(actor) if edges else None,
     )
 
 
@@ -372,7 +396,7 @@ def viewport_pixels(viewport: Any, window_size: tuple[int, int]) -> tuple[int, i
 
 
 def read_renderer(
-    plotter: Any, renderer: int | tuple[int, int] | None = None, color_texture: bool = False
+    plotter: Any, renderer: int | tuple[int, int] | None = None, color_texture: bool = False, edges: bool = False
 ) -> RendererParts:
     """Read one renderer of a ``pyvista.Plotter`` for a check: a Scene's parts and what is left out of it.
 
@@ -383,7 +407,10 @@ def read_renderer(
     interpolates before mapping (PyVista's default) get VTK's colour texture
     (:class:`~shadekit.mesh_actor.ColorTexture`), so that shadekit colours each fragment
     as VTK does; without it they are vertex colours, which VTK's side of a scene check
-    renders the same way.
+    renders the same way. With ``edges``, the edges of ``show_edges=True`` become the
+    mesh's :class:`~shadekit.mesh_actor.EdgeStyle` (:mod:`shadekit.raster.edges`, which
+    shadekit draws as VTK does) and are no longer left out, but where that model does not
+    cover them (``render_lines_as_tubes``, edge flags, triangle strips).
 
     Examples
     --------
@@ -418,10 +445,12 @@ def read_renderer(
         if why is not None:
             left_out.append(LeftOut(what, *why, prop))
             continue
-        meshes.append(_mesh_actor(what, prop, color_texture))
+        shown = bool(prop.GetProperty().GetEdgeVisibility())
+        not_modelled = _edges_not_modelled(prop) if shown and edges else "show_edges=True"
+        meshes.append(_mesh_actor(what, prop, color_texture, edges=shown and not not_modelled))
         shadings.append(_PREDICTED_SHADING.get(prop.GetProperty().GetInterpolation(), "phong"))
-        if prop.GetProperty().GetEdgeVisibility():
-            left_out.append(LeftOut(what, "edges", "show_edges=True", prop))
+        if shown and not_modelled:
+            left_out.append(LeftOut(what, "edges", not_modelled, prop))
     if not meshes:
         why = "; ".join(map(str, left_out))
         raise ValidationError("the plotter has no visible mesh a Scene can hold" + (f" ({why})" if why else ""))

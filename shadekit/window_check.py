@@ -366,7 +366,7 @@ def window_crosscheck(
     for k, ren in enumerate(plotter.renderers):
         why = _whole_viewport_reason(ren)
         try:
-            read = read_renderer(plotter, k, color_texture=True)
+            read = read_renderer(plotter, k, color_texture=True, edges=True)
         except ValidationError as error:
             read, why = None, why or str(error)
         renderers.append(_Renderer(read, ren, why))

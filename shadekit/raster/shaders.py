@@ -19,6 +19,10 @@ pixel:
 Back faces (clockwise on screen) are lit with the normal flipped, as VTK's two-sided
 lighting does. The total is clamped to [0, 1] as the framebuffer clamps it; the image's
 ``overflow`` counts the pixel channel values above 1 before clamping.
+
+A mesh with :attr:`~shadekit.MeshActor.edges` gets VTK's edges (``show_edges=True``,
+:mod:`shadekit.raster.edges`) in the shadings that light per fragment: Phong, and flat
+with ``model="vtk"``.
 """
 
 from __future__ import annotations
@@ -37,6 +41,7 @@ from ..material import PointMaterial
 from ..reflection import MODELS, illuminate
 from ..scene import MeshActor, Scene, check_scene
 from ..shading import SHADINGS, point_illumination
+from .edges import edge_mix, with_edges
 from .fragments import Fragments, fragment_normals, fragment_positions, interpolated
 from .gbuffer import GBuffer
 
@@ -144,12 +149,15 @@ class FragmentSurface(NamedTuple):
     material: PointMaterial  #: the material with the fragment's base colour
 
 
-def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> FragmentSurface:
+def fragment_surface(
+    actor: MeshActor, frag: Fragments, shading: str, edges: np.ndarray | None = None
+) -> FragmentSurface:
     """Interpolate the surface a per-pixel shader lights at each fragment: position, normal, material.
 
     The normal is the cell normal for ``"flat"`` (VTK's flat shading) or the interpolated
     point normal, flipped on back faces (two-sided lighting); the material carries the
-    fragment's base colour (point colours interpolated, cell colours looked up).
+    fragment's base colour (point colours interpolated, cell colours looked up), and with
+    ``edges`` (:func:`~shadekit.raster.edges.edge_mix` of each fragment) VTK's edge colouring.
 
     Examples
     --------
@@ -162,25 +170,24 @@ def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> Fragmen
     """
     surf = actor.surface()
     normals = surf.cell_normals[frag.cell] if shading == "flat" else fragment_normals(frag, surf)
-    return FragmentSurface(
-        fragment_positions(frag, surf),
-        _oriented(normals, frag),
-        actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag), in_unit_range=False),
-    )
+    material = actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag), in_unit_range=False)
+    if edges is not None and actor.edges is not None:
+        material = with_edges(material, edges, actor.edges.color)
+    return FragmentSurface(fragment_positions(frag, surf), _oriented(normals, frag), material)
 
 
-def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
-    at = fragment_surface(actor, frag, "phong")
+def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str, edges):
+    at = fragment_surface(actor, frag, "phong", edges)
     lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False)
     return lit.total, lit.overflow
 
 
-def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
+def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str, edges):
     surf = actor.surface()
     cell_rgb = actor.cell_colors()
     if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
         # (VTK interpolates point colours even with flat interpolation: tests/test_crosscheck.py, point scalars)
-        at = fragment_surface(actor, frag, "flat")
+        at = fragment_surface(actor, frag, "flat", edges)
         lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False)
         return lit.total, lit.overflow
     # the lecture's flat shading (as cell_illumination): one value per polygon, at its centroid with its
@@ -198,7 +205,7 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
     return total, int(np.count_nonzero(total > 1.0))
 
 
-def _shade_gouraud(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
+def _shade_gouraud(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str, edges):
     surf = actor.surface()
     groups = [(frag.front_facing, point_illumination(actor, scene, model, clamp=False).total)]
     if not frag.front_facing.all():  # the vertices lit from behind, for the back faces in view
@@ -296,7 +303,10 @@ def shade(
         part = frag.subset(sel)
         if part.index.shape[0] == 0:
             continue
-        total, over = shader(actor, part, scene, lights, model)
+        edges = None  # VTK's edges (show_edges=True), mixed in by the per-fragment shaders
+        if actor.edges is not None:
+            edges = edge_mix(actor, part, scene.camera, gbuffer.window_size, gbuffer.window_size[0] / scene.window_size[0])
+        total, over = shader(actor, part, scene, lights, model, edges)
         overflow += over
         if sel is None:
             rgb = total

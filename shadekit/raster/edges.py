@@ -1,0 +1,166 @@
+"""Surface with edges as VTK 9.7 draws it (``show_edges=True``): one pass, the edges mixed into each fragment.
+
+VTK draws a surface and its edges in one pass (``vtkOpenGLPolyDataMapper::ReplaceShaderEdges``
+with the geometry shader ``vtkPolyDataEdgesGS.glsl``, desktop OpenGL). Read in the VTK 9.7.2
+wheel's own shader strings and measured against its renders (``tests/raster/test_edges.py``):
+
+1. **Edge equations, per triangle** (geometry shader). The triangle's vertices in window
+   pixels, ``p_i = (c_i.xy / c_i.w * 0.5 + 0.5) * (W, H)`` (the viewport's size; ``c_i`` the
+   clip coordinates), and for each edge ``i`` from ``p_i`` to ``p_{i+1}`` the unit normal
+   ``n_i = s * (-t_y, t_x)`` of its direction ``t``, turned inwards by the triangle's winding
+   ``s = sign(cross(p_1 - p_0, p_2 - p_0))``. The triangle is emitted as it is: not widened,
+   so an edge is drawn half by each of the two triangles that share it, and a silhouette
+   edge only on its inner side.
+2. **Hidden edges** (``vtkOpenGLIndexBufferObject::AppendTriangleIndexBuffer``). A polygon
+   of ``n > 3`` corners is fanned into triangles ``(v_0, v_k, v_{k+1})``, ``k = 1 .. n - 2``;
+   its edge bits say which triangle edges are polygon edges: edge 1 always, edge 0 for the
+   first triangle, edge 2 for the last (a quad's diagonal is hidden). A triangle keeps all
+   three. A hidden edge's distance is pushed out by one line width (``edgeEqn[i].z``).
+   (A mesh of triangles only, with 32-bit cell arrays, uploads no bits at all: every edge
+   shows, as with the bits of a triangle.)
+3. **Per fragment, at the pixel centre** ``f = gl_FragCoord.xy`` (also for the samples of a
+   multisampled pixel: without sample shading, the centre), with ``line_width`` the
+   property's, but at least :data:`MIN_LINE_WIDTH` (VTK's uniform; measured: a width of 1
+   draws as 1.1):
+   ``edist_i = dot(n_i, f) - dot(n_i, p_i) + (line_width if edge i is hidden else 0)``,
+   ``emix = clamp(0.5 + 0.5 * line_width - min_i edist_i, 0, 1)``. The shader also discards
+   a fragment more than half a pixel outside a hidden edge; that never happens on llvmpipe,
+   whose samples lie within 0.4 pixel of the centre (:data:`~shadekit.raster.multisample.SAMPLE_POSITIONS`):
+   a triangle that covers a sample of the pixel has the centre less than 0.4 pixel outside it.
+4. **Colour, before lighting**: ``diffuse = mix(diffuse, 0, emix * edge_opacity)`` and
+   ``ambient = mix(ambient, edge_color, emix * edge_opacity)``, where ``ambient`` and
+   ``diffuse`` are coefficient x colour (:class:`~shadekit.PointMaterial`). The specular
+   term is left as it is; the edge colour enters as unlit ambient.
+
+shadekit applies this where it lights per fragment (Phong, and flat with ``model="vtk"``);
+the lecture's flat shading (one value per polygon) and Gouraud shading (vertex colours) do
+not draw edges. ``render_lines_as_tubes``, VTK's edge flags (``vtkDataSetAttributes::EDGEFLAG``)
+and triangle strips are not modelled (:func:`shadekit.plotter_import.read_renderer` leaves
+their edges out).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..material import PointMaterial
+from ..mesh import polygon_corners
+from ..mesh_actor import MeshActor
+from .clip import clip_matrix
+from .fragments import Fragments
+
+#: The narrowest line width VTK's edge shader is given: ``lineWidth < 1.1 ? 1.1 : lineWidth``
+#: (``vtkOpenGLPolyDataMapper::SetMapperShaderParameters``); a width of 1 draws as 1.1.
+MIN_LINE_WIDTH = 1.1
+
+
+def edge_values(actor: MeshActor) -> np.ndarray:
+    """VTK's edge bits of each triangle of the actor's surface: bit ``i`` set where edge ``i`` is a polygon edge.
+
+    Edge ``i`` of a triangle runs from its point ``i`` to point ``i + 1`` (mod 3), in
+    ``surface.triangles`` order (VTK's fan of each polygon).
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> edge_values(sk.MeshActor(pv.Plane(i_resolution=1, j_resolution=1))).tolist()  # a quad: its diagonal hidden
+    [3, 6]
+    >>> edge_values(sk.MeshActor(pv.Sphere()))[:3].tolist()
+    [7, 7, 7]
+    """
+    sizes = polygon_corners(actor.mesh)[1]
+    cells = actor.surface().triangle_cells
+    per_cell = sizes - 2
+    k = np.arange(cells.size) - np.repeat(np.cumsum(per_cell) - per_cell, per_cell)  # 0 .. n - 3 within its polygon
+    n = sizes[cells]
+    return (2 | np.where(k == 0, 1, 0) | np.where(k == n - 3, 4, 0)).astype(np.uint8)
+
+
+def window_positions(actor: MeshActor, camera: Any, window_size: tuple[int, int]) -> np.ndarray:
+    """The actor's points in window pixels ``(x, y)``, y up from the bottom, as VTK's edge shader places them.
+
+    ``(c.xy / c.w * 0.5 + 0.5) * (W, H)`` with ``c`` the clip coordinates: no clipping, the
+    division by ``w`` whatever its sign, as the geometry shader does.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Plane(), window_size=(40, 30))
+    >>> window_positions(scene.actors[0], scene.camera, (40, 30)).shape
+    (121, 2)
+    """
+    width, height = window_size
+    points = actor.surface().points
+    matrix = clip_matrix(camera, width / height)
+    clip = points @ matrix[:, :3].T + matrix[:, 3]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ndc = clip[:, :2] / clip[:, 3:4]
+    return (ndc * 0.5 + 0.5) * np.array([width, height], dtype=np.float64)
+
+
+def edge_mix(actor: MeshActor, frag: Fragments, camera: Any, window_size: tuple[int, int], scale: float = 1.0) -> np.ndarray:
+    """How much of each fragment is edge: VTK's ``emix * edge_opacity`` at the pixel centre, in [0, 1].
+
+    Parameters
+    ----------
+    actor : MeshActor
+        A mesh with :attr:`~shadekit.MeshActor.edges`.
+    frag : Fragments
+        Its fragments (of a G-buffer of ``window_size``).
+    camera : Camera
+        The scene's camera.
+    window_size : (width, height)
+        The G-buffer's size in pixels.
+    scale : float
+        Pixels of the G-buffer per pixel of the window (a supersampled render's factor): the
+        line width is scaled by it.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> from shadekit.mesh_actor import EdgeStyle
+    >>> actor = sk.MeshActor(pv.Plane(i_resolution=1, j_resolution=1), edges=EdgeStyle(line_width=3))
+    >>> scene = sk.Scene(actor, window_size=(40, 30))
+    >>> frag = sk.rasterize(scene).fragments
+    >>> mix = edge_mix(actor, frag, scene.camera, (40, 30))
+    >>> float(mix.min()), float(mix.max())  # the square's middle, and along its four sides
+    (0.0, 1.0)
+    """
+    style = actor.edges
+    if style is None:
+        return np.zeros(frag.index.shape[0])
+    width, height = window_size
+    line_width = max(style.line_width, MIN_LINE_WIDTH) * scale
+    pos = window_positions(actor, camera, window_size)
+    corners = pos[actor.surface().triangles[frag.triangle]]  # (N, 3, 2)
+    ends = np.roll(corners, -1, axis=1)  # edge i runs from corner i to corner i + 1
+    side = ends - corners
+    length = np.linalg.norm(side, axis=2, keepdims=True)
+    unit = np.divide(side, length, out=np.zeros_like(side), where=length > 0)
+    e01, e02 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+    winding = np.sign(e01[:, 0] * e02[:, 1] - e01[:, 1] * e02[:, 0])[:, None]
+    normal = np.stack([-unit[..., 1], unit[..., 0]], axis=2) * winding[:, :, None]
+    row, col = np.divmod(frag.index, width)
+    centre = np.stack([col + 0.5, (height - 1 - row) + 0.5], axis=1)  # gl_FragCoord, y up
+    edist = np.einsum("nij,nj->ni", normal, centre) - np.einsum("nij,nij->ni", normal, corners)
+    hidden = (edge_values(actor)[frag.triangle][:, None] >> np.arange(3)) & 1 == 0
+    edist = edist + np.where(hidden, line_width, 0.0)
+    emix = np.clip(0.5 + 0.5 * line_width - edist.min(axis=1), 0.0, 1.0)
+    return emix * style.opacity
+
+
+def with_edges(material: PointMaterial, mix: np.ndarray, color: tuple[float, float, float]) -> PointMaterial:
+    """The fragments' material with VTK's edge colouring: ambient towards ``color``, diffuse towards black, by ``mix``.
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> m = with_edges(sk.Material(color=(1, 1, 1), ambient=0.2).per_point(), np.array([0.0, 1.0]), (1.0, 0.0, 0.0))
+    >>> m.ambient.tolist(), m.diffuse.tolist()
+    ([[0.2, 0.2, 0.2], [1.0, 0.0, 0.0]], [[1.0, 1.0, 1.0], [0.0, 0.0, 0.0]])
+    """
+    keep = (1.0 - mix)[:, None]
+    ambient = material.ambient * keep + mix[:, None] * np.asarray(color, dtype=np.float64)
+    return material._replace(ambient=ambient, diffuse=material.diffuse * keep)
