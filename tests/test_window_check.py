@@ -79,17 +79,19 @@ def test_scalar_bar_text_and_axes_are_left_out_by_reason_and_the_rest_matches() 
     assert any("vtkScalarBarActor" in why and "'title'" in why for _, why in report.not_checked)
 
 
-def test_edges_are_left_out_and_a_check_that_compares_too_little_fails() -> None:
+def test_edges_are_modelled_and_a_check_that_compares_too_little_fails() -> None:
     pl = _plotter()
     pl.add_mesh(pv.Cube(), show_edges=True, edge_color="red", line_width=2)
     coarse = window_crosscheck(pl)
     pl.close()
     assert coarse.passed, coarse.failures()
-    assert _left_out(coarse)["edges (show_edges=True)"] > 100
+    assert _left_out(coarse) == {} and _bars(coarse)["compared_fraction"] == 1.0  # shadekit.raster.edges
     pl = _plotter()
-    pl.add_mesh(pv.Sphere(theta_resolution=60, phi_resolution=60), show_edges=True)
+    actor = pl.add_mesh(pv.Sphere(theta_resolution=60, phi_resolution=60), render_lines_as_tubes=True, line_width=2)
+    actor.GetProperty().SetEdgeVisibility(True)  # edges as VTK's fake tubes, which shadekit does not model
     fine = window_crosscheck(pl)
     pl.close()
+    assert _left_out(fine)["edges (show_edges=True)"] > 100
     assert not fine.passed
     assert _bars(fine)["compared_fraction"] < 0.5
     assert any("compared_fraction >= 0.5" in f for f in fine.failures())

@@ -100,7 +100,9 @@ def window_positions(actor: MeshActor, camera: Any, window_size: tuple[int, int]
     return (ndc * 0.5 + 0.5) * np.array([width, height], dtype=np.float64)
 
 
-def edge_mix(actor: MeshActor, frag: Fragments, camera: Any, window_size: tuple[int, int], scale: float = 1.0) -> np.ndarray:
+def edge_mix(
+    actor: MeshActor, frag: Fragments, camera: Any, window_size: tuple[int, int], scale: float = 1.0
+) -> np.ndarray:
     """How much of each fragment is edge: VTK's ``emix * edge_opacity`` at the pixel centre, in [0, 1].
 
     Parameters

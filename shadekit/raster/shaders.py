@@ -305,7 +305,9 @@ def shade(
             continue
         edges = None  # VTK's edges (show_edges=True), mixed in by the per-fragment shaders
         if actor.edges is not None:
-            edges = edge_mix(actor, part, scene.camera, gbuffer.window_size, gbuffer.window_size[0] / scene.window_size[0])
+            edges = edge_mix(
+                actor, part, scene.camera, gbuffer.window_size, gbuffer.window_size[0] / scene.window_size[0]
+            )
         total, over = shader(actor, part, scene, lights, model, edges)
         overflow += over
         if sel is None:
