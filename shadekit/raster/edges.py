@@ -135,22 +135,43 @@ def edge_mix(
         return np.zeros(frag.index.shape[0])
     width, height = window_size
     line_width = max(style.line_width, MIN_LINE_WIDTH) * scale
-    pos = window_positions(actor, camera, window_size)
-    corners = pos[actor.surface().triangles[frag.triangle]]  # (N, 3, 2)
-    ends = np.roll(corners, -1, axis=1)  # edge i runs from corner i to corner i + 1
-    side = ends - corners
+    equations = edge_equations(actor, camera, window_size, line_width)
+    row, col = np.divmod(frag.index, width)
+    x, y = col + 0.5, (height - 1 - row) + 0.5  # gl_FragCoord, y up
+    nearest = np.full(frag.index.shape[0], np.inf)
+    for i in range(3):
+        eq = equations[frag.triangle, i]
+        np.minimum(nearest, eq[:, 0] * x + eq[:, 1] * y + eq[:, 2], out=nearest)
+    return np.clip(0.5 + 0.5 * line_width - nearest, 0.0, 1.0) * style.opacity
+
+
+def edge_equations(actor: MeshActor, camera: Any, window_size: tuple[int, int], line_width: float) -> np.ndarray:
+    """VTK's edge equations of each triangle, ``(T, 3, 3)``: for edge ``i``, ``(n_x, n_y, w)`` with ``edist = n . f + w``.
+
+    ``n`` is the edge's inward unit normal in window pixels and ``w = -n . p_i``, plus
+    ``line_width`` for an edge hidden inside its polygon (the geometry shader's ``edgeEqn``
+    with its ``z`` folded into ``w``). A triangle of no area on screen has zero normals.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Plane(i_resolution=1, j_resolution=1), window_size=(40, 30))
+    >>> eq = edge_equations(scene.actors[0], scene.camera, (40, 30), 1.1)
+    >>> eq.shape, np.allclose(np.hypot(eq[..., 0], eq[..., 1]), 1.0)
+    ((2, 3, 3), True)
+    """
+    corners = window_positions(actor, camera, window_size)[actor.surface().triangles]  # (T, 3, 2)
+    side = np.roll(corners, -1, axis=1) - corners  # edge i runs from corner i to corner i + 1
     length = np.linalg.norm(side, axis=2, keepdims=True)
     unit = np.divide(side, length, out=np.zeros_like(side), where=length > 0)
-    e01, e02 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+    e01, e02 = side[:, 0], corners[:, 2] - corners[:, 0]
     winding = np.sign(e01[:, 0] * e02[:, 1] - e01[:, 1] * e02[:, 0])[:, None]
-    normal = np.stack([-unit[..., 1], unit[..., 0]], axis=2) * winding[:, :, None]
-    row, col = np.divmod(frag.index, width)
-    centre = np.stack([col + 0.5, (height - 1 - row) + 0.5], axis=1)  # gl_FragCoord, y up
-    edist = np.einsum("nij,nj->ni", normal, centre) - np.einsum("nij,nij->ni", normal, corners)
-    hidden = (edge_values(actor)[frag.triangle][:, None] >> np.arange(3)) & 1 == 0
-    edist = edist + np.where(hidden, line_width, 0.0)
-    emix = np.clip(0.5 + 0.5 * line_width - edist.min(axis=1), 0.0, 1.0)
-    return emix * style.opacity
+    equations = np.empty((*corners.shape[:2], 3))
+    equations[..., 0] = -unit[..., 1] * winding
+    equations[..., 1] = unit[..., 0] * winding
+    hidden = (edge_values(actor)[:, None] >> np.arange(3)) & 1 == 0
+    equations[..., 2] = -(equations[..., :2] * corners).sum(axis=2) + np.where(hidden, line_width, 0.0)
+    return equations
 
 
 def with_edges(material: PointMaterial, mix: np.ndarray, color: tuple[float, float, float]) -> PointMaterial:
