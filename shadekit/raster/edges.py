@@ -1,8 +1,10 @@
 """Surface with edges as VTK 9.7 draws it (``show_edges=True``): one pass, the edges mixed into each fragment.
 
 VTK draws a surface and its edges in one pass (``vtkOpenGLPolyDataMapper::ReplaceShaderEdges``
-with the geometry shader ``vtkPolyDataEdgesGS.glsl``, desktop OpenGL). Read in the VTK 9.7.2
-wheel's own shader strings and measured against its renders (``tests/raster/test_edges.py``):
+with the geometry shader ``vtkPolyDataEdgesGS.glsl``, desktop OpenGL). The shader text was
+read in the VTK 9.7.2 wheel's own library (its strings), the C++ around it in Kitware/VTK's
+``vtkOpenGLPolyDataMapper.cxx`` and ``vtkOpenGLIndexBufferObject.cxx`` (9.x), and every rule
+was measured against the wheel's renders (``tests/raster/test_edges.py``):
 
 1. **Edge equations, per triangle** (geometry shader). The triangle's vertices in window
    pixels, ``p_i = (c_i.xy / c_i.w * 0.5 + 0.5) * (W, H)`` (the viewport's size; ``c_i`` the
@@ -36,7 +38,10 @@ shadekit applies this where it lights per fragment (Phong, and flat with ``model
 the lecture's flat shading (one value per polygon) and Gouraud shading (vertex colours) do
 not draw edges. ``render_lines_as_tubes``, VTK's edge flags (``vtkDataSetAttributes::EDGEFLAG``)
 and triangle strips are not modelled (:func:`shadekit.plotter_import.read_renderer` leaves
-their edges out).
+their edges out). Nor is the polygon offset VTK gives a surface with edges, which only
+matters where surfaces coincide (where the window check fails with or without edges). Seen
+once in the tests: with a geometry shader in the pipeline, llvmpipe put one sample near a
+shared edge into the other triangle (one edge pixel of 43200, 8 levels off).
 """
 
 from __future__ import annotations
