@@ -23,8 +23,8 @@ import numpy as np
 from .lights import AmbientLight
 from .raster import rasterize
 from .raster.fragments import Fragments
-from .raster.shaders import fragment_surface
-from .reflection import illuminate
+from .raster.shaders import FragmentSurface, fragment_surface
+from .reflection import Illumination, illuminate
 from .scene import Scene
 
 
@@ -55,7 +55,7 @@ def _term_images(scene: Scene, shadings: tuple[str, ...]) -> list[tuple[str, np.
             continue
         at = fragment_surface(actor, part, "flat" if shadings[a] == "flat" else "phong")
 
-        def lit(lights: list, at=at):  # type: ignore[no-untyped-def]
+        def lit(lights: list, at: FragmentSurface = at) -> Illumination:
             return illuminate(at.position, at.normal, scene.camera, lights, at.material, "vtk", clamp=False)
 
         images[0, part.index] = lit(ambient).ambient

@@ -251,6 +251,7 @@ def _measured(shading: str, checks: list[_Check]) -> list[Measurement]:
 #: every check): 582 measured on the built-in scene at 1200x900 (peak RSS against 400x300), rounded up.
 CROSSCHECK_BYTES_PER_PIXEL = 640
 
+
 def crosscheck(
     scene_or_plotter: SceneOrPlotter, shadings: str | Iterable[str] | None = None, source: str | None = None
 ) -> CrossCheckReport:

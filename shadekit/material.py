@@ -117,7 +117,9 @@ class Material:
         """The ambient colour in use: ``ambient_color``, or ``color`` when that is ``None``."""
         return self.color if self.ambient_color is None else self.ambient_color
 
-    def per_point(self, n_points: int = 1, colors: ArrayLike | None = None, *, in_unit_range: bool = True) -> PointMaterial:
+    def per_point(
+        self, n_points: int = 1, colors: ArrayLike | None = None, *, in_unit_range: bool = True
+    ) -> PointMaterial:
         """Expand to the per-point arrays of :class:`PointMaterial`.
 
         Parameters

@@ -193,9 +193,15 @@ def unlit_material(material: Material) -> Material:
     total = ka + kd
     mixed = ka * np.asarray(material.effective_ambient_color) + kd * np.asarray(material.color)
     color = np.divide(mixed, total, out=np.zeros(3), where=total > 0)
-    ambient = float(total[0]) if np.all(total == total[0]) else tuple(float(c) for c in total)
+    ambient: float | tuple[float, float, float] = (
+        float(total[0]) if np.all(total == total[0]) else (float(total[0]), float(total[1]), float(total[2]))
+    )
     return dataclasses.replace(
-        material, ambient=ambient, ambient_color=tuple(float(c) for c in color), diffuse=0.0, specular=0.0
+        material,
+        ambient=ambient,
+        ambient_color=(float(color[0]), float(color[1]), float(color[2])),
+        diffuse=0.0,
+        specular=0.0,
     )
 
 
@@ -320,7 +326,7 @@ class RendererParts(NamedTuple):
         ``"phong"`` for VTK's Gouraud and Phong (both lit per fragment in VTK 9.7).
     left_out : tuple of LeftOut
         The visible props (or parts of them) the Scene does not hold.
-    index : int
+    number : int
         The renderer's index in ``plotter.renderers``.
     location : (row, col)
         Its place in the plotter's grid of subplots.
@@ -331,7 +337,7 @@ class RendererParts(NamedTuple):
     parts: PlotterParts
     shadings: tuple[str, ...]
     left_out: tuple[LeftOut, ...]
-    index: int
+    number: int
     location: tuple[int, int]
     viewport: tuple[int, int, int, int]
 
@@ -452,8 +458,8 @@ def read_renderer(
         if shown and not_modelled:
             left_out.append(LeftOut(what, "edges", not_modelled, prop))
     if not meshes:
-        why = "; ".join(map(str, left_out))
-        raise ValidationError("the plotter has no visible mesh a Scene can hold" + (f" ({why})" if why else ""))
+        listed = "; ".join(map(str, left_out))
+        raise ValidationError("the plotter has no visible mesh a Scene can hold" + (f" ({listed})" if listed else ""))
     window = (int(plotter.window_size[0]), int(plotter.window_size[1]))
     viewport = viewport_pixels(ren.GetViewport(), window)
     size = (max(viewport[2], 1), max(viewport[3], 1))

@@ -34,7 +34,7 @@ predicts from the plotter's own meshes, materials, lights and camera:
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -104,12 +104,17 @@ def _overlays(plotter: Any) -> list[Any]:
 
 
 class _Switch(NamedTuple):
-    """A group of props switched off together to measure their pixels: ``off()`` does it, ``on()`` undoes it."""
+    """A group of props switched off together to measure their pixels (``set(False)``), and back on (``set(True)``)."""
 
     reason: str
     items: tuple[str, ...]
-    off: Callable[[], None]
-    on: Callable[[], None]
+    objects: tuple[Any, ...]
+    setter: str  # the VTK method that switches one: "SetDraw", "SetVisibility", or its property's "SetEdgeVisibility"
+
+    def set(self, on: bool) -> None:
+        for obj in self.objects:
+            target = obj.GetProperty() if self.setter == "SetEdgeVisibility" else obj
+            getattr(target, self.setter)(on)
 
 
 def _switches(plotter: Any, renderers: list[_Renderer]) -> list[_Switch]:
@@ -121,26 +126,13 @@ def _switches(plotter: Any, renderers: list[_Renderer]) -> list[_Switch]:
     out = []
     overlays = _overlays(plotter)
     if overlays:
-        out.append(
-            _Switch(
-                LEFT_OUT_REASONS["overlay"],
-                tuple(f"overlay renderer {k} ({type(ren).__name__})" for k, ren in enumerate(overlays)),
-                lambda: [ren.SetDraw(False) for ren in overlays],  # type: ignore[func-returns-value]
-                lambda: [ren.SetDraw(True) for ren in overlays],  # type: ignore[func-returns-value]
-            )
-        )
+        names = tuple(f"overlay renderer {k} ({type(ren).__name__})" for k, ren in enumerate(overlays))
+        out.append(_Switch(LEFT_OUT_REASONS["overlay"], names, tuple(overlays), "SetDraw"))
     for reason, text in LEFT_OUT_REASONS.items():
         items = by_reason.get(reason)
-        if not items:
-            continue
-        props = [item.prop for item in items]
-        if reason == "edges":
-            off = lambda props=props: [p.GetProperty().SetEdgeVisibility(False) for p in props]  # noqa: E731
-            on = lambda props=props: [p.GetProperty().SetEdgeVisibility(True) for p in props]  # noqa: E731
-        else:
-            off = lambda props=props: [p.SetVisibility(False) for p in props]  # noqa: E731
-            on = lambda props=props: [p.SetVisibility(True) for p in props]  # noqa: E731
-        out.append(_Switch(text, tuple(map(str, items)), off, on))
+        if items:
+            setter = "SetEdgeVisibility" if reason == "edges" else "SetVisibility"
+            out.append(_Switch(text, tuple(map(str, items)), tuple(item.prop for item in items), setter))
     return out
 
 
@@ -162,7 +154,7 @@ def _left_out_pixels(plotter: Any, switches: list[_Switch], first: np.ndarray) -
     previous = first
     try:
         for switch in switches:
-            switch.off()
+            switch.set(False)
             done.append(switch)
             now = _screenshot(plotter)
             changed = (now != previous).any(axis=-1) & ~seen
@@ -171,7 +163,7 @@ def _left_out_pixels(plotter: Any, switches: list[_Switch], first: np.ndarray) -
             previous = now
     finally:
         for switch in reversed(done):
-            switch.on()
+            switch.set(True)
         if done:
             plotter.render()
     return masks

@@ -219,7 +219,9 @@ def test_leaves_out_what_a_scene_cannot_hold_and_names_it() -> None:
 def test_refuses_a_plotter_with_nothing_a_scene_can_hold() -> None:
     pl = _plotter()
     pl.add_mesh(pv.Sphere(), opacity=0.5)
-    with pytest.raises(sk.ValidationError, match=r"no visible mesh a Scene can hold \(actor 0 \(1680 cells\): opacity 0.5"):
+    with pytest.raises(
+        sk.ValidationError, match=r"no visible mesh a Scene can hold \(actor 0 \(1680 cells\): opacity 0.5"
+    ):
         sk.Scene.from_plotter(pl)
     pl.close()
     pl = _plotter()
@@ -235,7 +237,9 @@ def test_a_subplot_is_read_by_its_place_or_index() -> None:
     pl.add_mesh(pv.Sphere())
     pl.subplot(0, 1)
     pl.add_mesh(pv.Cube(), color="red")
-    with pytest.raises(sk.ValidationError, match=r"2 renderers \(subplots of shape \(1, 2\)\); pass renderer=\(row, col\)"):
+    with pytest.raises(
+        sk.ValidationError, match=r"2 renderers \(subplots of shape \(1, 2\)\); pass renderer=\(row, col\)"
+    ):
         sk.Scene.from_plotter(pl)
     with pytest.raises(sk.ValidationError, match=r"renderer must be a \(row, col\).*got \(1, 0\)"):
         sk.Scene.from_plotter(pl, renderer=(1, 0))
