@@ -149,7 +149,7 @@ def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict
             surf.point_normals,
         )
     )
-    packed_bytes = sum(a.nbytes for a in sk.raster.gbuffer._packed(surf))  # int32 triangles, point rows
+    packed_bytes = sum(a.nbytes for a in sk.raster.fragments.packed_surface(surf))  # int32 triangles, point rows
     frame = scene.replace(camera=camera)
     rss_before, _ = rss_mb()
     tracemalloc.start()

@@ -9,13 +9,46 @@ weights, so a flat render never asks for point normals.
 
 from __future__ import annotations
 
+import weakref
 from typing import NamedTuple
 
 import numba
 import numpy as np
 
 from .._jit import jit
+from ..errors import MeshError
 from ..surface import Surface
+
+
+class PackedSurface(NamedTuple):
+    """Camera-independent buffers of a surface in the layouts the kernels read."""
+
+    triangles: np.ndarray  # (T, 3) int32: half the memory traffic of int64
+
+
+def packed_surface(surf: Surface) -> PackedSurface:
+    """The surface's packed buffers, made once and cached with the surface.
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> surf = sk.MeshActor(pv.Sphere()).surface()
+    >>> packed_surface(surf).triangles.dtype, packed_surface(surf) is packed_surface(surf)
+    (dtype('int32'), True)
+    """
+    packed = _PACKED.get(surf)
+    if packed is None:
+        if surf.triangles.shape[0] >= 2**30 or surf.points.shape[0] >= 2**31:
+            raise MeshError(
+                f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
+                f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points"
+            )
+        packed = _PACKED[surf] = PackedSurface(np.ascontiguousarray(surf.triangles, dtype=np.int32))
+    return packed
+
+
+# Surface -> packed buffers; a Surface is replaced (and its entry dropped) when its mesh changes.
+_PACKED: weakref.WeakKeyDictionary[Surface, PackedSurface] = weakref.WeakKeyDictionary()
 
 
 class Fragments(NamedTuple):
@@ -81,22 +114,38 @@ def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cov
 
 
 @jit(parallel=True, nogil=True)
-def interpolate_unit(barycentric, tri_ids, cells, triangles, normals, cell_normals, out):  # pragma: no cover
-    """Interpolate unit normals in place: :func:`interpolate`, renormalized; the cell normal where they cancel."""
+def interpolate_surface(
+    barycentric, tri_ids, cells, triangles, points, normals, cell_normals, front, out_position, out_normal
+):  # pragma: no cover - compiled
+    """Interpolate positions and unit normals in place, in one pass over the fragments (compiled).
+
+    ``out_position[f]`` is :func:`interpolate` of ``points`` (skipped when
+    ``out_position`` has no rows); ``out_normal[f]`` is :func:`interpolate` of
+    ``normals``, renormalized, or the cell normal where they cancel (length below
+    1e-12), negated where ``front[f]`` is false (``front`` empty: never).
+    """
+    positions = out_position.shape[0] > 0
+    two_sided = front.shape[0] > 0
     for f in numba.prange(tri_ids.shape[0]):
         t = tri_ids[f]
         i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
         b0, b1, b2 = barycentric[f, 0], barycentric[f, 1], barycentric[f, 2]
+        if positions:
+            for c in range(3):
+                out_position[f, c] = b0 * points[i0, c] + b1 * points[i1, c] + b2 * points[i2, c]
         nx = b0 * normals[i0, 0] + b1 * normals[i1, 0] + b2 * normals[i2, 0]
         ny = b0 * normals[i0, 1] + b1 * normals[i1, 1] + b2 * normals[i2, 1]
         nz = b0 * normals[i0, 2] + b1 * normals[i1, 2] + b2 * normals[i2, 2]
         length = np.sqrt(nx * nx + ny * ny + nz * nz)
         if length > 1e-12:
             inv = 1.0 / length
-            out[f, 0], out[f, 1], out[f, 2] = nx * inv, ny * inv, nz * inv
+            nx, ny, nz = nx * inv, ny * inv, nz * inv
         else:
             c = cells[f]
-            out[f, 0], out[f, 1], out[f, 2] = cell_normals[c, 0], cell_normals[c, 1], cell_normals[c, 2]
+            nx, ny, nz = cell_normals[c, 0], cell_normals[c, 1], cell_normals[c, 2]
+        if two_sided and not front[f]:
+            nx, ny, nz = -nx, -ny, -nz
+        out_normal[f, 0], out_normal[f, 1], out_normal[f, 2] = nx, ny, nz
 
 
 def interpolated(frag: Fragments, triangles: np.ndarray, values: np.ndarray) -> np.ndarray:
@@ -156,8 +205,48 @@ def fragment_normals(frag: Fragments, surf: Surface) -> np.ndarray:
     >>> bool(np.allclose(np.linalg.norm(n, axis=1), 1.0))
     True
     """
-    out = np.empty((frag.triangle.shape[0], 3))
-    interpolate_unit(
-        frag.barycentric, frag.triangle, frag.cell, surf.triangles, surf.point_normals, surf.cell_normals, out
+    return _surface(frag, surf, False, False)[1]
+
+
+def fragment_positions_normals(
+    frag: Fragments, surf: Surface, two_sided: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`fragment_positions` and :func:`fragment_normals` in one pass, the normals negated on back faces when ``two_sided``.
+
+    The values are those of the two functions bit for bit (a negated normal for a back
+    face with ``two_sided``, as two-sided lighting takes it), read from the mesh once.
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv, shadekit as sk
+    >>> scene = sk.Scene(pv.Sphere(), window_size=(40, 30))
+    >>> frag, surf = sk.rasterize(scene).fragments, scene.actors[0].surface()
+    >>> p, n = fragment_positions_normals(frag, surf)
+    >>> bool(np.array_equal(p, fragment_positions(frag, surf)) and np.array_equal(n, fragment_normals(frag, surf)))
+    True
+    """
+    return _surface(frag, surf, True, two_sided)
+
+
+def _surface(frag: Fragments, surf: Surface, positions: bool, two_sided: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The fused pass of :func:`fragment_positions_normals` (positions skipped unless asked for)."""
+    n = frag.triangle.shape[0]
+    out_position = np.empty((n if positions else 0, 3))
+    out_normal = np.empty((n, 3))
+    front = frag.front_facing if two_sided and not frag.front_facing.all() else _ALL_FRONT
+    interpolate_surface(
+        frag.barycentric,
+        frag.triangle,
+        frag.cell,
+        packed_surface(surf).triangles,  # int32: half the bytes of the random reads of int64
+        surf.points,
+        surf.point_normals,
+        surf.cell_normals,
+        front,
+        out_position,
+        out_normal,
     )
-    return out
+    return out_position, out_normal
+
+
+_ALL_FRONT = np.zeros(0, np.bool_)

@@ -9,7 +9,6 @@ shaders interpolate positions, normals and colours from the surfaces.
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, NamedTuple
@@ -19,11 +18,11 @@ import numpy as np
 
 from .. import _validate as v
 from .._memory import available_memory, ensure_memory
-from ..errors import MeshError, ValidationError
+from ..errors import ValidationError
 from ..scene import Scene, check_scene
 from ..surface import Surface, surface_counts
 from .clip import clip_matrix, clip_triangles, project
-from .fragments import Fragments, fragment_normals, fragment_positions
+from .fragments import Fragments, fragment_normals, fragment_positions, packed_surface
 from .scan import (
     BAND_ROWS,
     DrawCall,
@@ -135,33 +134,10 @@ class GBuffer:
         return self.fragments.index.shape[0] / (w * h)
 
 
-class _Packed(NamedTuple):
-    """Camera-independent buffers of a surface in the layouts the kernels read."""
-
-    triangles: np.ndarray  # (T, 3) int32: half the memory traffic of int64
-
-
-def _packed(surf: Surface) -> _Packed:
-    """The surface's packed buffers, made once and cached with the surface."""
-    packed = _PACKED.get(surf)
-    if packed is None:
-        if surf.triangles.shape[0] >= 2**30 or surf.points.shape[0] >= 2**31:
-            raise MeshError(
-                f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
-                f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points"
-            )
-        packed = _PACKED[surf] = _Packed(np.ascontiguousarray(surf.triangles, dtype=np.int32))
-    return packed
-
-
-# Surface -> packed buffers; a Surface is replaced (and its entry dropped) when its mesh changes.
-_PACKED: weakref.WeakKeyDictionary[Surface, _Packed] = weakref.WeakKeyDictionary()
-
-
 def _draw(frame: Frame, call: DrawCall, actor: int) -> np.ndarray:
     """Set up, bin and rasterize one draw call into the frame; returns the triangles' setup states."""
     setup = setup_triangles(call, frame.width, frame.height, BAND_ROWS)
-    bins = bin_triangles(setup, frame.height, BAND_ROWS)
+    bins = bin_triangles(call, setup, frame.width, frame.height, BAND_ROWS)
     with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
         raster_bands(call, bins, frame, actor)
     return setup.state
@@ -276,7 +252,7 @@ def _draw_scene(scene: Scene, width: int, height: int, count_mode: bool) -> tupl
     drawn = []
     for a, actor in enumerate(scene.actors):
         surf = actor.surface()
-        packed = _packed(surf)
+        packed = packed_surface(surf)
         proj = project(surf.points, matrix, width, height)
         state = _draw(frame, DrawCall(packed.triangles, proj, _NO_SOURCE), a)
         crossing = np.flatnonzero(state == 2)

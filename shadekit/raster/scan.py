@@ -44,8 +44,8 @@ from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW, Projected
 BAND_ROWS = 16
 # Triangle states after setup
 _CULLED, _DRAW, _CLIP = 0, 1, 2
-# Fixed chunk count for binning, independent of the thread count (determinism).
-_BIN_CHUNKS = 32
+#: Triangles per chunk of setup and binning (a fixed size: the result is independent of the thread count).
+SETUP_CHUNK = 4096
 
 
 class DrawCall(NamedTuple):
@@ -68,30 +68,42 @@ class DrawCall(NamedTuple):
 
 
 class Setup(NamedTuple):
-    """What :func:`setup_triangles` finds per triangle of a draw call.
+    """What :func:`setup_triangles` finds per triangle of a draw call, and how many bin entries each chunk makes.
 
     Attributes
     ----------
     state : (T,) int8
-        0 culled (or off screen), 1 drawn, 2 to be clipped.
-    band0, band1 : (T,) int32
-        First and last band a drawn triangle touches (unset for the others).
+        0 culled (off screen, of zero area, or a small triangle that covers no pixel
+        centre), 1 drawn, 2 to be clipped.
+    coverage : (T,) uint8
+        For a small drawn triangle (a pixel box of at most 2 x 2), the pixel centres it
+        covers as bits (:func:`_small_coverage`) and its facing (bit 4: back); 0 for a
+        larger one.
+    counts : (C, B) int64
+        Bin entries that the triangles of chunk ``c`` (:data:`SETUP_CHUNK` triangles
+        each) make in band ``b``: one per covered pixel of a small triangle, one per
+        band touched by a larger one.
     """
 
     state: np.ndarray
-    band0: np.ndarray
-    band1: np.ndarray
+    coverage: np.ndarray
+    counts: np.ndarray
 
 
 class Bins(NamedTuple):
-    """The screen cut into bands of ``rows`` rows (window rows, from the bottom) and the triangles of each.
+    """The screen cut into bands of ``rows`` rows (window rows, from the bottom) and what each band draws.
 
-    Band ``b`` holds the triangles ``items[offsets[b]:offsets[b + 1]]``, in submission order.
+    Band ``b`` draws the entries ``entries[offsets[b]:offsets[b + 1]]``, in submission
+    order. An entry is a fragment of a small triangle, ``(pixel, depth, code)``: the flat
+    pixel index (row 0 at the top), the float32 window depth (read through
+    ``entries_f``) and ``2 * triangle id + back``; or a larger triangle to scan in the
+    band, ``(-1, 0, t)`` with ``t`` its index in the draw call.
     """
 
     rows: int
     offsets: np.ndarray
-    items: np.ndarray
+    entries: np.ndarray
+    entries_f: np.ndarray
 
 
 class Frame(NamedTuple):
@@ -168,56 +180,153 @@ def _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1):  # pragma: no cover -
     return px0, px1, py0, py1
 
 
+@jit(inline="always")
+def _classify(triangles, screen, t, width, height):  # pragma: no cover - compiled
+    """The state of triangle ``t`` (culled, drawn, to be clipped), its vertices and its pixel box on the screen."""
+    i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
+    px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
+    state = _CULLED
+    o0, o1, o2 = screen[i0, CODE], screen[i1, CODE], screen[i2, CODE]
+    if (o0 | o1 | o2) != 0:
+        if (o0 & o1 & o2) == 0:
+            state = _CLIP
+    elif (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1) == 0:
+        pass  # llvmpipe draws neither orientation of a zero-area triangle
+    elif px0 <= px1 and py0 <= py1:
+        state = _DRAW
+    return state, i0, i1, i2, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1
+
+
+@jit(inline="always")
+def _edges(x0, y0, x1, y1, x2, y2):  # pragma: no cover - compiled
+    """Facing and edge functions ``E_i(X, Y) = c_i + dcdy_i * Y - dcdx_i * X`` (inside when > 0), with the fill rule."""
+    area = (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1)
+    # llvmpipe's area > 0 is clockwise in OpenGL's y-up window: a back face (front is CCW)
+    back = 1 if area > 0 else 0
+    if back == 0:  # orient as llvmpipe's setup does (swap v0, v1)
+        x0, y0, x1, y1 = x1, y1, x0, y0
+    dcdx0, dcdy0 = y0 - y1, x0 - x1
+    dcdx1, dcdy1 = y1 - y2, x1 - x2
+    dcdx2, dcdy2 = y2 - y0, x2 - x0
+    c0 = dcdx0 * x0 - dcdy0 * y0
+    c1 = dcdx1 * x1 - dcdy1 * y1
+    c2 = dcdx2 * x2 - dcdy2 * y2
+    # fill rule: left edges, and horizontal edges running towards -x, are inclusive
+    if dcdx0 < 0 or (dcdx0 == 0 and dcdy0 > 0):
+        c0 += 1
+    if dcdx1 < 0 or (dcdx1 == 0 and dcdy1 > 0):
+        c1 += 1
+    if dcdx2 < 0 or (dcdx2 == 0 and dcdy2 > 0):
+        c2 += 1
+    return back, c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2
+
+
+@jit(inline="always")
+def _inside_bit(e0, e1, e2):  # pragma: no cover - compiled
+    """1 when all three edge values are > 0 (the pixel centre is inside), else 0, without a branch."""
+    return (~((e0 - 1) | (e1 - 1) | (e2 - 1)) >> 63) & 1
+
+
+@jit(inline="always")
+def _small_coverage(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, px0, px1, py0, py1):  # pragma: no cover
+    """The covered pixel centres of a pixel box of at most 2 x 2, as bits, without a branch.
+
+    Bit 0 is ``(px0, py0)``, bit 1 ``(px0 + 1, py0)``, bit 2 ``(px0, py0 + 1)``, bit 3
+    ``(px0 + 1, py0 + 1)``; bits outside the box are 0.
+    """
+    xs, ys = px0 << FIXED_ORDER, py0 << FIXED_ORDER
+    e0 = c0 + dcdy0 * ys - dcdx0 * xs
+    e1 = c1 + dcdy1 * ys - dcdx1 * xs
+    e2 = c2 + dcdy2 * ys - dcdx2 * xs
+    sx0, sx1, sx2 = dcdx0 << FIXED_ORDER, dcdx1 << FIXED_ORDER, dcdx2 << FIXED_ORDER
+    sy0, sy1, sy2 = dcdy0 << FIXED_ORDER, dcdy1 << FIXED_ORDER, dcdy2 << FIXED_ORDER
+    wide = np.int64(px1 > px0)
+    tall = np.int64(py1 > py0)
+    bits = _inside_bit(e0, e1, e2)
+    bits |= (_inside_bit(e0 - sx0, e1 - sx1, e2 - sx2) & wide) << 1
+    bits |= (_inside_bit(e0 + sy0, e1 + sy1, e2 + sy2) & tall) << 2
+    bits |= (_inside_bit(e0 + sy0 - sx0, e1 + sy1 - sx1, e2 + sy2 - sx2) & wide & tall) << 3
+    return bits
+
+
+@jit(inline="always")
+def _depth_plane(screen_f, i0, i1, i2):  # pragma: no cover - compiled
+    """The depth plane over the unsnapped window positions, as llvmpipe's setup computes it: origin and slopes."""
+    bx, by = np.float64(screen_f[i0, XW]) - 0.5, np.float64(screen_f[i0, YW]) - 0.5
+    z0 = np.float64(screen_f[i0, ZW])
+    ex1, ey1 = screen_f[i1, XW] - 0.5 - bx, screen_f[i1, YW] - 0.5 - by
+    ex2, ey2 = screen_f[i2, XW] - 0.5 - bx, screen_f[i2, YW] - 0.5 - by
+    ez1, ez2 = screen_f[i1, ZW] - z0, screen_f[i2, ZW] - z0
+    det = ex1 * ey2 - ex2 * ey1
+    inv_det = 1.0 / det if det != 0.0 else 0.0
+    dzdx = (ez1 * ey2 - ez2 * ey1) * inv_det
+    dzdy = (ex1 * ez2 - ex2 * ez1) * inv_det
+    return bx, by, z0, dzdx, dzdy
+
+
+@jit(inline="always")
+def _small(px0, px1, py0, py1):  # pragma: no cover - compiled
+    """Whether a pixel box is small enough (2 x 2 pixels at most) for its triangle to be binned as fragments."""
+    return px1 - px0 <= 1 and py1 - py0 <= 1
+
+
 @jit(parallel=True, nogil=True)
 def setup_triangles(call, width, height, band_rows):  # pragma: no cover - compiled
     """Classify the triangles of a :class:`DrawCall` (drawn, to be clipped, culled) for a ``width`` x ``height`` window.
 
     A triangle with a point outside a clip plane is to be clipped, unless all three are
-    outside one plane (culled); one of zero area on the subpixel grid, or off the
-    screen, is culled. Returns a :class:`Setup`, with the bands of ``band_rows`` rows
-    each drawn triangle touches.
+    outside one plane (culled); one of zero area on the subpixel grid, off the screen,
+    or small (a pixel box of at most 2 x 2) and covering no pixel centre,
+    is culled. Returns a :class:`Setup`, with the bin entries each chunk of
+    :data:`SETUP_CHUNK` triangles makes in each band of ``band_rows`` rows. The
+    triangles are read in order (a stream through memory), in chunks of a fixed size,
+    so the result does not depend on the thread count.
     """
     triangles, screen = call.triangles, call.points.screen
     n = triangles.shape[0]
+    n_bands = (height + band_rows - 1) // band_rows
+    n_chunks = (n + SETUP_CHUNK - 1) // SETUP_CHUNK
     state = np.empty(n, np.int8)
-    band0 = np.empty(n, np.int32)
-    band1 = np.empty(n, np.int32)
-    for t in numba.prange(n):
-        i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
-        state[t] = _CULLED
-        o0, o1, o2 = screen[i0, CODE], screen[i1, CODE], screen[i2, CODE]
-        if (o0 | o1 | o2) != 0:
-            if (o0 & o1 & o2) == 0:
-                state[t] = _CLIP
-            continue
-        if (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1) == 0:
-            continue  # llvmpipe draws neither orientation of a zero-area triangle
-        px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
-        if px0 <= px1 and py0 <= py1:
-            band0[t] = py0 // band_rows
-            band1[t] = py1 // band_rows
-            state[t] = _DRAW
-    return Setup(state, band0, band1)
+    coverage = np.zeros(n, np.uint8)
+    counts = np.zeros((n_chunks, n_bands), np.int64)
+    for c in numba.prange(n_chunks):
+        for t in range(c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)):
+            st, i0, i1, i2, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1 = _classify(triangles, screen, t, width, height)
+            state[t] = st
+            if st != _DRAW:
+                continue
+            if _small(px0, px1, py0, py1):
+                back, c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2 = _edges(x0, y0, x1, y1, x2, y2)
+                bits = _small_coverage(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, px0, px1, py0, py1)
+                coverage[t] = bits | (back << 4)
+                b0 = py0 // band_rows
+                b1 = min(b0 + np.int64(py0 + 1 == (b0 + 1) * band_rows), n_bands - 1)  # the band of row py0 + 1
+                counts[c, b0] += (bits & 1) + ((bits >> 1) & 1)
+                counts[c, b1] += ((bits >> 2) & 1) + (bits >> 3)
+                if bits == 0:
+                    state[t] = _CULLED
+            else:
+                for b in range(py0 // band_rows, py1 // band_rows + 1):
+                    counts[c, b] += 1
+    return Setup(state, coverage, counts)
 
 
 @jit(parallel=True, nogil=True)
-def bin_triangles(setup, height, band_rows):  # pragma: no cover - compiled
-    """List the drawn triangles of each band of ``band_rows`` rows, in submission order (:class:`Bins`).
+def bin_triangles(call, setup, width, height, band_rows):  # pragma: no cover - compiled
+    """List what each band of ``band_rows`` rows draws, in submission order (:class:`Bins`).
 
-    Work is split into a fixed number of chunks, so the result does not depend on the
-    thread count.
+    A small drawn triangle (:func:`setup_triangles`) is binned as its fragments: each
+    covered pixel centre with its window depth, stepped along the row from the pixel
+    box's first column as :func:`raster_bands` steps it, so both give the same bits. A
+    larger one is binned whole, in every band it touches. The chunks of
+    :func:`setup_triangles` are binned in parallel into the places their counts give,
+    so the result does not depend on the thread count.
     """
-    state, band0, band1 = setup.state, setup.band0, setup.band1
-    n_bands = (height + band_rows - 1) // band_rows
+    triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
+    state, coverage, counts = setup.state, setup.coverage, setup.counts
     n = state.shape[0]
-    n_chunks = _BIN_CHUNKS
-    step = (n + n_chunks - 1) // n_chunks
-    counts = np.zeros((n_chunks, n_bands + 1), np.int64)
-    for c in numba.prange(n_chunks):
-        for t in range(c * step, min(n, (c + 1) * step)):
-            if state[t] == _DRAW:
-                for b in range(band0[t], band1[t] + 1):
-                    counts[c, b] += 1
+    n_chunks, n_bands = counts.shape
+    use_source = source.shape[0] > 0
     offsets = np.zeros(n_bands + 1, np.int64)
     starts = np.empty((n_chunks, n_bands), np.int64)
     total = 0
@@ -227,94 +336,128 @@ def bin_triangles(setup, height, band_rows):  # pragma: no cover - compiled
             starts[c, b] = total
             total += counts[c, b]
     offsets[n_bands] = total
-    items = np.empty(total, np.int32)
+    entries = np.empty((total, 3), np.int32)
+    entries_f = entries.view(np.float32)
     for c in numba.prange(n_chunks):
         pos = starts[c].copy()
-        for t in range(c * step, min(n, (c + 1) * step)):
-            if state[t] == _DRAW:
-                for b in range(band0[t], band1[t] + 1):
-                    items[pos[b]] = t
+        for t in range(c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)):
+            if state[t] != _DRAW:
+                continue
+            i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
+            px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
+            bits = np.int64(coverage[t])
+            if bits == 0:  # a larger triangle, scanned band by band
+                for b in range(py0 // band_rows, py1 // band_rows + 1):
+                    entries[pos[b], 0] = -1
+                    entries[pos[b], 1] = 0
+                    entries[pos[b], 2] = t
                     pos[b] += 1
-    return Bins(band_rows, offsets, items)
+                continue
+            value = 2 * (source[t] if use_source else t) + (bits >> 4)
+            bits &= 15
+            bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
+            b0 = py0 // band_rows
+            while bits != 0:
+                k = bits & -bits  # the lowest covered pixel: 1, 2 (px + 1), 4 (py + 1), 8 (both)
+                bits ^= k
+                dx, dy = np.int64(k == 2 or k == 8), np.int64(k >= 4)
+                py = py0 + dy
+                b = b0 + np.int64(dy == 1 and py == (b0 + 1) * band_rows)
+                z = z0 + dzdx * (px0 - bx) + dzdy * (py - by)  # stepped along the row from px0, as raster_bands
+                if dx == 1:
+                    z += dzdx
+                e = pos[b]
+                entries[e, 0] = (height - 1 - py) * width + px0 + dx
+                entries_f[e, 1] = np.float32(min(max(z, 0.0), 1.0))
+                entries[e, 2] = value
+                pos[b] = e + 1
+    return Bins(band_rows, offsets, entries, entries_f)
+
+
+@jit(inline="always")
+def _raster_triangle(
+    triangles, screen, screen_f, source, t, depth, code, actor_buf, counts, actor, width, height, row0, row1
+):  # pragma: no cover - compiled
+    """Scan triangle ``t`` of a draw call over the rows ``row0..row1`` of the frame (see :func:`raster_bands`)."""
+    count_mode = counts.shape[1] > 0
+    i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
+    bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
+    back, c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2 = _edges(x0, y0, x1, y1, x2, y2)
+    px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1)
+    value = 2 * (source[t] if source.shape[0] > 0 else t) + back
+    step0, step1, step2 = dcdx0 << FIXED_ORDER, dcdx1 << FIXED_ORDER, dcdx2 << FIXED_ORDER
+    for py in range(py0, py1 + 1):
+        ys, xs = py << FIXED_ORDER, px0 << FIXED_ORDER
+        e0 = c0 + dcdy0 * ys - dcdx0 * xs
+        e1 = c1 + dcdy1 * ys - dcdx1 * xs
+        e2 = c2 + dcdy2 * ys - dcdx2 * xs
+        row = (height - 1 - py) * width
+        z = z0 + dzdx * (px0 - bx) + dzdy * (py - by)
+        for px in range(px0, px1 + 1):
+            if ((e0 - 1) | (e1 - 1) | (e2 - 1)) >= 0:  # all three > 0
+                p = row + px
+                if count_mode:
+                    counts[back, p] += 1
+                else:
+                    zf = np.float32(min(max(z, 0.0), 1.0))
+                    if zf <= depth[p]:  # GL_LEQUAL
+                        depth[p] = zf
+                        code[p] = value
+                        actor_buf[p] = actor
+            e0 -= step0
+            e1 -= step1
+            e2 -= step2
+            z += dzdx
 
 
 @jit(parallel=True, nogil=True)
 def raster_bands(call, bins, frame, actor):  # pragma: no cover - compiled
-    """Rasterize the binned triangles of a :class:`DrawCall` into a :class:`Frame`, band by band.
+    """Draw the bins of a :class:`DrawCall` into a :class:`Frame`, band by band, each in submission order.
 
     Each covered pixel centre that passes ``z <= depth`` writes its depth, the code
     ``2 * id + back`` (``id`` is ``call.source[t]`` when ``source`` is not empty, else
-    ``t``; ``back`` is 1 for a back face) and the mesh index ``actor``. When
+    ``t``; ``back`` is 1 for a back face) and the mesh index ``actor``: a binned
+    fragment is tested as it is, a binned triangle is scanned over the band's rows. When
     ``frame.counts`` is not empty the depth test is off and ``counts[0]`` /
     ``counts[1]`` count the covering front and back faces instead.
     """
     triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
-    band_rows, offsets, items = bins.rows, bins.offsets, bins.items
+    band_rows, offsets, entries, entries_f = bins.rows, bins.offsets, bins.entries, bins.entries_f
     width, height = frame.width, frame.height
     depth, code, actor_buf, counts = frame.depth, frame.code, frame.actor, frame.counts
     n_bands = offsets.shape[0] - 1
-    use_source = source.shape[0] > 0
     count_mode = counts.shape[1] > 0
     for b in numba.prange(n_bands):
         row0 = b * band_rows
         row1 = min(row0 + band_rows, height) - 1
         for k in range(offsets[b], offsets[b + 1]):
-            t = items[k]
-            i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
-            # depth plane over the unsnapped window positions, as llvmpipe's setup computes it
-            bx, by = np.float64(screen_f[i0, XW]) - 0.5, np.float64(screen_f[i0, YW]) - 0.5
-            z0 = np.float64(screen_f[i0, ZW])
-            ex1, ey1 = screen_f[i1, XW] - 0.5 - bx, screen_f[i1, YW] - 0.5 - by
-            ex2, ey2 = screen_f[i2, XW] - 0.5 - bx, screen_f[i2, YW] - 0.5 - by
-            ez1, ez2 = screen_f[i1, ZW] - z0, screen_f[i2, ZW] - z0
-            det = ex1 * ey2 - ex2 * ey1
-            inv_det = 1.0 / det if det != 0.0 else 0.0
-            dzdx = (ez1 * ey2 - ez2 * ey1) * inv_det
-            dzdy = (ex1 * ez2 - ex2 * ez1) * inv_det
-            area = (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1)
-            # llvmpipe's area > 0 is clockwise in OpenGL's y-up window: a back face (front is CCW)
-            back = 1 if area > 0 else 0
-            if back == 0:  # orient as llvmpipe's setup does (swap v0, v1)
-                x0, y0, x1, y1 = x1, y1, x0, y0
-            # edge functions E_i(X, Y) = c_i + dcdy_i * Y - dcdx_i * X, inside when > 0
-            dcdx0, dcdy0 = y0 - y1, x0 - x1
-            dcdx1, dcdy1 = y1 - y2, x1 - x2
-            dcdx2, dcdy2 = y2 - y0, x2 - x0
-            c0 = dcdx0 * x0 - dcdy0 * y0
-            c1 = dcdx1 * x1 - dcdy1 * y1
-            c2 = dcdx2 * x2 - dcdy2 * y2
-            # fill rule: left edges, and horizontal edges running towards -x, are inclusive
-            if dcdx0 < 0 or (dcdx0 == 0 and dcdy0 > 0):
-                c0 += 1
-            if dcdx1 < 0 or (dcdx1 == 0 and dcdy1 > 0):
-                c1 += 1
-            if dcdx2 < 0 or (dcdx2 == 0 and dcdy2 > 0):
-                c2 += 1
-            px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1)
-            value = 2 * (source[t] if use_source else t) + back
-            step0, step1, step2 = dcdx0 << FIXED_ORDER, dcdx1 << FIXED_ORDER, dcdx2 << FIXED_ORDER
-            for py in range(py0, py1 + 1):
-                ys, xs = py << FIXED_ORDER, px0 << FIXED_ORDER
-                e0 = c0 + dcdy0 * ys - dcdx0 * xs
-                e1 = c1 + dcdy1 * ys - dcdx1 * xs
-                e2 = c2 + dcdy2 * ys - dcdx2 * xs
-                row = (height - 1 - py) * width
-                z = z0 + dzdx * (px0 - bx) + dzdy * (py - by)
-                for px in range(px0, px1 + 1):
-                    if ((e0 - 1) | (e1 - 1) | (e2 - 1)) >= 0:  # all three > 0
-                        p = row + px
-                        if count_mode:
-                            counts[back, p] += 1
-                        else:
-                            zf = np.float32(min(max(z, 0.0), 1.0))
-                            if zf <= depth[p]:  # GL_LEQUAL
-                                depth[p] = zf
-                                code[p] = value
-                                actor_buf[p] = actor
-                    e0 -= step0
-                    e1 -= step1
-                    e2 -= step2
-                    z += dzdx
+            p = entries[k, 0]
+            if p < 0:
+                t = entries[k, 2]
+                _raster_triangle(
+                    triangles,
+                    screen,
+                    screen_f,
+                    source,
+                    t,
+                    depth,
+                    code,
+                    actor_buf,
+                    counts,
+                    actor,
+                    width,
+                    height,
+                    row0,
+                    row1,
+                )
+            elif count_mode:
+                counts[entries[k, 2] & 1, p] += 1
+            else:  # GL_LEQUAL, without a branch (the nearer of a front and a back face is a coin toss)
+                zf, held = entries_f[k, 1], depth[p]
+                passed = zf <= held
+                depth[p] = zf if passed else held
+                code[p] = entries[k, 2] if passed else code[p]
+                actor_buf[p] = actor if passed else actor_buf[p]
 
 
 @jit(parallel=True, nogil=True)

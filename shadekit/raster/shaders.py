@@ -37,7 +37,7 @@ from ..material import PointMaterial
 from ..reflection import MODELS, illuminate
 from ..scene import MeshActor, Scene, check_scene
 from ..shading import SHADINGS, point_illumination
-from .fragments import Fragments, fragment_normals, fragment_positions, interpolated
+from .fragments import Fragments, fragment_positions, fragment_positions_normals, interpolated
 from .gbuffer import FRAGMENT_BYTES, MAX_SAMPLES_PER_SIDE, GBuffer, ensure_raster_memory, rasterize
 
 #: Largest supersampling factor (n x n samples per pixel).
@@ -142,12 +142,11 @@ def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> Fragmen
     True
     """
     surf = actor.surface()
-    normals = surf.cell_normals[frag.cell] if shading == "flat" else fragment_normals(frag, surf)
-    return FragmentSurface(
-        fragment_positions(frag, surf),
-        _oriented(normals, frag),
-        actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag)),
-    )
+    if shading == "flat":
+        position, normal = fragment_positions(frag, surf), _oriented(surf.cell_normals[frag.cell], frag)
+    else:
+        position, normal = fragment_positions_normals(frag, surf, two_sided=True)  # one pass over the mesh
+    return FragmentSurface(position, normal, actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag)))
 
 
 def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
