@@ -291,7 +291,7 @@ def setup_triangles(call, width, height, band_rows):  # pragma: no cover - compi
     counts = np.zeros((n_chunks, n_bands), np.int64)
     for c in numba.prange(n_chunks):
         for t in range(c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)):
-            st, i0, i1, i2, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1 = _classify(triangles, screen, t, width, height)
+            st, _, _, _, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1 = _classify(triangles, screen, t, width, height)
             state[t] = st
             if st != _DRAW:
                 continue
@@ -344,7 +344,7 @@ def bin_triangles(call, setup, width, height, band_rows):  # pragma: no cover - 
             if state[t] != _DRAW:
                 continue
             i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
-            px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
+            px0, _, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
             bits = np.int64(coverage[t])
             if bits == 0:  # a larger triangle, scanned band by band
                 for b in range(py0 // band_rows, py1 // band_rows + 1):
