@@ -307,8 +307,9 @@ def _kernel(
     out_tot,
     counts,
 ):  # pragma: no cover - compiled
-    """Fill the four outputs; ``counts[b]`` = (overflows, any bad input value) of block ``b``."""
+    """Fill the four outputs (the total only when the three terms have no rows); ``counts[b]`` = (overflows, any bad input value) of block ``b``."""
     n = points.shape[0]
+    terms = out_amb.shape[0] > 0
     per_a, per_d, per_s, per_p = m_amb.shape[0] > 1, m_dif.shape[0] > 1, m_spe.shape[0] > 1, m_pow.shape[0] > 1
     for b in numba.prange((n + BLOCK - 1) // BLOCK):
         i0 = b * BLOCK
@@ -348,9 +349,10 @@ def _kernel(
         bad |= _load_rgb(s, _KS, m_spe[i0:i1] if per_s else m_spe, per_s, m)
         counts[b, 0] = _combine(s, m, ambient, clamp)
         counts[b, 1] = bad
-        _store_rgb(s, _AMB, out_amb[i0:i1], m)
-        _store_rgb(s, _DIF, out_dif[i0:i1], m)
-        _store_rgb(s, _SPE, out_spe[i0:i1], m)
+        if terms:
+            _store_rgb(s, _AMB, out_amb[i0:i1], m)
+            _store_rgb(s, _DIF, out_dif[i0:i1], m)
+            _store_rgb(s, _SPE, out_spe[i0:i1], m)
         _store_rgb(s, _TOT, out_tot[i0:i1], m)
 
 
@@ -363,8 +365,12 @@ def reflect(
     terms: tuple[bool, float, bool, bool],
     material: PointMaterial,
     clamp: bool,
+    with_terms: bool = True,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, bool]:
     """Run the kernel: ``(ambient, diffuse, specular, total, overflow, bad)`` for shape-checked inputs.
+
+    Without ``with_terms`` the three terms are not stored: they come back as ``(0, 3)``
+    arrays, and only the total is written.
 
     ``points``, ``normals`` and the material's arrays must be C-contiguous float64 of the
     shapes :func:`shadekit.illuminate` checks; ``terms`` are the model's
@@ -383,7 +389,8 @@ def reflect(
     ([[1.0, 1.0, 1.0]], (0, False))
     """
     n = points.shape[0]
-    amb, dif, spe, total = (np.empty((n, 3)) for _ in range(4))
+    amb, dif, spe = (np.empty((n if with_terms else 0, 3)) for _ in range(3))
+    total = np.empty((n, 3))
     counts = np.zeros((-(-n // BLOCK), 2), dtype=np.int64)
     _kernel(
         points,

@@ -134,6 +134,7 @@ def illuminate(
     *,
     parallel: bool = False,
     clamp: bool = True,
+    terms: bool = True,
 ) -> Illumination:
     """Evaluate the reflection model at N surface points.
 
@@ -159,6 +160,9 @@ def illuminate(
     clamp : bool
         Clamp the total to [0, 1] as the framebuffer does; ``overflow`` counts the
         values above 1 either way.
+    terms : bool
+        Return the three terms; ``False``: only the total (``ambient``, ``diffuse`` and
+        ``specular`` are then ``(0, 3)`` arrays), what a renderer needs, with less memory.
 
     Returns
     -------
@@ -193,7 +197,7 @@ def illuminate(
     checked = _inputs(points, normals, eye, lights, material, model, parallel, check_values=False)
     pts, nrm, eye_vec, parallel, packed, mat, model = checked
     amb, dif, spe, total, overflow, bad = reflect(
-        pts, nrm, eye_vec, parallel, packed, _model_terms(model, packed), mat, clamp
+        pts, nrm, eye_vec, parallel, packed, _model_terms(model, packed), mat, clamp, terms
     )
     if bad:  # the kernel met a bad value: check again, for the usual error
         _inputs(pts, nrm, eye_vec, packed, mat, model, parallel)

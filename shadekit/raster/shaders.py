@@ -89,10 +89,11 @@ class RenderedImage(np.ndarray):
 
 
 @jit(parallel=True, nogil=True)
-def compose(index, rgb, background, out):  # pragma: no cover - compiled
-    """Fill the framebuffer: ``background`` everywhere, then each fragment's colour clamped to [0, 1] (compiled)."""
-    for p in numba.prange(out.shape[0]):
-        out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
+def compose(index, rgb, background, out, fill=True):  # pragma: no cover - compiled
+    """Fill the framebuffer: ``background`` everywhere (unless not ``fill``), then each fragment's colour clamped to [0, 1] (compiled)."""
+    if fill:
+        for p in numba.prange(out.shape[0]):
+            out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
     for f in numba.prange(index.shape[0]):
         p = index[f]
         for c in range(3):
@@ -151,7 +152,7 @@ def fragment_surface(actor: MeshActor, frag: Fragments, shading: str) -> Fragmen
 
 def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str):
     at = fragment_surface(actor, frag, "phong")
-    lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False)
+    lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False, terms=False)
     return lit.total, lit.overflow
 
 
@@ -161,7 +162,7 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
     if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
         # (VTK interpolates point colours even with flat interpolation: tests/test_crosscheck.py, point scalars)
         at = fragment_surface(actor, frag, "flat")
-        lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False)
+        lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False, terms=False)
         return lit.total, lit.overflow
     # the lecture's flat shading (as cell_illumination): one value per polygon, at its centroid with its
     # normal, flipped when it is seen from behind; evaluated for the polygons in view only
@@ -173,7 +174,7 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
     cells = keys >> 1
     normals = surf.cell_normals[cells] * np.where(keys & 1, -1.0, 1.0)[:, None]
     material = actor.material.per_point(cells.size, None if cell_rgb is None else cell_rgb[cells])
-    lit = illuminate(surf.cell_centers[cells], normals, scene.camera, lights, material, model, clamp=False)
+    lit = illuminate(surf.cell_centers[cells], normals, scene.camera, lights, material, model, clamp=False, terms=False)
     total = lit.total[slot[key]]
     return total, int(np.count_nonzero(total > 1.0))
 
@@ -318,8 +319,10 @@ def render(scene: Scene, shading: str = "phong", model: str = "phong", *, supers
         gbuffer.fragments.index.size * SHADING_BYTES + samples * IMAGE_BYTES,
     )
     rgb, overflow = shade(gbuffer, scene, shading, model)
-    image = np.empty((samples, 3))
-    compose(gbuffer.fragments.index, rgb, np.asarray(scene.background, dtype=np.float64), image)
+    background = np.asarray(scene.background, dtype=np.float64)
+    black = background.tobytes() == bytes(background.nbytes)  # zeroed memory: pages no fragment writes stay untouched
+    image = np.zeros((samples, 3)) if black else np.empty((samples, 3))
+    compose(gbuffer.fragments.index, rgb, background, image, not black)
     image = image.reshape(height * n, width * n, 3)
     if n > 1:
         image = image.reshape(height, n, width, n, 3).mean(axis=(1, 3))
