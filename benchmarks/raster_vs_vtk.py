@@ -109,30 +109,88 @@ def set_vtk_camera(pl: pv.Plotter, cam: sk.Camera) -> None:
     vcam.SetClippingRange(*cam.clipping_range)
 
 
+def streamed_arrays(scene: sk.Scene) -> list[np.ndarray]:
+    """The arrays a render of the benchmark's one mesh reads: the packed triangles, the mesh's points, point normals
+    and triangles' cells, and the per-frame point records (clip coordinates and screen records) of its camera."""
+    surf = scene.actors[0].surface()
+    w, h = scene.window_size
+    projected = sk.raster.clip.project(surf.points, sk.raster.clip.clip_matrix(scene.camera, w / h), w, h)
+    packed = sk.raster.fragments.packed_surface(surf).triangles
+    return [packed, surf.points, surf.point_normals, surf.triangle_cells, projected.clip, projected.screen]
+
+
+@numba.njit(parallel=True, nogil=True, cache=True)
+def _stream(words):  # pragma: no cover - compiled
+    """Read every word of a flat uint32 array once (a sum, so that nothing is skipped)."""
+    total = 0
+    for i in numba.prange(words.shape[0]):
+        total += words[i]
+    return total
+
+
+def stream_once(arrays: list[np.ndarray]) -> float:
+    """Floor (a): the wall time of one compiled pass that reads every byte of ``arrays``."""
+    t0 = time.perf_counter()
+    for a in arrays:
+        _stream(a.reshape(-1).view(np.uint32))
+    return time.perf_counter() - t0
+
+
+def between_pixel_centres(mesh: pv.PolyData, scene: sk.Scene) -> sk.Scene:
+    """Floor (b): the scene with the mesh shrunk about the focal point to a fifth of a pixel on screen.
+
+    The focal point projects to the window's centre, a pixel corner on an even-sized window, so every triangle's
+    pixel box is empty: the render does all its per-triangle work (projection, setup) and per-frame work, and no
+    per-pixel work. Needs an even width and height.
+    """
+    w, h = scene.window_size
+    if w % 2 or h % 2:
+        raise SystemExit("the floor scene needs an even window width and height")
+    cam = scene.camera
+    centre = np.asarray(cam.focal_point)
+    distance = float(np.linalg.norm(np.asarray(cam.position) - centre))
+    pixel = 2 * distance * math.tan(math.radians(cam.view_angle) / 2) / h  # world size of a pixel at the centre
+    radius = float(np.ptp(np.asarray(mesh.points), axis=0).max()) / 2
+    tiny = mesh.copy()
+    tiny.points = centre + (np.asarray(mesh.points) - centre) * (0.2 * pixel / radius)
+    floor = scene.replace(mesh=sk.MeshActor(tiny, scene.actors[0].material, normals="mesh"))
+    assert sk.rasterize(floor).fragments.index.size == 0, "the floor scene covers a pixel centre"
+    return floor
+
+
 def time_both(mesh: pv.PolyData, scene: sk.Scene, cameras: list[sk.Camera], shading: str, model: str):
-    """Frame by frame, VTK then shadekit on the same camera, so both see the same load on a shared machine."""
+    """Frame by frame, VTK, shadekit and the two floors on the same camera, so that all see the same load."""
     pl = vtk_plotter(mesh, scene, shading)
     set_vtk_camera(pl, scene.camera)
     pl.show(auto_close=False)  # warm-up: context, shaders, vertex buffers
     pl.screenshot(return_img=True)
     sk.render(scene, shading, model)  # warm-up: numba cache load, surface arrays, first touch of memory
-    sk_times, vtk_times, sk_cpu, vtk_cpu = [], [], [], []
+    floor_scene = between_pixel_centres(mesh, scene)
+    sk.render(floor_scene, shading, model)
+    arrays = streamed_arrays(scene)
+    stream_once(arrays)
+    times: dict[str, list[float]] = {k: [] for k in ("sk", "vtk", "sk_cpu", "vtk_cpu", "floor", "floor_cpu", "stream")}
     for cam in cameras:
         set_vtk_camera(pl, cam)
         t0, c0 = time.perf_counter(), time.process_time()
         pl.render()
         pl.screenshot(return_img=True)
-        vtk_times.append(time.perf_counter() - t0)
-        vtk_cpu.append(time.process_time() - c0)
+        times["vtk"].append(time.perf_counter() - t0)
+        times["vtk_cpu"].append(time.process_time() - c0)
         frame = scene.replace(camera=cam)
         t0, c0 = time.perf_counter(), time.process_time()
         image = sk.render(frame, shading, model)
-        sk_times.append(time.perf_counter() - t0)
-        sk_cpu.append(time.process_time() - c0)
+        times["sk"].append(time.perf_counter() - t0)
+        times["sk_cpu"].append(time.process_time() - c0)
+        t0, c0 = time.perf_counter(), time.process_time()
+        sk.render(floor_scene.replace(camera=cam), shading, model)
+        times["floor"].append(time.perf_counter() - t0)
+        times["floor_cpu"].append(time.process_time() - c0)
+        times["stream"].append(stream_once(arrays))
     multisamples = pl.ren_win.GetMultiSamples()
     pl.close()
     assert multisamples == 0
-    return sk_times, vtk_times, sk_cpu, vtk_cpu, image
+    return times, image, sum(a.nbytes for a in arrays)
 
 
 def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict:
@@ -233,7 +291,9 @@ def main() -> None:
     actor.surface()
     surface_s = time.perf_counter() - t0
     cameras = [orbit(mesh, args.size, k + 1, args.zoom) for k in range(args.repeats)]
-    sk_times, vtk_times, sk_cpu, vtk_cpu, image = time_both(mesh, scene, cameras, args.shading, args.model)
+    times, image, stream_bytes = time_both(mesh, scene, cameras, args.shading, args.model)
+    sk_times, vtk_times = times["sk"], times["vtk"]
+    med = statistics.median
     result = {
         "triangles": int(actor.surface().triangles.shape[0]),
         "window_size": list(args.size),
@@ -244,14 +304,24 @@ def main() -> None:
         "shadekit_s": min(sk_times),
         "vtk_s": min(vtk_times),
         "ratio": min(sk_times) / min(vtk_times),
-        "shadekit_median_s": statistics.median(sk_times),
-        "vtk_median_s": statistics.median(vtk_times),
-        "median_ratio": statistics.median(sk_times) / statistics.median(vtk_times),
+        "shadekit_median_s": med(sk_times),
+        "vtk_median_s": med(vtk_times),
+        "median_ratio": med(sk_times) / med(vtk_times),
         "shadekit_times_s": sk_times,
         "vtk_times_s": vtk_times,
-        "shadekit_cpu_s": statistics.median(sk_cpu),
-        "vtk_cpu_s": statistics.median(vtk_cpu),
-        "cpu_ratio": statistics.median(sk_cpu) / statistics.median(vtk_cpu),
+        "shadekit_cpu_s": med(times["sk_cpu"]),
+        "vtk_cpu_s": med(times["vtk_cpu"]),
+        "cpu_ratio": med(times["sk_cpu"]) / med(times["vtk_cpu"]),
+        "stream_s": min(times["stream"]),
+        "stream_median_s": med(times["stream"]),
+        "stream_mb": stream_bytes / 2**20,
+        "floor_s": min(times["floor"]),
+        "floor_median_s": med(times["floor"]),
+        "floor_cpu_s": med(times["floor_cpu"]),
+        "over_floor": min(sk_times) / min(times["floor"]),
+        "over_floor_median": med(sk_times) / med(times["floor"]),
+        "over_floor_cpu": med(times["sk_cpu"]) / med(times["floor_cpu"]),
+        "over_stream": min(sk_times) / min(times["stream"]),
         "surface_cache_fill_s": surface_s,
         "threads": numba.get_num_threads(),
         "gl_renderer": sk.gl_info().get("renderer", "?"),
@@ -279,7 +349,20 @@ def main() -> None:
     )
     print(
         f"{'ratio shadekit / VTK':24}{result['ratio']:10.3f}{result['median_ratio']:10.3f}{result['cpu_ratio']:10.3f}"
-        "   (goal <= 0.5 in wall time)"
+        "   (goal <= 0.25 in wall time)"
+    )
+    print(
+        f"{'floor (b): no pixel':24}{result['floor_s']:10.3f}{result['floor_median_s']:10.3f}"
+        f"{result['floor_cpu_s']:10.3f}   (the mesh shrunk between pixel centres: per-triangle and per-frame work only)"
+    )
+    print(
+        f"{'ratio shadekit / (b)':24}{result['over_floor']:10.3f}{result['over_floor_median']:10.3f}"
+        f"{result['over_floor_cpu']:10.3f}   (goal <= 2)"
+    )
+    print(
+        f"{'floor (a): stream once':24}{result['stream_s']:10.4f}{result['stream_median_s']:10.4f}{'':10}"
+        f"   ({result['stream_mb']:.0f} MiB: packed triangles, points, point normals, cells, clip and screen "
+        f"records; shadekit = {result['over_stream']:.0f} x)"
     )
     print(f"load average at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     print(f"surface cache fill (once per mesh): {surface_s:.3f} s")
