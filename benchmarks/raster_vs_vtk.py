@@ -23,8 +23,14 @@ that imports shadekit and renders once (numba's on-disk cache warm, the mesh cac
 The camera orbits as ``Plotter.reset_camera()`` frames the sphere (``--zoom 1``, about 290,000
 pixels covered); ``--zoom 1.6`` brings it closer (about 790,000 pixels, more per-pixel shading).
 
+``--stages`` adds the time of each stage of ``sk.render`` (its kernels, timed where they are called; the
+same table times an older checkout put first on ``PYTHONPATH``); ``--scaling`` adds the table of 0.1M to 10M
+triangles at 1920x1080 and 400x300 to 3840x2160 pixels for 1M, each renderer in a new process whose
+peak RSS over its warm frames is read (``/proc/self/clear_refs``), and which is killed past
+``--memory-limit-mb`` (6 GiB: a quarter of a 24 GB machine).
+
 Run: ``python benchmarks/raster_vs_vtk.py [--size 1920x1080] [--resolution 1000 502] [--repeats 5]
-[--zoom 1.0] [--shading phong] [--cold] [--json]``
+[--zoom 1.0] [--shading phong] [--cold] [--stages] [--scaling] [--json]``
 """
 
 from __future__ import annotations
@@ -45,6 +51,13 @@ import numpy as np
 import pyvista as pv
 
 import shadekit as sk
+
+
+def packed_triangles(surf) -> np.ndarray:
+    """The rasterizer's cached int32 copy of a surface's triangles (found where an older checkout keeps it too)."""
+    fragments = sk.raster.fragments
+    packed = fragments.packed_surface if hasattr(fragments, "packed_surface") else sk.raster.gbuffer._packed
+    return packed(surf).triangles
 
 
 def rss_mb() -> tuple[float, float]:
@@ -115,7 +128,7 @@ def streamed_arrays(scene: sk.Scene) -> list[np.ndarray]:
     surf = scene.actors[0].surface()
     w, h = scene.window_size
     projected = sk.raster.clip.project(surf.points, sk.raster.clip.clip_matrix(scene.camera, w / h), w, h)
-    packed = sk.raster.fragments.packed_surface(surf).triangles
+    packed = packed_triangles(surf)
     return [packed, surf.points, surf.point_normals, surf.triangle_cells, projected.clip, projected.screen]
 
 
@@ -207,7 +220,7 @@ def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict
             surf.point_normals,
         )
     )
-    packed_bytes = sum(a.nbytes for a in sk.raster.fragments.packed_surface(surf))  # int32 triangles, point rows
+    packed_bytes = packed_triangles(surf).nbytes  # the int32 triangles
     frame = scene.replace(camera=camera)
     rss_before, _ = rss_mb()
     tracemalloc.start()
@@ -232,6 +245,171 @@ def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict
         "rss_after_mb": rss_after,
         "rss_peak_process_mb": rss_peak,
     }
+
+
+#: The kernels of a render by stage, as (module, name, stage): each is timed where its caller looks it up; a name
+#: a version of shadekit does not have is skipped, so the same table times an older checkout (PYTHONPATH).
+STAGES = [
+    ("shadekit.raster.gbuffer", "project", "project (clip.py)"),
+    ("shadekit.raster.gbuffer", "setup_triangles", "setup (scan.py)"),
+    ("shadekit.raster.gbuffer", "bin_triangles", "bin (scan.py)"),
+    ("shadekit.raster.gbuffer", "raster_bands", "raster (scan.py)"),
+    ("shadekit.raster.gbuffer", "clip_triangles", "clip (clip.py)"),
+    ("shadekit.raster.gbuffer", "collect_fragments", "collect (scan.py)"),
+    ("shadekit.raster.gbuffer", "resolve_fragments", "resolve (scan.py)"),
+    ("shadekit.raster.fragments", "interpolate_surface", "positions + normals (fragments.py)"),
+    ("shadekit.raster.fragments", "interpolate_unit", "normals (fragments.py)"),
+    ("shadekit.raster.fragments", "interpolate", "positions (fragments.py)"),
+    ("shadekit.reflection", "reflect", "reflection kernel"),
+    ("shadekit.raster.shaders", "compose", "compose (shaders.py)"),
+]
+
+
+def stage_times(scene: sk.Scene, cameras: list[sk.Camera], shading: str, model: str) -> dict[str, tuple[float, float]]:
+    """Median wall and CPU seconds of each stage of ``sk.render`` over the cameras; "other" is the rest (Python, numpy)."""
+    import importlib
+
+    spent: dict[str, list[float]] = {}
+    patched = []
+    for module_name, name, stage in STAGES:
+        module = importlib.import_module(module_name)
+        kernel = getattr(module, name, None)
+        if kernel is None:
+            continue
+
+        def timed(*args, _kernel=kernel, _stage=stage, **kwargs):
+            t0, c0 = time.perf_counter(), time.process_time()
+            out = _kernel(*args, **kwargs)
+            spent[_stage][-1][0] += time.perf_counter() - t0
+            spent[_stage][-1][1] += time.process_time() - c0
+            return out
+
+        spent[stage] = []
+        patched.append((module, name, kernel))
+        setattr(module, name, timed)
+    spent["total"] = []
+    try:
+        for runs in spent.values():
+            runs.append([0.0, 0.0])
+        sk.render(scene, shading, model)  # warm-up, not counted
+        for runs in spent.values():
+            runs.clear()
+        for cam in cameras:
+            for runs in spent.values():
+                runs.append([0.0, 0.0])
+            t0, c0 = time.perf_counter(), time.process_time()
+            sk.render(scene.replace(camera=cam), shading, model)
+            spent["total"][-1] = [time.perf_counter() - t0, time.process_time() - c0]
+    finally:
+        for module, name, kernel in patched:
+            setattr(module, name, kernel)
+    medians = {k: (statistics.median(r[0] for r in v), statistics.median(r[1] for r in v)) for k, v in spent.items()}
+    total = medians.pop("total")
+    medians["other (Python, numpy)"] = (
+        total[0] - sum(w for w, _ in medians.values()),
+        total[1] - sum(c for _, c in medians.values()),
+    )
+    medians["total"] = total
+    return medians
+
+
+SCALING_CHILD = """
+import json, math, os, sys, time, statistics
+sys.path.insert(0, {bench!r})
+import numba, numpy as np, pyvista as pv
+import shadekit as sk
+import raster_vs_vtk as bench
+
+def rss():
+    fields = dict(line.split(":", 1) for line in open("/proc/self/status"))
+    return int(fields["VmRSS"].split()[0]) / 1024, int(fields["VmHWM"].split()[0]) / 1024
+
+mesh, actor, scene = bench.build(({r0}, {r1}), ({w}, {h}), 1.0)
+cameras = [bench.orbit(mesh, ({w}, {h}), k + 1) for k in range({repeats})]
+if {renderer!r} == "vtk":
+    pl = bench.vtk_plotter(mesh, scene, "phong")
+    bench.set_vtk_camera(pl, scene.camera)
+    pl.show(auto_close=False)
+    pl.screenshot(return_img=True)
+    def frame(cam):
+        bench.set_vtk_camera(pl, cam)
+        pl.render()
+        pl.screenshot(return_img=True)
+else:
+    sk.render(scene, "phong", "phong")
+    def frame(cam):
+        sk.render(scene.replace(camera=cam), "phong", "phong")
+before, _ = rss()
+open("/proc/self/clear_refs", "w").write("5")  # the peak from here on: warm frames only
+times = []
+for cam in cameras:
+    t0 = time.perf_counter()
+    frame(cam)
+    times.append(time.perf_counter() - t0)
+_, peak = rss()
+print(json.dumps({{"triangles": mesh.n_cells, "median_s": statistics.median(times), "best_s": min(times),
+                  "rss_before_mb": before, "peak_mb": peak}}))
+"""
+
+#: Sphere resolutions of the scaling table's meshes (theta, phi): about 0.1, 1, 4 and 10 million triangles.
+SCALING_MESHES = [(316, 160), (1000, 502), (2000, 1002), (3162, 1583)]
+SCALING_SIZES = [(400, 300), (800, 600), (1920, 1080), (3840, 2160)]
+
+
+def run_child(code: str, limit_mb: float, timeout_s: float) -> dict:
+    """Run ``code`` in a new process, killed if its resident memory passes ``limit_mb``; its JSON line, or the failure."""
+    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    status = f"/proc/{child.pid}/status"
+    t0 = time.monotonic()
+    while child.poll() is None:
+        try:
+            with open(status) as f:
+                rss = next(int(line.split()[1]) for line in f if line.startswith("VmRSS")) / 1024
+        except (OSError, StopIteration):
+            rss = 0.0
+        if rss > limit_mb or time.monotonic() - t0 > timeout_s:
+            child.kill()
+            child.wait()
+            return {"failed": f"killed at {rss:.0f} MiB after {time.monotonic() - t0:.0f} s"}
+        time.sleep(0.05)
+    out, err = child.communicate()
+    lines = [line for line in out.splitlines() if line.startswith("{")]
+    if child.returncode != 0 or not lines:
+        return {"failed": (err.strip().splitlines() or ["exit " + str(child.returncode)])[-1][:120]}
+    return json.loads(lines[-1])
+
+
+def scaling(repeats: int, limit_mb: float) -> list[dict]:
+    """The scaling table: each mesh at 1920x1080, and the 1M mesh at each size; shadekit and VTK in turn, each in a
+    new process (its peak RSS of warm frames, the mesh included)."""
+    bench = os.path.dirname(os.path.abspath(__file__))
+    configs = [(r, (1920, 1080)) for r in SCALING_MESHES] + [
+        (SCALING_MESHES[1], s) for s in SCALING_SIZES if s != (1920, 1080)
+    ]
+    rows = []
+    for (r0, r1), (w, h) in configs:
+        row: dict = {"resolution": [r0, r1], "window_size": [w, h]}
+        for renderer in ("shadekit", "vtk"):
+            code = textwrap.dedent(
+                SCALING_CHILD.format(bench=bench, r0=r0, r1=r1, w=w, h=h, repeats=repeats, renderer=renderer)
+            )
+            row[renderer] = run_child(code, limit_mb, timeout_s=600)
+        rows.append(row)
+        print_scaling_row(row)
+    return rows
+
+
+def print_scaling_row(row: dict) -> None:
+    cells = []
+    for renderer in ("shadekit", "vtk"):
+        r = row[renderer]
+        if "failed" in r:
+            cells.append(f"{r['failed'][:38]:>38}")
+        else:
+            cells.append(f"{r['median_s']:10.3f}{r['best_s']:9.3f}{r['peak_mb']:10.0f}{r['rss_before_mb']:9.0f}")
+    triangles = next((row[k]["triangles"] for k in ("shadekit", "vtk") if "triangles" in row[k]), 0)
+    w, h = row["window_size"]
+    print(f"{triangles / 1e6:8.2f}M {w:>5}x{h:<5}" + "  ".join(cells))
 
 
 COLD = """
@@ -282,6 +460,11 @@ def main() -> None:
     parser.add_argument("--shading", default="phong", choices=("flat", "gouraud", "phong"))
     parser.add_argument("--model", default="phong", choices=sk.MODELS, help="shadekit's reflection model")
     parser.add_argument("--cold", action="store_true", help="also time a cold first call in a new process")
+    parser.add_argument("--stages", action="store_true", help="also time each stage of sk.render (median wall, CPU)")
+    parser.add_argument(
+        "--scaling", action="store_true", help="also the scaling table (0.1M-10M triangles, 400x300-3840x2160)"
+    )
+    parser.add_argument("--memory-limit-mb", type=float, default=6144, help="a scaling child is killed past this RSS")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
     args.size = tuple(int(s) for s in args.size.lower().split("x"))
@@ -330,6 +513,10 @@ def main() -> None:
     result.update(memory(scene, cameras[0], args.shading, args.model))
     if args.cold:
         result.update(cold_start(args))
+    if args.stages:
+        result["stages"] = stage_times(scene, cameras, args.shading, args.model)
+    if args.json and args.scaling:
+        result["scaling"] = scaling(args.repeats, args.memory_limit_mb)
     if args.json:
         print(json.dumps(result))
         return
@@ -380,6 +567,19 @@ def main() -> None:
             f"cold first call (new process, numba cache warm): import {result['import_s']:.2f} s + first render "
             f"{result['first_render_s']:.2f} s = {result['cold_total_s']:.2f} s   (goal < 3 s)"
         )
+
+    if args.stages:
+        print(f"stages of sk.render (median of {args.repeats} frames, ms):  {'wall':>8}{'CPU':>8}")
+        for stage, (wall, cpu) in result["stages"].items():
+            print(f"  {stage:42}{1000 * wall:8.1f}{1000 * cpu:8.1f}")
+    if args.scaling:
+        print(
+            f"scaling (median and best of {args.repeats} warm frames, s; peak RSS of the frames and RSS before them, "
+            f"MiB; each renderer in its own process, killed past {args.memory_limit_mb:.0f} MiB)"
+        )
+        print(f"{'':20}{'shadekit':^38}  {'VTK':^38}")
+        print(f"{'triangles window':20}" + f"{'median':>10}{'best':>9}{'peak':>10}{'before':>9}  " * 2)
+        scaling(args.repeats, args.memory_limit_mb)
 
 
 if __name__ == "__main__":
