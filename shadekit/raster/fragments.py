@@ -14,6 +14,9 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from .._jit import jit
 from ..errors import MeshError
@@ -102,6 +105,37 @@ class Fragments(NamedTuple):
         return self if sel is None else Fragments(*(a[sel] for a in self))
 
 
+@intrinsic
+def prefetch_row(typingctx, array, row):  # type: ignore[no-untyped-def]  # pragma: no cover - compiled
+    """Ask the CPU to bring the first element of ``array[row]`` into its caches (``llvm.prefetch``), in a kernel.
+
+    A hint only: nothing is read or changed. The fragment kernels read the mesh in pixel
+    order, which jumps across its arrays; asking for the rows of a fragment some way
+    ahead overlaps those waits for memory.
+    """
+    sig = types.void(array, row)
+
+    def codegen(context, builder, signature, args):
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        index = [context.cast(builder, args[1], signature.args[1], types.intp)]
+        index += [context.get_constant(types.intp, 0)] * (aryty.ndim - 1)
+        pointer = cgutils.get_item_pointer(context, builder, aryty, ary, index, wraparound=False)
+        i8p, i32 = ir.IntType(8).as_pointer(), ir.IntType(32)
+        fn = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32]), "llvm.prefetch.p0"
+        )
+        # read, keep in all cache levels, data cache
+        builder.call(fn, [builder.bitcast(pointer, i8p), ir.Constant(i32, 0), ir.Constant(i32, 3), ir.Constant(i32, 1)])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+#: How many fragments ahead the fragment kernels ask for the vertex rows (twice as far for the triangle's row).
+PREFETCH_AHEAD = 16
+
+
 @jit(parallel=True, nogil=True)
 def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cover - compiled
     """Interpolate in place: ``out[f] = sum_i barycentric[f, i] * values[triangles[tri_ids[f], i]]`` (compiled)."""
@@ -126,7 +160,16 @@ def interpolate_surface(
     """
     positions = out_position.shape[0] > 0
     two_sided = front.shape[0] > 0
-    for f in numba.prange(tri_ids.shape[0]):
+    n = tri_ids.shape[0]
+    for f in numba.prange(n):
+        if f + 2 * PREFETCH_AHEAD < n:
+            prefetch_row(triangles, tri_ids[f + 2 * PREFETCH_AHEAD])
+        if f + PREFETCH_AHEAD < n:
+            ahead = tri_ids[f + PREFETCH_AHEAD]
+            for j in range(3):
+                prefetch_row(normals, triangles[ahead, j])
+                if positions:
+                    prefetch_row(points, triangles[ahead, j])
         t = tri_ids[f]
         i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
         b0, b1, b2 = barycentric[f, 0], barycentric[f, 1], barycentric[f, 2]

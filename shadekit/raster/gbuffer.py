@@ -29,6 +29,7 @@ from .scan import (
     Frame,
     bin_triangles,
     collect_fragments,
+    covered_pixels,
     raster_bands,
     resolve_fragments,
     setup_triangles,
@@ -306,7 +307,7 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None) -> GB
     width, height = _size(scene, window_size)
     ensure_raster_memory(scene, width, height, "rasterizing", 0, FRAGMENT_BYTES)
     frame, drawn = _draw_scene(scene, width, height, count_mode=False)
-    covered = int(np.count_nonzero(frame.code >= 0))
+    covered = int(covered_pixels(frame))
     ensure_memory(f"the G-buffer of {covered} covered pixels", covered * FRAGMENT_BYTES)
     pixels, triangle, front, actor = collect_fragments(frame, _COLLECT_BLOCKS)
     n = pixels.size

@@ -39,6 +39,7 @@ import numpy as np
 
 from .._jit import jit
 from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW, Projected
+from .fragments import PREFETCH_AHEAD, prefetch_row
 
 #: Rows per screen band (the unit of parallel work).
 BAND_ROWS = 16
@@ -461,6 +462,16 @@ def raster_bands(call, bins, frame, actor):  # pragma: no cover - compiled
 
 
 @jit(parallel=True, nogil=True)
+def covered_pixels(frame):  # pragma: no cover - compiled
+    """How many pixels of a :class:`Frame` a fragment covers (what :func:`collect_fragments` will gather)."""
+    code = frame.code
+    total = 0
+    for p in numba.prange(code.shape[0]):
+        total += code[p] >= 0
+    return total
+
+
+@jit(parallel=True, nogil=True)
 def collect_fragments(frame, n_blocks):  # pragma: no cover - compiled
     """Gather the covered pixels of a :class:`Frame` in row-major order: (index, triangle, front, actor).
 
@@ -519,7 +530,16 @@ def resolve_fragments(
     (OpenGL's window depth). Surface attributes are left to the shaders
     (:mod:`shadekit.raster.fragments`).
     """
-    for f in numba.prange(pixels.shape[0]):
+    n = pixels.shape[0]
+    for f in numba.prange(n):
+        if f + 2 * PREFETCH_AHEAD < n:
+            prefetch_row(triangles, tri_ids[f + 2 * PREFETCH_AHEAD])
+            prefetch_row(triangle_cells, tri_ids[f + 2 * PREFETCH_AHEAD])
+        if f + PREFETCH_AHEAD < n and fragment_actor[f + PREFETCH_AHEAD] == which:
+            ahead = tri_ids[f + PREFETCH_AHEAD]
+            prefetch_row(clip, triangles[ahead, 0])
+            prefetch_row(clip, triangles[ahead, 1])
+            prefetch_row(clip, triangles[ahead, 2])
         if fragment_actor[f] != which:
             continue
         p = pixels[f]
