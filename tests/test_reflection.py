@@ -180,6 +180,20 @@ def test_overflow_is_counted_and_clamping_is_the_callers_choice(illuminate):
     assert exactly_one.total[0].tolist() == [1.0, 1.0, 1.0] and exactly_one.overflow == 0  # 1 is not above 1
 
 
+@pytest.mark.parametrize("clamp", [True, False])
+def test_the_total_alone_is_the_same_total(clamp):
+    """``terms=False`` (what the renderer asks for) stores the total only: the same bits and overflow count."""
+    rng = np.random.default_rng(7)
+    points, normals = rng.normal(size=(1000, 3)), rng.normal(size=(1000, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    lights = [sk.DirectionalLight(direction=DOWN, intensity=0.9), sk.PointLight((1, 2, 3)), sk.AmbientLight()]
+    material = sk.Material(specular=0.6, specular_power=20)
+    full = sk.illuminate(points, normals, (0, 0, 5), lights, material, clamp=clamp)
+    total = sk.illuminate(points, normals, (0, 0, 5), lights, material, clamp=clamp, terms=False)
+    assert np.array_equal(total.total, full.total) and total.overflow == full.overflow > 0
+    assert total.ambient.shape == total.diffuse.shape == total.specular.shape == (0, 3)
+
+
 @IMPLEMENTATIONS
 @pytest.mark.parametrize("model", sk.MODELS)
 def test_light_behind_the_surface_gives_nothing(illuminate, model):

@@ -17,15 +17,24 @@ Depth
     drawn and flagged.
 Order and threads
     Triangles are drawn in submission order: each mesh's triangles, then the pieces of
-    its clipped ones. The screen is cut into bands of rows; each band is rasterized by
-    one thread, and sees its triangles in submission order (deterministic binning), so
+    its clipped ones. The screen is cut into bands of rows; each band is drawn by one
+    thread, and sees its triangles in submission order (deterministic binning), so
     every pixel gets the same result on any number of threads.
+Small triangles
+    A mesh of a million triangles on a 1920 x 1080 window covers a pixel or two per
+    triangle. Setup reads the triangles in order (a stream through memory, in chunks of
+    a fixed size) and finds the covered pixel centres of each triangle whose pixel box
+    is at most 2 x 2; binning then lists those as fragments (pixel, depth, code), each
+    with the depth that scanning the triangle would give it, and a band only tests them
+    against its depth buffer. Larger triangles are binned whole and scanned per band.
+    Nothing but the order of the work changes: the frame is the same bit for bit.
 
 The kernels, in the order a frame calls them
     :func:`setup_triangles` classifies the triangles of a :class:`DrawCall` (drawn,
-    to be clipped, culled) and finds the bands each touches; :func:`bin_triangles` lists
-    each band's triangles (:class:`Bins`); :func:`raster_bands` rasterizes the bands into
-    a :class:`Frame`; :func:`collect_fragments` gathers the frame's covered pixels;
+    to be clipped, culled), finds the pixels the small ones cover and counts the bin
+    entries of each chunk and band; :func:`bin_triangles` lists each band's entries
+    (:class:`Bins`); :func:`raster_bands` draws the bands into a :class:`Frame`;
+    :func:`collect_fragments` gathers the frame's covered pixels;
     :func:`resolve_fragments` computes their cell ids, barycentric weights and depth.
     :mod:`shadekit.raster.reference` says the same in plain Python, one pixel at a time.
 """
@@ -45,6 +54,8 @@ from .fragments import PREFETCH_AHEAD, prefetch_row
 BAND_ROWS = 16
 # Triangle states after setup
 _CULLED, _DRAW, _CLIP = 0, 1, 2
+#: Bytes of one bin entry (a fragment of a small triangle, or a larger triangle in a band).
+BIN_ENTRY_BYTES = 12
 #: Triangles per chunk of setup and binning (a fixed size: the result is independent of the thread count).
 SETUP_CHUNK = 4096
 

@@ -6,7 +6,7 @@ import numpy as np
 import pyvista as pv
 
 import shadekit as sk
-from shadekit.raster.fragments import fragment_normals, fragment_positions, interpolated
+from shadekit.raster.fragments import fragment_normals, fragment_positions, fragment_positions_normals, interpolated
 
 
 def _scene(mesh=None, **kwargs) -> sk.Scene:
@@ -75,3 +75,20 @@ def test_several_meshes_interpolate_their_own_surface():
         lo, hi = np.array(mesh.bounds[::2]), np.array(mesh.bounds[1::2])
         p = gb.position[here]
         assert np.all((p >= lo - 1e-9) & (p <= hi + 1e-9))
+
+
+def test_positions_and_normals_in_one_pass_are_those_of_the_two_functions_bit_for_bit():
+    """The fused pass (what Phong shading reads) gives fragment_positions and fragment_normals exactly; with two-sided
+    lighting the normals of back faces are negated, the front faces' untouched."""
+    scene = _scene(
+        pv.Sphere(theta_resolution=40, phi_resolution=40).clip("x"), camera=sk.Camera(position=(1.2, 2.0, 0.4))
+    )
+    frag, surf = sk.rasterize(scene).fragments, scene.actors[0].surface()
+    back = ~frag.front_facing
+    assert back.sum() > 50 and frag.front_facing.sum() > 50  # the inside of the cut sphere shows
+    positions, normals = fragment_positions_normals(frag, surf)
+    assert np.array_equal(positions, fragment_positions(frag, surf))
+    assert np.array_equal(normals, fragment_normals(frag, surf))
+    positions, lit = fragment_positions_normals(frag, surf, two_sided=True)
+    assert np.array_equal(positions, fragment_positions(frag, surf))
+    assert np.array_equal(lit[back], -normals[back]) and np.array_equal(lit[~back], normals[~back])
