@@ -140,7 +140,7 @@ def _draw(frame: Frame, call: DrawCall, actor: int) -> np.ndarray:
     """Set up, bin and rasterize one draw call into the frame; returns the triangles' setup states."""
     setup = setup_triangles(call, frame.width, frame.height, BAND_ROWS)
     ensure_memory(f"binning {call.triangles.shape[0]} triangles", int(setup.counts.sum()) * BIN_ENTRY_BYTES)
-    bins = bin_triangles(call, setup, frame.width, frame.height, BAND_ROWS)
+    bins = bin_triangles(setup, BAND_ROWS)
     with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
         raster_bands(call, bins, frame, actor)
     return setup.state

@@ -80,25 +80,30 @@ class DrawCall(NamedTuple):
 
 
 class Setup(NamedTuple):
-    """What :func:`setup_triangles` finds per triangle of a draw call, and how many bin entries each chunk makes.
+    """What :func:`setup_triangles` finds in a draw call: each triangle's state, and its bin entries chunk by chunk.
 
     Attributes
     ----------
     state : (T,) int8
         0 culled (off screen, of zero area, or a small triangle that covers no pixel
         centre), 1 drawn, 2 to be clipped.
-    coverage : (T,) uint8
-        For a small drawn triangle (a pixel box of at most 2 x 2), the pixel centres it
-        covers as bits (:func:`_small_coverage`) and its facing (bit 4: back); 0 for a
-        larger one.
+    entries : (C * 4 * SETUP_CHUNK, 4) int32
+        Chunk ``c`` (:data:`SETUP_CHUNK` triangles) writes its entries, in submission
+        order, from row ``c * 4 * SETUP_CHUNK`` on (the rest is never written): a
+        covered pixel of a small triangle as ``(pixel, depth, code, band)``, a larger
+        triangle as ``(-1 - last band, 0, t, first band)``. ``entries_f`` is the same
+        memory as float32 (the depth).
+    filled : (C,) int64
+        How many entries each chunk wrote.
     counts : (C, B) int64
-        Bin entries that the triangles of chunk ``c`` (:data:`SETUP_CHUNK` triangles
-        each) make in band ``b``: one per covered pixel of a small triangle, one per
-        band touched by a larger one.
+        Bin entries that chunk ``c`` makes in band ``b``: one per covered pixel of a
+        small triangle, one per band touched by a larger one.
     """
 
     state: np.ndarray
-    coverage: np.ndarray
+    entries: np.ndarray
+    entries_f: np.ndarray
+    filled: np.ndarray
     counts: np.ndarray
 
 
@@ -284,61 +289,82 @@ def _small(px0, px1, py0, py1):  # pragma: no cover - compiled
 
 @jit(parallel=True, nogil=True)
 def setup_triangles(call, width, height, band_rows):  # pragma: no cover - compiled
-    """Classify the triangles of a :class:`DrawCall` (drawn, to be clipped, culled) for a ``width`` x ``height`` window.
+    """Classify the triangles of a :class:`DrawCall` (drawn, to be clipped, culled) and make their bin entries.
 
     A triangle with a point outside a clip plane is to be clipped, unless all three are
     outside one plane (culled); one of zero area on the subpixel grid, off the screen,
-    or small (a pixel box of at most 2 x 2) and covering no pixel centre,
-    is culled. Returns a :class:`Setup`, with the bin entries each chunk of
-    :data:`SETUP_CHUNK` triangles makes in each band of ``band_rows`` rows. The
-    triangles are read in order (a stream through memory), in chunks of a fixed size,
-    so the result does not depend on the thread count.
+    or small (a pixel box of at most 2 x 2) and covering no pixel centre, is culled. A
+    small drawn triangle makes one entry per covered pixel centre, with its window
+    depth stepped along the row from the pixel box's first column as
+    :func:`raster_bands` steps it, so both give the same bits; a larger one makes one
+    entry, and is scanned in each band it touches. The triangles are read in order (a
+    stream through memory), in chunks of a fixed size, so the result does not depend on
+    the thread count. Returns a :class:`Setup`; :func:`bin_triangles` sorts the entries
+    into bands.
     """
-    triangles, screen = call.triangles, call.points.screen
+    triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
+    use_source = source.shape[0] > 0
     n = triangles.shape[0]
     n_bands = (height + band_rows - 1) // band_rows
     n_chunks = (n + SETUP_CHUNK - 1) // SETUP_CHUNK
+    capacity = 4 * SETUP_CHUNK  # entries a chunk may make: 4 per small triangle, 1 per larger one
     state = np.empty(n, np.int8)
-    coverage = np.zeros(n, np.uint8)
+    # allocated here, not by numpy: numpy asks for huge pages, and a chunk writes only the start of its rows
+    entries = np.empty((n_chunks * capacity, 4), np.int32)
+    entries_f = entries.view(np.float32)
+    filled = np.zeros(n_chunks, np.int64)
     counts = np.zeros((n_chunks, n_bands), np.int64)
     for c in numba.prange(n_chunks):
+        e = c * capacity
         for t in range(c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)):
-            st, _, _, _, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1 = _classify(triangles, screen, t, width, height)
+            st, i0, i1, i2, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1 = _classify(triangles, screen, t, width, height)
             state[t] = st
             if st != _DRAW:
                 continue
-            if _small(px0, px1, py0, py1):
-                back, c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2 = _edges(x0, y0, x1, y1, x2, y2)
-                bits = _small_coverage(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, px0, px1, py0, py1)
-                coverage[t] = bits | (back << 4)
-                b0 = py0 // band_rows
-                b1 = min(b0 + np.int64(py0 + 1 == (b0 + 1) * band_rows), n_bands - 1)  # the band of row py0 + 1
-                counts[c, b0] += (bits & 1) + ((bits >> 1) & 1)
-                counts[c, b1] += ((bits >> 2) & 1) + (bits >> 3)
-                if bits == 0:
-                    state[t] = _CULLED
-            else:
-                for b in range(py0 // band_rows, py1 // band_rows + 1):
+            b0 = py0 // band_rows
+            if not _small(px0, px1, py0, py1):
+                b1 = py1 // band_rows
+                entries[e, 0], entries[e, 1], entries[e, 2], entries[e, 3] = -1 - b1, 0, t, b0
+                e += 1
+                for b in range(b0, b1 + 1):
                     counts[c, b] += 1
-    return Setup(state, coverage, counts)
+                continue
+            back, c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2 = _edges(x0, y0, x1, y1, x2, y2)
+            bits = _small_coverage(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, px0, px1, py0, py1)
+            if bits == 0:
+                state[t] = _CULLED
+                continue
+            bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
+            value = 2 * (source[t] if use_source else t) + back
+            while bits != 0:
+                k = bits & -bits  # the lowest covered pixel: 1, 2 (px + 1), 4 (py + 1), 8 (both)
+                bits ^= k
+                dx, dy = np.int64(k == 2 or k == 8), np.int64(k >= 4)
+                py = py0 + dy
+                b = b0 + np.int64(dy == 1 and py == (b0 + 1) * band_rows)
+                z = z0 + dzdx * (px0 - bx) + dzdy * (py - by)  # stepped along the row from px0, as raster_bands
+                if dx == 1:
+                    z += dzdx
+                entries[e, 0] = (height - 1 - py) * width + px0 + dx
+                entries_f[e, 1] = np.float32(min(max(z, 0.0), 1.0))
+                entries[e, 2], entries[e, 3] = value, b
+                e += 1
+                counts[c, b] += 1
+        filled[c] = e - c * capacity
+    return Setup(state, entries, entries_f, filled, counts)
 
 
 @jit(parallel=True, nogil=True)
-def bin_triangles(call, setup, width, height, band_rows):  # pragma: no cover - compiled
-    """List what each band of ``band_rows`` rows draws, in submission order (:class:`Bins`).
+def bin_triangles(setup, band_rows):  # pragma: no cover - compiled
+    """Sort the entries of :func:`setup_triangles` into bands of ``band_rows`` rows, in submission order (:class:`Bins`).
 
-    A small drawn triangle (:func:`setup_triangles`) is binned as its fragments: each
-    covered pixel centre with its window depth, stepped along the row from the pixel
-    box's first column as :func:`raster_bands` steps it, so both give the same bits. A
-    larger one is binned whole, in every band it touches. The chunks of
-    :func:`setup_triangles` are binned in parallel into the places their counts give,
-    so the result does not depend on the thread count.
+    A larger triangle's entry goes to every band it touches. The chunks are binned in
+    parallel into the places their counts give, so the result does not depend on the
+    thread count.
     """
-    triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
-    state, coverage, counts = setup.state, setup.coverage, setup.counts
-    n = state.shape[0]
+    src, filled, counts = setup.entries, setup.filled, setup.counts
     n_chunks, n_bands = counts.shape
-    use_source = source.shape[0] > 0
+    capacity = 4 * SETUP_CHUNK
     offsets = np.zeros(n_bands + 1, np.int64)
     starts = np.empty((n_chunks, n_bands), np.int64)
     total = 0
@@ -349,41 +375,21 @@ def bin_triangles(call, setup, width, height, band_rows):  # pragma: no cover - 
             total += counts[c, b]
     offsets[n_bands] = total
     entries = np.empty((total, 3), np.int32)
-    entries_f = entries.view(np.float32)
     for c in numba.prange(n_chunks):
         pos = starts[c].copy()
-        for t in range(c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)):
-            if state[t] != _DRAW:
-                continue
-            i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
-            px0, _, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
-            bits = np.int64(coverage[t])
-            if bits == 0:  # a larger triangle, scanned band by band
-                for b in range(py0 // band_rows, py1 // band_rows + 1):
-                    entries[pos[b], 0] = -1
-                    entries[pos[b], 1] = 0
-                    entries[pos[b], 2] = t
-                    pos[b] += 1
-                continue
-            value = 2 * (source[t] if use_source else t) + (bits >> 4)
-            bits &= 15
-            bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
-            b0 = py0 // band_rows
-            while bits != 0:
-                k = bits & -bits  # the lowest covered pixel: 1, 2 (px + 1), 4 (py + 1), 8 (both)
-                bits ^= k
-                dx, dy = np.int64(k == 2 or k == 8), np.int64(k >= 4)
-                py = py0 + dy
-                b = b0 + np.int64(dy == 1 and py == (b0 + 1) * band_rows)
-                z = z0 + dzdx * (px0 - bx) + dzdy * (py - by)  # stepped along the row from px0, as raster_bands
-                if dx == 1:
-                    z += dzdx
+        for k in range(c * capacity, c * capacity + filled[c]):
+            p = src[k, 0]
+            if p >= 0:
+                b = src[k, 3]
                 e = pos[b]
-                entries[e, 0] = (height - 1 - py) * width + px0 + dx
-                entries_f[e, 1] = np.float32(min(max(z, 0.0), 1.0))
-                entries[e, 2] = value
+                entries[e, 0], entries[e, 1], entries[e, 2] = p, src[k, 1], src[k, 2]
                 pos[b] = e + 1
-    return Bins(band_rows, offsets, entries, entries_f)
+            else:
+                for b in range(src[k, 3], -p):  # first band .. last band
+                    e = pos[b]
+                    entries[e, 0], entries[e, 1], entries[e, 2] = -1, 0, src[k, 2]
+                    pos[b] = e + 1
+    return Bins(band_rows, offsets, entries, entries.view(np.float32))
 
 
 @jit(inline="always")

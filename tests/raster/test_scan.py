@@ -24,7 +24,7 @@ def call() -> DrawCall:
 
 def draw(call: DrawCall, band_rows: int, count_mode: bool = False) -> Frame:
     frame = Frame.cleared(WIDTH, HEIGHT, count_mode)
-    bins = bin_triangles(call, setup_triangles(call, WIDTH, HEIGHT, band_rows), WIDTH, HEIGHT, band_rows)
+    bins = bin_triangles(setup_triangles(call, WIDTH, HEIGHT, band_rows), band_rows)
     raster_bands(call, bins, frame, 0)
     return frame
 
@@ -38,30 +38,25 @@ def test_bands_of_any_height_give_the_same_frame(call, band_rows):
 
 
 def test_each_band_lists_what_it_draws_in_submission_order(call):
-    """Small triangles come as their covered pixels of the band, larger ones whole, in triangle order."""
+    """Small triangles come as their covered pixels in the band, larger ones whole, in triangle order."""
     setup = setup_triangles(call, WIDTH, HEIGHT, 5)
-    bins = bin_triangles(call, setup, WIDTH, HEIGHT, 5)
+    bins = bin_triangles(setup, 5)
     assert bins.rows == 5 and bins.offsets.shape == (-(-HEIGHT // 5) + 1,) and bins.offsets[-1] == len(bins.entries)
     assert np.array_equal(setup.counts.sum(axis=0), np.diff(bins.offsets))
-    front, back = (
-        c.reshape(-1)
-        for c in sk.coverage_count(
-            sk.Scene(pv.Sphere(theta_resolution=30, phi_resolution=30), window_size=(WIDTH, HEIGHT))
-        )
-    )
+    drawn = np.flatnonzero(setup.state == 1)
     fragments = whole = 0
     for b in range(bins.offsets.size - 1):
         entries = bins.entries[bins.offsets[b] : bins.offsets[b + 1]]
-        pixel, triangle = entries[:, 0], np.where(entries[:, 0] >= 0, entries[:, 2] >> 1, entries[:, 2])
-        assert np.all(np.diff(triangle) >= 0)  # submission order
+        pixel = entries[:, 0]
+        triangle = np.where(pixel >= 0, entries[:, 2] >> 1, entries[:, 2])
+        assert np.all(np.diff(triangle) >= 0) and np.all(np.isin(triangle, drawn))  # submission order, drawn ones
         rows = HEIGHT - 1 - pixel[pixel >= 0] // WIDTH  # window rows, from the bottom
         assert np.all((rows >= 5 * b) & (rows < 5 * b + 5))
-        small = setup.coverage[triangle[pixel >= 0]]
-        assert np.all(small != 0) and np.array_equal(entries[pixel >= 0, 2] & 1, small >> 4)  # facing: bit 4
-        assert np.all(setup.state[triangle] == 1) and np.all(setup.coverage[triangle[pixel < 0]] == 0)
+        assert np.all((bins.entries_f[bins.offsets[b] : bins.offsets[b + 1]][pixel >= 0, 1] >= 0))  # depths
         fragments += np.count_nonzero(pixel >= 0)
         whole += np.count_nonzero(pixel < 0)
     assert fragments > 100 and whole > 100  # both kinds on this sphere
+    front, back = draw(call, 5, count_mode=True).counts
     assert fragments <= front.sum() + back.sum()
 
 
