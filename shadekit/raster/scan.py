@@ -160,14 +160,25 @@ class Frame(NamedTuple):
         ((12,), -1, (2, 0))
         """
         n = 0 if count_mode else width * height
-        return cls(
+        frame = cls(
             width,
             height,
-            np.ones(n, np.float32),
-            np.full(n, -1, np.int32),
-            np.full(n, -1, np.int16),
+            np.empty(n, np.float32),
+            np.empty(n, np.int32),
+            np.empty(n, np.int16),
             np.zeros((2, width * height if count_mode else 0), np.int32),
         )
+        _clear(frame.depth, frame.code, frame.actor)
+        return frame
+
+
+@jit(parallel=True, nogil=True)
+def _clear(depth, code, actor):  # pragma: no cover - compiled
+    """Depth 1, code and actor -1: the cleared buffers (in parallel: they are the largest arrays of a frame)."""
+    for p in numba.prange(depth.shape[0]):
+        depth[p] = 1.0
+        code[p] = -1
+        actor[p] = -1
 
 
 @jit(inline="always")
