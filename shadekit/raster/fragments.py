@@ -106,7 +106,7 @@ class Fragments(NamedTuple):
 
 
 @intrinsic
-def prefetch_row(typingctx, array, row):  # type: ignore[no-untyped-def]  # pragma: no cover - compiled
+def prefetch_row(typingctx, array, row):  # pragma: no cover - compiled
     """Ask the CPU to bring the first element of ``array[row]`` into its caches (``llvm.prefetch``), in a kernel.
 
     A hint only: nothing is read or changed. The fragment kernels read the mesh in pixel
