@@ -158,10 +158,11 @@ FRAME_BYTES = 10
 FRAGMENT_BYTES = 64
 
 
-#: Bytes per triangle and per point of a mesh's raster records: packed int32 triangles, setup states, band
-#: bins, and per point the clip coordinates and screen records (measured peak 19 per triangle of a sphere
-#: with half as many points; the model gives 32).
-RASTER_MESH_BYTES = (24, 16)
+#: Bytes per triangle and per point of a mesh's raster records: per triangle the packed int32 triangles (12),
+#: its setup state (1) and its bin entries (16 in setup's scratch and 12 in the bands, for each covered pixel of
+#: a small triangle: about one a triangle where triangles are pixel-sized, measured 0.6), and per point its clip
+#: coordinates and screen record (64). Bins beyond the count are checked again when they are made.
+RASTER_MESH_BYTES = (32, 64)
 #: Bytes per triangle that crosses a clip plane: its clipped pieces, their vertices and screen records.
 CLIP_BYTES = 1280
 
