@@ -150,22 +150,25 @@ def stream_once(arrays: list[np.ndarray]) -> float:
 
 
 def between_pixel_centres(mesh: pv.PolyData, scene: sk.Scene) -> sk.Scene:
-    """Floor (b): the scene with the mesh shrunk about the focal point to a fifth of a pixel on screen.
+    """Floor (b): the scene with the mesh shrunk to a fifth of a pixel on screen, about a pixel corner.
 
-    The focal point projects to the window's centre, a pixel corner on an even-sized window, so every triangle's
-    pixel box is empty: the render does all its per-triangle work (projection, setup) and per-frame work, and no
-    per-pixel work. Needs an even width and height.
+    The focal point projects to the window's centre, a pixel corner on an even-sized window (moved by half a pixel
+    along an odd side), so every triangle's pixel box is empty: the render does all its per-triangle work
+    (projection, setup) and per-frame work, and no per-pixel work.
     """
     w, h = scene.window_size
-    if w % 2 or h % 2:
-        raise SystemExit("the floor scene needs an even window width and height")
     cam = scene.camera
-    centre = np.asarray(cam.focal_point)
-    distance = float(np.linalg.norm(np.asarray(cam.position) - centre))
+    centre, eye = np.asarray(cam.focal_point), np.asarray(cam.position)
+    distance = float(np.linalg.norm(eye - centre))
     pixel = 2 * distance * math.tan(math.radians(cam.view_angle) / 2) / h  # world size of a pixel at the centre
+    forward = (centre - eye) / distance
+    right = np.cross(forward, cam.view_up)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    corner = centre + 0.5 * pixel * ((w % 2) * right + (h % 2) * up)
     radius = float(np.ptp(np.asarray(mesh.points), axis=0).max()) / 2
     tiny = mesh.copy()
-    tiny.points = centre + (np.asarray(mesh.points) - centre) * (0.2 * pixel / radius)
+    tiny.points = corner + (np.asarray(mesh.points) - np.asarray(mesh.center)) * (0.2 * pixel / radius)
     floor = scene.replace(mesh=sk.MeshActor(tiny, scene.actors[0].material, normals="mesh"))
     assert sk.rasterize(floor).fragments.index.size == 0, "the floor scene covers a pixel centre"
     return floor
