@@ -317,7 +317,7 @@ def stage_times(scene: sk.Scene, cameras: list[sk.Camera], shading: str, model: 
 
 
 SCALING_CHILD = """
-import json, math, os, sys, time, statistics
+import json, math, os, sys, time, statistics  # run with -P: shadekit from PYTHONPATH, not the working folder
 sys.path.insert(0, {bench!r})
 import numba, numpy as np, pyvista as pv
 import shadekit as sk
@@ -361,7 +361,7 @@ SCALING_SIZES = [(400, 300), (800, 600), (1920, 1080), (3840, 2160)]
 
 def run_child(code: str, limit_mb: float, timeout_s: float) -> dict:
     """Run ``code`` in a new process, killed if its resident memory passes ``limit_mb``; its JSON line, or the failure."""
-    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen([sys.executable, "-P", "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     status = f"/proc/{child.pid}/status"
     t0 = time.monotonic()
     while child.poll() is None:
