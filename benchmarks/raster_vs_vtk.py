@@ -361,7 +361,9 @@ SCALING_SIZES = [(400, 300), (800, 600), (1920, 1080), (3840, 2160)]
 
 def run_child(code: str, limit_mb: float, timeout_s: float) -> dict:
     """Run ``code`` in a new process, killed if its resident memory passes ``limit_mb``; its JSON line, or the failure."""
-    child = subprocess.Popen([sys.executable, "-P", "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen(
+        [sys.executable, "-P", "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     status = f"/proc/{child.pid}/status"
     t0 = time.monotonic()
     while child.poll() is None:
@@ -436,8 +438,8 @@ def cold_start(args) -> dict:
     code = textwrap.dedent(
         COLD.format(r0=args.resolution[0], r1=args.resolution[1], w=args.size[0], h=args.size[1], shading=args.shading)
     )
-    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)  # fills numba's cache if cold
-    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    subprocess.run([sys.executable, "-P", "-c", code], check=True, capture_output=True)  # fills numba's cache if cold
+    out = subprocess.run([sys.executable, "-P", "-c", code], check=True, capture_output=True, text=True)
     import_s, first_render_s = map(float, out.stdout.split())
     return {"import_s": import_s, "first_render_s": first_render_s, "cold_total_s": import_s + first_render_s}
 
