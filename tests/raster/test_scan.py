@@ -52,7 +52,7 @@ def test_each_band_lists_what_it_draws_in_submission_order(call):
         assert np.all(np.diff(triangle) >= 0) and np.all(np.isin(triangle, drawn))  # submission order, drawn ones
         rows = HEIGHT - 1 - pixel[pixel >= 0] // WIDTH  # window rows, from the bottom
         assert np.all((rows >= 5 * b) & (rows < 5 * b + 5))
-        assert np.all((bins.entries_f[bins.offsets[b] : bins.offsets[b + 1]][pixel >= 0, 1] >= 0))  # depths
+        assert np.all(bins.entries_f[bins.offsets[b] : bins.offsets[b + 1]][pixel >= 0, 1] >= 0)  # depths
         fragments += np.count_nonzero(pixel >= 0)
         whole += np.count_nonzero(pixel < 0)
     assert fragments > 100 and whole > 100  # both kinds on this sphere
