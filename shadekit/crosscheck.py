@@ -173,6 +173,7 @@ def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> _Image:
         np.ascontiguousarray(rgb, dtype=np.float64),
         np.asarray(background, dtype=np.float64),
         image.reshape(h * w, 3),
+        True,
     )
     image.flags.writeable = False
     return _Image(image, image * LEVELS)

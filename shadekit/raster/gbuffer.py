@@ -9,27 +9,28 @@ shaders interpolate positions, normals and colours from the surfaces.
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, NamedTuple
+from typing import Any
 
 import numba
 import numpy as np
 
 from .. import _validate as v
 from .._memory import available_memory, ensure_memory
-from ..errors import MeshError, ValidationError
+from ..errors import ValidationError
 from ..scene import Scene, check_scene
 from ..surface import Surface, surface_counts
 from .clip import FIXED_ONE, clip_matrix, clip_triangles, move_to_sample, project
-from .fragments import Fragments, fragment_normals, fragment_positions
+from .fragments import Fragments, fragment_normals, fragment_positions, packed_surface
 from .scan import (
     BAND_ROWS,
+    BIN_ENTRY_BYTES,
     DrawCall,
     Frame,
     bin_triangles,
     collect_fragments,
+    covered_pixels,
     raster_bands,
     resolve_fragments,
     setup_triangles,
@@ -135,33 +136,11 @@ class GBuffer:
         return self.fragments.index.shape[0] / (w * h)
 
 
-class _Packed(NamedTuple):
-    """Camera-independent buffers of a surface in the layouts the kernels read."""
-
-    triangles: np.ndarray  # (T, 3) int32: half the memory traffic of int64
-
-
-def _packed(surf: Surface) -> _Packed:
-    """The surface's packed buffers, made once and cached with the surface."""
-    packed = _PACKED.get(surf)
-    if packed is None:
-        if surf.triangles.shape[0] >= 2**30 or surf.points.shape[0] >= 2**31:
-            raise MeshError(
-                f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
-                f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points"
-            )
-        packed = _PACKED[surf] = _Packed(np.ascontiguousarray(surf.triangles, dtype=np.int32))
-    return packed
-
-
-# Surface -> packed buffers; a Surface is replaced (and its entry dropped) when its mesh changes.
-_PACKED: weakref.WeakKeyDictionary[Surface, _Packed] = weakref.WeakKeyDictionary()
-
-
 def _draw(frame: Frame, call: DrawCall, actor: int) -> np.ndarray:
     """Set up, bin and rasterize one draw call into the frame; returns the triangles' setup states."""
     setup = setup_triangles(call, frame.width, frame.height, BAND_ROWS)
-    bins = bin_triangles(setup, frame.height, BAND_ROWS)
+    ensure_memory(f"binning {call.triangles.shape[0]} triangles", int(setup.counts.sum()) * BIN_ENTRY_BYTES)
+    bins = bin_triangles(setup, BAND_ROWS)
     with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
         raster_bands(call, bins, frame, actor)
     return setup.state
@@ -179,10 +158,11 @@ FRAME_BYTES = 10
 FRAGMENT_BYTES = 64
 
 
-#: Bytes per triangle and per point of a mesh's raster records: packed int32 triangles, setup states, band
-#: bins, and per point the clip coordinates and screen records (measured peak 19 per triangle of a sphere
-#: with half as many points; the model gives 32).
-RASTER_MESH_BYTES = (24, 16)
+#: Bytes per triangle and per point of a mesh's raster records: per triangle the packed int32 triangles (12),
+#: its setup state (1) and its bin entries (16 in setup's scratch and 12 in the bands, for each covered pixel of
+#: a small triangle: about one a triangle where triangles are pixel-sized, measured 0.6), and per point its clip
+#: coordinates and screen record (64). Bins beyond the count are checked again when they are made.
+RASTER_MESH_BYTES = (32, 64)
 #: Bytes per triangle that crosses a clip plane: its clipped pieces, their vertices and screen records.
 CLIP_BYTES = 1280
 
@@ -282,7 +262,7 @@ def _draw_scene(
     drawn = []
     for a, actor in enumerate(scene.actors):
         surf = actor.surface()
-        packed = _packed(surf)
+        packed = packed_surface(surf)
         proj = project(surf.points, matrix, width, height)
         if offset is not None:  # the clip coordinates, which the fragments are resolved from, stay
             move_to_sample(proj, offset)
@@ -366,7 +346,7 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None, sampl
     offset = _sample_offset(sample)
     ensure_raster_memory(scene, width, height, "rasterizing", 0, FRAGMENT_BYTES)
     frame, drawn = _draw_scene(scene, width, height, False, offset)
-    covered = int(np.count_nonzero(frame.code >= 0))
+    covered = int(covered_pixels(frame))
     ensure_memory(f"the G-buffer of {covered} covered pixels", covered * FRAGMENT_BYTES)
     pixels, triangle, front, actor = collect_fragments(frame, _COLLECT_BLOCKS)
     n = pixels.size

@@ -42,7 +42,7 @@ from ..reflection import MODELS, illuminate
 from ..scene import MeshActor, Scene, check_scene
 from ..shading import SHADINGS, point_illumination
 from .edges import edge_mix, with_edges
-from .fragments import Fragments, fragment_normals, fragment_positions, interpolated
+from .fragments import Fragments, fragment_positions, fragment_positions_normals, interpolated
 from .gbuffer import GBuffer
 
 #: Largest supersampling factor (n x n samples per pixel).
@@ -98,10 +98,11 @@ class RenderedImage(np.ndarray):
 
 
 @jit(parallel=True, nogil=True)
-def compose(index, rgb, background, out):  # pragma: no cover - compiled
-    """Fill the framebuffer: ``background`` everywhere, then each fragment's colour clamped to [0, 1] (compiled)."""
-    for p in numba.prange(out.shape[0]):
-        out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
+def compose(index, rgb, background, out, fill):  # pragma: no cover - compiled
+    """Fill the framebuffer: ``background`` everywhere (unless not ``fill``), then each fragment's colour clamped to [0, 1] (compiled)."""
+    if fill:
+        for p in numba.prange(out.shape[0]):
+            out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
     for f in numba.prange(index.shape[0]):
         p = index[f]
         for c in range(3):
@@ -169,16 +170,19 @@ def fragment_surface(
     True
     """
     surf = actor.surface()
-    normals = surf.cell_normals[frag.cell] if shading == "flat" else fragment_normals(frag, surf)
+    if shading == "flat":
+        position, normal = fragment_positions(frag, surf), _oriented(surf.cell_normals[frag.cell], frag)
+    else:
+        position, normal = fragment_positions_normals(frag, surf, two_sided=True)  # one pass over the mesh
     material = actor.material.per_point(frag.index.shape[0], _pixel_colors(actor, frag), in_unit_range=False)
     if edges is not None and actor.edges is not None:
         material = with_edges(material, edges, actor.edges.color)
-    return FragmentSurface(fragment_positions(frag, surf), _oriented(normals, frag), material)
+    return FragmentSurface(position, normal, material)
 
 
 def _shade_phong(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedLights, model: str, edges):
     at = fragment_surface(actor, frag, "phong", edges)
-    lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False)
+    lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False, terms=False)
     return lit.total, lit.overflow
 
 
@@ -188,7 +192,7 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
     if model == "vtk":  # VTK: the face normal, but light, view vectors and point colours per fragment
         # (VTK interpolates point colours even with flat interpolation: tests/test_crosscheck.py, point scalars)
         at = fragment_surface(actor, frag, "flat", edges)
-        lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False)
+        lit = illuminate(at.position, at.normal, scene.camera, lights, at.material, model, clamp=False, terms=False)
         return lit.total, lit.overflow
     # the lecture's flat shading (as cell_illumination): one value per polygon, at its centroid with its
     # normal, flipped when it is seen from behind; evaluated for the polygons in view only
@@ -200,7 +204,7 @@ def _shade_flat(actor: MeshActor, frag: Fragments, scene: Scene, lights: PackedL
     cells = keys >> 1
     normals = surf.cell_normals[cells] * np.where(keys & 1, -1.0, 1.0)[:, None]
     material = actor.material.per_point(cells.size, None if cell_rgb is None else cell_rgb[cells])
-    lit = illuminate(surf.cell_centers[cells], normals, scene.camera, lights, material, model, clamp=False)
+    lit = illuminate(surf.cell_centers[cells], normals, scene.camera, lights, material, model, clamp=False, terms=False)
     total = lit.total[slot[key]]
     return total, int(np.count_nonzero(total > 1.0))
 
