@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import pyvista as pv
 
 import shadekit as sk
@@ -77,6 +78,7 @@ def test_several_meshes_interpolate_their_own_surface():
         assert np.all((p >= lo - 1e-9) & (p <= hi + 1e-9))
 
 
+@pytest.mark.filterwarnings("ignore::shadekit.GeometryWarning")  # the clip leaves degenerate slivers, on purpose
 def test_positions_and_normals_in_one_pass_are_those_of_the_two_functions_bit_for_bit():
     """The fused pass (what Phong shading reads) gives fragment_positions and fragment_normals exactly; with two-sided
     lighting the normals of back faces are negated, the front faces' untouched."""
