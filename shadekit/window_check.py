@@ -41,14 +41,12 @@ import numpy as np
 
 from . import _validate as v
 from .attribution import explain_difference, worst_pixels
-from .colors import image_to_uint8
 from .discontinuity import fragment_discontinuity
 from .errors import ValidationError
 from .expectation import expectation, expected_scene, settings_differences
 from .measurement import Measurement, PixelMasks, measure_masked
 from .metrics import silhouette_mask
 from .plotter_import import LEFT_OUT_REASONS, LeftOut, RendererParts, read_renderer
-from .raster import render
 from .raster.multisample import render_multisampled
 from .scene import Scene
 from .scene_summary import scene_summary
@@ -188,18 +186,12 @@ def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Predicti
     Discontinuity pixels (:func:`~shadekit.discontinuity.fragment_discontinuity`) are
     those of the first sample's fragments (away from edges, every sample's).
     """
-    if samples > 1:
-        ms = render_multisampled(scene, shadings, "vtk", samples)
-        first = ms.gbuffers[0]
-        triangles = np.zeros(ms.edge.shape, dtype=bool)
-        for gb in ms.gbuffers[1:]:
-            triangles |= (gb.actor != first.actor) | (gb.triangle != first.triangle)
-        edge = ms.edge | silhouette_mask(ms.edge) | triangles
-        return _Prediction(ms.image, ms.covered > 0, edge, fragment_discontinuity(first, scene, shadings))
-    image = render(scene, shadings, model="vtk")
-    gbuffer = image.gbuffer
-    edge = silhouette_mask(np.where(gbuffer.mask, gbuffer.actor, -1))
-    return _Prediction(image_to_uint8(image), gbuffer.mask, edge, fragment_discontinuity(gbuffer, scene, shadings))
+    ms = render_multisampled(scene, shadings, "vtk", samples)  # 0 or 1 sample: the pixel centres, as without
+    first = ms.gbuffers[0]
+    edge = ms.edge | silhouette_mask(ms.edge) | silhouette_mask(np.where(first.mask, first.actor, -1))
+    for gb in ms.gbuffers[1:]:
+        edge |= (gb.actor != first.actor) | (gb.triangle != first.triangle)
+    return _Prediction(ms.image, ms.covered > 0, edge, fragment_discontinuity(first, scene, shadings))
 
 
 def _check_shadings(shadings: str, read: RendererParts) -> tuple[str, ...]:
