@@ -1,7 +1,8 @@
 """A ``pyvista.Plotter`` read into the parts of a shadekit Scene: the user's own VTK pipeline, never rendered.
 
 :meth:`Scene.from_plotter <shadekit.Scene.from_plotter>` builds its Scene from what
-:func:`plotter_parts` reads from the plotter's active renderer as it is now:
+:func:`read_renderer` reads from one renderer of the plotter as it is now (the window
+check, :mod:`shadekit.window_check`, reads every renderer the same way):
 
 * every visible mesh actor, with its transform applied to the points (and normals),
   its ``vtkProperty`` (:meth:`Material.from_vtk`) and its scalar colouring: the colours
@@ -14,15 +15,20 @@
   headlights included, plus ``AmbientLight((1, 1, 1), 1.0)``: VTK's ambient term is
   ``ambient * ambient_color`` whatever the lights, which is ``k_a * ambient_color * L_a``
   with ``L_a = 1``;
-* its camera (clipping range included), window size and background colour.
+* its camera (clipping range included), the renderer's viewport as the window size, and
+  its background colour;
+* what a Scene cannot hold, as :class:`LeftOut` items with their reason
+  (:data:`LEFT_OUT_REASONS`): 2D actors, translucent, textured or PBR actors, points
+  and lines, volumes; ``lighting=False`` actors are held, with :func:`unlit_material`.
 
 Caveats, where the shadekit scene cannot hold what VTK does:
 
 * ``interpolate_before_map=True`` (PyVista's default for point scalars): VTK then maps
-  the *interpolated scalar* through a colour texture per fragment, while shadekit (and
-  :func:`render_vtk`) interpolate the *vertex colours*; the colours agree at vertices
-  and differ inside triangles where the colormap is not linear. Plot with
-  ``interpolate_before_map=False`` for pixel-exact agreement.
+  the *interpolated scalar* through a colour texture per fragment. The window check reads
+  that texture (``read_renderer(..., color_texture=True)``) and colours each fragment as
+  VTK does; a Scene for VTK to render again (``Scene.from_plotter``) holds the *vertex
+  colours*, which agree at vertices and differ inside triangles where the colormap is not
+  linear (plot with ``interpolate_before_map=False`` for pixel-exact agreement there).
 * Interpolation (flat, Gouraud, Phong) belongs to each VTK actor, but a shadekit render
   takes one ``shading`` for the whole scene: pass the one the plotter used (PyVista's
   ``smooth_shading=True`` is ``"phong"``, the default is ``"flat"``).
@@ -35,8 +41,8 @@ Caveats, where the shadekit scene cannot hold what VTK does:
 * User cell normals on the input are replaced by shadekit's geometric cell normals; a
   non-uniform scale in an actor's transform interpolates normalised normals (VTK
   interpolates the transformed, unnormalised ones).
-* 2D actors (scalar bars, text), volumes, multisampling and FXAA are not part of a
-  Scene; render the plotter with ``multi_samples=0`` to compare pixel by pixel.
+* Multisampling is not part of a Scene: a scene check renders without it, a window check
+  models the window's (:mod:`shadekit.raster.multisample`).
 """
 
 from __future__ import annotations

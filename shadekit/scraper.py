@@ -20,9 +20,10 @@ after which nothing is left to read, so shadekit's must come first; the other or
 raises a :class:`~shadekit.ValidationError` that says so, rather than embedding nothing.
 Used alone (``("shadekit",)``), the scraper closes the plotters itself, as PyVista's would.
 
-A plotter the cross-check cannot represent (edges shown, opacity, textures, subplots,
-...; see :mod:`shadekit.plotter_import`) gets a note saying why in place of the figure;
-a plotter without a mesh (a chart) is passed over. Images are named by sphinx-gallery's
+Props the scene does not hold (edges, text, translucent or textured actors, ...; see
+:mod:`shadekit.plotter_import`) are listed in a note under the figure; a plotter with
+nothing a scene can hold (or with subplots) gets a note saying why in place of the
+figure, and one without a mesh (a chart) is passed over. Images are named by sphinx-gallery's
 ``image_path_iterator`` (unique per example and figure), and the scraper keeps no state
 between calls, so sphinx-gallery's parallel build (``"parallel": N``) works as it does;
 its worker processes do not run ``conf.py``, which is why PyVista's setting goes through
