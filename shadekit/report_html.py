@@ -427,6 +427,8 @@ def _summary_section(name: str, caption: str, report: Mapping[str, Any]) -> str:
     ]
     if report.get("failures"):
         out.append("<ul>" + "".join(f'<li class="bad">{_e(line)}</li>' for line in report["failures"]) + "</ul>")
+    if report.get("diagnosis"):
+        out.append("<ul>" + "".join(f"<li>{_e(line)}</li>" for line in report["diagnosis"]) + "</ul>")
     images, figures = report["images"], []
     for check in _checks_of(report):
         if not check.get("bars"):
