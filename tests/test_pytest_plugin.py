@@ -58,8 +58,12 @@ def child(pytester, monkeypatch):
     """A pytester folder with the conftest above, whose sessions find shadekit's compiled kernels.
 
     pytester gives its sessions a HOME of their own; shadekit's caches and matplotlib's are named
-    explicitly instead, so that a child does not compile the kernels again (a minute).
+    explicitly instead, so that a child does not compile the kernels again (a minute). ``CI`` and
+    ``BUILD_NUMBER`` are unset for the child: under them pytest prints each failure's whole message in
+    the short summary too, which would double the texts these tests count.
     """
+    for name in ("CI", "BUILD_NUMBER"):
+        monkeypatch.delenv(name, raising=False)
     monkeypatch.setenv("SHADEKIT_CACHE_DIR", str(CACHE_ROOT))
     monkeypatch.setenv("XDG_CACHE_HOME", CACHE_HOME)
     monkeypatch.setenv(
