@@ -27,11 +27,11 @@ import json
 import os
 import re
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+from timing import timed_run
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCES = [
@@ -60,18 +60,7 @@ def write_scenes(folder: Path, count: int = 8) -> list[Path]:
 
 def timed(args: list[str], env: dict[str, str] | None = None) -> float:
     """Wall time of ``shadekit ARGS`` in a child process (which must succeed)."""
-    t0 = time.perf_counter()
-    run = subprocess.run(
-        [sys.executable, "-m", "shadekit.cli", *args],
-        capture_output=True,
-        text=True,
-        env=dict(os.environ, **(env or {})),
-        cwd=ROOT,
-    )
-    seconds = time.perf_counter() - t0
-    if run.returncode != 0:
-        raise SystemExit(f"shadekit {' '.join(args)} failed ({run.returncode}):\n{run.stdout}\n{run.stderr}")
-    return seconds
+    return timed_run([sys.executable, "-m", "shadekit.cli", *args], dict(os.environ, **(env or {})), cwd=ROOT)
 
 
 def main() -> None:

@@ -19,11 +19,11 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+from timing import timed_run
 
 GOAL_S, GOAL_RATIO = 8.0, 2.0
 
@@ -37,15 +37,6 @@ for interpolation in ("flat", "gouraud", "phong"):
     plotter.screenshot()
     plotter.close()
 """
-
-
-def _run(cmd: list[str], env: dict[str, str]) -> float:
-    t0 = time.perf_counter()
-    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
-    seconds = time.perf_counter() - t0
-    if done.returncode not in (0, 1):  # 1: a bar failed, still a full run
-        raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stderr[-3000:]}")
-    return seconds
 
 
 def main() -> None:
@@ -65,13 +56,13 @@ def main() -> None:
         helper.write_text(f"BUNNY = {str(bunny)!r}\n")
         vtk_env = dict(os.environ, PYTHONPATH=os.pathsep.join([tmp, os.environ.get("PYTHONPATH", "")]))
         for r in range(args.repeats):
-            times["vtk"].append(_run([sys.executable, "-c", VTK_ALONE], vtk_env))
+            times["vtk"].append(timed_run([sys.executable, "-c", VTK_ALONE], vtk_env, ok=(0, 1)))
             caches = Path(tmp, f"caches{r}")
             env = dict(os.environ, NUMBA_CACHE_DIR=str(caches / "numba"), SHADEKIT_CACHE_DIR=str(caches))
             compare = [sys.executable, "-m", "shadekit.cli", "compare", "--out", str(Path(tmp, f"out{r}"))]
-            times["cold"].append(_run(compare, env))
+            times["cold"].append(timed_run(compare, env, ok=(0, 1)))  # 1: a bar failed, still a full run
             if args.warm:
-                times["warm"].append(_run(compare, env))
+                times["warm"].append(timed_run(compare, env, ok=(0, 1)))  # 1: a bar failed, still a full run
     load_after = os.getloadavg()
     med = {k: statistics.median(v) for k, v in times.items() if v}
     goal = max(GOAL_S, GOAL_RATIO * med["vtk"])

@@ -20,3 +20,17 @@ def interleaved(fns: Sequence[Callable[[], object]], repeats: int, best: bool = 
             fn()
             out.append(time.perf_counter() - t0)
     return [(statistics.median(t), min(t)) if best else statistics.median(t) for t in times]
+
+
+def timed_run(
+    cmd: Sequence[str], env: dict[str, str] | None = None, ok: tuple[int, ...] = (0,), cwd: Any = None
+) -> float:
+    """Wall time of a child process ``cmd`` (its exit status must be one of ``ok``; else the benchmark stops)."""
+    import subprocess
+
+    t0 = time.perf_counter()
+    done = subprocess.run(list(cmd), env=env, cwd=cwd, capture_output=True, text=True, timeout=900)
+    seconds = time.perf_counter() - t0
+    if done.returncode not in ok:
+        raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stdout[-2000:]}\n{done.stderr[-3000:]}")
+    return seconds

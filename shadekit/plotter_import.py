@@ -320,6 +320,22 @@ class PlotterParts(NamedTuple):
 _PREDICTED_SHADING = {0: "flat", 1: "phong", 2: "phong"}
 
 
+def predicted_shading(actor: vtkActor) -> str:
+    """The shading that predicts a VTK actor's pixels: ``"flat"`` for flat interpolation, else ``"phong"``.
+
+    VTK 9.7 lights Gouraud per fragment, as Phong (``docs/vtk_departures.md``).
+
+    Examples
+    --------
+    >>> import pyvista as pv
+    >>> pl = pv.Plotter(off_screen=True)
+    >>> predicted_shading(pl.add_mesh(pv.Sphere())), predicted_shading(pl.add_mesh(pv.Cube(), smooth_shading=True))
+    ('flat', 'phong')
+    >>> pl.close()
+    """
+    return _PREDICTED_SHADING.get(actor.GetProperty().GetInterpolation(), "phong")
+
+
 class RendererParts(NamedTuple):
     """One renderer of a plotter read for a check: the Scene's parts, what is left out, and where it draws.
 
@@ -460,7 +476,7 @@ def read_renderer(
         shown = bool(prop.GetProperty().GetEdgeVisibility())
         not_modelled = _edges_not_modelled(prop) if shown and edges else "show_edges=True"
         meshes.append(_mesh_actor(what, prop, color_texture, edges=shown and not not_modelled))
-        shadings.append(_PREDICTED_SHADING.get(prop.GetProperty().GetInterpolation(), "phong"))
+        shadings.append(predicted_shading(prop))
         if shown and not_modelled:
             left_out.append(LeftOut(what, "edges", not_modelled, prop))
     if not meshes:

@@ -38,11 +38,11 @@ from typing import Any
 from ._files import write_atomic
 from .crosscheck import crosscheck, scene_and_left_out
 from .errors import ShadekitError, ValidationError
+from .plotter_import import predicted_shading
 from .report import CrossCheckReport
 from .report_images import _font, _png_of, side_by_side_png
 from .shading import SHADINGS
 
-_VTK_FLAT = 0  # vtkProperty's interpolation constant
 _LINE = 15  # pixels per line of the numbers under a row
 
 
@@ -65,7 +65,7 @@ def plotter_shadings(plotter: Any) -> tuple[str, ...]:
     from vtkmodules.vtkRenderingCore import vtkActor
 
     used = {
-        "flat" if prop.GetProperty().GetInterpolation() == _VTK_FLAT else "phong"
+        predicted_shading(prop)
         for prop in plotter.renderer.actors.values()
         if isinstance(prop, vtkActor) and prop.GetVisibility() and prop.GetMapper() is not None
     }

@@ -65,10 +65,9 @@ WINDOW_DESCRIPTION = (
 
 
 class _Renderer(NamedTuple):
-    """One renderer of the window being checked: what was read from it and where it draws."""
+    """One renderer of the window being checked: what was read from it, or why its viewport is left out."""
 
     read: RendererParts | None  # None: nothing a Scene can hold (then ``why`` says so)
-    renderer: Any
     why: str  # why its whole viewport is left out, "" if it is checked
 
 
@@ -354,7 +353,7 @@ def window_crosscheck(
             read = read_renderer(plotter, k, color_texture=True, edges=True)
         except ValidationError as error:
             read, why = None, why or str(error)
-        renderers.append(_Renderer(read, ren, why))
+        renderers.append(_Renderer(read, why))
     several = len(renderers) > 1
     t0 = time.perf_counter()
     switches = _switches(plotter, renderers)
