@@ -105,7 +105,9 @@ def rgb_to_uint8(rgb: Any) -> np.ndarray:
         raise ValidationError(
             f"RGB colours must be in [0, 1] to become 8-bit colours, got values in [{arr.min():g}, {arr.max():g}]"
         )
-    return np.floor(arr * 255.0 + 0.5).astype(np.uint8)
+    levels = arr * 255.0
+    levels += 0.5
+    return np.floor(levels, out=levels).astype(np.uint8)
 
 
 def image_to_uint8(image: Any) -> np.ndarray:

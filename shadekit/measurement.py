@@ -172,7 +172,7 @@ class Measurement:
         """How many pixels are compared (and of those, on the silhouette), mismatched, or background."""
         total = self.compared.size
         cov, ids, cmp_, disc, left = (
-            int(m.sum())
+            int(np.count_nonzero(m))
             for m in (
                 self.coverage_mismatch,
                 self.id_mismatch,
@@ -184,7 +184,7 @@ class Measurement:
         return {
             "total": total,
             "compared": cmp_,
-            "silhouette": int((self.compared & self.silhouette_mask).sum()),
+            "silhouette": int(np.count_nonzero(self.compared & self.silhouette_mask)),
             "coverage_mismatch": cov,
             "id_mismatch": ids,
             "discontinuity": disc,

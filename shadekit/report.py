@@ -17,7 +17,7 @@ from typing import Any
 from ._files import output_folder, replace_folder
 from ._typing import PathLike
 from .measurement import Measurement
-from .report_images import MASK_COLORS, PICTURES, measurement_pngs
+from .report_images import MASK_COLORS, PICTURES, reports_pngs
 
 #: The files of a report folder besides its pictures.
 REPORT_JSON, INDEX_HTML = "report.json", "index.html"
@@ -352,8 +352,8 @@ class CrossCheckReport:
                 (tmp / name).write_bytes(data)
                 sha256[name] = hashlib.sha256(data).hexdigest()
 
-            for m in self.measurements:
-                for kind, png in measurement_pngs(m).items():
+            for m, pngs in zip(self.measurements, reports_pngs(self.measurements)):
+                for kind, png in pngs.items():
                     put(names[f"{m.shading}-{m.check}-{kind}"], png)
             put(INDEX_HTML, report_page(self, names, json_file=REPORT_JSON).encode())
             data = self.to_dict()

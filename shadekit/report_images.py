@@ -7,12 +7,17 @@ its difference computed once. The heat maps are drawn pixel for pixel in matplot
 and layout are done with Pillow, each image in a thin grey frame so that panels stay
 apart on a white background. Float colours (the colour map's, shadekit's images)
 become 8-bit colours as VTK rounds them (:func:`shadekit.rgb_to_uint8`), as
-:func:`shadekit.save_image` writes them. PNGs are encoded unfiltered at a fast zlib level.
+:func:`shadekit.save_image` writes them. PNGs are encoded unfiltered at a fast zlib level, the pictures
+of a report's measurements in a thread per CPU (:func:`reports_pngs`).
 """
 
 from __future__ import annotations
 
 import functools
+import os
+import threading
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -96,38 +101,42 @@ def _per_image(convert: Any) -> Any:
     and kept alive beside its result, so a new image never takes an old one's place.
     """
     known: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+    lock = threading.Lock()  # the pictures of a report are drawn in threads (:func:`reports_pngs`)
 
     def converted(image: np.ndarray) -> np.ndarray:
-        hit = known.get(id(image))
+        with lock:
+            hit = known.get(id(image))
         if hit is not None and hit[0] is image and not image.flags.writeable:
             return hit[1]
         out = convert(image)
         if not image.flags.writeable:
-            if len(known) >= 4:
-                known.pop(next(iter(known)))
-            known[id(image)] = (image, out)
+            with lock:
+                if len(known) >= 4:
+                    known.pop(next(iter(known)))
+                known[id(image)] = (image, out)
         return out
 
     return converted
 
 
-@_per_image
-def _levels(image: np.ndarray) -> np.ndarray:
-    """An image of a measurement in 8-bit levels, as :func:`shadekit.to_levels` gives it (``measure`` checked it)."""
-    rgb = image[:, :, :3]
-    return rgb.astype(np.float64) if rgb.dtype == np.uint8 else rgb.astype(np.float64) * LEVELS
-
-
 _uint8 = _per_image(image_to_uint8)
+
+
+def _levels_of_rows(image: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """The pixels ``rows`` (flat indices) of a measurement's image in 8-bit levels, as :func:`shadekit.to_levels` has them."""
+    rgb = image[:, :, :3].reshape(-1, 3)[rows]
+    return rgb.astype(np.float64) if rgb.dtype == np.uint8 else rgb.astype(np.float64) * LEVELS
 
 
 def _heat_rgb(m: Measurement) -> np.ndarray:
     """The heat map as a uint8 RGB image (compared pixels coloured, the others slate grey)."""
-    d = np.abs(_levels(m.vtk_image) - _levels(m.shadekit_image))
-    diff = np.maximum(np.maximum(d[:, :, 0], d[:, :, 1]), d[:, :, 2])  # shadekit.difference_map, without a slow reduce
-    out = np.take(_heat_lut(), np.minimum((diff * (256 / _vmax(m))).astype(np.intp), 255), axis=0)  # _heat_index
-    out[~m.compared] = _NOT_COMPARED
-    return out
+    rows = np.flatnonzero(m.compared)
+    d = np.abs(_levels_of_rows(m.vtk_image, rows) - _levels_of_rows(m.shadekit_image, rows))
+    diff = np.maximum(np.maximum(d[:, 0], d[:, 1]), d[:, 2])  # shadekit.difference_map, without a slow reduce
+    out = np.empty((m.compared.size, 3), dtype=np.uint8)
+    out[:] = _NOT_COMPARED
+    out[rows] = _heat_lut()[np.minimum((diff * (256 / _vmax(m))).astype(np.intp), 255)]  # _heat_index
+    return out.reshape(*m.compared.shape, 3)
 
 
 def _title(m: Measurement) -> str:
@@ -153,7 +162,7 @@ def _png_of(image: Any) -> bytes:
     w, h = image.size
     rows = np.empty((h, 1 + 3 * w), dtype=np.uint8)
     rows[:, 0] = 0  # filter type None
-    rows[:, 1:] = np.frombuffer(image.tobytes(), dtype=np.uint8).reshape(h, 3 * w)
+    rows[:, 1:] = np.asarray(image).reshape(h, 3 * w)
 
     def chunk(kind: bytes, data: bytes) -> bytes:
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
@@ -173,15 +182,20 @@ def _font(size: int = 11) -> Any:
     return ImageFont.load_default(size=size)
 
 
+#: Held while a font draws: a FreeType face is not for two threads at once (:func:`reports_pngs` draws in threads).
+_FONT_LOCK = threading.RLock()
+
+
 @functools.lru_cache(maxsize=256)
 def _text(text: str) -> Any:
     """``text`` in black on white, drawn once and reused (the same labels and titles recur in every picture)."""
     from PIL import Image, ImageDraw
 
-    font = _font()
-    _, _, right, bottom = font.getbbox(text)
-    image = Image.new("RGB", (max(1, right), max(1, bottom)), "white")
-    ImageDraw.Draw(image).text((0, 0), text, fill="black", font=font)
+    with _FONT_LOCK:
+        font = _font()
+        _, _, right, bottom = font.getbbox(text)
+        image = Image.new("RGB", (max(1, right), max(1, bottom)), "white")
+        ImageDraw.Draw(image).text((0, 0), text, fill="black", font=font)
     return image
 
 
@@ -207,6 +221,11 @@ def _colour_bar(vmax: float, height: int) -> Any:
     A Pillow image (white background): the colour ramp (``vmax`` at the top) in a grey
     frame, ticks with their values, and the label along the bar.
     """
+    with _FONT_LOCK:
+        return _draw_colour_bar(vmax, height)
+
+
+def _draw_colour_bar(vmax: float, height: int) -> Any:
     from matplotlib.ticker import MaxNLocator
     from PIL import Image, ImageDraw
 
@@ -373,3 +392,24 @@ def measurement_pngs(measurement: Measurement) -> dict[str, bytes]:
         "mask": _png_of(_mask(measurement)),
         "side-by-side": _png_of(_side_by_side(measurement, heat)),
     }
+
+
+def reports_pngs(measurements: Sequence[Measurement]) -> list[dict[str, bytes]]:
+    """:func:`measurement_pngs` of each measurement, drawn in a thread per CPU.
+
+    zlib, numpy and Pillow's pasting let go of Python's lock, so that the pictures of a
+    report are drawn and compressed side by side; the bytes are those of one thread.
+
+    Examples
+    --------
+    >>> import numpy as np, shadekit as sk
+    >>> cells = np.zeros((20, 30), int)
+    >>> m = sk.measure("flat", "gbuffer", "", np.zeros((20, 30, 3), np.uint8), np.zeros((20, 30, 3)), (cells, cells))
+    >>> [sorted(p) for p in reports_pngs([m, m])] == [sorted(measurement_pngs(m))] * 2
+    True
+    """
+    workers = min(len(measurements), os.cpu_count() or 1)
+    if workers <= 1:
+        return [measurement_pngs(m) for m in measurements]
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(measurement_pngs, measurements))

@@ -113,11 +113,21 @@ def test_heat_map_is_the_difference_map_in_colour():
 
 def test_conversions_of_a_frozen_image_are_shared_and_a_writeable_one_is_converted_anew():
     from shadekit._arrays import frozen
-    from shadekit.report_images import _levels
+    from shadekit.report_images import _uint8
 
     image = frozen(np.full((2, 2, 3), 0.5))
-    assert _levels(image) is _levels(image) and float(_levels(image)[0, 0, 0]) == 127.5
+    assert _uint8(image) is _uint8(image) and int(_uint8(image)[0, 0, 0]) == 128
     loose = np.full((2, 2, 3), 0.5)
-    first = _levels(loose)
+    first = _uint8(loose)
     loose[:] = 1.0
-    assert float(first[0, 0, 0]) == 127.5 and float(_levels(loose)[0, 0, 0]) == 255.0
+    assert int(first[0, 0, 0]) == 128 and int(_uint8(loose)[0, 0, 0]) == 255
+
+
+def test_the_pictures_drawn_in_threads_are_the_bytes_drawn_in_one():
+    from shadekit.report_images import reports_pngs
+
+    m = _measurement()
+    cells = np.zeros((30, 40), int)
+    off = measure("phong", "raster", "", m.vtk_image, np.clip(m.shadekit_image + 0.013, 0, 1), (cells, cells))
+    one = [measurement_pngs(x) for x in (m, off, m, off)]
+    assert reports_pngs([m, off, m, off]) == one and one[0] != one[1]
