@@ -51,6 +51,7 @@ import numpy as np
 import pyvista as pv
 
 import shadekit as sk
+from shadekit._jit import nonnegative, parallel_for
 
 
 def packed_triangles(surf) -> np.ndarray:
@@ -132,20 +133,24 @@ def streamed_arrays(scene: sk.Scene) -> list[np.ndarray]:
     return [packed, surf.points, surf.point_normals, surf.triangle_cells, projected.clip, projected.screen]
 
 
-@numba.njit(parallel=True, nogil=True, cache=True)
-def _stream(words):  # pragma: no cover - compiled
-    """Read every word of a flat uint32 array once (a sum, so that nothing is skipped)."""
+@numba.njit(nogil=True, cache=True)
+def _stream_part(lo, hi, words, sink):  # pragma: no cover - compiled
+    """Read the words ``lo .. hi - 1`` of a flat uint32 array once (summed, and the sum used, so nothing is skipped)."""
     total = 0
-    for i in numba.prange(words.shape[0]):
+    for i in range(lo, hi):
+        i = nonnegative(i)  # as shadekit's kernels tell the compiler
         total += words[i]
-    return total
+    if total == 0x7FFFFFFF:  # a sum that can happen: the compiler cannot drop the loop
+        sink[0] = total
 
 
 def stream_once(arrays: list[np.ndarray]) -> float:
-    """Floor (a): the wall time of one compiled pass that reads every byte of ``arrays``."""
+    """Floor (a): the wall time of one compiled pass that reads every byte of ``arrays``, on shadekit's threads."""
+    sink = np.zeros(1, np.int64)
     t0 = time.perf_counter()
     for a in arrays:
-        _stream(a.reshape(-1).view(np.uint32))
+        words = a.reshape(-1).view(np.uint32)
+        parallel_for(_stream_part, words.shape[0], words, sink)
     return time.perf_counter() - t0
 
 
@@ -511,7 +516,7 @@ def main() -> None:
         "over_floor_cpu": med(times["sk_cpu"]) / med(times["floor_cpu"]),
         "over_stream": min(sk_times) / min(times["stream"]),
         "surface_cache_fill_s": surface_s,
-        "threads": numba.get_num_threads(),
+        "threads": sk.threads(),
         "gl_renderer": sk.gl_info().get("renderer", "?"),
         "load_average": os.getloadavg()[0],
     }
@@ -528,7 +533,7 @@ def main() -> None:
     print(
         f"{result['triangles']:,} triangles, {args.size[0]}x{args.size[1]}, {args.shading} shading "
         f"(model {args.model!r}), 3 lights + ambient, "
-        f"{result['covered_pixels']:,} pixels covered, {result['threads']} numba threads, VTK on "
+        f"{result['covered_pixels']:,} pixels covered, {result['threads']} kernel threads, VTK on "
         f"{result['gl_renderer']}"
     )
     print(f"{'':24}{'best s':>10}{'median s':>10}{'CPU s':>10}")

@@ -18,7 +18,6 @@ import argparse
 import os
 import time
 
-import numba
 import numpy as np
 
 import shadekit as sk
@@ -67,11 +66,11 @@ def main() -> None:
         return sk.illuminate_reference(points, normals, eye, lights, material, args.model)
 
     diff = max(float(np.max(np.abs(a - b))) for a, b in zip(compiled()[:4], reference()[:4]))
-    threads = numba.get_num_threads()
+    threads = sk.threads()
     t_kernel = best_time(compiled, args.repeats)
-    numba.set_num_threads(1)
+    sk.set_threads(1)
     t_single = best_time(compiled, max(2, args.repeats // 2))
-    numba.set_num_threads(threads)
+    sk.set_threads(threads)
     t_numpy = best_time(reference, max(2, args.repeats // 2))
     rate = {name: evaluations / t / 1e6 for name, t in (("kernel", t_kernel), ("single", t_single), ("numpy", t_numpy))}
     print(

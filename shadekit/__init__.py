@@ -13,6 +13,7 @@ of the process (see :mod:`shadekit._jit` for numba's).
 from typing import Any
 
 from . import testing as testing  # sk.testing.assert_lighting_matches_vtk without a second import
+from ._jit import set_threads, threads
 from .batch import crosscheck_many
 from .camera import Camera
 from .colors import colormap_table, direct_rgb, map_scalars, rgb_to_uint8
@@ -87,6 +88,8 @@ __all__ = [
     "read_mesh", "read_scene", "scene_from_dict",
     # shipped data
     "bunny", "default_scene", "DATA_DIR", "DEFAULT_SCENE",
+    # threads
+    "threads", "set_threads",
     # errors
     "ShadekitError", "ValidationError", "MeshError", "RenderError",
     # deprecated aliases (one release)

@@ -21,30 +21,38 @@ changes nothing that other code in the process sees:
   *literal* value of a constant argument (``_load_rgb(s, 28, ...)`` and ``_load_rgb(s, 31, ...)``
   would be two compiles); here such calls are typed by the argument's plain type, so each
   kernel is compiled once per combination of array types.
-- **The threads.** numba starts its worker threads once per process. When shadekit is the first
-  to start them (and the user chose no threading layer), it starts them with OpenMP, passively
-  waiting: pymeshlab bundles a TBB too old for numba (a warning on every parallel start), and
-  spinning OpenMP threads take the cores from VTK's CPU renderer in the same process. The
-  environment variable and numba's layer priority are restored right after, so child processes
-  and numba's later settings are as the user left them. This is the one process-wide effect:
-  numba's thread pool is one per process by design. In a pytest-xdist worker the kernels run
-  on one thread (:func:`_one_thread_per_worker`).
+- **The threads.** The kernels are compiled serially (numba's ``parallel=True`` would triple
+  their compile time: a cold first run waited 14 s instead of 8) and run in parallel by
+  :func:`parallel_for`: a kernel takes the range of items it works on, and the items are
+  split into one contiguous part per thread of a pool of Python threads, each running the
+  compiled code without Python's lock (``nogil``). numba's own thread pool is never started,
+  so shadekit sets no threading layer and no OpenMP, and leaves numba's settings alone.
+  :func:`threads` says how many (``NUMBA_NUM_THREADS`` when set, else one under a
+  pytest-xdist worker, else the CPUs this process may use); :func:`set_threads` changes it.
+  Every kernel's result is the same bit for bit on any thread count.
 """
 
 from __future__ import annotations
 
+import itertools
 import os
+import threading
 import time
 from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor, wait
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import numba
-from numba.core import caching, sigutils, types
+import numpy as np
+from llvmlite import ir
+from numba.core import caching, cgutils, sigutils, types
 from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import CPUDispatcher
-from numba.np.ufunc import parallel as _parallel
+from numba.extending import intrinsic
+
+from .errors import ValidationError
 
 try:
     import fcntl
@@ -146,39 +154,142 @@ if _ShadekitCacheLocator not in _CacheImpl._locator_classes:
     _CacheImpl._locator_classes.insert(0, _ShadekitCacheLocator)
 
 
-def _start_threads() -> None:
-    """Start numba's thread pool with passive OpenMP threads, unless the user or other code chose first."""
-    if _parallel._is_initialized or {"NUMBA_THREADING_LAYER", "NUMBA_THREADING_LAYER_PRIORITY"} & set(os.environ):
-        return
-    saved_priority = _config.THREADING_LAYER_PRIORITY
-    saved_policy = os.environ.get("OMP_WAIT_POLICY")
-    _config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
-    if saved_policy is None:
-        os.environ["OMP_WAIT_POLICY"] = "PASSIVE"  # libgomp reads it once, when numba's OpenMP layer loads it
-    try:
-        _parallel._launch_threads()
-    finally:
-        _config.THREADING_LAYER_PRIORITY = saved_priority
-        if saved_policy is None:
-            del os.environ["OMP_WAIT_POLICY"]
+def _default_threads() -> int:
+    """``NUMBA_NUM_THREADS`` when set; else 1 in a pytest-xdist worker (the workers share the cores); else the CPUs."""
+    if os.environ.get("NUMBA_NUM_THREADS"):
+        return max(1, int(_config.NUMBA_NUM_THREADS))
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        return 1
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
-_start_threads()
+_threads = _default_threads()
+_pool: ThreadPoolExecutor | None = None
+_pool_size = 0
+_pool_lock = threading.Lock()
 
 
-def _one_thread_per_worker() -> None:
-    """Under pytest-xdist, run the kernels on one thread: the workers already share the cores between them.
+def threads() -> int:
+    """The number of threads shadekit's kernels run on (see :func:`set_threads`).
 
-    Two workers on two cores, each running kernels on two threads beside llvmpipe's own,
-    oversubscribe the machine; one numba thread per worker keeps each worker on its core.
-    Applies to the importing thread (numba's thread count is per thread) and only when the
-    user set no ``NUMBA_NUM_THREADS``; results are the same on any thread count.
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> sk.threads() >= 1
+    True
     """
-    if os.environ.get("PYTEST_XDIST_WORKER") and "NUMBA_NUM_THREADS" not in os.environ:
-        numba.set_num_threads(1)
+    return _threads
 
 
-_one_thread_per_worker()
+def set_threads(n: int) -> int:
+    """Run shadekit's kernels on ``n`` threads from now on (1: in the calling thread only); returns the previous count.
+
+    The results do not depend on it, bit for bit. The default is ``NUMBA_NUM_THREADS``
+    when set, else one thread in a pytest-xdist worker, else one per CPU.
+
+    Examples
+    --------
+    >>> import shadekit as sk
+    >>> before = sk.set_threads(1)
+    >>> sk.threads()
+    1
+    >>> _ = sk.set_threads(before)
+    """
+    global _threads
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValidationError(f"the number of threads must be a whole number >= 1, got {n!r}")
+    before, _threads = _threads, int(n)
+    return before
+
+
+def _helpers(count: int) -> ThreadPoolExecutor:
+    """The pool of helper threads, with at least ``count`` of them."""
+    global _pool, _pool_size
+    with _pool_lock:
+        if _pool is None or _pool_size < count:
+            if _pool is not None:
+                _pool.shutdown(wait=False)
+            _pool, _pool_size = ThreadPoolExecutor(count, thread_name_prefix="shadekit-kernel"), count
+        return _pool
+
+
+def _forget_pool() -> None:
+    """In a forked child: the parent's helper threads are not there."""
+    global _pool, _pool_size, _pool_lock
+    _pool, _pool_size, _pool_lock = None, 0, threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_forget_pool)
+
+
+@intrinsic
+def nonnegative(typingctx: Any, index: Any) -> Any:  # pragma: no cover - compiled
+    """``index`` itself, in a kernel, with the promise that it is not negative (``llvm.assume``).
+
+    numba reads a negative array index from the end, as Python does, which costs a test on
+    every access and keeps LLVM from vectorizing a loop over ``range(lo, hi)`` (a loop of a
+    :func:`parallel_for` kernel: ``lo`` could be negative as far as LLVM knows; numba's
+    ``prange`` knew better). ``i = nonnegative(i)`` at the top of such a loop lets LLVM
+    drop the test: a streaming loop ran 5x faster.
+    """
+    if not isinstance(index, types.Integer):
+        return None
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        (value,) = args
+        assume = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.VoidType(), [ir.IntType(1)]), "llvm.assume"
+        )
+        builder.call(assume, [builder.icmp_signed(">=", value, ir.Constant(value.type, 0))])
+        return value
+
+    return index(index), codegen
+
+
+def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_thread: int = 1) -> None:
+    """Run ``kernel(lo, hi, *args)`` over the items ``0 .. n``, in contiguous parts, on :func:`threads` threads at once.
+
+    ``kernel`` is a compiled ``nogil`` kernel that works on the items ``lo .. hi - 1``
+    and writes nothing another part reads. The items are cut into ``parts_per_thread``
+    parts per thread, of equal length and in order (one each: as numba's ``prange`` cuts
+    them); the calling thread and helper threads take the next part as each finishes one,
+    so that parts of uneven cost even out. A kernel whose parts are independent gives the
+    same bits on any thread count. An error in any part is raised here, after every part
+    has ended.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> out = np.zeros(5)
+    >>> def fill(lo, hi, out):
+    ...     out[lo:hi] = np.arange(lo, hi)
+    >>> parallel_for(fill, 5, out)
+    >>> out.tolist()
+    [0.0, 1.0, 2.0, 3.0, 4.0]
+    """
+    workers = max(1, min(_threads, n))
+    if workers == 1:
+        kernel(0, n, *args)
+        return
+    parts = min(n, workers * parts_per_thread)
+    bounds = [n * k // parts for k in range(parts + 1)]
+    taken = itertools.count()  # the next part: next() of a count is atomic under Python's lock
+
+    def work() -> None:
+        k = next(taken)
+        while k < parts:
+            kernel(bounds[k], bounds[k + 1], *args)
+            k = next(taken)
+
+    helpers = _helpers(workers - 1)
+    others = [helpers.submit(work) for _ in range(workers - 1)]
+    try:
+        work()
+    finally:
+        wait(others)
+    for helper in others:
+        helper.result()
 
 
 #: How long a process waits for another's compile of one kernel before it compiles the kernel itself.
@@ -252,7 +363,7 @@ def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
 
     Examples
     --------
-    >>> decorate = jit(parallel=True, nogil=True)  # then ``@decorate`` on a function of a shadekit module
+    >>> decorate = jit(nogil=True)  # then ``@decorate`` on a function of a shadekit module
     >>> callable(decorate)
     True
     """

@@ -17,10 +17,9 @@ the tests compare this kernel with.
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
-from ._jit import jit
+from ._jit import jit, nonnegative, parallel_for
 from .light_packing import NO_CONE, PackedLights
 from .material import PointMaterial
 
@@ -278,8 +277,10 @@ def _store_rgb(s, row, out, m):  # pragma: no cover - compiled
             out[j, c] = s[row + c, j]
 
 
-@jit(parallel=True, **_JIT)
+@jit(**_JIT)
 def _kernel(
+    lo,
+    hi,
     points,
     normals,
     eye,
@@ -307,11 +308,12 @@ def _kernel(
     out_tot,
     counts,
 ):  # pragma: no cover - compiled
-    """Fill the four outputs (the total only when the three terms have no rows); ``counts[b]`` = (overflows, any bad input value) of block ``b``."""
+    """Fill the four outputs of the blocks ``lo .. hi - 1`` (the total only when the three terms have no rows); ``counts[b]`` = (overflows, any bad input value) of block ``b``."""
     n = points.shape[0]
     terms = out_amb.shape[0] > 0
     per_a, per_d, per_s, per_p = m_amb.shape[0] > 1, m_dif.shape[0] > 1, m_spe.shape[0] > 1, m_pow.shape[0] > 1
-    for b in numba.prange((n + BLOCK - 1) // BLOCK):
+    for b in range(lo, hi):
+        b = nonnegative(b)
         i0 = b * BLOCK
         i1 = min(i0 + BLOCK, n)
         m = i1 - i0
@@ -392,7 +394,9 @@ def reflect(
     amb, dif, spe = (np.empty((n if with_terms else 0, 3)) for _ in range(3))
     total = np.empty((n, 3))
     counts = np.zeros((-(-n // BLOCK), 2), dtype=np.int64)
-    _kernel(
+    parallel_for(
+        _kernel,
+        counts.shape[0],
         points,
         normals,
         eye,

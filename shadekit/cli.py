@@ -17,7 +17,7 @@ lighting into cell or point colours and writes PLY, VTP or glTF (:mod:`shadekit.
 
 ``shadekit gallery [--out DIR] [--no-vtk] [--jobs N]`` writes the comparison gallery's figures.
 
-``shadekit info [--json]`` prints the versions, VTK's OpenGL, numba's threads and the kernel
+``shadekit info [--json]`` prints the versions, VTK's OpenGL, the kernels' threads and the kernel
 cache; ``shadekit warmup`` fills the kernel cache (before a CI test run, say).
 
 Every error is one line on stderr and exit status 2 (``--debug`` shows the traceback);
@@ -53,7 +53,7 @@ from .shading import SHADINGS
 
 DEFAULT_OUT = "shadekit-out"
 MAX_JOBS = 64
-COMPILING = "compiling shadekit's kernels (first run, about 20 s)"
+COMPILING = "compiling shadekit's kernels (first run, about 10 s)"
 
 
 def _scene_argument(command: argparse.ArgumentParser, many: bool = False) -> None:
@@ -193,9 +193,9 @@ def _parser() -> argparse.ArgumentParser:
     info = commands.add_parser(
         "info",
         parents=[common],
-        help="print the versions, VTK's OpenGL, numba's threads and the kernel cache",
-        description="Print what shadekit runs on: versions, VTK's OpenGL backend, numba's threading layer and "
-        "thread count, and the compiled-kernel cache (its folder and whether it is warm).",
+        help="print the versions, VTK's OpenGL, the kernels' threads and the kernel cache",
+        description="Print what shadekit runs on: versions, VTK's OpenGL backend, the number of threads of the "
+        "compiled kernels, and the compiled-kernel cache (its folder and whether it is warm).",
     )
     info.add_argument("--json", action="store_true", help="print it as JSON")
     commands.add_parser(
@@ -307,13 +307,13 @@ def _gallery(args: argparse.Namespace) -> int:
 
 
 def _worker_start(threads: int) -> None:
-    """A worker process of ``--jobs``: VTK's log quiet, and ``threads`` threads for numba and for llvmpipe."""
-    import numba
+    """A worker process of ``--jobs``: VTK's log quiet, and ``threads`` threads for the kernels and for llvmpipe."""
+    from ._jit import set_threads
+    from ._jit import threads as default_threads
 
     _quiet_vtk()
     os.environ.setdefault("LP_NUM_THREADS", str(threads))  # Mesa's llvmpipe reads it when VTK's context starts
-    config: Any = numba.config  # numba's settings are untyped
-    numba.set_num_threads(min(threads, config.NUMBA_NUM_THREADS))
+    set_threads(min(threads, default_threads()))
 
 
 def _quiet_vtk() -> None:
@@ -481,6 +481,7 @@ def _info_data() -> dict[str, Any]:
     from vtkmodules.vtkCommonCore import vtkVersion
 
     from . import __version__
+    from ._jit import threads
     from .errors import RenderError
     from .vtk_bridge import gl_info
 
@@ -500,7 +501,7 @@ def _info_data() -> dict[str, Any]:
             "python": sys.version.split()[0],
         },
         "opengl": gl,
-        "numba": {"threading_layer": numba.threading_layer(), "threads": numba.get_num_threads()},
+        "threads": {"kernels": threads()},
         "kernel_cache": cache,
     }
 
@@ -512,13 +513,13 @@ def _info(args: argparse.Namespace) -> int:
         print(json.dumps(data, indent=2))
         return 0
     versions = ", ".join(f"{k} {v}" for k, v in data["versions"].items())
-    gl, threads, cache = data["opengl"], data["numba"], data["kernel_cache"]
+    gl, cache = data["opengl"], data["kernel_cache"]
     print(f"versions:     {versions}")
     if "error" in gl:
         print(f"OpenGL:       none: {gl['error']}")
     else:
         print(f"OpenGL:       {gl['backend']} via {gl['window']}: {gl['renderer']} ({gl['vendor']}, {gl['version']})")
-    print(f"numba:        {threads['threading_layer']} threading layer, {threads['threads']} threads")
+    print(f"threads:      {data['threads']['kernels']} for the compiled kernels")
     state = (
         "warm"
         if cache["warm"]

@@ -179,7 +179,7 @@ def illuminate(
     Notes
     -----
     Each point is computed on its own, in blocks of a fixed size, so the result is the
-    same bit for bit whatever the number of threads (``numba.set_num_threads``). The
+    same bit for bit whatever the number of threads (:func:`shadekit.set_threads`). The
     kernel is compiled once and cached on disk; ``benchmarks/reflection.py`` measures
     its speed (see ``docs/theory.md``).
 

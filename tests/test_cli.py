@@ -169,7 +169,7 @@ def test_info_json_names_versions_opengl_threads_and_the_cache(capsys):
     assert set(data["versions"]) >= {"shadekit", "vtk", "pyvista", "pymeshlab", "numpy", "numba"}
     assert data["versions"]["shadekit"] == sk.__version__
     assert "renderer" in data["opengl"] or "error" in data["opengl"]
-    assert data["numba"]["threads"] >= 1 and data["numba"]["threading_layer"]
+    assert data["threads"]["kernels"] == sk.threads() >= 1
     cache = data["kernel_cache"]
     assert cache["folder"] == str(_jit.cache_dir()) and cache["kernels"] > 10
     assert cache["warm"] == (cache["cold"] == [])
@@ -187,7 +187,7 @@ def test_warmup_announces_compiling_and_leaves_the_cache_warm(tmp_path):
     env = {"NUMBA_CACHE_DIR": str(tmp_path)}
     run = _shadekit(["warmup"], env=env)
     assert run.returncode == 0, run.stderr
-    assert run.stderr.strip() == "compiling shadekit's kernels (first run, about 20 s)"
+    assert run.stderr.strip() == "compiling shadekit's kernels (first run, about 10 s)"
     info = json.loads(_shadekit(["info", "--json"], env=env).stdout)
     assert info["kernel_cache"]["warm"] is True
     again = _shadekit(["render", "--window-size", "40", "30", "--out", str(tmp_path / "r.png")], env=env)

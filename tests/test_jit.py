@@ -23,12 +23,12 @@ _CHILD = textwrap.dedent(
     import json, os, sys, time
     import numpy as np
     from numba.core import event
-    from shadekit.raster.shaders import compose
+    from shadekit.raster.shaders import _compose_part, compose
 
     compiles = []
     class Count(event.Listener):
         def on_start(self, ev):
-            if ev.data["dispatcher"] is compose:
+            if ev.data["dispatcher"] is _compose_part:
                 compiles.append(1)
         def on_end(self, ev):
             pass

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -485,14 +484,14 @@ def test_kernel_is_bit_identical_across_thread_counts():
     points, normals, lights, material = _random_scene(
         rng, 20_001, ["directional", "point", "spot", "ambient"], per_point=False, whole_power=True
     )
-    before = numba.get_num_threads()
+    before = sk.threads()
     try:
         results = []
-        for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
-            numba.set_num_threads(threads)
+        for threads in (1, 2, 3):  # 3: parts of unequal length
+            sk.set_threads(threads)
             results.append(sk.illuminate(points, normals, (1.0, 2.0, 9.0), lights, material))
     finally:
-        numba.set_num_threads(before)
+        sk.set_threads(before)
     for other in results[1:]:
         for a, b in zip(results[0], other):
             assert np.array_equal(a, b)

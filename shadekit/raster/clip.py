@@ -40,10 +40,9 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import numba
 import numpy as np
 
-from .._jit import jit
+from .._jit import jit, nonnegative, parallel_for
 
 #: Subpixel bits of llvmpipe's fixed-point positions (``FIXED_ORDER`` in ``lp_rast.h``).
 FIXED_ORDER = 8
@@ -118,7 +117,7 @@ def vertex_buffer(points: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, n
     """
     if points.shape[0] == 0:
         return points, matrix
-    low, high = points.min(axis=0), points.max(axis=0)
+    low, high = _bounds(points)
     delta = high - low
     centre = 0.5 * (high + low)
     diag2, dist2 = float(delta @ delta), float(centre @ centre)
@@ -130,6 +129,47 @@ def vertex_buffer(points: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, n
     inverse[:3, :3] = np.diag(1.0 / scale)
     inverse[:3, 3] = centre
     return np.ascontiguousarray((points - centre) * scale), matrix @ inverse
+
+
+#: Blocks of points whose bounds :func:`_bounds` takes apart (a fixed number: the same result on any thread count).
+_BOUND_BLOCKS = 64
+
+
+def _bounds(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The smallest and the largest coordinate of ``(n, 3)`` points on each axis (``n > 0``), compiled.
+
+    numpy's ``points.min(axis=0)`` walks an ``(n, 3)`` array column by column, ten times
+    slower than one pass over it (20 ms for 500,000 points, a third of a frame's time).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> [b.tolist() for b in _bounds(np.array([[0.0, 5.0, -1.0], [2.0, -3.0, 4.0]]))]
+    [[0.0, -3.0, -1.0], [2.0, 5.0, 4.0]]
+    """
+    step = -(-points.shape[0] // _BOUND_BLOCKS)
+    blocks = -(-points.shape[0] // step)  # each holds a point
+    out = np.empty((blocks, 6))
+    parallel_for(_bounds_part, blocks, points, step, out)
+    return out[:, :3].min(axis=0), out[:, 3:].max(axis=0)
+
+
+@jit(nogil=True)
+def _bounds_part(lo, hi, points, step, out):  # pragma: no cover - compiled
+    """``out[b]``: the low and high corner of the points of the blocks ``lo .. hi - 1`` (``step`` points each)."""
+    n = points.shape[0]
+    for blk in range(lo, hi):
+        blk = nonnegative(blk)
+        first = blk * step
+        x0, y0, z0 = points[first, 0], points[first, 1], points[first, 2]
+        x1, y1, z1 = x0, y0, z0
+        for i in range(first, min(n, first + step)):
+            i = nonnegative(i)
+            x, y, z = points[i, 0], points[i, 1], points[i, 2]
+            x0, y0, z0 = min(x0, x), min(y0, y), min(z0, z)
+            x1, y1, z1 = max(x1, x), max(y1, y), max(z1, z)
+        out[blk, 0], out[blk, 1], out[blk, 2] = x0, y0, z0
+        out[blk, 3], out[blk, 4], out[blk, 5] = x1, y1, z1
 
 
 def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> Projected:
@@ -237,8 +277,15 @@ def _outcode(cx, cy, cz, cw):  # pragma: no cover - compiled
     return code
 
 
-@jit(parallel=True, nogil=True)
-def project_points(points, matrix, vbo_points, vbo_matrix, width, height, out):  # pragma: no cover - compiled
+def project_points(
+    points: np.ndarray,
+    matrix: np.ndarray,
+    vbo_points: np.ndarray,
+    vbo_matrix: np.ndarray,
+    width: int,
+    height: int,
+    out: Projected,
+) -> None:
     """Fill the :class:`Projected` record ``out`` of points (world coordinates) for a ``width`` x ``height`` window.
 
     Clip coordinates are computed twice: in float64 with ``matrix`` (kept in
@@ -247,10 +294,17 @@ def project_points(points, matrix, vbo_points, vbo_matrix, width, height, out): 
     position that OpenGL rasterizes: the outcode, window coordinates and snapped position
     of ``out.screen`` come from those.
     """
+    parallel_for(_project_part, points.shape[0], points, matrix, vbo_points, vbo_matrix, width, height, out)
+
+
+@jit(nogil=True)
+def _project_part(lo, hi, points, matrix, vbo_points, vbo_matrix, width, height, out):  # pragma: no cover - compiled
+    """The points ``lo .. hi - 1`` of :func:`project_points`."""
     f32 = np.float32
     m64, m32 = matrix, vbo_matrix.astype(np.float32)
     out_clip, screen, screen_f = out.clip, out.screen, out.screen_f
-    for i in numba.prange(points.shape[0]):
+    for i in range(lo, hi):
+        i = nonnegative(i)
         x, y, z = points[i, 0], points[i, 1], points[i, 2]
         for r in range(4):
             out_clip[i, r] = m64[r, 0] * x + m64[r, 1] * y + m64[r, 2] * z + m64[r, 3]

@@ -12,13 +12,12 @@ from __future__ import annotations
 import weakref
 from typing import NamedTuple
 
-import numba
 import numpy as np
 from llvmlite import ir
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
-from .._jit import jit
+from .._jit import jit, nonnegative, parallel_for
 from ..errors import MeshError
 from ..surface import Surface
 
@@ -136,10 +135,18 @@ def prefetch_row(typingctx, array, row):  # pragma: no cover - compiled
 PREFETCH_AHEAD = 16
 
 
-@jit(parallel=True, nogil=True)
-def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cover - compiled
+def interpolate(
+    barycentric: np.ndarray, tri_ids: np.ndarray, triangles: np.ndarray, values: np.ndarray, out: np.ndarray
+) -> None:
     """Interpolate in place: ``out[f] = sum_i barycentric[f, i] * values[triangles[tri_ids[f], i]]`` (compiled)."""
-    for f in numba.prange(tri_ids.shape[0]):
+    parallel_for(_interpolate_part, tri_ids.shape[0], barycentric, tri_ids, triangles, values, out)
+
+
+@jit(nogil=True)
+def _interpolate_part(lo, hi, barycentric, tri_ids, triangles, values, out):  # pragma: no cover - compiled
+    """The fragments ``lo .. hi - 1`` of :func:`interpolate`."""
+    for f in range(lo, hi):
+        f = nonnegative(f)
         t = tri_ids[f]
         i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
         b0, b1, b2 = barycentric[f, 0], barycentric[f, 1], barycentric[f, 2]
@@ -147,10 +154,18 @@ def interpolate(barycentric, tri_ids, triangles, values, out):  # pragma: no cov
             out[f, c] = b0 * values[i0, c] + b1 * values[i1, c] + b2 * values[i2, c]
 
 
-@jit(parallel=True, nogil=True)
 def interpolate_surface(
-    barycentric, tri_ids, cells, triangles, points, normals, cell_normals, front, out_position, out_normal
-):  # pragma: no cover - compiled
+    barycentric: np.ndarray,
+    tri_ids: np.ndarray,
+    cells: np.ndarray,
+    triangles: np.ndarray,
+    points: np.ndarray,
+    normals: np.ndarray,
+    cell_normals: np.ndarray,
+    front: np.ndarray,
+    out_position: np.ndarray,
+    out_normal: np.ndarray,
+) -> None:
     """Interpolate positions and unit normals in place, in one pass over the fragments (compiled).
 
     ``out_position[f]`` is :func:`interpolate` of ``points`` (skipped when
@@ -158,10 +173,20 @@ def interpolate_surface(
     ``normals``, renormalized, or the cell normal where they cancel (length below
     1e-12), negated where ``front[f]`` is false (``front`` empty: never).
     """
+    args = barycentric, tri_ids, cells, triangles, points, normals, cell_normals, front, out_position, out_normal
+    parallel_for(_interpolate_surface_part, tri_ids.shape[0], *args)
+
+
+@jit(nogil=True)
+def _interpolate_surface_part(
+    lo, hi, barycentric, tri_ids, cells, triangles, points, normals, cell_normals, front, out_position, out_normal
+):  # pragma: no cover - compiled
+    """The fragments ``lo .. hi - 1`` of :func:`interpolate_surface`."""
     positions = out_position.shape[0] > 0
     two_sided = front.shape[0] > 0
     n = tri_ids.shape[0]
-    for f in numba.prange(n):
+    for f in range(lo, hi):
+        f = nonnegative(f)
         if f + 2 * PREFETCH_AHEAD < n:
             prefetch_row(triangles, tri_ids[f + 2 * PREFETCH_AHEAD])
         if f + PREFETCH_AHEAD < n:

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 
-import numba
 import numpy as np
 
 from .. import _validate as v
@@ -141,8 +140,7 @@ def _draw(frame: Frame, call: DrawCall, actor: int) -> np.ndarray:
     setup = setup_triangles(call, frame.width, frame.height, BAND_ROWS)
     ensure_memory(f"binning {call.triangles.shape[0]} triangles", int(setup.counts.sum()) * BIN_ENTRY_BYTES)
     bins = bin_triangles(setup, BAND_ROWS)
-    with numba.parallel_chunksize(1):  # bands differ in cost: hand them out one by one
-        raster_bands(call, bins, frame, actor)
+    raster_bands(call, bins, frame, actor)
     return setup.state
 
 

@@ -45,11 +45,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numba
 import numpy as np
 
 from .. import _validate as v
-from .._jit import jit
+from .._jit import jit, nonnegative, parallel_for
 from .._memory import ensure_memory
 from ..colors import rgb_to_uint8
 from ..errors import ValidationError
@@ -144,11 +143,13 @@ def _stored(rgb: np.ndarray) -> np.ndarray:
     return rgb_to_uint8(np.clip(rgb, 0.0, 1.0).reshape(-1, 3))
 
 
-@jit(parallel=True, nogil=True)
-def _resolve_kernel(samples, table, inv_gamma, out):  # pragma: no cover - compiled
-    """``out[p, c]``: the gamma average of ``samples[:, p, c]`` (levels), a level itself where they are all equal."""
+@jit(nogil=True)
+def _resolve_part(lo, hi, samples, table, inv_gamma, out):  # pragma: no cover - compiled
+    """``out[p, c]`` for the pixels ``lo .. hi - 1``: the gamma average of ``samples[:, p, c]`` (levels), a level itself
+    where they are all equal."""
     n = samples.shape[0]
-    for p in numba.prange(samples.shape[1]):
+    for p in range(lo, hi):
+        p = nonnegative(p)
         for c in range(3):
             first = samples[0, p, c]
             same = True
@@ -185,7 +186,7 @@ def resolve(sample_colors: np.ndarray) -> np.ndarray:
     samples = np.asarray(sample_colors, dtype=np.uint8)
     flat = np.ascontiguousarray(samples.reshape(samples.shape[0], -1, 3))
     out = np.empty(flat.shape[1:], np.uint8)
-    _resolve_kernel(flat, _GAMMA_TABLE, 1.0 / RESOLVE_GAMMA, out)
+    parallel_for(_resolve_part, flat.shape[1], flat, _GAMMA_TABLE, 1.0 / RESOLVE_GAMMA, out)
     return out.reshape(samples.shape[1:])
 
 

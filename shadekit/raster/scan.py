@@ -43,10 +43,9 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import numba
 import numpy as np
 
-from .._jit import jit
+from .._jit import jit, nonnegative, parallel_for
 from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW, Projected
 from .fragments import PREFETCH_AHEAD, prefetch_row
 
@@ -172,13 +171,18 @@ class Frame(NamedTuple):
         return frame
 
 
-@jit(parallel=True, nogil=True)
-def _clear(depth, code, actor):  # pragma: no cover - compiled
-    """Depth 1, code and actor -1: the cleared buffers (in parallel: they are the largest arrays of a frame)."""
-    for p in numba.prange(depth.shape[0]):
+@jit(nogil=True)
+def _clear_part(lo, hi, depth, code, actor):  # pragma: no cover - compiled
+    for p in range(lo, hi):
+        p = nonnegative(p)
         depth[p] = 1.0
         code[p] = -1
         actor[p] = -1
+
+
+def _clear(depth: np.ndarray, code: np.ndarray, actor: np.ndarray) -> None:
+    """Depth 1, code and actor -1: the cleared buffers (in parallel: they are the largest arrays of a frame)."""
+    parallel_for(_clear_part, depth.shape[0], depth, code, actor)
 
 
 @jit(inline="always")
@@ -298,8 +302,7 @@ def _small(px0, px1, py0, py1):  # pragma: no cover - compiled
     return px1 - px0 <= 1 and py1 - py0 <= 1
 
 
-@jit(parallel=True, nogil=True)
-def setup_triangles(call, width, height, band_rows):  # pragma: no cover - compiled
+def setup_triangles(call: DrawCall, width: int, height: int, band_rows: int) -> Setup:
     """Classify the triangles of a :class:`DrawCall` (drawn, to be clipped, culled) and make their bin entries.
 
     A triangle with a point outside a clip plane is to be clipped, unless all three are
@@ -313,21 +316,35 @@ def setup_triangles(call, width, height, band_rows):  # pragma: no cover - compi
     the thread count. Returns a :class:`Setup`; :func:`bin_triangles` sorts the entries
     into bands.
     """
+    n = call.triangles.shape[0]
+    n_chunks = (n + SETUP_CHUNK - 1) // SETUP_CHUNK
+    state, entries, filled, counts = _setup_buffers(n, n_chunks, (height + band_rows - 1) // band_rows)
+    parallel_for(_setup_part, n_chunks, call, width, height, band_rows, state, entries, filled, counts)
+    return Setup(state, entries, entries.view(np.float32), filled, counts)
+
+
+@jit(nogil=True)
+def _setup_buffers(n, n_chunks, n_bands):  # pragma: no cover - compiled
+    """The arrays of a :class:`Setup`, allocated by numba (numpy asks for huge pages, and a chunk writes only the start
+    of its rows of ``entries``)."""
+    state = np.empty(n, np.int8)
+    entries = np.empty((n_chunks * 4 * SETUP_CHUNK, 4), np.int32)
+    return state, entries, np.zeros(n_chunks, np.int64), np.zeros((n_chunks, n_bands), np.int64)
+
+
+@jit(nogil=True)
+def _setup_part(lo, hi, call, width, height, band_rows, state, entries, filled, counts):  # pragma: no cover - compiled
+    """The chunks ``lo .. hi - 1`` of :func:`setup_triangles`."""
     triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
     use_source = source.shape[0] > 0
     n = triangles.shape[0]
-    n_bands = (height + band_rows - 1) // band_rows
-    n_chunks = (n + SETUP_CHUNK - 1) // SETUP_CHUNK
     capacity = 4 * SETUP_CHUNK  # entries a chunk may make: 4 per small triangle, 1 per larger one
-    state = np.empty(n, np.int8)
-    # allocated here, not by numpy: numpy asks for huge pages, and a chunk writes only the start of its rows
-    entries = np.empty((n_chunks * capacity, 4), np.int32)
     entries_f = entries.view(np.float32)
-    filled = np.zeros(n_chunks, np.int64)
-    counts = np.zeros((n_chunks, n_bands), np.int64)
-    for c in numba.prange(n_chunks):
+    for c in range(lo, hi):
+        c = nonnegative(c)
         e = c * capacity
         for t in range(c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)):
+            t = nonnegative(t)
             st, i0, i1, i2, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1 = _classify(triangles, screen, t, width, height)
             state[t] = st
             if st != _DRAW:
@@ -362,20 +379,24 @@ def setup_triangles(call, width, height, band_rows):  # pragma: no cover - compi
                 e += 1
                 counts[c, b] += 1
         filled[c] = e - c * capacity
-    return Setup(state, entries, entries_f, filled, counts)
 
 
-@jit(parallel=True, nogil=True)
-def bin_triangles(setup, band_rows):  # pragma: no cover - compiled
+def bin_triangles(setup: Setup, band_rows: int) -> Bins:
     """Sort the entries of :func:`setup_triangles` into bands of ``band_rows`` rows, in submission order (:class:`Bins`).
 
     A larger triangle's entry goes to every band it touches. The chunks are binned in
     parallel into the places their counts give, so the result does not depend on the
     thread count.
     """
-    src, filled, counts = setup.entries, setup.filled, setup.counts
+    offsets, starts, entries = _bin_places(setup.counts)
+    parallel_for(_bin_part, setup.counts.shape[0], setup, starts, entries)
+    return Bins(band_rows, offsets, entries, entries.view(np.float32))
+
+
+@jit(nogil=True)
+def _bin_places(counts):  # pragma: no cover - compiled
+    """Where each band's entries start (``offsets``), where each chunk's go in each band (``starts``), and the entries."""
     n_chunks, n_bands = counts.shape
-    capacity = 4 * SETUP_CHUNK
     offsets = np.zeros(n_bands + 1, np.int64)
     starts = np.empty((n_chunks, n_bands), np.int64)
     total = 0
@@ -385,10 +406,19 @@ def bin_triangles(setup, band_rows):  # pragma: no cover - compiled
             starts[c, b] = total
             total += counts[c, b]
     offsets[n_bands] = total
-    entries = np.empty((total, 3), np.int32)
-    for c in numba.prange(n_chunks):
+    return offsets, starts, np.empty((total, 3), np.int32)
+
+
+@jit(nogil=True)
+def _bin_part(lo, hi, setup, starts, entries):  # pragma: no cover - compiled
+    """The chunks ``lo .. hi - 1`` of :func:`bin_triangles`."""
+    src, filled = setup.entries, setup.filled
+    capacity = 4 * SETUP_CHUNK
+    for c in range(lo, hi):
+        c = nonnegative(c)
         pos = starts[c].copy()
         for k in range(c * capacity, c * capacity + filled[c]):
+            k = nonnegative(k)
             p = src[k, 0]
             if p >= 0:
                 b = src[k, 3]
@@ -400,7 +430,6 @@ def bin_triangles(setup, band_rows):  # pragma: no cover - compiled
                     e = pos[b]
                     entries[e, 0], entries[e, 1], entries[e, 2] = -1, 0, src[k, 2]
                     pos[b] = e + 1
-    return Bins(band_rows, offsets, entries, entries.view(np.float32))
 
 
 @jit(inline="always")
@@ -439,8 +468,7 @@ def _raster_triangle(
             z += dzdx
 
 
-@jit(parallel=True, nogil=True)
-def raster_bands(call, bins, frame, actor):  # pragma: no cover - compiled
+def raster_bands(call: DrawCall, bins: Bins, frame: Frame, actor: int) -> None:
     """Draw the bins of a :class:`DrawCall` into a :class:`Frame`, band by band, each in submission order.
 
     Each covered pixel centre that passes ``z <= depth`` writes its depth, the code
@@ -450,16 +478,24 @@ def raster_bands(call, bins, frame, actor):  # pragma: no cover - compiled
     ``frame.counts`` is not empty the depth test is off and ``counts[0]`` /
     ``counts[1]`` count the covering front and back faces instead.
     """
+    # bands differ in cost (a band across the mesh, a band of background): handed out in small parts
+    parallel_for(_raster_part, bins.offsets.shape[0] - 1, call, bins, frame, actor, parts_per_thread=4)
+
+
+@jit(nogil=True)
+def _raster_part(lo, hi, call, bins, frame, actor):  # pragma: no cover - compiled
+    """The bands ``lo .. hi - 1`` of :func:`raster_bands`."""
     triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
     band_rows, offsets, entries, entries_f = bins.rows, bins.offsets, bins.entries, bins.entries_f
     width, height = frame.width, frame.height
     depth, code, actor_buf, counts = frame.depth, frame.code, frame.actor, frame.counts
-    n_bands = offsets.shape[0] - 1
     count_mode = counts.shape[1] > 0
-    for b in numba.prange(n_bands):
+    for b in range(lo, hi):
+        b = nonnegative(b)
         row0 = b * band_rows
         row1 = min(row0 + band_rows, height) - 1
         for k in range(offsets[b], offsets[b + 1]):
+            k = nonnegative(k)
             p = entries[k, 0]
             if p < 0:
                 t = entries[k, 2]
@@ -489,42 +525,51 @@ def raster_bands(call, bins, frame, actor):  # pragma: no cover - compiled
                 actor_buf[p] = actor if passed else actor_buf[p]
 
 
-@jit(parallel=True, nogil=True)
-def covered_pixels(frame):  # pragma: no cover - compiled
+def covered_pixels(frame: Frame) -> int:
     """How many pixels of a :class:`Frame` a fragment covers (what :func:`collect_fragments` will gather)."""
-    code = frame.code
-    total = 0
-    for p in numba.prange(code.shape[0]):
-        total += code[p] >= 0
-    return total
+    return int(np.count_nonzero(frame.code >= 0))
 
 
-@jit(parallel=True, nogil=True)
-def collect_fragments(frame, n_blocks):  # pragma: no cover - compiled
+def collect_fragments(frame: Frame, n_blocks: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Gather the covered pixels of a :class:`Frame` in row-major order: (index, triangle, front, actor).
 
     Two passes over ``n_blocks`` fixed blocks of the buffers (count, then write), so the
     order and the result do not depend on the thread count.
     """
-    code, actor_buf = frame.code, frame.actor
-    n = code.shape[0]
-    step = (n + n_blocks - 1) // n_blocks
+    step = (frame.code.shape[0] + n_blocks - 1) // n_blocks
     counts = np.zeros(n_blocks + 1, np.int64)
-    for blk in numba.prange(n_blocks):
+    parallel_for(_count_part, n_blocks, frame.code, step, counts)
+    starts = np.cumsum(counts)
+    total = int(starts[n_blocks])
+    out = np.empty(total, np.int64), np.empty(total, np.int64), np.empty(total, np.bool_), np.empty(total, np.int16)
+    parallel_for(_collect_part, n_blocks, frame, step, starts, *out)
+    return out
+
+
+@jit(nogil=True)
+def _count_part(lo, hi, code, step, counts):  # pragma: no cover - compiled
+    """The covered pixels of the blocks ``lo .. hi - 1`` of :func:`collect_fragments`, block ``b``'s in ``counts[b + 1]``."""
+    n = code.shape[0]
+    for blk in range(lo, hi):
+        blk = nonnegative(blk)
         c = 0
         for p in range(blk * step, min(n, (blk + 1) * step)):
+            p = nonnegative(p)
             if code[p] >= 0:
                 c += 1
         counts[blk + 1] = c
-    starts = np.cumsum(counts)
-    total = starts[n_blocks]
-    index = np.empty(total, np.int64)
-    triangle = np.empty(total, np.int64)
-    front = np.empty(total, np.bool_)
-    actor = np.empty(total, np.int16)
-    for blk in numba.prange(n_blocks):
+
+
+@jit(nogil=True)
+def _collect_part(lo, hi, frame, step, starts, index, triangle, front, actor):  # pragma: no cover - compiled
+    """The fragments of the blocks ``lo .. hi - 1`` of :func:`collect_fragments`."""
+    code, actor_buf = frame.code, frame.actor
+    n = code.shape[0]
+    for blk in range(lo, hi):
+        blk = nonnegative(blk)
         f = starts[blk]
         for p in range(blk * step, min(n, (blk + 1) * step)):
+            p = nonnegative(p)
             value = code[p]
             if value >= 0:
                 index[f] = p
@@ -532,11 +577,52 @@ def collect_fragments(frame, n_blocks):  # pragma: no cover - compiled
                 front[f] = (value & 1) == 0
                 actor[f] = actor_buf[p]
                 f += 1
-    return index, triangle, front, actor
 
 
-@jit(parallel=True, nogil=True)
 def resolve_fragments(
+    which: int,
+    pixels: np.ndarray,
+    fragment_actor: np.ndarray,
+    tri_ids: np.ndarray,
+    triangles: np.ndarray,
+    clip: np.ndarray,
+    triangle_cells: np.ndarray,
+    width: int,
+    height: int,
+    out_cell: np.ndarray,
+    out_bary: np.ndarray,
+    out_depth: np.ndarray,
+) -> None:
+    """Cell id, perspective-correct barycentric weights and window depth of the fragments of actor ``which``.
+
+    The weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the
+    triangle's homogeneous clip coordinates, which is exact for clipped triangles
+    too; the depth is ``(z / w) / 2 + 1/2`` of the interpolated clip coordinates
+    (OpenGL's window depth). Surface attributes are left to the shaders
+    (:mod:`shadekit.raster.fragments`).
+    """
+    parallel_for(
+        _resolve_part,
+        pixels.shape[0],
+        which,
+        pixels,
+        fragment_actor,
+        tri_ids,
+        triangles,
+        clip,
+        triangle_cells,
+        width,
+        height,
+        out_cell,
+        out_bary,
+        out_depth,
+    )
+
+
+@jit(nogil=True)
+def _resolve_part(
+    lo,
+    hi,
     which,
     pixels,
     fragment_actor,
@@ -550,16 +636,10 @@ def resolve_fragments(
     out_bary,
     out_depth,
 ):  # pragma: no cover - compiled
-    """Cell id, perspective-correct barycentric weights and window depth of the fragments of actor ``which``.
-
-    The weights solve ``sum_i b_i (X_i, Y_i, W_i) ~ (x_ndc, y_ndc, 1)`` in the
-    triangle's homogeneous clip coordinates, which is exact for clipped triangles
-    too; the depth is ``(z / w) / 2 + 1/2`` of the interpolated clip coordinates
-    (OpenGL's window depth). Surface attributes are left to the shaders
-    (:mod:`shadekit.raster.fragments`).
-    """
+    """The fragments ``lo .. hi - 1`` of :func:`resolve_fragments`."""
     n = pixels.shape[0]
-    for f in numba.prange(n):
+    for f in range(lo, hi):
+        f = nonnegative(f)
         if f + 2 * PREFETCH_AHEAD < n:
             prefetch_row(triangles, tri_ids[f + 2 * PREFETCH_AHEAD])
             prefetch_row(triangle_cells, tri_ids[f + 2 * PREFETCH_AHEAD])

@@ -30,11 +30,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any, NamedTuple
 
-import numba
 import numpy as np
 
 from .. import _validate as v
-from .._jit import jit
+from .._jit import jit, nonnegative, parallel_for
 from ..errors import ValidationError
 from ..light_packing import PackedLights, pack_lights
 from ..material import PointMaterial
@@ -97,13 +96,26 @@ class RenderedImage(np.ndarray):
         return (np.array, (np.asarray(self),))
 
 
-@jit(parallel=True, nogil=True)
-def compose(index, rgb, background, out, fill):  # pragma: no cover - compiled
+def compose(index: np.ndarray, rgb: np.ndarray, background: np.ndarray, out: np.ndarray, fill: bool) -> None:
     """Fill the framebuffer: ``background`` everywhere (unless not ``fill``), then each fragment's colour clamped to [0, 1] (compiled)."""
     if fill:
-        for p in numba.prange(out.shape[0]):
-            out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
-    for f in numba.prange(index.shape[0]):
+        parallel_for(_fill_part, out.shape[0], background, out)
+    parallel_for(_compose_part, index.shape[0], index, rgb, out)
+
+
+@jit(nogil=True)
+def _fill_part(lo, hi, background, out):  # pragma: no cover - compiled
+    """The pixels ``lo .. hi - 1`` of :func:`compose`'s background."""
+    for p in range(lo, hi):
+        p = nonnegative(p)
+        out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
+
+
+@jit(nogil=True)
+def _compose_part(lo, hi, index, rgb, out):  # pragma: no cover - compiled
+    """The fragments ``lo .. hi - 1`` of :func:`compose`."""
+    for f in range(lo, hi):
+        f = nonnegative(f)
         p = index[f]
         for c in range(3):
             out[p, c] = min(max(rgb[f, c], 0.0), 1.0)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 import pytest
 import pyvista as pv
@@ -374,15 +373,15 @@ def test_bad_arguments_are_refused():
 def test_bit_identical_across_runs_and_thread_counts():
     mesh = pv.Sphere(theta_resolution=200, phi_resolution=200)
     scene = sk.Scene(mesh, sk.Material(specular=0.6, specular_power=40), [sk.Headlight()], window_size=(320, 240))
-    before = numba.get_num_threads()
+    before = sk.threads()
     images, gbuffers = [], []
     try:
-        for threads in (1, numba.config.NUMBA_NUM_THREADS, 1):
-            numba.set_num_threads(threads)
+        for threads in (1, 2, 3, 1):  # 3: parts of unequal length
+            sk.set_threads(threads)
             images.append(np.asarray(sk.render(scene)))
             gbuffers.append(sk.rasterize(scene))
     finally:
-        numba.set_num_threads(before)
+        sk.set_threads(before)
     for image, gb in zip(images[1:], gbuffers[1:]):
         assert np.array_equal(image, images[0])
         for a, b in zip(gb.fragments, gbuffers[0].fragments):

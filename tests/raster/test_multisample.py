@@ -6,7 +6,6 @@ resolve are also checked against values worked by hand from Mesa's table and VTK
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 import pytest
 import pyvista as pv
@@ -190,14 +189,14 @@ def test_a_sample_sees_its_own_position():
 
 def test_deterministic_on_any_thread_count():
     scene = sk.Scene(pv.Sphere(theta_resolution=80, phi_resolution=80), window_size=(160, 120))
-    before = numba.get_num_threads()
+    before = sk.threads()
     images = []
     try:
-        for threads in (1, numba.config.NUMBA_NUM_THREADS, 1):
-            numba.set_num_threads(threads)
+        for threads in (1, 2, 3, 1):  # 3: parts of unequal length
+            sk.set_threads(threads)
             images.append(render_multisampled(scene, "phong", "vtk", 4).image)
     finally:
-        numba.set_num_threads(before)
+        sk.set_threads(before)
     assert all(np.array_equal(image, images[0]) for image in images[1:])
 
 

@@ -196,6 +196,15 @@ def meshes(draw) -> pv.PolyData:
     return pv.PolyData(points, faces=np.hstack([[len(f), *f] for f in faces]))
 
 
+def _accepted_scene(actors: list, camera: sk.Camera, window_size: tuple[int, int]) -> sk.Scene:
+    """The scene of drawn meshes, or no example where shadekit refuses a mesh that float32 collapses to a point."""
+    try:
+        return sk.Scene(actors, camera=camera, window_size=window_size)
+    except sk.MeshError as err:
+        assume("collapses in VTK" not in str(err))
+        raise
+
+
 DISTANCE = st.floats(0.2, 4.0)  # of the eye from the focal point
 
 
@@ -233,7 +242,7 @@ def test_fast_rasterizer_equals_reference_bit_for_bit(mesh, camera, window_size)
     actors=st.lists(meshes(), min_size=2, max_size=3), camera=cameras(distance=st.floats(0.05, 1.5)), window_size=WINDOW
 )
 def test_fast_rasterizer_equals_reference_with_several_meshes_and_the_eye_among_them(actors, camera, window_size):
-    assert_bit_identical(sk.Scene(actors, camera=camera, window_size=window_size), window_size)
+    assert_bit_identical(_accepted_scene(actors, camera, window_size), window_size)
 
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -260,4 +269,4 @@ def test_fast_rasterizer_equals_reference_on_the_pixel_grid(points, window_size)
     window_size=st.tuples(st.integers(16, 64), st.integers(12, 48)),
 )
 def test_fast_rasterizer_equals_reference_on_many_more_scenes(actors, camera, window_size):
-    assert_bit_identical(sk.Scene(actors, camera=camera, window_size=window_size), window_size)
+    assert_bit_identical(_accepted_scene(actors, camera, window_size), window_size)

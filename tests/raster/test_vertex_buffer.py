@@ -49,3 +49,18 @@ def test_a_terrain_far_from_the_origin_gets_vtks_pixels() -> None:
     report = sk.crosscheck(sk.Scene(far, lights=sk.Headlight(), window_size=(160, 120)), shadings=("phong",))
     raster = report["phong", "raster"]
     assert raster.id_agreement == 1.0 and raster.passed  # float32 without VTK's shift: 0.92 of the ids
+
+
+@pytest.mark.parametrize("n", [1, 2, 63, 64, 65, 129, 4097])
+@pytest.mark.parametrize("threads", [1, 3])
+def test_the_compiled_bounds_are_numpys_for_any_point_count_and_thread_count(n, threads):
+    import shadekit as sk
+    from shadekit.raster.clip import _bounds
+
+    points = np.random.default_rng(n).normal(size=(n, 3)) * [1.0, 1e5, 1e-5]
+    before = sk.set_threads(threads)
+    try:
+        low, high = _bounds(points)
+    finally:
+        sk.set_threads(before)
+    assert np.array_equal(low, points.min(axis=0)) and np.array_equal(high, points.max(axis=0))
