@@ -349,9 +349,9 @@ def _crosscheck_all(scenes: list[Any], shadings: tuple[str, ...], jobs: int) -> 
     from .batch import crosscheck_many
 
     jobs = _jobs(jobs)
-    cold = _announce_compiling()
+    _announce_compiling()
     with (
-        compiling_beside(cold and jobs == 1),
+        compiling_beside(jobs == 1 and not kernel_cache(("shadekit._reflection_kernel",))["warm"]),
         _Progress("compare", len(scenes)) as progress,
         _executor(jobs, len(scenes)) as executor,
     ):
@@ -461,10 +461,16 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
-def _announce_compiling(modules: Sequence[str] | None = None) -> bool:
+#: The modules whose kernels every rendering command runs: where they are cold, the command compiles for seconds.
+_EVERY_RENDER = ("shadekit._reflection_kernel", "shadekit.raster.scan")
+
+
+def _announce_compiling(modules: Sequence[str] = _EVERY_RENDER) -> bool:
     """One line on stderr before work that will compile kernels (a cold cache), instead of silent seconds.
 
-    Returns whether the cache is cold.
+    Returns whether the kernels of ``modules`` are cold. Kernels that only some scenes run (the
+    clipping of triangles across the view volume, the resolve of multisampled windows) compile
+    in a fraction of a second, unannounced.
     """
     cold = not kernel_cache(modules)["warm"]
     if cold:

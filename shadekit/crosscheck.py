@@ -135,7 +135,8 @@ SOURCES = ("window", "scene")
 def _source(scene_or_plotter: SceneOrPlotter, source: str | None) -> str:
     import pyvista as pv
 
-    if not isinstance(scene_or_plotter, (Scene, pv.Plotter)):
+    # a Scene first: pv.Plotter imports pyvista's plotting (and matplotlib), most of a second
+    if not (isinstance(scene_or_plotter, Scene) or isinstance(scene_or_plotter, pv.Plotter)):
         raise ValidationError(
             f"crosscheck takes a shadekit Scene or a pyvista.Plotter, got {type(scene_or_plotter).__name__}"
         )
