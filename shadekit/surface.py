@@ -43,6 +43,12 @@ class Surface:
     point_normals : (P, 3) float64
         Unit point normals; zero for points no face uses. Computed (with pymeshlab) on
         first use, so flat shading alone never pays for them.
+    shader_normals : (P, 3) float64
+        The point normals a fragment shader interpolates: the mesh's own ``Normals`` as
+        given (``normals="mesh"``), else :attr:`point_normals`. VTK's vertex shader hands
+        a vertex's normal on without normalizing it and the fragment shader normalizes
+        the interpolated sum, so normals that are not of unit length (averaged ones)
+        weigh their vertices unequally.
     """
 
     points: np.ndarray
@@ -51,11 +57,17 @@ class Surface:
     cell_normals: np.ndarray
     cell_centers: np.ndarray
     compute_point_normals: Callable[[], np.ndarray] = field(repr=False)
+    own_normals: np.ndarray | None = field(default=None, repr=False)
 
     @functools.cached_property
     def point_normals(self) -> np.ndarray:
         """Unit point normals, computed once on first use."""
         return self.compute_point_normals()
+
+    @property
+    def shader_normals(self) -> np.ndarray:
+        """The point normals a fragment shader interpolates (see the class's attributes)."""
+        return self.point_normals if self.own_normals is None else self.own_normals
 
 
 # id(mesh) -> (weak reference to the mesh, cache key, Surface); entries leave with their mesh.
@@ -90,12 +102,16 @@ def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pyme
     points = check_points(mesh)
     triangles, triangle_cells, offsets = polygon_arrays(mesh)
     cell_n, centers = cell_normals_from_arrays(points, np.asarray(mesh.GetPolys().GetConnectivityArray()), offsets)
+    given = None
     if normals == "mesh":
-        own_normals = own_point_normals(mesh)
-        point_n = lambda: own_normals  # noqa: E731
+        given = given_point_normals(mesh)
+        unit = unit_rows(given)
+        point_n = lambda: unit  # noqa: E731
+        if np.abs(given).max(initial=0.0) > _LARGEST_GIVEN_NORMAL:
+            given = unit  # as long as VTK's float32 holds them: what it would interpolate is out of reach anyway
     else:  # the closure holds arrays, not the mesh, so the cache never keeps a mesh alive
         point_n = functools.partial(_point_normals, points, triangles, weighting)
-    surf = Surface(points, triangles, triangle_cells, cell_n, centers, point_n)
+    surf = Surface(points, triangles, triangle_cells, cell_n, centers, point_n, given)
     if hit is None or hit[0]() is not mesh:
         weakref.finalize(mesh, _CACHE.pop, id(mesh), None)
     _CACHE[id(mesh)] = (weakref.ref(mesh), key, surf)
@@ -172,7 +188,7 @@ def check_surface(mesh: pv.PolyData, normals: str = "pymeshlab") -> None:
     """Check up front what :func:`surface_of` and VTK would refuse later: points, polygon sizes, own normals, memory.
 
     So that a bad mesh is refused when its :class:`~shadekit.MeshActor` (or Scene) is made,
-    not in the middle of a render. See :func:`check_points` and :func:`own_point_normals`.
+    not in the middle of a render. See :func:`check_points` and :func:`given_point_normals`.
 
     Raises
     ------
@@ -195,7 +211,7 @@ def check_surface(mesh: pv.PolyData, normals: str = "pymeshlab") -> None:
     if sizes.size and sizes.min() < 3:
         raise MeshError(f"the mesh has {int(np.sum(sizes < 3))} polygons with fewer than 3 vertices")
     if normals == "mesh":
-        own_point_normals(mesh)
+        given_point_normals(mesh)
 
 
 #: The largest coordinate VTK's float32 pipeline draws: beyond it its transforms overflow (black or partial images).
@@ -245,8 +261,12 @@ def check_points(mesh: pv.PolyData) -> np.ndarray:
     return points
 
 
-def own_point_normals(mesh: pv.PolyData) -> np.ndarray:
-    """The mesh's own ``Normals`` point array (``normals="mesh"``), checked and of unit length, ``(P, 3)`` float64.
+#: Components of a mesh's own normals beyond this are normalized before interpolation (float32 holds 3.4e38).
+_LARGEST_GIVEN_NORMAL = 1e30
+
+
+def given_point_normals(mesh: pv.PolyData) -> np.ndarray:
+    """The mesh's own ``Normals`` point array (``normals="mesh"``) as given, checked, ``(P, 3)`` float64.
 
     Raises
     ------
@@ -258,7 +278,7 @@ def own_point_normals(mesh: pv.PolyData) -> np.ndarray:
     >>> import pyvista as pv
     >>> sphere = pv.Sphere()
     >>> sphere.point_data["Normals"] = sphere.points[:, :2]
-    >>> own_point_normals(sphere)
+    >>> given_point_normals(sphere)
     Traceback (most recent call last):
     ...
     shadekit.errors.MeshError: normals='mesh': the 'Normals' point array must have shape (842, 3), got shape (842, 2)
@@ -276,4 +296,4 @@ def own_point_normals(mesh: pv.PolyData) -> np.ndarray:
     finite = np.isfinite(normals).all(axis=1)
     if not finite.all():
         raise MeshError(f"{what} has {int(np.count_nonzero(~finite))} rows with NaN or inf")
-    return unit_rows(normals)
+    return normals

@@ -212,8 +212,8 @@ class _VTKActor:
                 data.cell_data["Normals"] = surf.cell_normals
                 data.GetCellData().SetActiveNormals("Normals")
             else:
-                data.point_data[_NORMAL] = surf.point_normals
-                data.point_data["Normals"] = surf.point_normals
+                data.point_data[_NORMAL] = surf.shader_normals
+                data.point_data["Normals"] = surf.shader_normals
                 data.GetPointData().SetActiveNormals("Normals")
             if self._rgb is not None:
                 (data.point_data if self.color_association == _POINT else data.cell_data)[_RGB] = self._rgb

@@ -43,6 +43,20 @@ def test_a_default_plotter_matches_its_own_multisampled_screenshot() -> None:
     assert m.silhouette.pixels > 500 and m.silhouette.max_abs <= 1  # the anti-aliased edges match too
 
 
+def test_normals_not_of_unit_length_are_interpolated_as_vtk_interpolates_them() -> None:
+    """A subdivided cube's shared corners carry averaged normals 0.577 long: VTK interpolates them as given and
+    normalizes per fragment, which weighs the corners less than unit normals would (11 levels apart here)."""
+    mesh = pv.Cube().triangulate().subdivide(1)
+    lengths = np.linalg.norm(mesh.point_data["Normals"], axis=1)
+    assert lengths.min() < 0.6 and lengths.max() > 0.99
+    pl = _plotter()
+    pl.add_mesh(mesh, color="tan", specular=0.1, smooth_shading=True)
+    report = sk.crosscheck(pl)
+    pl.close()
+    assert report.passed, report.failures()
+    assert dict((n, v) for n, v, _ in report["phong", "window"].extra)["interior_max_abs"] <= 1
+
+
 def test_the_plotter_is_left_as_it_was() -> None:
     pl = _plotter()
     s = pv.Sphere()

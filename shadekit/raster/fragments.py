@@ -308,7 +308,7 @@ def _surface(frag: Fragments, surf: Surface, positions: bool, two_sided: bool) -
         frag.cell,
         packed_surface(surf).triangles,  # int32: half the bytes of the random reads of int64
         surf.points,
-        surf.point_normals,
+        surf.shader_normals,  # as VTK's fragment shader: interpolated as given, then normalized
         surf.cell_normals,
         front,
         out_position,
