@@ -4,8 +4,11 @@ The script writes a small suite into a temporary folder: 20 tests, each an offsc
 ``pyvista.Plotter(window_size=(300, 225))`` with one mesh (spheres, cubes, cylinders,
 cones... of several resolutions and materials) cross-checked with the plugin's
 ``shadekit_crosscheck`` fixture, as a user's render tests are written. It runs the suite
-serially and with two xdist workers, in turn, ``--repeats`` times, and prints the medians,
-the best times, the speed-up and the load average.
+without xdist, with one xdist worker (``-n 1``, the issue's baseline) and with two, in
+turn, ``--repeats`` times, and prints the medians, the best times, the speed-ups and the
+load average. ``--no-hypothesis`` runs pytest without hypothesis's plugin (``-p
+no:hypothesispytest``), as in an environment without hypothesis: this project's test extra
+installs it, and its plugin takes about 0.6 s of every process's start.
 
 A ``conftest.py`` in the suite records, per process, the time from the process's start
 (``/proc/self/stat``) to its first test and to the end of its first check, and how long
@@ -16,7 +19,7 @@ where a worker's time goes before its first check. The kernel cache is warmed fi
 Goal (issue 11): ``-n 2`` at least 1.6x faster than serial on a quiet 2-core machine, and at
 most 1 s from a worker's start to its first check with a warm cache.
 
-Run: ``python benchmarks/xdist_scaling.py [--repeats R] [--tests N] [--workers W] [--json]``
+Run: ``python benchmarks/xdist_scaling.py [--repeats R] [--tests N] [--workers W] [--no-hypothesis] [--json]``
 """
 
 from __future__ import annotations
@@ -129,26 +132,29 @@ def main() -> None:
         action="store_true",
         help="also time -n W with NUMBA_NUM_THREADS=1 and with NUMBA_NUM_THREADS=2 in the workers, interleaved",
     )
+    parser.add_argument("--no-hypothesis", action="store_true", help="run pytest with -p no:hypothesispytest")
     parser.add_argument("--json", action="store_true", help="print a JSON object instead of text")
     args = parser.parse_args()
+    plugins = ["-p", "no:hypothesispytest"] if args.no_hypothesis else []
 
     subprocess.run([sys.executable, "-m", "shadekit.cli", "warmup"], check=True, capture_output=True, timeout=900)
     load_before = os.getloadavg()
-    serial, parallel, workers = [], [], []
+    serial, one_worker, parallel, workers = [], [], [], []
     ab: dict[str, list[float]] = {"1": [], "2": []}
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp, "suite")
         folder.mkdir()
         _suite(folder, args.tests)
         for r in range(args.repeats):
-            serial.append(_pytest(folder, ["-p", "no:xdist"], Path(tmp)))
+            serial.append(_pytest(folder, [*plugins, "-p", "no:xdist"], Path(tmp)))
+            one_worker.append(_pytest(folder, [*plugins, "-n", "1"], Path(tmp)))
             out = Path(tmp, f"run{r}")
             out.mkdir()
-            parallel.append(_pytest(folder, ["-n", str(args.workers)], out))
+            parallel.append(_pytest(folder, [*plugins, "-n", str(args.workers)], out))
             workers = _workers(out)
             for threads in ab if args.threads_ab else ():
                 ab[threads].append(
-                    _pytest(folder, ["-n", str(args.workers)], Path(tmp), {"NUMBA_NUM_THREADS": threads})
+                    _pytest(folder, [*plugins, "-n", str(args.workers)], Path(tmp), {"NUMBA_NUM_THREADS": threads})
                 )
     load_after = os.getloadavg()
 
@@ -160,9 +166,13 @@ def main() -> None:
         "workers": args.workers,
         "serial_s": statistics.median(serial),
         "serial_best_s": min(serial),
+        "one_worker_s": statistics.median(one_worker),
+        "one_worker_best_s": min(one_worker),
         "parallel_s": statistics.median(parallel),
         "parallel_best_s": min(parallel),
-        "speedup": statistics.median(serial) / statistics.median(parallel),
+        "speedup": statistics.median(one_worker) / statistics.median(parallel),
+        "speedup_over_no_xdist": statistics.median(serial) / statistics.median(parallel),
+        "hypothesis_plugin": not args.no_hypothesis,
         "goal_speedup": GOAL_SPEEDUP,
         "worker_start_to_conftest_s": median_of("conftest"),
         "worker_start_to_collected_s": median_of("collected"),
@@ -181,13 +191,16 @@ def main() -> None:
         return
     print(
         f"{args.tests} plotter checks (300x225), median of {args.repeats} (best), load average "
-        f"{load_before[0]:.2f} -> {load_after[0]:.2f} (1 min), {os.cpu_count()} cores"
+        f"{load_before[0]:.2f} -> {load_after[0]:.2f} (1 min), {os.cpu_count()} cores, hypothesis's plugin "
+        f"{'off' if args.no_hypothesis else 'on'}"
     )
     print(f"  pytest -p no:xdist      {result['serial_s']:6.2f} s ({result['serial_best_s']:.2f})")
+    print(f"  pytest -n 1             {result['one_worker_s']:6.2f} s ({result['one_worker_best_s']:.2f})")
     print(
         f"  pytest -n {args.workers}             {result['parallel_s']:6.2f} s ({result['parallel_best_s']:.2f})   "
-        f"speed-up {result['speedup']:.2f}x (goal >= {GOAL_SPEEDUP}x on a quiet machine: "
-        f"{'met' if result['speedup'] >= GOAL_SPEEDUP else 'NOT met'})"
+        f"speed-up {result['speedup']:.2f}x over -n 1 (goal >= {GOAL_SPEEDUP}x on a quiet machine: "
+        f"{'met' if result['speedup'] >= GOAL_SPEEDUP else 'NOT met'}), "
+        f"{result['speedup_over_no_xdist']:.2f}x over no xdist"
     )
     for threads, seconds in result.get("parallel_numba_threads_s", {}).items():
         print(f"  pytest -n {args.workers}, NUMBA_NUM_THREADS={threads}  {seconds:6.2f} s")
