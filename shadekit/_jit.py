@@ -247,14 +247,15 @@ def nonnegative(typingctx: Any, index: Any) -> Any:  # pragma: no cover - compil
     return index(index), codegen
 
 
-def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_thread: int = 1) -> None:
+def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_thread: int = 8) -> None:
     """Run ``kernel(lo, hi, *args)`` over the items ``0 .. n``, in contiguous parts, on :func:`threads` threads at once.
 
     ``kernel`` is a compiled ``nogil`` kernel that works on the items ``lo .. hi - 1``
     and writes nothing another part reads. The items are cut into ``parts_per_thread``
-    parts per thread, of equal length and in order (one each: as numba's ``prange`` cuts
-    them); the calling thread and helper threads take the next part as each finishes one,
-    so that parts of uneven cost even out. A kernel whose parts are independent gives the
+    parts per thread, of equal length and in order; the calling thread and helper threads
+    take the next part as each finishes one, so that parts of uneven cost even out (the
+    triangles of a mesh seen from one side: one half of them cover pixels, the other does
+    not). A kernel whose parts are independent gives the
     same bits on any thread count. An error in any part is raised here, after every part
     has ended.
 

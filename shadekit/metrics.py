@@ -205,8 +205,9 @@ def row_metrics(diff: np.ndarray) -> DifferenceMetrics:
     n = int(diff.shape[0])
     if n == 0:
         return DifferenceMetrics(0.0, 0.0, 1.0, 0)
-    within = np.all(diff <= 1.0 + _WITHIN_TOL, axis=1)
-    return DifferenceMetrics(float(diff.max()), float(diff.mean()), float(within.mean()), n)
+    largest = np.maximum(np.maximum(diff[:, 0], diff[:, 1]), diff[:, 2])  # per pixel, without numpy's slow reduce
+    within = int(np.count_nonzero(largest <= 1.0 + _WITHIN_TOL))
+    return DifferenceMetrics(float(largest.max()), float(diff.mean()), within / n, n)
 
 
 def _neighbourhood_differs(labels: np.ndarray) -> np.ndarray:

@@ -478,8 +478,7 @@ def raster_bands(call: DrawCall, bins: Bins, frame: Frame, actor: int) -> None:
     ``frame.counts`` is not empty the depth test is off and ``counts[0]`` /
     ``counts[1]`` count the covering front and back faces instead.
     """
-    # bands differ in cost (a band across the mesh, a band of background): handed out in small parts
-    parallel_for(_raster_part, bins.offsets.shape[0] - 1, call, bins, frame, actor, parts_per_thread=4)
+    parallel_for(_raster_part, bins.offsets.shape[0] - 1, call, bins, frame, actor)
 
 
 @jit(nogil=True)
