@@ -236,6 +236,8 @@ def memory(scene: sk.Scene, camera: sk.Camera, shading: str, model: str) -> dict
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     rss_after, rss_peak = rss_mb()
+    scratch = sys.modules.get("shadekit.raster.scratch")
+    peak += scratch.kept_bytes() if scratch is not None else 0  # kept from the frames before, used by this one
     gbuffer_bytes = sum(a.nbytes for a in image.gbuffer.fragments)
     w, h = scene.window_size
     gbuffer_images = w * h * (2 + 8 + 8 + 8 + 1 + 1 + 3 * 24)  # the same G-buffer as full (H, W) images
@@ -566,7 +568,7 @@ def main() -> None:
     print(
         f"memory: mesh arrays {result['mesh_array_mb']:.1f} MiB (+ {result['packed_cache_mb']:.1f} MiB of the "
         f"rasterizer's cached packed copies), G-buffer {result['gbuffer_mb']:.1f} MiB "
-        f"({result['gbuffer_as_images_mb']:.1f} MiB as full images); render peak (tracemalloc) "
+        f"({result['gbuffer_as_images_mb']:.1f} MiB as full images); render peak (tracemalloc, + scratch kept) "
         f"{result['render_peak_mb']:.1f} MiB, + mesh + packed {result['peak_with_mesh_mb']:.1f} MiB = "
         f"{result['peak_over_budget']:.2f} x the budget 3 x (mesh + G-buffer) = {result['budget_mb']:.1f} MiB; "
         f"RSS {result['rss_before_mb']:.0f} -> {result['rss_after_mb']:.0f} MiB (process peak "

@@ -256,7 +256,7 @@ def _draw_scene(
     frame is rasterized at that sample of each pixel (:func:`~shadekit.raster.clip.move_to_sample`).
     """
     matrix = clip_matrix(scene.camera, width / height)
-    frame = Frame.cleared(width, height, count_mode)
+    frame = Frame.cleared(width, height, count_mode, reuse=True)  # read, collected and dropped by the caller
     drawn = []
     for a, actor in enumerate(scene.actors):
         surf = actor.surface()

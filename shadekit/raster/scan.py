@@ -48,6 +48,7 @@ import numpy as np
 from .._jit import jit, nonnegative, parallel_for
 from .clip import CODE, FIXED_ONE, FIXED_ORDER, SX, SY, XW, YW, ZW, Projected
 from .fragments import PREFETCH_AHEAD, prefetch_row
+from .scratch import scratch
 
 #: Rows per screen band (the unit of parallel work).
 BAND_ROWS = 16
@@ -91,7 +92,8 @@ class Setup(NamedTuple):
         order, from row ``c * 4 * SETUP_CHUNK`` on (the rest is never written): a
         covered pixel of a small triangle as ``(pixel, depth, code, band)``, a larger
         triangle as ``(-1 - last band, 0, t, first band)``. ``entries_f`` is the same
-        memory as float32 (the depth).
+        memory as float32 (the depth). Scratch memory (:mod:`shadekit.raster.scratch`):
+        valid until the thread's next :func:`setup_triangles`.
     filled : (C,) int64
         How many entries each chunk wrote.
     counts : (C, B) int64
@@ -113,7 +115,8 @@ class Bins(NamedTuple):
     order. An entry is a fragment of a small triangle, ``(pixel, depth, code)``: the flat
     pixel index (row 0 at the top), the float32 window depth (read through
     ``entries_f``) and ``2 * triangle id + back``; or a larger triangle to scan in the
-    band, ``(-1, 0, t)`` with ``t`` its index in the draw call.
+    band, ``(-1, 0, t)`` with ``t`` its index in the draw call. ``entries`` is scratch
+    memory (:mod:`shadekit.raster.scratch`): valid until the thread's next :func:`bin_triangles`.
     """
 
     rows: int
@@ -148,8 +151,12 @@ class Frame(NamedTuple):
     counts: np.ndarray
 
     @classmethod
-    def cleared(cls, width: int, height: int, count_mode: bool = False) -> Frame:
+    def cleared(cls, width: int, height: int, count_mode: bool = False, reuse: bool = False) -> Frame:
         """Buffers of a new frame: depth 1 and code -1 everywhere, or zero counts in ``count_mode``.
+
+        With ``reuse`` the depth, code and mesh buffers are the thread's scratch memory
+        (:mod:`shadekit.raster.scratch`): for a frame whose buffers are read, copied out and
+        dropped before the next such frame.
 
         Examples
         --------
@@ -159,12 +166,17 @@ class Frame(NamedTuple):
         ((12,), -1, (2, 0))
         """
         n = 0 if count_mode else width * height
+        new = (
+            (lambda name, dtype: scratch(f"frame {name}", (n,), dtype))
+            if reuse
+            else (lambda _, dtype: np.empty(n, dtype))
+        )
         frame = cls(
             width,
             height,
-            np.empty(n, np.float32),
-            np.empty(n, np.int32),
-            np.empty(n, np.int16),
+            new("depth", np.float32),
+            new("code", np.int32),
+            new("actor", np.int16),
             np.zeros((2, width * height if count_mode else 0), np.int32),
         )
         _clear(frame.depth, frame.code, frame.actor)
@@ -318,18 +330,12 @@ def setup_triangles(call: DrawCall, width: int, height: int, band_rows: int) -> 
     """
     n = call.triangles.shape[0]
     n_chunks = (n + SETUP_CHUNK - 1) // SETUP_CHUNK
-    state, entries, filled, counts = _setup_buffers(n, n_chunks, (height + band_rows - 1) // band_rows)
+    state = np.empty(n, np.int8)
+    # scratch: a chunk writes only the start of its rows, and fresh memory would be zeroed whole each frame
+    entries = scratch("setup entries", (n_chunks * 4 * SETUP_CHUNK, 4), np.int32)
+    filled, counts = np.zeros(n_chunks, np.int64), np.zeros((n_chunks, (height + band_rows - 1) // band_rows), np.int64)
     parallel_for(_setup_part, n_chunks, call, width, height, band_rows, state, entries, filled, counts)
     return Setup(state, entries, entries.view(np.float32), filled, counts)
-
-
-@jit(nogil=True)
-def _setup_buffers(n, n_chunks, n_bands):  # pragma: no cover - compiled
-    """The arrays of a :class:`Setup`, allocated by numba (numpy asks for huge pages, and a chunk writes only the start
-    of its rows of ``entries``)."""
-    state = np.empty(n, np.int8)
-    entries = np.empty((n_chunks * 4 * SETUP_CHUNK, 4), np.int32)
-    return state, entries, np.zeros(n_chunks, np.int64), np.zeros((n_chunks, n_bands), np.int64)
 
 
 @jit(nogil=True)
@@ -388,25 +394,17 @@ def bin_triangles(setup: Setup, band_rows: int) -> Bins:
     parallel into the places their counts give, so the result does not depend on the
     thread count.
     """
-    offsets, starts, entries = _bin_places(setup.counts)
+    counts = setup.counts
+    # entry k of band b goes after the bands before b and, in band b, after the chunks before its own
+    flat = counts.T.ravel()  # band by band, chunk by chunk
+    places = np.cumsum(flat) - flat
+    starts = np.ascontiguousarray(places.reshape(counts.shape[1], counts.shape[0]).T)
+    offsets = (
+        np.append(places[:: counts.shape[0]], flat.sum()) if counts.size else np.zeros(counts.shape[1] + 1, np.int64)
+    )
+    entries = scratch("bin entries", (int(offsets[-1]), 3), np.int32)
     parallel_for(_bin_part, setup.counts.shape[0], setup, starts, entries)
     return Bins(band_rows, offsets, entries, entries.view(np.float32))
-
-
-@jit(nogil=True)
-def _bin_places(counts):  # pragma: no cover - compiled
-    """Where each band's entries start (``offsets``), where each chunk's go in each band (``starts``), and the entries."""
-    n_chunks, n_bands = counts.shape
-    offsets = np.zeros(n_bands + 1, np.int64)
-    starts = np.empty((n_chunks, n_bands), np.int64)
-    total = 0
-    for b in range(n_bands):
-        offsets[b] = total
-        for c in range(n_chunks):
-            starts[c, b] = total
-            total += counts[c, b]
-    offsets[n_bands] = total
-    return offsets, starts, np.empty((total, 3), np.int32)
 
 
 @jit(nogil=True)
