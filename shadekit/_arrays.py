@@ -7,6 +7,32 @@ from typing import Any
 import numpy as np
 
 
+def row_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.sum(a * b, axis=1)`` of ``(N, k)`` arrays, the same bits, without numpy's reduce over short rows.
+
+    numpy adds fewer than 8 terms of a row in order, one after the other; so does this,
+    column by column, four times faster for ``k = 3``.
+
+    >>> row_dot(np.array([[1.0, 2.0, 3.0]]), np.array([[4.0, 5.0, 6.0]])).tolist()
+    [32.0]
+    """
+    if a.ndim != 2 or a.shape[1] >= 8:
+        return np.sum(a * b, axis=1)
+    out = a[:, 0] * b[:, 0]
+    for c in range(1, a.shape[1]):
+        out += a[:, c] * b[:, c]
+    return out
+
+
+def row_norm(vectors: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(vectors, axis=1)``, the same bits (see :func:`row_dot`).
+
+    >>> row_norm(np.array([[3.0, 4.0]])).tolist()
+    [5.0]
+    """
+    return np.sqrt(row_dot(vectors, vectors))
+
+
 def unit_rows(vectors: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
     """Each row divided by its length; a zero row stays zero (no NaN).
 
@@ -19,7 +45,7 @@ def unit_rows(vectors: np.ndarray, lengths: np.ndarray | None = None) -> np.ndar
     """
     if lengths is None:
         vectors = vectors / power_of_two_scale(vectors, axis=1)
-        lengths = np.linalg.norm(vectors, axis=1, keepdims=True)
+        lengths = row_norm(vectors)[:, None]
     return np.divide(vectors, lengths, out=np.zeros_like(vectors), where=lengths > 0)
 
 
@@ -32,7 +58,14 @@ def power_of_two_scale(values: np.ndarray, axis: int | None = None) -> np.ndarra
     >>> power_of_two_scale(np.array([[3.0, -5.0, 0.0], [0.0, 0.0, 0.0]]), axis=1).tolist()
     [[4.0], [1.0]]
     """
-    largest = np.max(np.abs(values), axis=axis, keepdims=axis is not None)
+    magnitude = np.abs(values)
+    if axis == 1 and magnitude.ndim == 2 and magnitude.shape[1] > 0:  # column by column: numpy's reduce is slow
+        largest = magnitude[:, 0].copy()
+        for c in range(1, magnitude.shape[1]):
+            np.maximum(largest, magnitude[:, c], out=largest)
+        largest = largest[:, None]
+    else:
+        largest = np.max(magnitude, axis=axis, keepdims=axis is not None)
     _, exponent = np.frexp(largest)
     return np.where(largest > 0, np.ldexp(1.0, exponent - 1), 1.0)
 

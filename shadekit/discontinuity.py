@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._arrays import unit_rows
+from ._arrays import row_dot, unit_rows
 from ._typing import ArrayLike, VectorLike
 from .camera import Camera
 from .errors import ValidationError
@@ -99,7 +99,7 @@ def near_discontinuity(
         radiance = packed.radiance[k].max()
         to_light, att, cone_dot = light_rays(points, packed, k)
         att = att[:, 0]
-        n_dot_l = np.sum(normals * to_light, axis=1)
+        n_dot_l = row_dot(normals, to_light)
         if cone_dot is not None:
             at = np.flatnonzero(np.abs(cone_dot - packed.cos_cone[k]) < tolerance)  # at the cone's edge
             lit = np.maximum(0.0, n_dot_l[at])
@@ -110,7 +110,7 @@ def near_discontinuity(
         at = np.flatnonzero(np.abs(n_dot_l) < tolerance)  # at the terminator
         # at n.l = 0 the reflected ray is -l: the specular term steps by k_s L (max(r.v, 0))^alpha
         view = unit_rows(eye_pos - points[at])
-        rv = np.maximum(0.0, -np.sum(to_light[at] * view, axis=1))
+        rv = np.maximum(0.0, -row_dot(to_light[at], view))
         step = _at(specular, at) * radiance * att[at] * rv ** _at(mat.specular_power, at)
         near[at[step > _HALF_LEVEL]] = True
     return near

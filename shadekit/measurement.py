@@ -358,10 +358,11 @@ def measure_masked(
     disc = masks.discontinuity if masks.discontinuity is not None else frozen(np.zeros_like(masks.compared))
     # the differences of the pixels any of the three masks holds, taken once, in the images' order
     rows = np.flatnonzero(masks.compared | disc)
-    diff = np.abs(ref.reshape(-1, 3)[rows] - cand.reshape(-1, 3)[rows])
+    # np.take and np.compress: the rows numpy's fancy and boolean indexing would pick, in a third of the time
+    diff = np.abs(np.take(ref.reshape(-1, 3), rows, axis=0) - np.take(cand.reshape(-1, 3), rows, axis=0))
 
     def metrics_of(mask: np.ndarray) -> DifferenceMetrics:
-        return row_metrics(diff[mask.ravel()[rows]])
+        return row_metrics(np.compress(np.take(mask.ravel(), rows), diff, axis=0))
 
     metrics = metrics_of(masks.compared)
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)

@@ -37,7 +37,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _validate as v
-from ._arrays import unit_rows
+from ._arrays import row_norm, unit_rows
 from ._reflection_kernel import FLOAT_MAX, VTK_HEADLIGHT_FLOOR, reflect
 from ._typing import ArrayLike, VectorLike
 from .camera import Camera
@@ -294,7 +294,7 @@ def light_rays(points: np.ndarray, packed: PackedLights, k: int) -> tuple[np.nda
     if not packed.positional[k]:
         return np.broadcast_to(-packed.direction[k], points.shape), np.ones((points.shape[0], 1)), None
     to_light = packed.position[k] - points
-    dist = np.linalg.norm(to_light, axis=1, keepdims=True)
+    dist = row_norm(to_light)[:, None]
     to_light = unit_rows(to_light, dist)
     with np.errstate(divide="ignore"):  # a point on a light with c = 0: l = 0 there, so it adds no light
         att = 1.0 / (

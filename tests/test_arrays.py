@@ -1,0 +1,29 @@
+"""shadekit._arrays: the row helpers give numpy's own bits, column by column."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from shadekit._arrays import power_of_two_scale, row_dot, row_norm, unit_rows
+
+FLOATS = st.floats(-1e300, 1e300, allow_nan=False, allow_infinity=False)
+
+
+@given(
+    a=arrays(np.float64, st.tuples(st.integers(0, 40), st.integers(1, 9)), elements=FLOATS),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_row_helpers_give_numpys_bits(a, seed):
+    b = np.random.default_rng(seed).normal(size=a.shape) * 1e-3
+    with np.errstate(over="ignore", invalid="ignore"):
+        assert np.array_equal(row_dot(a, b), np.sum(a * b, axis=1), equal_nan=True)
+        assert np.array_equal(row_norm(b), np.linalg.norm(b, axis=1))
+    largest = np.max(np.abs(a), axis=1, keepdims=True) if a.size else np.zeros((a.shape[0], 1))
+    _, exponent = np.frexp(largest)
+    assert np.array_equal(power_of_two_scale(a, axis=1), np.where(largest > 0, np.ldexp(1.0, exponent - 1), 1.0))
+    scaled = a / power_of_two_scale(a, axis=1)
+    lengths = np.linalg.norm(scaled, axis=1, keepdims=True)
+    assert np.array_equal(unit_rows(a), np.divide(scaled, lengths, out=np.zeros_like(scaled), where=lengths > 0))
