@@ -107,14 +107,20 @@ def _suite(folder: Path, n_tests: int) -> None:
     (folder / "test_renders.py").write_text("\n".join(tests))
 
 
+#: The summary lines of runs in which checks failed (printed with the figures: their times still count).
+FAILED: set[str] = set()
+
+
 def _pytest(folder: Path, args: list[str], out: Path, env_extra: dict[str, str] | None = None) -> float:
     env = dict(os.environ, XDIST_SCALING_OUT=str(out), **(env_extra or {}))
     cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args, str(folder)]
     t0 = time.perf_counter()
     run = subprocess.run(cmd, cwd=folder, env=env, capture_output=True, text=True, timeout=900)
     seconds = time.perf_counter() - t0
-    if run.returncode != 0:
+    if run.returncode not in (0, 1):  # 1: some checks failed (an older checkout's), still a full run to time
         raise SystemExit(f"{' '.join(cmd)} failed:\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}")
+    if run.returncode == 1:
+        FAILED.add(run.stdout.strip().splitlines()[-1])
     return seconds
 
 
@@ -173,6 +179,7 @@ def main() -> None:
         "speedup": statistics.median(one_worker) / statistics.median(parallel),
         "speedup_over_no_xdist": statistics.median(serial) / statistics.median(parallel),
         "hypothesis_plugin": not args.no_hypothesis,
+        "failed_runs": sorted(FAILED),
         "goal_speedup": GOAL_SPEEDUP,
         "worker_start_to_conftest_s": median_of("conftest"),
         "worker_start_to_collected_s": median_of("collected"),
@@ -194,6 +201,8 @@ def main() -> None:
         f"{load_before[0]:.2f} -> {load_after[0]:.2f} (1 min), {os.cpu_count()} cores, hypothesis's plugin "
         f"{'off' if args.no_hypothesis else 'on'}"
     )
+    for line in result["failed_runs"]:
+        print(f"  (checks failed in some runs: {line})")
     print(f"  pytest -p no:xdist      {result['serial_s']:6.2f} s ({result['serial_best_s']:.2f})")
     print(f"  pytest -n 1             {result['one_worker_s']:6.2f} s ({result['one_worker_best_s']:.2f})")
     print(

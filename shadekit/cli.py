@@ -329,7 +329,7 @@ class _executor:
     def __init__(self, jobs: int, tasks: int) -> None:
         self.pool: ProcessPoolExecutor | None = None
         if jobs > 1 and tasks > 1:
-            # spawned, not forked: a fork of a process whose OpenMP threads or VTK context started can hang
+            # spawned, not forked: a fork of a process whose VTK context started can hang
             workers = min(jobs, tasks)
             threads = max(1, (os.cpu_count() or 1) // workers)  # the cores shared out, not each worker on all
             self.pool = ProcessPoolExecutor(
