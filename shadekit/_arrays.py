@@ -70,6 +70,32 @@ def power_of_two_scale(values: np.ndarray, axis: int | None = None) -> np.ndarra
     return np.where(largest > 0, np.ldexp(1.0, exponent - 1), 1.0)
 
 
+def filled(shape: tuple[int, ...], row: Any, dtype: Any) -> np.ndarray:
+    """A new C-contiguous array of ``shape`` whose every last-axis row is ``row`` (a background colour, say).
+
+    ``out[:] = row`` broadcasts a 3-element row element by element, 30x slower than
+    copying memory; here the row is written once and the filled part copied onto the rest,
+    doubling each time.
+
+    >>> filled((2, 2, 3), (1, 2, 3), np.uint8)[1, 1].tolist()
+    [1, 2, 3]
+    """
+    out = np.empty(shape, dtype)
+    flat = out.reshape(-1)
+    values = np.asarray(row, dtype).reshape(-1)
+    if flat.size == 0:
+        return out
+    if values.size != shape[-1]:
+        raise ValueError(f"a row of {values.size} values cannot fill rows of {shape[-1]}")
+    flat[: values.size] = values
+    done = values.size
+    while done < flat.size:
+        step = min(done, flat.size - done)
+        flat[done : done + step] = flat[:step]
+        done += step
+    return out
+
+
 def frozen(arr: Any) -> np.ndarray:
     """A read-only copy of ``arr`` (``arr`` itself when it already is one).
 

@@ -323,6 +323,20 @@ def pixel_masks(
     )
 
 
+def _levels_or_bytes(image: ArrayLike, name: str) -> np.ndarray:
+    """An image as :func:`to_levels` has it, or, for 8-bit levels, its RGB bytes as they are (converted row by row)."""
+    arr = np.asarray(image)
+    if arr.dtype == np.uint8 and arr.ndim == 3 and arr.shape[2] in (3, 4) and arr.shape[0] and arr.shape[1]:
+        return arr[:, :, :3]
+    return to_levels(arr, name)
+
+
+def _row_levels(image: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """The pixels ``rows`` (flat indices) of an image of :func:`_levels_or_bytes`, in levels (float64)."""
+    picked = np.take(image.reshape(-1, 3), rows, axis=0)  # np.take: a third of the time of fancy indexing
+    return picked.astype(np.float64) if picked.dtype == np.uint8 else picked
+
+
 def measure_masked(
     shading: str,
     check: str,
@@ -349,7 +363,7 @@ def measure_masked(
     True
     """
     if levels is None:
-        levels = to_levels(vtk_image, "vtk_image"), to_levels(shadekit_image, "shadekit_image")
+        levels = _levels_or_bytes(vtk_image, "vtk_image"), _levels_or_bytes(shadekit_image, "shadekit_image")
     ref, cand = levels
     if ref.shape != cand.shape:
         raise ValidationError(f"the images must have the same shape, got {ref.shape} and {cand.shape}")
@@ -358,8 +372,7 @@ def measure_masked(
     disc = masks.discontinuity if masks.discontinuity is not None else frozen(np.zeros_like(masks.compared))
     # the differences of the pixels any of the three masks holds, taken once, in the images' order
     rows = np.flatnonzero(masks.compared | disc)
-    # np.take and np.compress: the rows numpy's fancy and boolean indexing would pick, in a third of the time
-    diff = np.abs(np.take(ref.reshape(-1, 3), rows, axis=0) - np.take(cand.reshape(-1, 3), rows, axis=0))
+    diff = np.abs(_row_levels(ref, rows) - _row_levels(cand, rows))
 
     def metrics_of(mask: np.ndarray) -> DifferenceMetrics:
         return row_metrics(np.compress(np.take(mask.ravel(), rows), diff, axis=0))

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ._arrays import frozen
+from ._arrays import filled, frozen
 from .colors import image_to_uint8, rgb_to_uint8
 from .measurement import Measurement
 from .metrics import LEVELS
@@ -133,8 +133,7 @@ def _heat_rgb(m: Measurement) -> np.ndarray:
     rows = np.flatnonzero(m.compared)
     d = np.abs(_levels_of_rows(m.vtk_image, rows) - _levels_of_rows(m.shadekit_image, rows))
     diff = np.maximum(np.maximum(d[:, 0], d[:, 1]), d[:, 2])  # shadekit.difference_map, without a slow reduce
-    out = np.empty((m.compared.size, 3), dtype=np.uint8)
-    out[:] = _NOT_COMPARED
+    out = filled((m.compared.size, 3), _NOT_COMPARED, np.uint8)
     out[rows] = _heat_lut()[np.minimum((diff * (256 / _vmax(m))).astype(np.intp), 255)]  # _heat_index
     return out.reshape(*m.compared.shape, 3)
 

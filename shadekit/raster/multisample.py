@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
+from .._arrays import filled
 from .._jit import jit, nonnegative, parallel_for
 from .._memory import ensure_memory
 from ..colors import rgb_to_uint8
@@ -275,8 +276,7 @@ def render_multisampled(
     ensure_memory(f"shading {shaded.index.size} fragments", shaded.index.size * SHADING_BYTES)
     rgb, overflow = shade(GBuffer((width, height), shaded, gbuffers[0].surfaces), scene, shadings, model)
     levels = _stored(rgb)
-    colors = np.empty((n, pixels, 3), np.uint8)
-    colors[:] = _stored(np.asarray(scene.background, dtype=np.float64))
+    colors = filled((n, pixels, 3), _stored(np.asarray(scene.background, dtype=np.float64)), np.uint8)
     start = 0
     for s, (gb, e) in enumerate(zip(gbuffers, earlier)):
         index = gb.fragments.index
@@ -286,11 +286,15 @@ def render_multisampled(
         for j in range(s):
             at = index[e == j]
             colors[s, at] = colors[j, at]
-    actor = np.stack([image[0] for image in images])
+    # sample by sample: numpy's reduce over a short first axis is slow
+    covered, edge = np.zeros(pixels, np.uint8), np.zeros(pixels, bool)
+    for image in images:
+        covered += image[0] >= 0
+        edge |= image[0] != images[0][0]
     return MultisampledImage(
         image=resolve(colors).reshape(height, width, 3),
-        covered=np.count_nonzero(actor >= 0, axis=0).astype(np.uint8).reshape(height, width),
-        edge=np.any(actor != actor[0], axis=0).reshape(height, width),
+        covered=covered.reshape(height, width),
+        edge=edge.reshape(height, width),
         samples=n,
         sample_colors=colors.reshape(n, height, width, 3),
         gbuffers=gbuffers,
