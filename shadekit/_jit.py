@@ -256,8 +256,8 @@ def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_threa
     take the next part as each finishes one, so that parts of uneven cost even out (the
     triangles of a mesh seen from one side: one half of them cover pixels, the other does
     not). A kernel whose parts are independent gives the
-    same bits on any thread count. An error in any part is raised here, after every part
-    has ended.
+    same bits on any thread count. An error in a part stops the handing out of parts, and
+    is raised here once the parts under way have ended.
 
     Examples
     --------
@@ -276,11 +276,16 @@ def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_threa
     parts = min(n, workers * parts_per_thread)
     bounds = [n * k // parts for k in range(parts + 1)]
     taken = itertools.count()  # the next part: next() of a count is atomic under Python's lock
+    failed = threading.Event()
 
     def work() -> None:
         k = next(taken)
-        while k < parts:
-            kernel(bounds[k], bounds[k + 1], *args)
+        while k < parts and not failed.is_set():
+            try:
+                kernel(bounds[k], bounds[k + 1], *args)
+            except BaseException:
+                failed.set()  # no part starts after an error
+                raise
             k = next(taken)
 
     helpers = _helpers(workers - 1)

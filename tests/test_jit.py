@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import fcntl
+import itertools
 import json
 import os
 import subprocess
@@ -141,3 +142,93 @@ def test_warmup_fills_what_compare_and_a_plotter_check_use(tmp_path):
     )
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout.strip().splitlines()[-1]) == {"status": 0, "compiled": []}
+
+
+def test_parallel_for_covers_every_item_once_in_order_on_any_thread_count():
+    import numpy as np
+
+    import shadekit as sk
+
+    before = sk.set_threads(3)
+    try:
+        for n in (0, 1, 2, 5, 24, 1001):
+            seen = np.zeros(n, np.int64)
+            parts = []
+
+            def mark(lo, hi, seen=seen, parts=parts):
+                seen[lo:hi] += 1
+                parts.append((lo, hi))
+
+            _jit.parallel_for(mark, n, parts_per_thread=4)
+            assert np.all(seen == 1), n
+            if n:  # contiguous parts of (nearly) equal length, covering 0 .. n
+                bounds = sorted(parts)
+                assert bounds[0][0] == 0 and bounds[-1][1] == n
+                assert all(a[1] == b[0] for a, b in itertools.pairwise(bounds))
+                assert max(hi - lo for lo, hi in bounds) - min(hi - lo for lo, hi in bounds) <= 1
+    finally:
+        sk.set_threads(before)
+
+
+def test_an_error_in_a_part_is_raised_once_the_parts_under_way_have_ended():
+    import numpy as np
+
+    import shadekit as sk
+
+    running, ended = [], []
+
+    def fail_first(lo, hi):
+        running.append(lo)
+        time.sleep(0.02)
+        ended.append(lo)
+        if lo == 0:
+            raise ArithmeticError("part 0")
+
+    before = sk.set_threads(2)
+    try:
+        with pytest.raises(ArithmeticError, match="part 0"):
+            _jit.parallel_for(fail_first, 80, parts_per_thread=20)
+        assert sorted(running) == sorted(ended)  # nothing still running when the error came back
+        assert len(ended) < 40  # the other parts were not handed out after the error
+        out = np.zeros(4)
+        _jit.parallel_for(lambda lo, hi: out.__setitem__(slice(lo, hi), 1.0), 4)  # the pool works on
+        assert out.tolist() == [1.0] * 4
+    finally:
+        sk.set_threads(before)
+
+
+@pytest.mark.parametrize("bad", [0, -1, 1.5, True, "2"])
+def test_set_threads_refuses_what_is_not_a_count(bad):
+    import shadekit as sk
+
+    with pytest.raises(sk.ValidationError, match="number of threads"):
+        sk.set_threads(bad)
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
+def test_a_forked_child_runs_the_kernels_on_threads_of_its_own():
+    """The parent's helper threads are not in a forked child: it starts its own pool (no hang)."""
+    import multiprocessing
+
+    import numpy as np
+    import pyvista as pv
+
+    import shadekit as sk
+
+    scene = sk.Scene(pv.Sphere(), window_size=(64, 48))
+    before = sk.set_threads(2)
+    try:
+        expected = np.asarray(sk.render(scene))  # the parent's pool is started
+        with multiprocessing.get_context("fork").Pool(1) as pool:
+            child = pool.apply_async(_render_sum, (scene,)).get(timeout=120)
+    finally:
+        sk.set_threads(before)
+    assert child == float(expected.sum())
+
+
+def _render_sum(scene) -> float:
+    import numpy as np
+
+    import shadekit as sk
+
+    return float(np.asarray(sk.render(scene)).sum())
