@@ -21,11 +21,11 @@ changes nothing that other code in the process sees:
   *literal* value of a constant argument (``_load_rgb(s, 28, ...)`` and ``_load_rgb(s, 31, ...)``
   would be two compiles); here such calls are typed by the argument's plain type, so each
   kernel is compiled once per combination of array types.
-- **The threads.** The kernels are compiled serially (numba's ``parallel=True`` would triple
-  their compile time: a cold first run waited 14 s instead of 8) and run in parallel by
-  :func:`parallel_for`: a kernel takes the range of items it works on, and the items are
-  split into one contiguous part per thread of a pool of Python threads, each running the
-  compiled code without Python's lock (``nogil``). numba's own thread pool is never started,
+- **The threads.** The kernels are compiled serially (numba's ``parallel=True`` kernels of a
+  first ``shadekit compare`` took 13 s to compile, these take 5) and run in parallel by
+  :func:`parallel_for`: a kernel takes the range of items it works on, cut into contiguous
+  parts that a pool of Python threads takes in turn, each running the compiled code without
+  Python's lock (``nogil``). numba's own thread pool is never started,
   so shadekit sets no threading layer and no OpenMP, and leaves numba's settings alone.
   :func:`threads` says how many (``NUMBA_NUM_THREADS`` when set, else one under a
   pytest-xdist worker, else the CPUs this process may use); :func:`set_threads` changes it.
@@ -203,12 +203,14 @@ def set_threads(n: int) -> int:
 
 
 def _helpers(count: int) -> ThreadPoolExecutor:
-    """The pool of helper threads, with at least ``count`` of them."""
+    """The pool of helper threads, with at least ``count`` of them.
+
+    A smaller pool is replaced, not shut down: a caller in another thread may still hand it
+    work; its threads end once it is no longer referenced and idle.
+    """
     global _pool, _pool_size
     with _pool_lock:
         if _pool is None or _pool_size < count:
-            if _pool is not None:
-                _pool.shutdown(wait=False)
             _pool, _pool_size = ThreadPoolExecutor(count, thread_name_prefix="shadekit-kernel"), count
         return _pool
 
@@ -255,9 +257,9 @@ def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_threa
     parts per thread, of equal length and in order; the calling thread and helper threads
     take the next part as each finishes one, so that parts of uneven cost even out (the
     triangles of a mesh seen from one side: one half of them cover pixels, the other does
-    not). A kernel whose parts are independent gives the
-    same bits on any thread count. An error in a part stops the handing out of parts, and
-    is raised here once the parts under way have ended.
+    not). A kernel whose parts are independent gives the same bits on any thread count. An
+    error in a part stops the handing out of parts, and is raised here once the parts under
+    way have ended.
 
     Examples
     --------

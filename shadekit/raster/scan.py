@@ -331,8 +331,8 @@ def setup_triangles(call: DrawCall, width: int, height: int, band_rows: int) -> 
     n = call.triangles.shape[0]
     n_chunks = (n + SETUP_CHUNK - 1) // SETUP_CHUNK
     state = np.empty(n, np.int8)
-    # scratch: a chunk writes only the start of its rows, and fresh memory would be zeroed whole each frame
-    entries = scratch("setup entries", (n_chunks * 4 * SETUP_CHUNK, 4), np.int32)
+    # scratch, sparse: a chunk writes only the start of its rows
+    entries = scratch("setup entries", (n_chunks * 4 * SETUP_CHUNK, 4), np.int32, sparse=True)
     filled, counts = np.zeros(n_chunks, np.int64), np.zeros((n_chunks, (height + band_rows - 1) // band_rows), np.int64)
     parallel_for(_setup_part, n_chunks, call, width, height, band_rows, state, entries, filled, counts)
     return Setup(state, entries, entries.view(np.float32), filled, counts)

@@ -7,11 +7,16 @@ the operating system every time, which cost a quarter of such a frame (80 ms aga
 ms with the pages kept). :func:`scratch` hands out the same memory again to the next
 frame of the thread, and keeps at most :data:`MAX_KEPT_BYTES` per buffer, so that one
 huge render does not hold its memory afterwards. Nothing that leaves a render is ever
-scratch memory.
+scratch memory. A buffer written only in part (``sparse``) is an anonymous memory mapping,
+whose pages the system gives only as they are first written: setup writes only the start
+of each chunk's rows of bin entries, and numpy, which asks for huge pages, would have all
+of them zeroed (640 MiB resident instead of 10 MiB for the entries of 10 million
+triangles); the others are numpy's, whose huge pages suit the random writes of a depth test.
 """
 
 from __future__ import annotations
 
+import mmap
 import threading
 
 import numpy as np
@@ -22,11 +27,12 @@ MAX_KEPT_BYTES = 256 * 2**20
 _kept = threading.local()
 
 
-def scratch(name: str, shape: tuple[int, ...], dtype: type | np.dtype) -> np.ndarray:
+def scratch(name: str, shape: tuple[int, ...], dtype: type | np.dtype, sparse: bool = False) -> np.ndarray:
     """An uninitialized array for work that ends before this thread asks for ``name`` again.
 
     The memory is the last one handed out under ``name`` in this thread when it is large
-    enough, else new (and kept, up to :data:`MAX_KEPT_BYTES`).
+    enough, else new (and kept, up to :data:`MAX_KEPT_BYTES`): a memory mapping when
+    ``sparse`` (the work writes only parts of it), else numpy's.
 
     Examples
     --------
@@ -42,7 +48,8 @@ def scratch(name: str, shape: tuple[int, ...], dtype: type | np.dtype) -> np.nda
         buffers = _kept.buffers = {}
     held = buffers.get(name)
     if held is None or held.nbytes < nbytes:
-        held = np.empty(max(nbytes, 1), np.uint8)
+        size = max(nbytes, 1)
+        held = np.frombuffer(mmap.mmap(-1, size), np.uint8) if sparse else np.empty(size, np.uint8)
         if nbytes <= MAX_KEPT_BYTES:
             buffers[name] = held
         else:
