@@ -87,13 +87,29 @@ def _warm_reflection() -> None:
     shade_points(scene)
 
 
+def _warm_beside() -> None:
+    """The child of :func:`compiling_beside`: the reflection model's kernels, then every shading's render.
+
+    The renders come second: by then the parent has compiled the first kernels of a
+    rasterization (the child reads them from the cache), and the child goes on to the
+    kernels the parent reaches last, those of the shaders.
+    """
+    from .raster import render
+
+    _warm_reflection()
+    scene = _scene()
+    for shading in SHADINGS:
+        render(scene, shading=shading, model="vtk")
+
+
 @contextmanager
 def compiling_beside(cold: bool) -> Iterator[None]:
-    """While inside, and only when ``cold``, a child process compiles the reflection model's kernels.
+    """While inside, and only when ``cold``, a child process compiles the reflection model's kernels, then the shaders'.
 
     This process meanwhile compiles the rasterizer's (a cross-check rasterizes first); when
-    it reaches the reflection kernel it waits for the child's lock on it and reads it from
-    the cache. The child is stopped on leaving (its cache entries are written atomically).
+    it reaches a kernel the child is compiling it waits for the child's lock on it and reads
+    it from the cache (:func:`_warm_beside`). The child is stopped on leaving (its cache
+    entries are written atomically).
 
     Examples
     --------
@@ -103,7 +119,7 @@ def compiling_beside(cold: bool) -> Iterator[None]:
     child = None
     if cold:
         child = subprocess.Popen(
-            [sys.executable, "-c", "from shadekit.kernel_cache import _warm_reflection; _warm_reflection()"],
+            [sys.executable, "-c", "from shadekit.kernel_cache import _warm_beside; _warm_beside()"],
             stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
