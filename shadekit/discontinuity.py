@@ -61,7 +61,7 @@ def near_discontinuity(
         Surface positions and the (unit) normals they are lit with.
     eye : Camera or 3-vector
         The camera or the eye position (the specular step depends on the view).
-    lights : lights or PackedLights
+    lights : Light, sequence of Light, or PackedLights
         As for :func:`shadekit.illuminate`.
     material : Material or PointMaterial
         The steps are weighed with the material's diffuse and specular colours.

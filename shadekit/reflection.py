@@ -148,7 +148,7 @@ def illuminate(
         A :class:`~shadekit.Camera` (needed for camera lights and headlights), or the
         eye position, or with ``parallel=True`` the view direction (from the eye into
         the scene).
-    lights : light, sequence of lights, or PackedLights
+    lights : Light, sequence of Light, or PackedLights
         Any mix of shadekit lights (:func:`pack_lights` once for many calls).
     material : Material or PointMaterial
         One material for all points, or per-point values (each array with 1 or N rows).

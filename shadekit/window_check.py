@@ -304,7 +304,7 @@ def window_crosscheck(
         ``"auto"``: each actor in the shading VTK gave it (flat, or phong for smooth
         shading); one shading: every actor predicted in it (a flat-shaded plotter checked as
         ``"phong"`` fails).
-    expected : Scene, lights, materials or mapping, optional
+    expected : Scene, Light or Material (or a sequence of either), or mapping, optional
         Predict from these lights and/or materials instead of the plotter's own
         (:func:`shadekit.expectation.expectation`); the geometry, normals, colours, camera
         and window still come from the plotter.
