@@ -410,3 +410,17 @@ def test_view_angle_and_aspect_follow_vtk():
     assert tall.mask[:, 50].sum() == pytest.approx(radius * 200, abs=2)
     assert wide.mask[:, 100].sum() == pytest.approx(radius * 100, abs=2)
     assert wide.mask[50].sum() == pytest.approx(radius * 100, abs=2)
+
+
+def test_renders_in_several_threads_at_once_match_one_alone():
+    """Each thread keeps its own scratch memory, and the kernels' helper threads serve every caller."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    scenes = [
+        sk.Scene(pv.Sphere(theta_resolution=40 + 10 * k, phi_resolution=40), window_size=(160 + 16 * k, 120))
+        for k in range(4)
+    ]
+    alone = [np.asarray(sk.render(s)) for s in scenes]
+    with ThreadPoolExecutor(4) as pool:
+        together = list(pool.map(lambda s: np.asarray(sk.render(s)), scenes * 3))
+    assert all(np.array_equal(image, alone[k % 4]) for k, image in enumerate(together))
