@@ -108,7 +108,7 @@ def surface_of(mesh: pv.PolyData, weighting: str = "angle", normals: str = "pyme
         unit = unit_rows(given)
         point_n = lambda: unit  # noqa: E731
         if np.abs(given).max(initial=0.0) > _LARGEST_GIVEN_NORMAL:
-            given = unit  # as long as VTK's float32 holds them: what it would interpolate is out of reach anyway
+            given = unit  # beyond float32, as VTK holds them: interpolated normalized instead (no overflow)
     else:  # the closure holds arrays, not the mesh, so the cache never keeps a mesh alive
         point_n = functools.partial(_point_normals, points, triangles, weighting)
     surf = Surface(points, triangles, triangle_cells, cell_n, centers, point_n, given)
