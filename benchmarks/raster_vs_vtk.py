@@ -265,13 +265,14 @@ STAGES = [
     ("shadekit.raster.gbuffer", "bin_triangles", "bin (scan.py)"),
     ("shadekit.raster.gbuffer", "raster_bands", "raster (scan.py)"),
     ("shadekit.raster.gbuffer", "clip_triangles", "clip (clip.py)"),
+    ("shadekit.raster.gbuffer", "count_fragments", "collect (scan.py)"),
     ("shadekit.raster.gbuffer", "collect_fragments", "collect (scan.py)"),
     ("shadekit.raster.gbuffer", "resolve_fragments", "resolve (scan.py)"),
     ("shadekit.raster.fragments", "interpolate_surface", "positions + normals (fragments.py)"),
     ("shadekit.raster.fragments", "interpolate_unit", "normals (fragments.py)"),
     ("shadekit.raster.fragments", "interpolate", "positions (fragments.py)"),
     ("shadekit.reflection", "reflect", "reflection kernel"),
-    ("shadekit.raster.shaders", "compose", "compose (shaders.py)"),
+    ("shadekit.raster.multisample", "compose", "compose (shaders.py)"),
 ]
 
 
@@ -294,7 +295,7 @@ def stage_times(scene: sk.Scene, cameras: list[sk.Camera], shading: str, model: 
             spent[_stage][-1][1] += time.process_time() - c0
             return out
 
-        spent[stage] = []
+        spent[stage] = []  # two names of one stage share it
         patched.append((module, name, kernel))
         setattr(module, name, timed)
     spent["total"] = []

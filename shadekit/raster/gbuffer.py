@@ -29,7 +29,7 @@ from .scan import (
     Frame,
     bin_triangles,
     collect_fragments,
-    covered_pixels,
+    count_fragments,
     raster_bands,
     resolve_fragments,
     setup_triangles,
@@ -344,9 +344,10 @@ def rasterize(scene: Scene, *, window_size: tuple[int, int] | None = None, sampl
     offset = _sample_offset(sample)
     ensure_raster_memory(scene, width, height, "rasterizing", 0, FRAGMENT_BYTES)
     frame, drawn = _draw_scene(scene, width, height, False, offset)
-    covered = int(covered_pixels(frame))
+    starts = count_fragments(frame, _COLLECT_BLOCKS)
+    covered = int(starts[-1])
     ensure_memory(f"the G-buffer of {covered} covered pixels", covered * FRAGMENT_BYTES)
-    pixels, triangle, front, actor = collect_fragments(frame, _COLLECT_BLOCKS)
+    pixels, triangle, front, actor = collect_fragments(frame, starts)
     n = pixels.size
     cell, depth, bary = np.empty(n, np.int64), np.empty(n), np.empty((n, 3))
     for a, (surf, packed, proj) in enumerate(drawn):

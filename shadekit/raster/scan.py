@@ -34,7 +34,7 @@ The kernels, in the order a frame calls them
     to be clipped, culled), finds the pixels the small ones cover and counts the bin
     entries of each chunk and band; :func:`bin_triangles` lists each band's entries
     (:class:`Bins`); :func:`raster_bands` draws the bands into a :class:`Frame`;
-    :func:`collect_fragments` gathers the frame's covered pixels;
+    :func:`count_fragments` and :func:`collect_fragments` gather the frame's covered pixels;
     :func:`resolve_fragments` computes their cell ids, barycentric weights and depth.
     :mod:`shadekit.raster.reference` says the same in plain Python, one pixel at a time.
 """
@@ -522,21 +522,23 @@ def _raster_part(lo, hi, call, bins, frame, actor):  # pragma: no cover - compil
                 actor_buf[p] = actor if passed else actor_buf[p]
 
 
-def covered_pixels(frame: Frame) -> int:
-    """How many pixels of a :class:`Frame` a fragment covers (what :func:`collect_fragments` will gather)."""
-    return int(np.count_nonzero(frame.code >= 0))
-
-
-def collect_fragments(frame: Frame, n_blocks: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Gather the covered pixels of a :class:`Frame` in row-major order: (index, triangle, front, actor).
-
-    Two passes over ``n_blocks`` fixed blocks of the buffers (count, then write), so the
-    order and the result do not depend on the thread count.
-    """
+def count_fragments(frame: Frame, n_blocks: int) -> np.ndarray:
+    """The first pass of :func:`collect_fragments`: where each of ``n_blocks`` fixed blocks of the frame starts its
+    fragments (``starts[-1]``: how many pixels a fragment covers, what the second pass will gather)."""
     step = (frame.code.shape[0] + n_blocks - 1) // n_blocks
     counts = np.zeros(n_blocks + 1, np.int64)
     parallel_for(_count_part, n_blocks, frame.code, step, counts)
-    starts = np.cumsum(counts)
+    return np.cumsum(counts)
+
+
+def collect_fragments(frame: Frame, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Gather the covered pixels of a :class:`Frame` in row-major order: (index, triangle, front, actor).
+
+    The second pass over the fixed blocks :func:`count_fragments` counted (``starts``), so
+    the order and the result do not depend on the thread count.
+    """
+    n_blocks = starts.shape[0] - 1
+    step = (frame.code.shape[0] + n_blocks - 1) // n_blocks
     total = int(starts[n_blocks])
     out = np.empty(total, np.int64), np.empty(total, np.int64), np.empty(total, np.bool_), np.empty(total, np.int16)
     parallel_for(_collect_part, n_blocks, frame, step, starts, *out)
