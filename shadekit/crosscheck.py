@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple, Union
 
 import numpy as np
 
-from ._arrays import frozen
+from ._arrays import filled, frozen
 from ._memory import ensure_memory
 from .colors import rgb_to_uint8
 from .discontinuity import fragment_discontinuity
@@ -168,14 +168,8 @@ def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> _Image:
     Made here, clamped to [0, 1] and frozen where it is made, it is in levels without :func:`to_levels`'s checks.
     """
     w, h = gbuffer.window_size
-    image = np.empty((h, w, 3))
-    compose(
-        gbuffer.fragments.index,
-        np.ascontiguousarray(rgb, dtype=np.float64),
-        np.asarray(background, dtype=np.float64),
-        image.reshape(h * w, 3),
-        True,
-    )
+    image = filled((h, w, 3), background, np.float64)
+    compose(gbuffer.fragments.index, np.ascontiguousarray(rgb, dtype=np.float64), image.reshape(h * w, 3))
     image.flags.writeable = False
     return _Image(image, image * LEVELS)
 

@@ -155,6 +155,5 @@ def warmup() -> dict[str, Any]:
             for model in MODELS:
                 render(scene, shading=shading, model=model)
         render(scene, multisamples=2)  # the resolve of the samples
-        render(scene.replace(background=(0.2, 0.3, 0.4)))  # a background to fill
         _warm_reflection()
     return kernel_cache()

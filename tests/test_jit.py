@@ -37,7 +37,8 @@ _CHILD = textwrap.dedent(
     while not os.path.exists(sys.argv[1]):
         time.sleep(0.005)
     out = np.empty((4, 3))
-    compose(np.array([1, 2]), np.full((2, 3), 0.5), np.zeros(3), out, True)
+    out[:] = 0.0
+    compose(np.array([1, 2]), np.full((2, 3), 0.5), out)
     print(json.dumps({"compiles": len(compiles), "out": out.tolist()}))
     """
 )

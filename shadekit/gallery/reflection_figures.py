@@ -28,6 +28,7 @@ from functools import partial
 import numpy as np
 
 from .. import _validate as v
+from .._arrays import filled
 from .._typing import ArrayLike, PathLike, WindowSize
 from ..colors import image_to_uint8
 from ..errors import ValidationError
@@ -44,8 +45,7 @@ def _unclamped(image: RenderedImage, scene: Scene) -> np.ndarray:
     gb = image.gbuffer
     rgb, _ = shade(gb, scene, image.shading, image.model)
     w, h = gb.window_size
-    raw = np.empty((h * w, 3))
-    raw[:] = scene.background
+    raw = filled((h * w, 3), scene.background, np.float64)
     raw[gb.fragments.index] = rgb
     return raw.reshape(h, w, 3)
 

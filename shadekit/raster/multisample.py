@@ -389,10 +389,9 @@ def render(
         gbuffer.fragments.index.size * SHADING_BYTES + samples * IMAGE_BYTES,
     )
     rgb, overflow = shade(gbuffer, scene, shadings, model)
-    background = np.asarray(scene.background, dtype=np.float64)
-    black = background.tobytes() == bytes(background.nbytes)  # zeroed memory: pages no fragment writes stay untouched
-    image = np.zeros((samples, 3)) if black else np.empty((samples, 3))
-    compose(gbuffer.fragments.index, rgb, background, image, not black)
+    black = not any(scene.background)  # zeroed memory: pages no fragment writes stay untouched
+    image = np.zeros((samples, 3)) if black else filled((samples, 3), scene.background, np.float64)
+    compose(gbuffer.fragments.index, rgb, image)
     image = image.reshape(height * n, width * n, 3)
     if n > 1:
         image = image.reshape(height, n, width, n, 3).mean(axis=(1, 3))

@@ -96,19 +96,9 @@ class RenderedImage(np.ndarray):
         return (np.array, (np.asarray(self),))
 
 
-def compose(index: np.ndarray, rgb: np.ndarray, background: np.ndarray, out: np.ndarray, fill: bool) -> None:
-    """Fill the framebuffer: ``background`` everywhere (unless not ``fill``), then each fragment's colour clamped to [0, 1] (compiled)."""
-    if fill:
-        parallel_for(_fill_part, out.shape[0], background, out)
+def compose(index: np.ndarray, rgb: np.ndarray, out: np.ndarray) -> None:
+    """Write each fragment's colour, clamped to [0, 1], into the framebuffer ``out`` (the background already there; compiled)."""
     parallel_for(_compose_part, index.shape[0], index, rgb, out)
-
-
-@jit(nogil=True)
-def _fill_part(lo, hi, background, out):  # pragma: no cover - compiled
-    """The pixels ``lo .. hi - 1`` of :func:`compose`'s background."""
-    for p in range(lo, hi):
-        p = nonnegative(p)
-        out[p, 0], out[p, 1], out[p, 2] = background[0], background[1], background[2]
 
 
 @jit(nogil=True)
