@@ -23,7 +23,6 @@ from .colors import rgb_to_uint8
 from .discontinuity import fragment_discontinuity
 from .errors import ValidationError
 from .measurement import Measurement, PixelMasks, measure_masked, pixel_masks
-from .metrics import LEVELS, to_levels
 from .plotter_import import LEFT_OUT_REASONS, read_renderer
 from .raster import GBuffer, rasterize, shade
 from .raster.fragments import interpolated
@@ -69,23 +68,12 @@ DESCRIPTIONS = {
 }
 
 
-class _Image(NamedTuple):
-    """An image of a check, frozen, and in 8-bit levels (converted once however many checks use it)."""
-
-    image: np.ndarray
-    levels: np.ndarray
-
-
-def _image(image: np.ndarray) -> _Image:
-    return _Image(frozen(image), to_levels(image))
-
-
 class _Check(NamedTuple):
     """One comparison to measure: VTK's image, shadekit's, and the pixels compared."""
 
     name: str
-    vtk: _Image
-    shadekit: _Image
+    vtk: np.ndarray
+    shadekit: np.ndarray
     masks: PixelMasks
 
 
@@ -162,19 +150,19 @@ def _shadings(shadings: str | Iterable[str]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(items))
 
 
-def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> _Image:
+def _image_of(gbuffer: GBuffer, rgb: np.ndarray, background: Any) -> np.ndarray:
     """An (H, W, 3) float image: ``rgb`` (clamped) on the fragments of ``gbuffer``, ``background`` elsewhere.
 
-    Made here, clamped to [0, 1] and frozen where it is made, it is in levels without :func:`to_levels`'s checks.
+    Clamped to [0, 1] and frozen where it is made.
     """
     w, h = gbuffer.window_size
     image = filled((h, w, 3), background, np.float64)
     compose(gbuffer.fragments.index, np.ascontiguousarray(rgb, dtype=np.float64), image.reshape(h * w, 3))
     image.flags.writeable = False
-    return _Image(image, image * LEVELS)
+    return image
 
 
-def _shaded(gbuffer: GBuffer, scene: Scene, shading: str, model: str) -> _Image:
+def _shaded(gbuffer: GBuffer, scene: Scene, shading: str, model: str) -> np.ndarray:
     """shadekit's shaders on the fragments of ``gbuffer``, as an image."""
     return _image_of(gbuffer, shade(gbuffer, scene, shading, model)[0], scene.background)
 
@@ -198,7 +186,7 @@ def _interpolated(gb: GBuffer, colors: _VertexColors) -> np.ndarray:
     return out
 
 
-def _per_fragment_checks(scene: Scene, shading: str, lit: _Image, vtk: _VTKPixels, ours: GBuffer) -> list[_Check]:
+def _per_fragment_checks(scene: Scene, shading: str, lit: np.ndarray, vtk: _VTKPixels, ours: GBuffer) -> list[_Check]:
     """Flat and Phong: VTK's lit render against shadekit's shaders on VTK's pixels and on its own."""
     vtk_disc = fragment_discontinuity(vtk.gbuffer, scene, shading)
     disc = vtk_disc | fragment_discontinuity(ours, scene, shading)
@@ -210,7 +198,7 @@ def _per_fragment_checks(scene: Scene, shading: str, lit: _Image, vtk: _VTKPixel
 
 
 def _gouraud_checks(
-    scene: Scene, lit: _Image, unlit: _Image, colors: _VertexColors, vtk: _VTKPixels, ours: GBuffer
+    scene: Scene, lit: np.ndarray, unlit: np.ndarray, colors: _VertexColors, vtk: _VTKPixels, ours: GBuffer
 ) -> list[_Check]:
     """Gouraud: VTK's interpolation of shadekit's vertex colours against shadekit's, and VTK's lit "Gouraud"."""
     on_vtk = _image_of(vtk.gbuffer, _interpolated(vtk.gbuffer, colors), scene.background)
@@ -233,11 +221,10 @@ def _measured(shading: str, checks: list[_Check]) -> list[Measurement]:
                 shading,
                 check.name,
                 DESCRIPTIONS[key],
-                check.vtk.image,
-                check.shadekit.image,
+                check.vtk,
+                check.shadekit,
                 check.masks,
                 THRESHOLDS.get(check.name, ()),
-                (check.vtk.levels, check.shadekit.levels),
             )
         )
     return out
@@ -350,9 +337,9 @@ def crosscheck(
                     pixel_masks(vtk_ids, (ours.actor, ours.cell), shape),
                 )
             if shading == "gouraud":
-                checks = _gouraud_checks(scene, _image(lit), _image(unlit), colors, vtk, ours)
+                checks = _gouraud_checks(scene, frozen(lit), frozen(unlit), colors, vtk, ours)
             else:
-                checks = _per_fragment_checks(scene, shading, _image(lit), vtk, ours)
+                checks = _per_fragment_checks(scene, shading, frozen(lit), vtk, ours)
             measurements.extend(_measured(shading, checks))
             seconds["shadekit"] += time.perf_counter() - t0
         t0 = time.perf_counter()

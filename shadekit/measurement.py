@@ -25,7 +25,7 @@ import numpy as np
 from ._arrays import frozen
 from ._typing import ArrayLike
 from .errors import ValidationError
-from .metrics import DifferenceMetrics, coverage_agreement, row_metrics, silhouette_mask, to_levels
+from .metrics import DifferenceMetrics, checked_rgb, coverage_agreement, row_metrics, rows_in_levels, silhouette_mask
 
 _OPS = {"<=": lambda value, limit: value <= limit, ">=": lambda value, limit: value >= limit}
 
@@ -323,20 +323,6 @@ def pixel_masks(
     )
 
 
-def _levels_or_bytes(image: ArrayLike, name: str) -> np.ndarray:
-    """An image as :func:`to_levels` has it, or, for 8-bit levels, its RGB bytes as they are (converted row by row)."""
-    arr = np.asarray(image)
-    if arr.dtype == np.uint8 and arr.ndim == 3 and arr.shape[2] in (3, 4) and arr.shape[0] and arr.shape[1]:
-        return arr[:, :, :3]
-    return to_levels(arr, name)
-
-
-def _row_levels(image: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """The pixels ``rows`` (flat indices) of an image of :func:`_levels_or_bytes`, in levels (float64)."""
-    picked = np.take(image.reshape(-1, 3), rows, axis=0)  # np.take: a third of the time of fancy indexing
-    return picked.astype(np.float64) if picked.dtype == np.uint8 else picked
-
-
 def measure_masked(
     shading: str,
     check: str,
@@ -345,11 +331,10 @@ def measure_masked(
     shadekit_image: ArrayLike,
     masks: PixelMasks,
     bars: tuple[tuple[str, str, float], ...],
-    levels: tuple[np.ndarray, np.ndarray] | None = None,
     left_out: tuple[tuple[str, np.ndarray], ...] = (),
     extra: tuple[tuple[str, float, int], ...] = (),
 ) -> Measurement:
-    """Measure as :func:`measure` does, with the pixel masks made; ``levels`` are the two images in levels when known.
+    """Measure as :func:`measure` does, with the pixel masks made (the images converted to levels where compared).
 
     ``left_out`` and ``extra`` become the :class:`Measurement`'s own; a bar may name an
     ``extra`` metric, or ``compared_fraction``: the compared share of the pixels either
@@ -362,9 +347,7 @@ def measure_masked(
     >>> measure_masked("flat", "gbuffer", "", np.zeros((1, 1, 3), np.uint8), np.zeros((1, 1, 3)), masks, ()).passed
     True
     """
-    if levels is None:
-        levels = _levels_or_bytes(vtk_image, "vtk_image"), _levels_or_bytes(shadekit_image, "shadekit_image")
-    ref, cand = levels
+    ref, cand = checked_rgb(vtk_image, "vtk_image"), checked_rgb(shadekit_image, "shadekit_image")
     if ref.shape != cand.shape:
         raise ValidationError(f"the images must have the same shape, got {ref.shape} and {cand.shape}")
     if masks.compared.shape != ref.shape[:2]:
@@ -372,7 +355,7 @@ def measure_masked(
     disc = masks.discontinuity if masks.discontinuity is not None else frozen(np.zeros_like(masks.compared))
     # the differences of the pixels any of the three masks holds, taken once, in the images' order
     rows = np.flatnonzero(masks.compared | disc)
-    diff = np.abs(_row_levels(ref, rows) - _row_levels(cand, rows))
+    diff = np.abs(rows_in_levels(ref, rows) - rows_in_levels(cand, rows))
 
     def metrics_of(mask: np.ndarray) -> DifferenceMetrics:
         return row_metrics(np.compress(np.take(mask.ravel(), rows), diff, axis=0))

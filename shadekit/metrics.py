@@ -97,12 +97,25 @@ def to_levels(image: ArrayLike, name: str = "image") -> np.ndarray:
     >>> sk.to_levels(np.full((1, 1, 3), 0.5))[0, 0].tolist()
     [127.5, 127.5, 127.5]
     """
+    rgb = checked_rgb(image, name)
+    return rgb.astype(np.float64) if rgb.dtype == np.uint8 else rgb.astype(np.float64) * LEVELS
+
+
+def checked_rgb(image: ArrayLike, name: str = "image") -> np.ndarray:
+    """The ``(H, W, 3)`` colours of an image :func:`to_levels` accepts, unconverted (its checks, without the copy).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> checked_rgb(np.zeros((1, 2, 4), np.uint8)).shape
+    (1, 2, 3)
+    """
     arr = np.asarray(image)
     if arr.ndim != 3 or arr.shape[2] not in (3, 4) or arr.shape[0] == 0 or arr.shape[1] == 0:
         raise ValidationError(f"{name} must be an (H, W, 3) or (H, W, 4) image, got shape {arr.shape}")
     arr = arr[:, :, :3]
     if arr.dtype == np.uint8:
-        return arr.astype(np.float64)
+        return arr
     if not np.issubdtype(arr.dtype, np.floating):
         raise ValidationError(f"{name} must be uint8 (0-255) or float (0-1), got dtype {arr.dtype}")
     if not np.all(np.isfinite(arr)):
@@ -111,7 +124,22 @@ def to_levels(image: ArrayLike, name: str = "image") -> np.ndarray:
         raise ValidationError(
             f"{name} is a float image with values in [{arr.min():g}, {arr.max():g}]; floats must lie in [0, 1]"
         )
-    return arr.astype(np.float64) * LEVELS
+    return arr
+
+
+def rows_in_levels(rgb: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """The pixels ``rows`` (flat indices) of :func:`checked_rgb` colours in levels, as :func:`to_levels` has them.
+
+    Only the rows are converted (a fraction of the image where few pixels are compared).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rows_in_levels(np.full((1, 2, 3), 0.5), np.array([1])).tolist()
+    [[127.5, 127.5, 127.5]]
+    """
+    picked = np.take(rgb.reshape(-1, 3), rows, axis=0)  # np.take: a third of the time of fancy indexing
+    return picked.astype(np.float64) if picked.dtype == np.uint8 else picked.astype(np.float64) * LEVELS
 
 
 def pixel_mask(mask: ArrayLike | None, shape: tuple[int, int], name: str = "mask") -> np.ndarray:

@@ -25,7 +25,7 @@ import numpy as np
 from ._arrays import filled, frozen
 from .colors import image_to_uint8, rgb_to_uint8
 from .measurement import Measurement
-from .metrics import LEVELS
+from .metrics import rows_in_levels
 
 #: Colours of the pixel categories in the mask image.
 MASK_COLORS = {
@@ -122,16 +122,10 @@ def _per_image(convert: Any) -> Any:
 _uint8 = _per_image(image_to_uint8)
 
 
-def _levels_of_rows(image: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """The pixels ``rows`` (flat indices) of a measurement's image in 8-bit levels, as :func:`shadekit.to_levels` has them."""
-    rgb = image[:, :, :3].reshape(-1, 3)[rows]
-    return rgb.astype(np.float64) if rgb.dtype == np.uint8 else rgb.astype(np.float64) * LEVELS
-
-
 def _heat_rgb(m: Measurement) -> np.ndarray:
     """The heat map as a uint8 RGB image (compared pixels coloured, the others slate grey)."""
     rows = np.flatnonzero(m.compared)
-    d = np.abs(_levels_of_rows(m.vtk_image, rows) - _levels_of_rows(m.shadekit_image, rows))
+    d = np.abs(rows_in_levels(m.vtk_image[:, :, :3], rows) - rows_in_levels(m.shadekit_image[:, :, :3], rows))
     diff = np.maximum(np.maximum(d[:, 0], d[:, 1]), d[:, 2])  # shadekit.difference_map, without a slow reduce
     out = filled((m.compared.size, 3), _NOT_COMPARED, np.uint8)
     out[rows] = _heat_lut()[np.minimum((diff * (256 / _vmax(m))).astype(np.intp), 255)]  # _heat_index
