@@ -1,7 +1,7 @@
 """Cost of a cross-check: ``sk.crosscheck`` on the default scene next to VTK rendering the same three lit images.
 
-The cross-check renders, in one window, VTK's three lit images, its G-buffer (an id pass
-and a value pass per position component) and for Gouraud VTK's unlit render of the vertex
+The cross-check renders, in one window, VTK's three lit images, its G-buffer (an id pass;
+the positions come from the camera's rays) and for Gouraud VTK's unlit render of the vertex
 colours, and shadekit's images; then it measures them. The baseline is what a render test
 does without shadekit: VTK's three lit renders (flat, Gouraud, Phong) with
 ``sk.render_vtk``, a fresh offscreen window each. Everything runs warm (after one untimed

@@ -29,7 +29,7 @@ from .raster.fragments import interpolated
 from .raster.shaders import compose
 from .report import CrossCheckReport
 from .scene import Scene
-from .scene_summary import float32_notes, scene_summary
+from .scene_summary import scene_summary
 from .shading import SHADINGS, point_illumination
 from .window_check import window_crosscheck
 
@@ -41,8 +41,8 @@ SceneOrPlotter = Union[Scene, "pyvista.Plotter"]
 
 #: The thresholds of the checks (metric, op, limit); "textbook" and "lit_gouraud" have none. shadekit's
 #: rasterizer gives VTK's (mesh, cell) ids on every pixel of the test suite's scenes (id_agreement 1.0) and
-#: leaves at most 0.1 % of the covered pixels uncompared (at a discontinuity); a mesh 1e5 from the origin
-#: gets 0.92 (float32), which the id and compared-fraction bars fail rather than pass on what is left.
+#: leaves at most 0.1 % of the covered pixels uncompared (at a discontinuity); the id and compared-fraction bars
+#: fail a check that compares too little rather than pass it on what is left.
 THRESHOLDS = {
     "gbuffer": (("max_abs", "<=", 1.0),),
     "raster": (
@@ -54,8 +54,8 @@ THRESHOLDS = {
 }
 #: What each check compares, by check or by ``"shading:check"`` where the shading changes it.
 DESCRIPTIONS = {
-    "gbuffer": "shadekit model='vtk' evaluated on VTK's own pixels (its cell ids, facing and positions) "
-    "vs VTK's lit render",
+    "gbuffer": "shadekit model='vtk' evaluated on VTK's own pixels (its cell ids and facing, at the point of the cell "
+    "under each pixel centre) vs VTK's lit render",
     "raster": "shadekit's rasterizer with model='vtk' vs VTK's lit render",
     "textbook": "shadekit's rasterizer with the textbook model (model='phong') vs VTK's lit render",
     "gouraud:gbuffer": "shadekit's interpolation, on VTK's pixels, of the 8-bit vertex colours VTK was given "
@@ -230,7 +230,7 @@ def _measured(shading: str, checks: list[_Check]) -> list[Measurement]:
     return out
 
 
-#: Peak bytes per window pixel of a cross-check (VTK's window and value passes, both G-buffers, the images of
+#: Peak bytes per window pixel of a cross-check (VTK's window, both G-buffers, the images of
 #: every check): 582 measured on the built-in scene at 1200x900 (peak RSS against 400x300), rounded up.
 CROSSCHECK_BYTES_PER_PIXEL = 640
 
@@ -250,8 +250,10 @@ def crosscheck(
     and ``pixels``, see :class:`~shadekit.Measurement`):
 
     ``gbuffer``
-        shadekit's ``model="vtk"`` evaluated on VTK's own pixels (VTK's cell ids,
-        facing and positions, :meth:`VTKGBuffer.to_gbuffer
+        shadekit's ``model="vtk"`` evaluated on VTK's own pixels (VTK's cell ids and
+        facing, at the point of each pixel's cell under its centre, which is where VTK
+        interpolates, :meth:`VTKPipeline.gbuffer(positions="ray") <shadekit.VTKPipeline.gbuffer>`
+        and :meth:`VTKGBuffer.to_gbuffer
         <shadekit.VTKGBuffer.to_gbuffer>`), against VTK's lit render: the lighting
         formula alone. Threshold: ``max_abs <= 1`` on every covered pixel.
     ``raster``
@@ -324,7 +326,7 @@ def crosscheck(
             pipe.set_shading(shading)
             lit = pipe.lit()
             if vtk is None:
-                vgb = pipe.gbuffer(normals=False)
+                vgb = pipe.gbuffer(normals=False, positions="ray")
             if shading == "gouraud":
                 unlit = pipe.vertex_colors(colors.front, colors.back)
             seconds["vtk"] += time.perf_counter() - t0
@@ -347,4 +349,4 @@ def crosscheck(
     seconds["vtk"] += time.perf_counter() - t0  # closing the window
     measurements.sort(key=lambda m: shadings.index(m.shading))  # stable: checks keep their order
     seconds["total"] = time.perf_counter() - start
-    return CrossCheckReport(tuple(measurements), scene_summary(scene), gl, seconds, left_out + float32_notes(scene))
+    return CrossCheckReport(tuple(measurements), scene_summary(scene), gl, seconds, left_out)

@@ -56,7 +56,7 @@ from .lights import VTK_MAX_LIGHTS
 from .material import Material
 from .scene import MeshActor, Scene, check_scene, describe_mesh
 from .shading import SHADINGS
-from .vtk_pixels import VTKGBuffer, front_facing
+from .vtk_pixels import POSITIONS, VTKGBuffer, cell_points, front_facing
 
 #: Cell ids are packed into 24-bit RGB (0 is the background).
 MAX_CELLS = 2**24 - 1
@@ -507,26 +507,43 @@ class VTKPipeline:
         cell_id = np.where(flat == 0, -1, flat - starts[np.maximum(actor_id, 0)])
         return actor_id.astype(np.int32), cell_id
 
-    def gbuffer(self, *, normals: bool = True) -> VTKGBuffer:
-        """Read VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass and 3 value passes per array and mesh.
+    def gbuffer(self, *, normals: bool = True, positions: str = "vtk") -> VTKGBuffer:
+        """Read VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass, and 3 value passes per array and mesh.
 
         Read once per pipeline; ``normals=False`` skips the normals' value passes
         (``normal`` is then ``None``) for callers that interpolate their own.
+
+        Parameters
+        ----------
+        normals : bool
+            Read the normals VTK lights with (value passes of the point normals; flat:
+            the cell normals).
+        positions : {"vtk", "ray"}
+            ``"vtk"``: VTK's interpolated positions, read with value passes (float32).
+            ``"ray"``: the point of each pixel's cell under the pixel centre, computed
+            from the camera in float64 (:func:`~shadekit.vtk_pixels.cell_points`): the
+            point VTK interpolates, without its rounding, and no value pass.
 
         Examples
         --------
         >>> import pyvista as pv, shadekit as sk
         >>> with sk.VTKPipeline(sk.Scene(pv.Sphere(), window_size=(64, 48)), "flat") as pipe:
-        ...     gb = pipe.gbuffer(normals=False)
-        >>> gb.normal is None, gb.cell_id.shape
-        (True, (48, 64))
+        ...     gb = pipe.gbuffer(normals=False, positions="ray")
+        >>> gb.normal is None, gb.cell_id.shape, gb.positions
+        (True, (48, 64), 'ray')
         """
+        positions = v.choice("positions", positions, POSITIONS)
         known = self._gbuffer
-        if known is not None and (known.normal is not None or not normals):
+        if known is not None and known.positions == positions and (known.normal is not None or not normals):
             return known
         actor_id, cell_id = (known.actor_id, known.cell_id) if known is not None else self.cell_ids()
         mask = actor_id >= 0
-        position = known.position if known is not None else self.point_values(_POSITION, actor_id)
+        if known is not None and known.positions == positions:
+            position = known.position
+        elif positions == "ray":
+            position = cell_points(self.scene, actor_id, cell_id)
+        else:
+            position = self.point_values(_POSITION, actor_id)
         a_ids, c_ids, pos = actor_id[mask], cell_id[mask], position[mask]
         cell_n = np.empty_like(pos)
         for k, a in enumerate(self.actors):
@@ -545,6 +562,7 @@ class VTKPipeline:
             normal=normal,
             front_facing=_scatter(mask, front, None),
             shading=self.shading,
+            positions=positions,
         )
         return self._gbuffer
 
@@ -579,7 +597,8 @@ class VTKPipeline:
         image = self.unlit([(_POINT, rgb) for rgb in self._point_rgb("front", front)], self.scene.background)
         if back is not None:
             behind = self._point_rgb("back", back)
-            vgb = self.gbuffer(normals=False)
+            # the facing of VTK's pixels, from any G-buffer read before (from the ids and the camera if none was)
+            vgb = self._gbuffer if self._gbuffer is not None else self.gbuffer(normals=False, positions="ray")
             seen_from_behind = vgb.mask & ~vgb.front_facing
             if seen_from_behind.any():
                 back_image = self.unlit([(_POINT, rgb) for rgb in behind], self.scene.background)

@@ -9,16 +9,22 @@ light VTK's own pixels. This module renders nothing and needs no VTK.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from .camera import Camera
 from .errors import ValidationError
-from .raster.fragments import Fragments
+from .raster.clip import clip_matrix, project
+from .raster.fragments import Fragments, packed_surface
 from .raster.gbuffer import GBuffer
+from .raster.scan import resolve_fragments
 from .scene import Scene, check_scene
 from .surface import Surface
+
+#: Where a :class:`VTKGBuffer`'s positions come from: VTK's value passes, or the pixel centre's ray.
+POSITIONS = ("vtk", "ray")
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,7 +41,8 @@ class VTKGBuffer:
     actor_id, cell_id : (H, W) int
         Which mesh of the scene and which of its cells (polygons) each pixel shows.
     position : (H, W, 3) float64
-        World position (VTK's interpolated point coordinates, float32 precision).
+        World position: VTK's interpolated point coordinates (float32 precision), or
+        computed from the camera (see ``positions``).
     normal : (H, W, 3) float64 or None
         The unit normal VTK's shader lights the pixel with: the interpolated point normal
         (Gouraud, Phong) or the cell normal (flat), flipped on back faces as VTK's
@@ -45,6 +52,9 @@ class VTKGBuffer:
         counter-clockwise on screen, as OpenGL's ``gl_FrontFacing``).
     shading : str
         The shading the normals are for.
+    positions : {"vtk", "ray"}
+        Where ``position`` comes from: VTK's interpolated positions (value passes), or
+        the point of the pixel's cell under the pixel centre (:func:`cell_points`).
 
     Examples
     --------
@@ -61,6 +71,7 @@ class VTKGBuffer:
     normal: np.ndarray | None
     front_facing: np.ndarray
     shading: str
+    positions: str = "vtk"
 
     def to_gbuffer(self, scene: Scene) -> GBuffer:
         """Turn VTK's pixels into shadekit's :class:`~shadekit.GBuffer`, for shadekit's shaders to light.
@@ -106,7 +117,7 @@ class VTKGBuffer:
         surfaces = tuple(a.surface() for a in scene.actors)
         for k, surf in enumerate(surfaces):
             here = actor == k
-            triangle[here], bary[here] = _fan_triangle(surf, cell[here], position[here])
+            triangle[here], bary[here] = _fan_triangle(surf, cell[here], _weights_at(surf, position[here]))
         frags = Fragments(
             index=index,
             actor=actor.astype(np.int16),
@@ -119,20 +130,38 @@ class VTKGBuffer:
         return GBuffer(scene.window_size, frags, surfaces)
 
 
-def _fan_triangle(surf: Surface, cells: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The triangle of each polygon ``cells[i]`` that holds ``points[i]``, and its barycentric weights.
+def _fan_triangle(
+    surf: Surface, cells: np.ndarray, weights: Callable[[np.ndarray], np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """The triangle of each polygon ``cells[i]`` that holds pixel ``i``, and its barycentric weights.
 
-    Polygons are fans of ``surf.triangles`` (``surf.triangle_cells`` is sorted); the fan
-    triangle whose smallest weight is largest is the one the point lies in.
+    Polygons are fans of ``surf.triangles`` (``surf.triangle_cells`` is sorted);
+    ``weights(tri)`` gives each pixel's ``(n, 3)`` weights in the triangles ``tri`` (one
+    per pixel), and the fan triangle whose smallest weight is largest is the one the pixel
+    lies in.
     """
     first = np.searchsorted(surf.triangle_cells, cells, side="left")
     count = np.searchsorted(surf.triangle_cells, cells, side="right") - first
+    if count.max(initial=1) == 1:  # every cell a triangle: no fan to choose from
+        bary = weights(first)
+        return first, np.where(np.isfinite(bary), bary, 0.0)
     best_tri = first.copy()
     best_bary = np.zeros((cells.size, 3))
     best_score = np.full(cells.size, -np.inf)
     for k in range(int(count.max(initial=1))):
         ok = k < count
         tri = np.where(ok, first + k, first)
+        bary = weights(tri)
+        score = np.where(ok & np.isfinite(bary).all(axis=1), bary.min(axis=1), -np.inf)
+        better = score > best_score
+        best_tri[better], best_bary[better], best_score[better] = tri[better], bary[better], score[better]
+    return best_tri, best_bary
+
+
+def _weights_at(surf: Surface, points: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """Barycentric weights of ``points`` (world, one per pixel) in given triangles: their projection on each plane."""
+
+    def weights(tri: np.ndarray) -> np.ndarray:
         a, b, c = (surf.points[surf.triangles[tri, i]] for i in range(3))
         e1, e2, p = b - a, c - a, points - a
         d11, d12, d22 = (np.einsum("ij,ij->i", x, y) for x, y in ((e1, e1), (e1, e2), (e2, e2)))
@@ -141,11 +170,70 @@ def _fan_triangle(surf: Surface, cells: np.ndarray, points: np.ndarray) -> tuple
         safe = np.where(det > 0, det, 1.0)
         w1 = (d22 * dp1 - d12 * dp2) / safe
         w2 = (d11 * dp2 - d12 * dp1) / safe
-        bary = np.stack([1.0 - w1 - w2, w1, w2], axis=1)
-        score = np.where(ok & (det > 0), bary.min(axis=1), -np.inf)
-        better = score > best_score
-        best_tri[better], best_bary[better], best_score[better] = tri[better], bary[better], score[better]
-    return best_tri, best_bary
+        return np.where((det > 0)[:, None], np.stack([1.0 - w1 - w2, w1, w2], axis=1), np.nan)
+
+    return weights
+
+
+def _weights_on_rays(
+    surf: Surface, pixels: np.ndarray, matrix: np.ndarray, width: int, height: int
+) -> Callable[[np.ndarray], np.ndarray]:
+    """Barycentric weights, in given triangles, of where the rays through the centres of ``pixels`` meet their planes."""
+    triangles, clip = packed_surface(surf).triangles, project(surf.points, matrix, width, height).clip
+    one_mesh = np.zeros(pixels.size, np.int16)
+
+    def weights(tri: np.ndarray) -> np.ndarray:
+        bary, cell, depth = np.empty((tri.size, 3)), np.empty(tri.size, np.int64), np.empty(tri.size)
+        resolve_fragments(
+            0, pixels, one_mesh, tri, triangles, clip, surf.triangle_cells, width, height, cell, bary, depth
+        )
+        return bary
+
+    return weights
+
+
+def cell_points(scene: Scene, actor_id: np.ndarray, cell_id: np.ndarray) -> np.ndarray:
+    """The point of each pixel's cell under the pixel centre: ``(H, W, 3)`` float64, 0 where ``actor_id`` is -1.
+
+    OpenGL interpolates a fragment's attributes perspective-correctly at the pixel centre,
+    which puts VTK's interpolated position where the ray through the pixel centre meets
+    the triangle. This computes that point in float64 from the camera and the cell's
+    points (shadekit's rasterizer's weights, :func:`~shadekit.raster.scan.resolve_fragments`),
+    so that VTK's pixels need only their ids: it is VTK's position without VTK's float32
+    rounding (``tests/test_vtk_pixels.py`` compares the two). A polygon's point is on
+    the triangle of its fan that holds the pixel.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene the ids were rendered from (its camera and meshes).
+    actor_id, cell_id : (H, W) int
+        Which mesh and which of its cells each pixel shows (-1 off the surface), as
+        :meth:`VTKPipeline.cell_ids <shadekit.VTKPipeline.cell_ids>` reads them.
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv, shadekit as sk
+    >>> plane = pv.Plane(i_size=4, j_size=4, i_resolution=1, j_resolution=1)  # z = 0, filling the window
+    >>> scene = sk.Scene(plane, camera=sk.Camera(position=(0, 0, 2)), window_size=(8, 6))
+    >>> points = cell_points(scene, np.zeros((6, 8), int), np.zeros((6, 8), int))
+    >>> half = 2 * np.tan(np.radians(15))  # half the view's height at distance 2 (VTK's 30-degree view angle)
+    >>> corner = (-7 / 8 * half * 8 / 6, 5 / 6 * half, 0.0)  # the top left pixel's centre: (-7/8, 5/6) on the screen
+    >>> bool(np.allclose(points[0, 0], corner)), bool(np.allclose(points[..., 2], 0.0))
+    (True, True)
+    """
+    h, w = actor_id.shape
+    out = np.zeros((h * w, 3))
+    matrix = clip_matrix(scene.camera, w / h)
+    actors, cells = actor_id.ravel(), cell_id.ravel().astype(np.int64)
+    for k, actor in enumerate(scene.actors):
+        pixels = np.flatnonzero(actors == k)
+        if pixels.size == 0:
+            continue
+        surf = actor.surface()
+        tri, bary = _fan_triangle(surf, cells[pixels], _weights_on_rays(surf, pixels, matrix, w, h))
+        out[pixels] = np.einsum("ni,nij->nj", bary, surf.points[surf.triangles[tri]])
+    return out.reshape(h, w, 3)
 
 
 def front_facing(cam: Camera, normals: np.ndarray, positions: np.ndarray) -> np.ndarray:

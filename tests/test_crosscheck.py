@@ -251,12 +251,11 @@ def test_vtk_gbuffer_does_not_depend_on_the_shading():
     assert phong.mask.sum() > 500
 
 
-def test_a_mesh_far_from_the_origin_gets_a_float32_note_in_the_report_and_the_failure_message():
-    """A unit mesh at 1e5: VTK's float32 points step by 1/128 there; the report says so (issue 9)."""
+def test_a_mesh_far_from_the_origin_passes_every_bar():
+    """A unit mesh at 1e5, whose float32 points step by 1/128 there: VTK draws it shifted to its centre and lights it
+    in view coordinates, shadekit models the shift and lights VTK's pixels on the camera's rays (float64), so every
+    bar holds. (VTK's value-pass positions, float32 world coordinates, had missed by up to 42 levels at 1e4.)"""
     far = pv.Sphere(center=(1e5, 0, 0), radius=0.5, theta_resolution=16, phi_resolution=12)
-    report = sk.crosscheck(sk.Scene(far, lights=sk.Headlight(), window_size=(64, 48)), shadings=("phong",))
-    ((what, why),) = report.not_checked
-    assert what == "float32 precision" and "step by 0.00781" in why and "1e+05" in why
-    assert any(w == "float32 precision" for w, _ in report.caveats())  # shown on the HTML page too
-    near = sk.crosscheck(sk.Scene(pv.Sphere(), lights=sk.Headlight(), window_size=(64, 48)), shadings=("phong",))
-    assert near.not_checked == ()
+    report = sk.crosscheck(sk.Scene(far, lights=sk.Headlight(), window_size=(64, 48)))
+    assert report.passed and report.not_checked == ()
+    assert max(m.metrics.max_abs for m in report.measurements if m.check == "gbuffer") <= 0.5

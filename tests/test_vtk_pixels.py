@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import pyvista as pv
 
 import shadekit as sk
+from shadekit.colors import rgb_to_uint8
+from shadekit.raster import shade
 from shadekit.raster.fragments import fragment_positions
-from shadekit.vtk_pixels import front_facing
+from shadekit.vtk_pixels import cell_points, front_facing
 
 WINDOW = (160, 120)
 LIGHTS = [sk.AmbientLight(intensity=1.0), sk.DirectionalLight((0, 0, -1))]
@@ -47,3 +51,56 @@ def test_front_facing_in_perspective_and_parallel_projection():
     assert front_facing(sk.Camera(position=(0, 0, 5)), normals, points).tolist() == [True, False]
     parallel = sk.Camera(position=(0, 0, 5), parallel_projection=True)
     assert front_facing(parallel, normals, points).tolist() == [True, True]  # only the direction counts
+
+
+def _saddle_of_quads() -> pv.PolyData:
+    """A saddle of 8 x 8 quads, none of them planar: each pixel's point depends on the fan triangle it is on."""
+    x, y = np.meshgrid(np.linspace(-1, 1, 9), np.linspace(-1, 1, 9))
+    return pv.StructuredGrid(x, y, 0.6 * x * y).extract_surface(algorithm="dataset_surface")
+
+
+@pytest.mark.parametrize("parallel", [False, True], ids=["perspective", "parallel"])
+@pytest.mark.parametrize(
+    "mesh",
+    [pv.Sphere(), pv.Cube(), _saddle_of_quads()],
+    ids=["sphere", "cube of quads", "saddle of non-planar quads"],
+)
+def test_cell_points_are_the_points_vtk_interpolates(mesh: pv.PolyData, parallel: bool) -> None:
+    """The ray through each pixel centre meets VTK's cell where VTK's value pass says it is, within float32 rounding."""
+    cam = sk.Camera.framing(mesh.bounds, WINDOW, direction=(-1.0, -0.7, -0.5))
+    if parallel:
+        cam = dataclasses.replace(cam, parallel_projection=True, parallel_scale=0.5 * mesh.length)
+    scene = sk.Scene(mesh, camera=cam, window_size=WINDOW)
+    vgb = sk.vtk_gbuffer(scene)
+    points = cell_points(scene, vgb.actor_id, vgb.cell_id)
+    off = np.linalg.norm(points - vgb.position, axis=-1)[vgb.mask] / mesh.length
+    assert vgb.mask.sum() > 1000
+    assert off.max() < 5e-5 and np.quantile(off, 0.99) < 1e-6  # grazing pixels move most with VTK's float32 ray
+    assert not points[~vgb.mask].any()
+
+
+def test_cell_points_light_a_mesh_far_from_the_origin_as_vtk_does() -> None:
+    """Far from the origin VTK's value pass rounds positions to float32 (1e-3 at 1e4), where its shader lights
+    shifted points; the cross-check's G-buffer, on the camera's rays, agrees with VTK's lit image within 1 level."""
+    far = pv.Sphere(theta_resolution=60, phi_resolution=60).translate((1e4, 0.0, 0.0))
+    lights = [sk.PointLight(position=(1e4 + 2.0, 2.0, 2.0)), sk.Headlight()]
+    scene = sk.Scene(far, sk.Material(specular=0.6, specular_power=60), lights, window_size=(200, 200))
+    with sk.VTKPipeline(scene, "phong") as pipe:
+        lit = pipe.lit().astype(float)
+        by_ray, by_value_pass = pipe.gbuffer(normals=False, positions="ray"), pipe.gbuffer(normals=False)
+    np.testing.assert_array_equal(by_ray.cell_id, by_value_pass.cell_id)  # the ids are read once
+    assert np.abs(by_ray.position - by_value_pass.position)[by_ray.mask].max() > 1e-4  # VTK's float32 positions
+    levels_off = []
+    for gb in (by_ray, by_value_pass):
+        vtk_pixels = gb.to_gbuffer(scene)
+        rgb, _ = shade(vtk_pixels, scene, "phong", model="vtk")
+        levels_off.append(
+            np.abs(rgb_to_uint8(np.clip(rgb, 0, 1)) - lit.reshape(-1, 3)[vtk_pixels.fragments.index]).max()
+        )
+    assert levels_off[0] <= 1 < 5 < levels_off[1]  # lit at the value pass's positions, a highlight moves
+
+
+def test_gbuffer_positions_are_checked() -> None:
+    with sk.VTKPipeline(sk.Scene(pv.Sphere(), window_size=(16, 12))) as pipe:
+        with pytest.raises(sk.ValidationError, match=r"positions must be one of.*'surface'"):
+            pipe.gbuffer(positions="surface")
