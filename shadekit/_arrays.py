@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import mmap
 from typing import Any
 
 import numpy as np
@@ -94,6 +95,28 @@ def filled(shape: tuple[int, ...], row: Any, dtype: Any) -> np.ndarray:
         flat[done : done + step] = flat[:step]
         done += step
     return out
+
+
+def zeros_on_demand(shape: tuple[int, ...], dtype: Any = np.float64) -> np.ndarray:
+    """A new zeroed C-contiguous array whose memory the system gives in small pages, as they are first written.
+
+    An image a mesh covers in part is written only under the mesh. numpy's ``zeros`` asks
+    for huge pages beyond 4 MiB, and the system then zeroes 2 MiB at each first write: a
+    1920 x 1080 float64 image under a sphere took 5 ms to compose, against 3 ms in small
+    pages (0.5 ms into memory already there). Where the system takes no such advice,
+    numpy's ``zeros``.
+
+    >>> image = zeros_on_demand((4, 6, 3))
+    >>> image.shape, image.dtype, float(image.max()), image.flags.writeable
+    ((4, 6, 3), dtype('float64'), 0.0, True)
+    """
+    dtype = np.dtype(dtype)
+    nbytes = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+    if nbytes == 0 or not hasattr(mmap, "MADV_NOHUGEPAGE"):
+        return np.zeros(shape, dtype)
+    memory = mmap.mmap(-1, nbytes)
+    memory.madvise(mmap.MADV_NOHUGEPAGE)
+    return np.frombuffer(memory, dtype).reshape(shape)
 
 
 def frozen(arr: Any) -> np.ndarray:

@@ -1,13 +1,15 @@
-"""shadekit._arrays: the row helpers give numpy's own bits, column by column."""
+"""shadekit._arrays: the row helpers give numpy's own bits, column by column; arrays made on demand."""
 
 from __future__ import annotations
+
+import pickle
 
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from shadekit._arrays import power_of_two_scale, row_dot, row_norm, unit_rows
+from shadekit._arrays import power_of_two_scale, row_dot, row_norm, unit_rows, zeros_on_demand
 
 FLOATS = st.floats(-1e300, 1e300, allow_nan=False, allow_infinity=False)
 
@@ -27,3 +29,17 @@ def test_row_helpers_give_numpys_bits(a, seed):
     scaled = a / power_of_two_scale(a, axis=1)
     lengths = np.linalg.norm(scaled, axis=1, keepdims=True)
     assert np.array_equal(unit_rows(a), np.divide(scaled, lengths, out=np.zeros_like(scaled), where=lengths > 0))
+
+
+def test_zeros_on_demand_is_an_ordinary_zeroed_array_that_outlives_its_maker() -> None:
+    """The image render returns on a black background: zeros, writable, pickled and viewed as numpy's own."""
+    image = zeros_on_demand((300, 400, 3))
+    assert image.shape == (300, 400, 3) and image.dtype == np.float64 and image.flags.c_contiguous
+    assert not image.any()
+    image[10, 20] = (0.25, 0.5, 1.0)
+    view = image[5:15, 15:25]
+    del image  # the view keeps the memory
+    assert view[5, 5].tolist() == [0.25, 0.5, 1.0] and float(view.sum()) == 1.75
+    assert pickle.loads(pickle.dumps(view)).tolist() == view.tolist()
+    assert zeros_on_demand((0, 3)).shape == (0, 3)
+    assert zeros_on_demand((2, 2), np.uint8).dtype == np.uint8

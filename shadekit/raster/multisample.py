@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as v
-from .._arrays import filled
+from .._arrays import filled, zeros_on_demand
 from .._jit import jit, nonnegative, parallel_for
 from .._memory import ensure_memory
 from ..colors import rgb_to_uint8
@@ -390,7 +390,7 @@ def render(
     )
     rgb, overflow = shade(gbuffer, scene, shadings, model)
     black = not any(scene.background)  # zeroed memory: pages no fragment writes stay untouched
-    image = np.zeros((samples, 3)) if black else filled((samples, 3), scene.background, np.float64)
+    image = zeros_on_demand((samples, 3)) if black else filled((samples, 3), scene.background, np.float64)
     compose(gbuffer.fragments.index, rgb, image)
     image = image.reshape(height * n, width * n, 3)
     if n > 1:
