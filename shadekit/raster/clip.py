@@ -43,6 +43,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .._jit import jit, nonnegative, parallel_for
+from .scratch import scratch
 
 #: Subpixel bits of llvmpipe's fixed-point positions (``FIXED_ORDER`` in ``lp_rast.h``).
 FIXED_ORDER = 8
@@ -172,8 +173,12 @@ def _bounds_part(lo, hi, points, step, out):  # pragma: no cover - compiled
         out[blk, 3], out[blk, 4], out[blk, 5] = x1, y1, z1
 
 
-def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> Projected:
+def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int, reuse: str | None = None) -> Projected:
     """Project points (world coordinates) for a window of ``width`` x ``height`` pixels.
+
+    With ``reuse`` (a name), the record is the thread's scratch memory under that name
+    (:mod:`shadekit.raster.scratch`): for a frame that drops it before it projects under
+    that name again. The screen record's two padding columns are then left as they were.
 
     Examples
     --------
@@ -185,8 +190,12 @@ def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int) -> 
     [[384, 384, 0], [640, 128, 0], [0, 0, 16]]
     """
     n = points.shape[0]
-    screen = np.zeros((n, SCREEN_COLUMNS), np.int32)
-    projected = Projected(np.empty((n, 4)), screen, screen.view(np.float32))
+    if reuse is None:
+        clip, screen = np.empty((n, 4)), np.zeros((n, SCREEN_COLUMNS), np.int32)
+    else:
+        clip = scratch(f"{reuse} clip", (n, 4), np.float64)
+        screen = scratch(f"{reuse} screen", (n, SCREEN_COLUMNS), np.int32)
+    projected = Projected(clip, screen, screen.view(np.float32))
     project_points(points, matrix, *vertex_buffer(points, matrix), width, height, projected)
     return projected
 

@@ -261,7 +261,7 @@ def _draw_scene(
     for a, actor in enumerate(scene.actors):
         surf = actor.surface()
         packed = packed_surface(surf)
-        proj = project(surf.points, matrix, width, height)
+        proj = project(surf.points, matrix, width, height, reuse=f"mesh {a}")  # dropped with the frame
         if offset is not None:  # the clip coordinates, which the fragments are resolved from, stay
             move_to_sample(proj, offset)
         state = _draw(frame, DrawCall(packed.triangles, proj, _NO_SOURCE), a)

@@ -20,6 +20,22 @@ def test_inside_points_are_snapped_window_positions_and_outside_ones_have_outcod
     assert not projected.screen[~inside][:, [SX, SY]].any()
 
 
+def test_a_reused_projection_is_the_same_record_in_the_same_memory():
+    """A frame's projection in the thread's scratch memory: the next one under the name writes over it, bit for bit
+    what a fresh projection holds (but the two padding columns)."""
+    rng = np.random.default_rng(3)
+    first, second = rng.uniform(-1.5, 1.5, (300, 3)), rng.uniform(-1.5, 1.5, (200, 3))
+    eye = np.diag([1.0, 1.0, 1.0, 1.0])
+    a = project(first, eye, 40, 30, reuse="test mesh")
+    np.testing.assert_array_equal(a.screen[:, : CODE + 1], project(first, eye, 40, 30).screen[:, : CODE + 1])
+    b = project(second, eye, 40, 30, reuse="test mesh")
+    fresh = project(second, eye, 40, 30)
+    assert np.shares_memory(a.screen, b.screen) and np.shares_memory(a.clip, b.clip)
+    np.testing.assert_array_equal(b.screen[:, : CODE + 1], fresh.screen[:, : CODE + 1])
+    np.testing.assert_array_equal(b.clip, fresh.clip)
+    assert not np.shares_memory(project(second, eye, 40, 30, reuse="another mesh").screen, b.screen)
+
+
 def test_clipped_pieces_lie_inside_the_view_volume_and_keep_their_source():
     rng = np.random.default_rng(11)
     clip = np.column_stack([rng.uniform(-3, 3, (60, 3)), rng.uniform(-0.5, 2, 60)])
