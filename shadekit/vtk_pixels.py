@@ -9,6 +9,7 @@ light VTK's own pixels. This module renders nothing and needs no VTK.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -17,7 +18,7 @@ import numpy as np
 from .camera import Camera
 from .errors import ValidationError
 from .raster.clip import clip_matrix, project
-from .raster.fragments import Fragments, packed_surface
+from .raster.fragments import Fragments, interpolate, packed_surface
 from .raster.gbuffer import GBuffer
 from .raster.scan import resolve_fragments
 from .scene import Scene, check_scene
@@ -78,8 +79,9 @@ class VTKGBuffer:
 
         Each covered pixel becomes a fragment of VTK's mesh, cell and facing; its
         triangle (of the cell's fan in ``surface.triangles``) and barycentric weights are
-        recovered from VTK's interpolated world position. Depth plays no part in
-        shading and is left at 0.
+        recovered from VTK's interpolated world position, or with ``positions="ray"``
+        found on the pixel centre's ray as :func:`cell_points` found them. Depth plays no
+        part in shading and is left at 0.
 
         Parameters
         ----------
@@ -115,9 +117,15 @@ class VTKGBuffer:
         triangle = np.empty(index.size, dtype=np.int64)
         bary = np.empty((index.size, 3))
         surfaces = tuple(a.surface() for a in scene.actors)
+        matrix = clip_matrix(scene.camera, w / h)
         for k, surf in enumerate(surfaces):
-            here = actor == k
-            triangle[here], bary[here] = _fan_triangle(surf, cell[here], _weights_at(surf, position[here]))
+            here = np.flatnonzero(actor == k)
+            weights = (
+                _weights_on_rays(surf, index[here], matrix, w, h)
+                if self.positions == "ray"
+                else _weights_at(surf, position[here])
+            )
+            triangle[here], bary[here] = _fan_triangle(surf, cell[here], weights)
         frags = Fragments(
             index=index,
             actor=actor.astype(np.int16),
@@ -130,6 +138,20 @@ class VTKGBuffer:
         return GBuffer(scene.window_size, frags, surfaces)
 
 
+def _fans(surf: Surface) -> tuple[np.ndarray, np.ndarray]:
+    """Each cell's first triangle in ``surf.triangles`` and how many its fan has (made once per surface)."""
+    fans = _FANS.get(surf)
+    if fans is None:
+        cells = np.arange(surf.cell_normals.shape[0])
+        first = np.searchsorted(surf.triangle_cells, cells, side="left")
+        fans = _FANS[surf] = (first, np.searchsorted(surf.triangle_cells, cells, side="right") - first)
+    return fans
+
+
+# Surface -> its fans; a Surface is replaced (and its entry dropped) when its mesh changes.
+_FANS: weakref.WeakKeyDictionary[Surface, tuple[np.ndarray, np.ndarray]] = weakref.WeakKeyDictionary()
+
+
 def _fan_triangle(
     surf: Surface, cells: np.ndarray, weights: Callable[[np.ndarray], np.ndarray]
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -140,8 +162,8 @@ def _fan_triangle(
     per pixel), and the fan triangle whose smallest weight is largest is the one the pixel
     lies in.
     """
-    first = np.searchsorted(surf.triangle_cells, cells, side="left")
-    count = np.searchsorted(surf.triangle_cells, cells, side="right") - first
+    starts, counts = _fans(surf)
+    first, count = starts[cells], counts[cells]
     if count.max(initial=1) == 1:  # every cell a triangle: no fan to choose from
         bary = weights(first)
         return first, np.where(np.isfinite(bary), bary, 0.0)
@@ -232,7 +254,9 @@ def cell_points(scene: Scene, actor_id: np.ndarray, cell_id: np.ndarray) -> np.n
             continue
         surf = actor.surface()
         tri, bary = _fan_triangle(surf, cells[pixels], _weights_on_rays(surf, pixels, matrix, w, h))
-        out[pixels] = np.einsum("ni,nij->nj", bary, surf.points[surf.triangles[tri]])
+        position = np.empty((pixels.size, 3))
+        interpolate(bary, tri, surf.triangles, surf.points, position)
+        out[pixels] = position
     return out.reshape(h, w, 3)
 
 
