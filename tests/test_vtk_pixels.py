@@ -71,12 +71,18 @@ def test_cell_points_are_the_points_vtk_interpolates(mesh: pv.PolyData, parallel
     if parallel:
         cam = dataclasses.replace(cam, parallel_projection=True, parallel_scale=0.5 * mesh.length)
     scene = sk.Scene(mesh, camera=cam, window_size=WINDOW)
-    vgb = sk.vtk_gbuffer(scene)
+    with sk.VTKPipeline(scene) as pipe:
+        vgb, by_ray = pipe.gbuffer(normals=False), pipe.gbuffer(normals=False, positions="ray")
     points = cell_points(scene, vgb.actor_id, vgb.cell_id)
     off = np.linalg.norm(points - vgb.position, axis=-1)[vgb.mask] / mesh.length
     assert vgb.mask.sum() > 1000
     assert off.max() < 5e-5 and np.quantile(off, 0.99) < 1e-6  # grazing pixels move most with VTK's float32 ray
     assert not points[~vgb.mask].any()
+    # the pipeline's ray G-buffer holds these points, and its fragments' triangles and weights put them there
+    np.testing.assert_array_equal(by_ray.position, points)
+    frag, surf = by_ray.to_gbuffer(scene).fragments, scene.actors[0].surface()
+    assert np.all(surf.triangle_cells[frag.triangle] == frag.cell)
+    np.testing.assert_allclose(fragment_positions(frag, surf), points.reshape(-1, 3)[frag.index], atol=1e-12)
 
 
 def test_cell_points_light_a_mesh_far_from_the_origin_as_vtk_does() -> None:
