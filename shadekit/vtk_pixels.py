@@ -55,7 +55,7 @@ class VTKGBuffer:
         The shading the normals are for.
     positions : {"vtk", "ray"}
         Where ``position`` comes from: VTK's interpolated positions (value passes), or
-        the point of the pixel's cell under the pixel centre (:func:`cell_points`).
+        the point of the pixel's cell under the pixel centre (:func:`~shadekit.vtk_pixels.cell_points`).
 
     Examples
     --------
@@ -80,7 +80,7 @@ class VTKGBuffer:
         Each covered pixel becomes a fragment of VTK's mesh, cell and facing; its
         triangle (of the cell's fan in ``surface.triangles``) and barycentric weights are
         recovered from VTK's interpolated world position, or with ``positions="ray"``
-        found on the pixel centre's ray as :func:`cell_points` found them. Depth plays no
+        found on the pixel centre's ray as :func:`~shadekit.vtk_pixels.cell_points` found them. Depth plays no
         part in shading and is left at 0.
 
         Parameters
