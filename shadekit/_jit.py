@@ -50,6 +50,7 @@ from llvmlite import ir
 from numba.core import caching, cgutils, sigutils, types
 from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import CPUDispatcher
+from numba.core.runtime import rtsys
 from numba.extending import intrinsic
 
 from .errors import ValidationError
@@ -139,7 +140,13 @@ class _TolerantCacheFile(caching.IndexDataCacheFile):
 
 
 class _TolerantFunctionCache(caching.FunctionCache):
-    """numba's cache of a compiled function, reading its files with :class:`_TolerantCacheFile`."""
+    """numba's cache of a compiled function, reading its files with :class:`_TolerantCacheFile`.
+
+    numba refreshes its compiler's registries before it loads a cached kernel: 0.24 s of imports
+    (numba's implementations of Python and numpy) in every new process, which only compiling needs
+    (numba's compiler refreshes them itself before it compiles). Loading needs numba's runtime, whose
+    functions the cached code calls: :meth:`load_overload` starts that alone.
+    """
 
     def __init__(self, py_func: Any) -> None:
         super().__init__(py_func)
@@ -148,6 +155,11 @@ class _TolerantFunctionCache(caching.FunctionCache):
             filename_base=self._impl.filename_base,
             source_stamp=self._impl.locator.get_source_stamp(),
         )
+
+    def load_overload(self, sig: Any, target_context: Any) -> Any:
+        rtsys.initialize(target_context)
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
 
 
 if _ShadekitCacheLocator not in _CacheImpl._locator_classes:
