@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._arrays import row_norm
 from .camera import Camera
 from .errors import ValidationError
 from .raster.clip import clip_matrix, project
@@ -153,19 +154,19 @@ _FANS: weakref.WeakKeyDictionary[Surface, tuple[np.ndarray, np.ndarray]] = weakr
 
 
 def _fan_triangle(
-    surf: Surface, cells: np.ndarray, weights: Callable[[np.ndarray], np.ndarray]
+    surf: Surface, cells: np.ndarray, weights: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The triangle of each polygon ``cells[i]`` that holds pixel ``i``, and its barycentric weights.
+    """The triangle of each polygon ``cells[i]`` that pixel ``i`` shows, and its barycentric weights.
 
-    Polygons are fans of ``surf.triangles`` (``surf.triangle_cells`` is sorted);
+    Polygons are fans of ``surf.triangles`` (``surf.triangle_cells`` is sorted).
     ``weights(tri)`` gives each pixel's ``(n, 3)`` weights in the triangles ``tri`` (one
-    per pixel), and the fan triangle whose smallest weight is largest is the one the pixel
-    lies in.
+    per pixel; NaN in a triangle of no area) and a score; the fan triangle of the highest
+    score is the one shown.
     """
     starts, counts = _fans(surf)
     first, count = starts[cells], counts[cells]
     if count.max(initial=1) == 1:  # every cell a triangle: no fan to choose from
-        bary = weights(first)
+        bary = weights(first)[0]
         return first, np.where(np.isfinite(bary), bary, 0.0)
     best_tri = first.copy()
     best_bary = np.zeros((cells.size, 3))
@@ -173,17 +174,23 @@ def _fan_triangle(
     for k in range(int(count.max(initial=1))):
         ok = k < count
         tri = np.where(ok, first + k, first)
-        bary = weights(tri)
-        score = np.where(ok & np.isfinite(bary).all(axis=1), bary.min(axis=1), -np.inf)
+        bary, score = weights(tri)
+        score = np.where(ok & np.isfinite(score), score, -np.inf)
         better = score > best_score
         best_tri[better], best_bary[better], best_score[better] = tri[better], bary[better], score[better]
     return best_tri, best_bary
 
 
-def _weights_at(surf: Surface, points: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """Barycentric weights of ``points`` (world, one per pixel) in given triangles: their projection on each plane."""
+def _weights_at(surf: Surface, points: np.ndarray) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """Barycentric weights of ``points`` (world, one per pixel) in given triangles: their projection on each plane.
 
-    def weights(tri: np.ndarray) -> np.ndarray:
+    The score is minus the distance from the point to the triangle (to the point of the
+    triangle that the weights, clipped to the triangle, give): a point VTK interpolated
+    lies on the triangle it was drawn from, to float32 rounding, and a folded polygon's
+    other triangle can hold the point's projection on its own plane.
+    """
+
+    def weights(tri: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         a, b, c = (surf.points[surf.triangles[tri, i]] for i in range(3))
         e1, e2, p = b - a, c - a, points - a
         d11, d12, d22 = (np.einsum("ij,ij->i", x, y) for x, y in ((e1, e1), (e1, e2), (e2, e2)))
@@ -192,24 +199,49 @@ def _weights_at(surf: Surface, points: np.ndarray) -> Callable[[np.ndarray], np.
         safe = np.where(det > 0, det, 1.0)
         w1 = (d22 * dp1 - d12 * dp2) / safe
         w2 = (d11 * dp2 - d12 * dp1) / safe
-        return np.where((det > 0)[:, None], np.stack([1.0 - w1 - w2, w1, w2], axis=1), np.nan)
+        bary = np.where((det > 0)[:, None], np.stack([1.0 - w1 - w2, w1, w2], axis=1), np.nan)
+        inside = np.maximum(bary, 0.0)
+        inside /= inside.sum(axis=1, keepdims=True)  # the weights sum to 1: one of them is positive
+        on_triangle = a + inside[:, 1:2] * e1 + inside[:, 2:3] * e2
+        return bary, -row_norm(points - on_triangle)
 
     return weights
 
 
+def _flat_triangles(surf: Surface) -> np.ndarray:
+    """Which triangles of ``surf`` have no area (a repeated point, or three in a line): ``(T,)`` bool, made once."""
+    flat = _FLAT.get(surf)
+    if flat is None:
+        a, b, c = (surf.points[surf.triangles[:, i]] for i in range(3))
+        flat = _FLAT[surf] = ~np.cross(b - a, c - a).any(axis=1)
+    return flat
+
+
+# Surface -> its triangles of no area; dropped with the Surface.
+_FLAT: weakref.WeakKeyDictionary[Surface, np.ndarray] = weakref.WeakKeyDictionary()
+
+
 def _weights_on_rays(
     surf: Surface, pixels: np.ndarray, matrix: np.ndarray, width: int, height: int
-) -> Callable[[np.ndarray], np.ndarray]:
-    """Barycentric weights, in given triangles, of where the rays through the centres of ``pixels`` meet their planes."""
+) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """Barycentric weights, in given triangles, of where the rays through the centres of ``pixels`` meet their planes.
+
+    The score puts the triangles that hold the pixel centre first, the nearest of them
+    first (as the depth test keeps it: the fan of a folded polygon can cover a pixel
+    twice), and then the others by their smallest weight (a pixel at a polygon's edge,
+    covered on llvmpipe's snapped grid).
+    """
     triangles, clip = packed_surface(surf).triangles, project(surf.points, matrix, width, height).clip
     one_mesh = np.zeros(pixels.size, np.int16)
 
-    def weights(tri: np.ndarray) -> np.ndarray:
+    def weights(tri: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         bary, cell, depth = np.empty((tri.size, 3)), np.empty(tri.size, np.int64), np.empty(tri.size)
         resolve_fragments(
             0, pixels, one_mesh, tri, triangles, clip, surf.triangle_cells, width, height, cell, bary, depth
         )
-        return bary
+        bary[_flat_triangles(surf)[tri]] = np.nan
+        smallest = bary.min(axis=1)
+        return bary, np.where(smallest >= 0.0, 2.0 - depth, smallest)
 
     return weights
 
@@ -223,7 +255,8 @@ def cell_points(scene: Scene, actor_id: np.ndarray, cell_id: np.ndarray) -> np.n
     points (shadekit's rasterizer's weights, :func:`~shadekit.raster.scan.resolve_fragments`),
     so that VTK's pixels need only their ids: it is VTK's position without VTK's float32
     rounding (``tests/test_vtk_pixels.py`` compares the two). A polygon's point is on
-    the triangle of its fan that holds the pixel.
+    the triangle of its fan that holds the pixel centre, the nearest where two do (a
+    folded polygon), leaving out triangles of no area.
 
     Parameters
     ----------

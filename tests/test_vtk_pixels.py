@@ -85,6 +85,35 @@ def test_cell_points_are_the_points_vtk_interpolates(mesh: pv.PolyData, parallel
     np.testing.assert_allclose(fragment_positions(frag, surf), points.reshape(-1, 3)[frag.index], atol=1e-12)
 
 
+def _fans_with_a_catch():
+    """Polygons whose fans hold a triangle of no area, or cover a pixel twice."""
+    theta, phi = np.meshgrid(np.linspace(0, 2 * np.pi, 25), np.linspace(0, np.pi, 13))
+    grid = pv.StructuredGrid(np.sin(phi) * np.cos(theta), np.sin(phi) * np.sin(theta), np.cos(phi))
+    pole_quads = grid.extract_surface(algorithm="dataset_surface")  # at the poles, two points of each quad are one
+    yield "pole quads", pole_quads, sk.Camera(position=(0.3, 0.2, 4.0))
+    pentagon = pv.PolyData(np.array([[-1, -1, 0], [0, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0.0]]), [5, 0, 1, 2, 3, 4])
+    yield "pentagon, a vertex on an edge", pentagon, sk.Camera(position=(0.2, 0.1, 4.0))  # a fan triangle in a line
+    folded = pv.PolyData(np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0.8, 0.2, 1.0]]), [4, 0, 1, 2, 3])
+    yield "folded quad", folded, sk.Camera(position=(0.5, 0.5, 5.0), focal_point=(0.5, 0.5, 0.0))  # fans overlap
+
+
+@pytest.mark.filterwarnings("ignore:.*zero-area faces")  # the pole's point, and the pentagon's point on an edge
+@pytest.mark.parametrize(("mesh", "camera"), [pytest.param(m, c, id=name) for name, m, c in _fans_with_a_catch()])
+def test_fan_triangles_are_the_ones_vtk_shows(mesh: pv.PolyData, camera: sk.Camera) -> None:
+    """A fan triangle of no area never holds a pixel, and where a folded polygon's fan covers a pixel twice the
+    nearer triangle does: on the rays and from VTK's own positions, each pixel lands where VTK's value pass says."""
+    scene = sk.Scene(mesh, camera=camera.reset_clipping_range(mesh.bounds), window_size=(120, 90))
+    with sk.VTKPipeline(scene) as pipe:
+        by_value_pass, by_ray = pipe.gbuffer(normals=False), pipe.gbuffer(normals=False, positions="ray")
+    covered, surf = by_value_pass.mask, scene.actors[0].surface()
+    assert covered.sum() > 500
+    for gb in (by_value_pass, by_ray):
+        frag = gb.to_gbuffer(scene).fragments
+        at = fragment_positions(frag, surf)
+        off = np.linalg.norm(at - by_value_pass.position.reshape(-1, 3)[frag.index], axis=1) / mesh.length
+        assert off.max() < 1e-5, (gb.positions, int((off >= 1e-5).sum()))
+
+
 def test_cell_points_light_a_mesh_far_from_the_origin_as_vtk_does() -> None:
     """Far from the origin VTK's value pass rounds positions to float32 (1e-3 at 1e4), where its shader lights
     shifted points; the cross-check's G-buffer, on the camera's rays, agrees with VTK's lit image within 1 level."""
