@@ -97,14 +97,34 @@ def filled(shape: tuple[int, ...], row: Any, dtype: Any) -> np.ndarray:
     return out
 
 
+def private_mapping(nbytes: int, small_pages: bool = False) -> mmap.mmap:
+    """Zeroed anonymous memory of this process alone (``MAP_PRIVATE``: a forked child gets its own copy on write).
+
+    The system gives its pages as they are first written. With ``small_pages`` it is
+    asked not to use huge pages for it, where it takes the advice.
+
+    >>> len(private_mapping(10))
+    10
+    """
+    if hasattr(mmap, "MAP_PRIVATE"):
+        memory = mmap.mmap(-1, nbytes, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+    else:  # pragma: no cover - Windows: an anonymous mapping is the process's own (there is no fork)
+        memory = mmap.mmap(-1, nbytes)
+    if small_pages and hasattr(mmap, "MADV_NOHUGEPAGE"):
+        try:
+            memory.madvise(mmap.MADV_NOHUGEPAGE)
+        except OSError:  # a system without transparent huge pages: small pages already
+            pass
+    return memory
+
+
 def zeros_on_demand(shape: tuple[int, ...], dtype: Any = np.float64) -> np.ndarray:
     """A new zeroed C-contiguous array whose memory the system gives in small pages, as they are first written.
 
     An image a mesh covers in part is written only under the mesh. numpy's ``zeros`` asks
     for huge pages beyond 4 MiB, and the system then zeroes 2 MiB at each first write: a
     1920 x 1080 float64 image under a sphere took 5 ms to compose, against 3 ms in small
-    pages (0.5 ms into memory already there). Where the system takes no such advice,
-    numpy's ``zeros``.
+    pages (0.5 ms into memory already there).
 
     >>> image = zeros_on_demand((4, 6, 3))
     >>> image.shape, image.dtype, float(image.max()), image.flags.writeable
@@ -112,11 +132,9 @@ def zeros_on_demand(shape: tuple[int, ...], dtype: Any = np.float64) -> np.ndarr
     """
     dtype = np.dtype(dtype)
     nbytes = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
-    if nbytes == 0 or not hasattr(mmap, "MADV_NOHUGEPAGE"):
+    if nbytes == 0:
         return np.zeros(shape, dtype)
-    memory = mmap.mmap(-1, nbytes)
-    memory.madvise(mmap.MADV_NOHUGEPAGE)
-    return np.frombuffer(memory, dtype).reshape(shape)
+    return np.frombuffer(private_mapping(nbytes, small_pages=True), dtype).reshape(shape)
 
 
 def frozen(arr: Any) -> np.ndarray:

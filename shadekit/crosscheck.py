@@ -231,8 +231,9 @@ def _measured(shading: str, checks: list[_Check]) -> list[Measurement]:
 
 
 #: Peak bytes per window pixel of a cross-check (VTK's window, both G-buffers, the images of
-#: every check): 582 measured on the built-in scene at 1200x900 (peak RSS against 400x300), rounded up.
-CROSSCHECK_BYTES_PER_PIXEL = 640
+#: every check): 393 measured on the built-in scene at 1200x900 (peak RSS against 400x300; 582 when VTK's
+#: positions came from value passes), rounded up.
+CROSSCHECK_BYTES_PER_PIXEL = 448
 
 
 def crosscheck(

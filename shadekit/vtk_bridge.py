@@ -508,10 +508,12 @@ class VTKPipeline:
         return actor_id.astype(np.int32), cell_id
 
     def gbuffer(self, *, normals: bool = True, positions: str = "vtk") -> VTKGBuffer:
-        """Read VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass, and 3 value passes per array and mesh.
+        """Read VTK's per-pixel surface (see :func:`vtk_gbuffer`): an id pass, and 3 value passes per array and mesh read.
 
-        Read once per pipeline; ``normals=False`` skips the normals' value passes
-        (``normal`` is then ``None``) for callers that interpolate their own.
+        The last one read is kept: asked again with the same ``positions`` it is returned
+        (its normals read when first asked for), and the ids are read once per pipeline.
+        ``normals=False`` skips the normals' value passes (``normal`` is then ``None``) for
+        callers that interpolate their own.
 
         Parameters
         ----------

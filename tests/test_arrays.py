@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import os
 import pickle
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -43,3 +45,15 @@ def test_zeros_on_demand_is_an_ordinary_zeroed_array_that_outlives_its_maker() -
     assert pickle.loads(pickle.dumps(view)).tolist() == view.tolist()
     assert zeros_on_demand((0, 3)).shape == (0, 3)
     assert zeros_on_demand((2, 2), np.uint8).dtype == np.uint8
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this system")
+def test_zeros_on_demand_is_this_process_own():
+    """A forked child that writes into a render's image writes into its own copy (the memory is private)."""
+    image = zeros_on_demand((64, 48, 3))
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover - the child
+        image[:] = 1.0
+        os._exit(0)
+    os.waitpid(pid, 0)
+    assert not image.any()

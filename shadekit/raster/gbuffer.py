@@ -261,7 +261,8 @@ def _draw_scene(
     for a, actor in enumerate(scene.actors):
         surf = actor.surface()
         packed = packed_surface(surf)
-        proj = project(surf.points, matrix, width, height, reuse=f"mesh {a}")  # dropped with the frame
+        # the first mesh's projection is scratch memory, dropped with the frame (one mesh's, however many a scene has)
+        proj = project(surf.points, matrix, width, height, reuse="first mesh" if a == 0 else None)
         if offset is not None:  # the clip coordinates, which the fragments are resolved from, stay
             move_to_sample(proj, offset)
         state = _draw(frame, DrawCall(packed.triangles, proj, _NO_SOURCE), a)

@@ -1,13 +1,15 @@
 """Scratch memory of the rasterizer: buffers a frame works in and drops, kept per thread for the next frame.
 
 A frame of a million triangles at 1920 x 1080 works in some 100 MB of buffers that live
-only while it is drawn: the depth, code and mesh buffers, and the bin entries of its
-triangles. Fresh from the allocator each frame, their pages are faulted in and zeroed by
+only while it is drawn: the depth, code and mesh buffers, the bin entries of its
+triangles, and the projection of its first mesh (one mesh's, so that a scene of many meshes
+keeps no more). Fresh from the allocator each frame, their pages are faulted in and zeroed by
 the operating system every time, which cost a quarter of such a frame (80 ms against 60
 ms with the pages kept). :func:`scratch` hands out the same memory again to the next
 frame of the thread, and keeps at most :data:`MAX_KEPT_BYTES` per buffer, so that one
 huge render does not hold its memory afterwards. Nothing that leaves a render is ever
-scratch memory. A buffer written only in part (``sparse``) is an anonymous memory mapping,
+scratch memory. A buffer written only in part (``sparse``) is an anonymous memory mapping
+(the process's own: a forked child copies what it writes),
 whose pages the system gives only as they are first written: setup writes only the start
 of each chunk's rows of bin entries, and numpy, which asks for huge pages, would have all
 of them zeroed (640 MiB resident instead of 10 MiB for the entries of 10 million
@@ -16,10 +18,11 @@ triangles); the others are numpy's, whose huge pages suit the random writes of a
 
 from __future__ import annotations
 
-import mmap
 import threading
 
 import numpy as np
+
+from .._arrays import private_mapping
 
 #: The largest buffer kept for the next frame (larger ones are allocated each time and let go).
 MAX_KEPT_BYTES = 256 * 2**20
@@ -49,7 +52,7 @@ def scratch(name: str, shape: tuple[int, ...], dtype: type | np.dtype, sparse: b
     held = buffers.get(name)
     if held is None or held.nbytes < nbytes:
         size = max(nbytes, 1)
-        held = np.frombuffer(mmap.mmap(-1, size), np.uint8) if sparse else np.empty(size, np.uint8)
+        held = np.frombuffer(private_mapping(size), np.uint8) if sparse else np.empty(size, np.uint8)
         if nbytes <= MAX_KEPT_BYTES:
             buffers[name] = held
         else:

@@ -424,3 +424,18 @@ def test_renders_in_several_threads_at_once_match_one_alone():
     with ThreadPoolExecutor(4) as pool:
         together = list(pool.map(lambda s: np.asarray(sk.render(s)), scenes * 3))
     assert all(np.array_equal(image, alone[k % 4]) for k, image in enumerate(together))
+
+
+def test_a_scene_of_many_meshes_keeps_one_meshs_projection():
+    """Scratch memory is kept for one mesh's projection, however many meshes a scene has; the others are let go."""
+    from shadekit.raster.scratch import kept_bytes
+
+    meshes = [pv.Sphere(center=(k, 0, 0), theta_resolution=80, phi_resolution=80) for k in range(5)]
+    one = sk.Scene(meshes[0], window_size=(64, 48))
+    sk.rasterize(one)
+    kept = kept_bytes()
+    many = sk.Scene(meshes, window_size=(64, 48))
+    gb = sk.rasterize(many)
+    assert kept_bytes() == kept  # the same frame buffers and the first mesh's projection
+    assert set(np.unique(gb.actor[gb.mask]).tolist()) == {0, 1, 2, 3, 4}
+    np.testing.assert_array_equal(sk.rasterize(many).cell, gb.cell)
