@@ -213,7 +213,7 @@ def _flat_triangles(surf: Surface) -> np.ndarray:
     flat = _FLAT.get(surf)
     if flat is None:
         a, b, c = (surf.points[surf.triangles[:, i]] for i in range(3))
-        flat = _FLAT[surf] = ~np.cross(b - a, c - a).any(axis=1)
+        flat = _FLAT[surf] = np.all(np.cross(b - a, c - a) == 0.0, axis=1)
     return flat
 
 
