@@ -34,6 +34,7 @@ Examples
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import multiprocessing
 import os
@@ -42,7 +43,7 @@ import traceback
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from ._validate import MAX_WINDOW_SIDE
 from .kernel_cache import compiling_beside, kernel_cache, warmup
@@ -348,13 +349,7 @@ def _crosscheck_all(scenes: list[Any], shadings: tuple[str, ...], jobs: int) -> 
     """crosscheck_many over the scenes, with ``jobs`` workers and a progress bar."""
     from .batch import crosscheck_many
 
-    jobs = _jobs(jobs)
-    _announce_compiling()
-    with (
-        compiling_beside(jobs == 1 and not kernel_cache(("shadekit._reflection_kernel",))["warm"]),
-        _Progress("compare", len(scenes)) as progress,
-        _executor(jobs, len(scenes)) as executor,
-    ):
+    with _Progress("compare", len(scenes)) as progress, _executor(jobs, len(scenes)) as executor:
         return crosscheck_many(scenes, executor, shadings, on_done=lambda i, _: progress.advance())
 
 
@@ -425,12 +420,16 @@ def _compare(args: argparse.Namespace) -> int:
     from .io import read_scene
     from .report import prepare_output
 
-    paths = [Path(p) for p in args.scene] or [DEFAULT_SCENE]
-    scenes = [_sized(read_scene(path), args.window_size) for path in paths]
-    out = Path(args.out)
-    prepare_output(out, "--out")  # before the renders: a bad --out fails at once
-    _quiet_vtk()
-    reports = _crosscheck_all(scenes, tuple(dict.fromkeys(args.shading)), args.jobs)
+    jobs = _jobs(args.jobs)
+    _announce_compiling()
+    # on a cold cache a child compiles the reflection model from here on, while this process reads the scenes
+    with compiling_beside(jobs == 1 and not kernel_cache(("shadekit._reflection_kernel",))["warm"]):
+        paths = [Path(p) for p in args.scene] or [DEFAULT_SCENE]
+        scenes = [_sized(read_scene(path), args.window_size) for path in paths]
+        out = Path(args.out)
+        prepare_output(out, "--out")  # before the renders: a bad --out fails at once
+        _quiet_vtk()
+        reports = _crosscheck_all(scenes, tuple(dict.fromkeys(args.shading)), jobs)
     if len(reports) > 1:
         return _summary(reports, paths, out, args.json)
     report, path = reports[0], paths[0]
@@ -628,5 +627,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
 
 
+def run() -> NoReturn:
+    """The ``shadekit`` console script: :func:`main`, then exit with its status.
+
+    Before the interpreter shuts down, every object left is moved out of the garbage
+    collector's reach (:func:`gc.freeze`): Python's collections while it shuts down
+    traverse the whole heap that numba, VTK and PyVista leave, 0.2 s of a warm
+    ``shadekit compare``, to free memory the system frees anyway. Exit handlers still run.
+    """
+    status = main()
+    gc.freeze()
+    sys.exit(status)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()
