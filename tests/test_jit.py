@@ -12,8 +12,10 @@ import textwrap
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+import shadekit as sk
 from shadekit import _jit
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -143,6 +145,50 @@ def test_warmup_fills_what_compare_and_a_plotter_check_use(tmp_path):
     )
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout.strip().splitlines()[-1]) == {"status": 0, "compiled": []}
+
+
+# A child that renders the shadings named in argv[1] and prints which kernels it compiled and the images' sums.
+_RENDERS = textwrap.dedent(
+    """
+    import json, sys
+    from numba.core import event
+    compiled = []
+    class Count(event.Listener):
+        def on_start(self, ev):
+            compiled.append(ev.data["dispatcher"].py_func.__qualname__)
+        def on_end(self, ev):
+            pass
+    event.register("numba:compile", Count())
+    import numpy as np
+    import shadekit as sk
+    scene = sk.Scene(sk.bunny(), window_size=(64, 48))
+    sums = {s: float(np.asarray(sk.render(scene, shading=s)).sum()) for s in sys.argv[1].split(",")}
+    print(json.dumps({"compiled": compiled, "sums": sums}))
+    """
+)
+
+
+@pytest.mark.slow
+def test_a_partly_warm_cache_loads_some_kernels_compiles_the_rest_and_draws_the_same(tmp_path):
+    """Loading skips numba's registry refresh: a process that loads kernels and then compiles others still works."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT))
+
+    def renders(shadings: str) -> dict:
+        run = subprocess.run(
+            [sys.executable, "-c", _RENDERS, shadings], env=env, capture_output=True, text=True, timeout=900
+        )
+        assert run.returncode == 0, run.stderr
+        return json.loads(run.stdout.strip().splitlines()[-1])
+
+    flat = renders("flat")  # an empty cache: the rasterizer's kernels and flat shading's
+    both = renders("flat,phong")  # loads those, then compiles Phong shading's
+    again = renders("flat,phong")  # loads everything
+    assert "_raster_part" in flat["compiled"] and "_raster_part" not in both["compiled"]
+    assert "_interpolate_surface_part" in both["compiled"] and again["compiled"] == []
+    scene = sk.Scene(sk.bunny(), window_size=(64, 48))
+    here = {s: float(np.asarray(sk.render(scene, shading=s)).sum()) for s in ("flat", "phong")}
+    assert flat["sums"]["flat"] == both["sums"]["flat"] == again["sums"]["flat"] == here["flat"]
+    assert both["sums"]["phong"] == again["sums"]["phong"] == here["phong"]
 
 
 def test_parallel_for_covers_every_item_once_in_order_on_any_thread_count():
