@@ -145,7 +145,8 @@ class _TolerantFunctionCache(caching.FunctionCache):
     numba refreshes its compiler's registries before it loads a cached kernel: 0.24 s of imports
     (numba's implementations of Python and numpy) in every new process, which only compiling needs
     (numba's compiler refreshes them itself before it compiles). Loading needs numba's runtime, whose
-    functions the cached code calls: :meth:`load_overload` starts that alone.
+    functions the cached code calls: :meth:`load_overload` starts that alone. It calls numba's
+    private loading steps; a numba without them loads as numba does.
     """
 
     def __init__(self, py_func: Any) -> None:
@@ -157,9 +158,13 @@ class _TolerantFunctionCache(caching.FunctionCache):
         )
 
     def load_overload(self, sig: Any, target_context: Any) -> Any:
+        try:
+            load, guard = self._load_overload, self._guard_against_spurious_io_errors
+        except AttributeError:  # a numba whose cache loads otherwise: its own way, registries refreshed
+            return super().load_overload(sig, target_context)
         rtsys.initialize(target_context)
-        with self._guard_against_spurious_io_errors():
-            return self._load_overload(sig, target_context)
+        with guard():
+            return load(sig, target_context)
 
 
 if _ShadekitCacheLocator not in _CacheImpl._locator_classes:
