@@ -110,6 +110,22 @@ def test_constant_arguments_do_not_compile_a_kernel_once_per_value(tmp_path):
     assert json.loads(run.stdout) == [[[1.0, 1.0, 1.0]], 1, 1, 1]
 
 
+# The start of a child that lists in ``compiled`` the kernels it compiles (its code goes on after it).
+_COUNT_COMPILES = textwrap.dedent(
+    """
+    import json, sys
+    from numba.core import event
+    compiled = []
+    class Count(event.Listener):
+        def on_start(self, ev):
+            compiled.append(ev.data["dispatcher"].py_func.__qualname__)
+        def on_end(self, ev):
+            pass
+    event.register("numba:compile", Count())
+    """
+)
+
+
 @pytest.mark.slow
 def test_warmup_fills_what_compare_and_a_plotter_check_use(tmp_path):
     """After ``shadekit warmup`` on an empty cache, ``compare`` and a plotter's cross-check compile nothing."""
@@ -118,17 +134,8 @@ def test_warmup_fills_what_compare_and_a_plotter_check_use(tmp_path):
         [sys.executable, "-m", "shadekit.cli", "warmup"], env=env, capture_output=True, text=True, timeout=900
     )
     assert warm.returncode == 0, warm.stderr
-    code = textwrap.dedent(
+    code = _COUNT_COMPILES + textwrap.dedent(
         """
-        import json, sys
-        from numba.core import event
-        compiled = []
-        class Count(event.Listener):
-            def on_start(self, ev):
-                compiled.append(ev.data["dispatcher"].py_func.__qualname__)
-            def on_end(self, ev):
-                pass
-        event.register("numba:compile", Count())
         import pyvista as pv
         import shadekit as sk
         from shadekit.cli import main
@@ -148,17 +155,8 @@ def test_warmup_fills_what_compare_and_a_plotter_check_use(tmp_path):
 
 
 # A child that renders the shadings named in argv[1] and prints which kernels it compiled and the images' sums.
-_RENDERS = textwrap.dedent(
+_RENDERS = _COUNT_COMPILES + textwrap.dedent(
     """
-    import json, sys
-    from numba.core import event
-    compiled = []
-    class Count(event.Listener):
-        def on_start(self, ev):
-            compiled.append(ev.data["dispatcher"].py_func.__qualname__)
-        def on_end(self, ev):
-            pass
-    event.register("numba:compile", Count())
     import numpy as np
     import shadekit as sk
     scene = sk.Scene(sk.bunny(), window_size=(64, 48))
@@ -192,10 +190,6 @@ def test_a_partly_warm_cache_loads_some_kernels_compiles_the_rest_and_draws_the_
 
 
 def test_parallel_for_covers_every_item_once_in_order_on_any_thread_count():
-    import numpy as np
-
-    import shadekit as sk
-
     before = sk.set_threads(3)
     try:
         for n in (0, 1, 2, 5, 24, 1001):
@@ -218,10 +212,6 @@ def test_parallel_for_covers_every_item_once_in_order_on_any_thread_count():
 
 
 def test_an_error_in_a_part_is_raised_once_the_parts_under_way_have_ended():
-    import numpy as np
-
-    import shadekit as sk
-
     running, ended = [], []
 
     def fail_first(lo, hi):
@@ -246,8 +236,6 @@ def test_an_error_in_a_part_is_raised_once_the_parts_under_way_have_ended():
 
 @pytest.mark.parametrize("bad", [0, -1, 1.5, True, "2"])
 def test_set_threads_refuses_what_is_not_a_count(bad):
-    import shadekit as sk
-
     with pytest.raises(sk.ValidationError, match="number of threads"):
         sk.set_threads(bad)
 
@@ -257,10 +245,7 @@ def test_a_forked_child_runs_the_kernels_on_threads_of_its_own():
     """The parent's helper threads are not in a forked child: it starts its own pool (no hang)."""
     import multiprocessing
 
-    import numpy as np
     import pyvista as pv
-
-    import shadekit as sk
 
     scene = sk.Scene(pv.Sphere(), window_size=(64, 48))
     before = sk.set_threads(2)
@@ -274,8 +259,4 @@ def test_a_forked_child_runs_the_kernels_on_threads_of_its_own():
 
 
 def _render_sum(scene) -> float:
-    import numpy as np
-
-    import shadekit as sk
-
     return float(np.asarray(sk.render(scene)).sum())
