@@ -17,8 +17,8 @@ task, so the same call runs on a local process pool or on a cluster::
 Scenes and reports travel by pickle (a Scene pickles with its meshes); a scene file is
 sent as its path and read by the worker, which then needs the file too (on a cluster,
 a shared file system). Start worker processes with ``"spawn"`` (or ``"forkserver"``): a
-forked copy of a process whose VTK context already started can hang. Each worker compiles nothing when shadekit's kernel cache is warm (``shadekit
-warmup``).
+forked copy of a process whose VTK context already started can hang. Each worker compiles
+nothing when shadekit's kernel cache is warm (``shadekit warmup``).
 """
 
 from __future__ import annotations
