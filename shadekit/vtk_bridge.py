@@ -56,7 +56,7 @@ from .lights import VTK_MAX_LIGHTS
 from .material import Material
 from .scene import MeshActor, Scene, check_scene, describe_mesh
 from .shading import SHADINGS
-from .vtk_pixels import POSITIONS, VTKGBuffer, cell_points, front_facing
+from .vtk_pixels import POSITIONS, VTKGBuffer, front_facing, ray_fragments
 
 #: Cell ids are packed into 24-bit RGB (0 is the background).
 MAX_CELLS = 2**24 - 1
@@ -540,10 +540,11 @@ class VTKPipeline:
             return known
         actor_id, cell_id = (known.actor_id, known.cell_id) if known is not None else self.cell_ids()
         mask = actor_id >= 0
+        fans = None
         if known is not None and known.positions == positions:
-            position = known.position
+            position, fans = known.position, known.fans
         elif positions == "ray":
-            position = cell_points(self.scene, actor_id, cell_id)
+            position, fans = ray_fragments(self.scene, actor_id, cell_id)
         else:
             position = self.point_values(_POSITION, actor_id)
         a_ids, c_ids, pos = actor_id[mask], cell_id[mask], position[mask]
@@ -565,6 +566,7 @@ class VTKPipeline:
             front_facing=_scatter(mask, front, None),
             shading=self.shading,
             positions=positions,
+            fans=fans,
         )
         return self._gbuffer
 

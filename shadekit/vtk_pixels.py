@@ -57,6 +57,11 @@ class VTKGBuffer:
     positions : {"vtk", "ray"}
         Where ``position`` comes from: VTK's interpolated positions (value passes), or
         the point of the pixel's cell under the pixel centre (:func:`~shadekit.vtk_pixels.cell_points`).
+    fans : tuple of (N,) int and (N, 3) float64, or None
+        The triangle of each covered pixel's cell fan and its barycentric weights (the
+        pixels in ``np.flatnonzero(mask)`` order), where they were found with the
+        positions (:func:`~shadekit.vtk_pixels.ray_fragments`); :meth:`to_gbuffer`
+        finds them otherwise.
 
     Examples
     --------
@@ -74,15 +79,16 @@ class VTKGBuffer:
     front_facing: np.ndarray
     shading: str
     positions: str = "vtk"
+    fans: tuple[np.ndarray, np.ndarray] | None = None
 
     def to_gbuffer(self, scene: Scene) -> GBuffer:
         """Turn VTK's pixels into shadekit's :class:`~shadekit.GBuffer`, for shadekit's shaders to light.
 
         Each covered pixel becomes a fragment of VTK's mesh, cell and facing; its
         triangle (of the cell's fan in ``surface.triangles``) and barycentric weights are
-        recovered from VTK's interpolated world position, or with ``positions="ray"``
-        found on the pixel centre's ray as :func:`~shadekit.vtk_pixels.cell_points` found them. Depth plays no
-        part in shading and is left at 0.
+        those found with the positions (``fans``), or else recovered from VTK's
+        interpolated world position (with ``positions="ray"``: found again on the pixel
+        centre's ray). Depth plays no part in shading and is left at 0.
 
         Parameters
         ----------
@@ -114,19 +120,12 @@ class VTKGBuffer:
         index = np.flatnonzero(self.mask.ravel())
         actor = self.actor_id.ravel()[index]
         cell = self.cell_id.ravel()[index].astype(np.int64)
-        position = self.position.reshape(-1, 3)[index]
-        triangle = np.empty(index.size, dtype=np.int64)
-        bary = np.empty((index.size, 3))
+        if self.fans is not None:
+            triangle, bary = self.fans
+        else:
+            at = None if self.positions == "ray" else self.position.reshape(-1, 3)[index]
+            triangle, bary = _pixel_fans(scene, (w, h), index, actor, cell, at)
         surfaces = tuple(a.surface() for a in scene.actors)
-        matrix = clip_matrix(scene.camera, w / h)
-        for k, surf in enumerate(surfaces):
-            here = np.flatnonzero(actor == k)
-            weights = (
-                _weights_on_rays(surf, index[here], matrix, w, h)
-                if self.positions == "ray"
-                else _weights_at(surf, position[here])
-            )
-            triangle[here], bary[here] = _fan_triangle(surf, cell[here], weights)
         frags = Fragments(
             index=index,
             actor=actor.astype(np.int16),
@@ -246,6 +245,62 @@ def _weights_on_rays(
     return weights
 
 
+def _pixel_fans(
+    scene: Scene, size: tuple[int, int], index: np.ndarray, actor: np.ndarray, cell: np.ndarray, at: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The fan triangle and barycentric weights of the pixels ``index`` (flat, of a window of ``size``), showing
+    cell ``cell`` of mesh ``actor``: on the pixel centres' rays, or at the world points ``at`` where given."""
+    w, h = size
+    triangle, bary = np.empty(index.size, dtype=np.int64), np.empty((index.size, 3))
+    matrix = clip_matrix(scene.camera, w / h)
+    for k, actor_k in enumerate(scene.actors):
+        here = np.flatnonzero(actor == k)
+        if here.size == 0:
+            continue
+        surf = actor_k.surface()
+        weights = _weights_on_rays(surf, index[here], matrix, w, h) if at is None else _weights_at(surf, at[here])
+        triangle[here], bary[here] = _fan_triangle(surf, cell[here], weights)
+    return triangle, bary
+
+
+def ray_fragments(
+    scene: Scene, actor_id: np.ndarray, cell_id: np.ndarray
+) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:
+    """:func:`cell_points`, and the fan triangle and weights each covered pixel's point was interpolated with.
+
+    Returns
+    -------
+    points : (H, W, 3) float64
+        As :func:`cell_points`.
+    fans : tuple of (N,) int and (N, 3) float64
+        The triangle (of ``surface.triangles``) and barycentric weights of each covered
+        pixel (``actor_id >= 0``, in ``np.flatnonzero`` order): a :class:`VTKGBuffer`'s ``fans``.
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv, shadekit as sk
+    >>> plane = pv.Plane(i_size=4, j_size=4, i_resolution=1, j_resolution=1)  # z = 0, filling the window
+    >>> scene = sk.Scene(plane, camera=sk.Camera(position=(0, 0, 2)), window_size=(8, 6))
+    >>> points, (triangle, bary) = ray_fragments(scene, np.zeros((6, 8), int), np.zeros((6, 8), int))
+    >>> triangle.shape, bool(np.allclose(bary.sum(axis=1), 1.0))
+    ((48,), True)
+    """
+    h, w = actor_id.shape
+    index = np.flatnonzero(actor_id.ravel() >= 0)
+    actor, cell = actor_id.ravel()[index], cell_id.ravel()[index].astype(np.int64)
+    triangle, bary = _pixel_fans(scene, (w, h), index, actor, cell, None)
+    out = np.zeros((h * w, 3))
+    for k, actor_k in enumerate(scene.actors):
+        here = np.flatnonzero(actor == k)
+        if here.size == 0:
+            continue
+        surf = actor_k.surface()
+        position = np.empty((here.size, 3))
+        interpolate(bary[here], triangle[here], surf.triangles, surf.points, position)
+        out[index[here]] = position
+    return out.reshape(h, w, 3), (triangle, bary)
+
+
 def cell_points(scene: Scene, actor_id: np.ndarray, cell_id: np.ndarray) -> np.ndarray:
     """The point of each pixel's cell under the pixel centre: ``(H, W, 3)`` float64, 0 where ``actor_id`` is -1.
 
@@ -277,20 +332,7 @@ def cell_points(scene: Scene, actor_id: np.ndarray, cell_id: np.ndarray) -> np.n
     >>> bool(np.allclose(points[0, 0], corner)), bool(np.allclose(points[..., 2], 0.0))
     (True, True)
     """
-    h, w = actor_id.shape
-    out = np.zeros((h * w, 3))
-    matrix = clip_matrix(scene.camera, w / h)
-    actors, cells = actor_id.ravel(), cell_id.ravel().astype(np.int64)
-    for k, actor in enumerate(scene.actors):
-        pixels = np.flatnonzero(actors == k)
-        if pixels.size == 0:
-            continue
-        surf = actor.surface()
-        tri, bary = _fan_triangle(surf, cells[pixels], _weights_on_rays(surf, pixels, matrix, w, h))
-        position = np.empty((pixels.size, 3))
-        interpolate(bary, tri, surf.triangles, surf.points, position)
-        out[pixels] = position
-    return out.reshape(h, w, 3)
+    return ray_fragments(scene, actor_id, cell_id)[0]
 
 
 def front_facing(cam: Camera, normals: np.ndarray, positions: np.ndarray) -> np.ndarray:

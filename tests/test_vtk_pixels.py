@@ -45,6 +45,28 @@ def test_to_gbuffer_recovers_vtks_cells_and_positions() -> None:
         vgb.to_gbuffer(sk.Scene(pv.Sphere(), window_size=(20, 10)))
 
 
+def test_a_ray_gbuffer_keeps_the_fans_its_points_were_found_with() -> None:
+    """to_gbuffer of a ray G-buffer takes the triangles and weights its positions came from, mesh by mesh: the
+    same as finding them again, and the fragments sit at the G-buffer's positions."""
+    plane = pv.Plane(i_size=1.0, j_size=1.0, i_resolution=5, j_resolution=4)  # quads: fans of two triangles
+    scene = sk.Scene(
+        [sk.MeshActor(pv.Sphere(radius=0.4)), sk.MeshActor(plane.translate((0, 0, -0.5)))],
+        camera=sk.Camera(position=(0.4, 0.3, 3.0)),
+        window_size=WINDOW,
+    )
+    with sk.VTKPipeline(scene) as pipe:
+        by_ray = pipe.gbuffer(normals=False, positions="ray")
+    assert by_ray.fans is not None and set(np.unique(by_ray.actor_id[by_ray.mask])) == {0, 1}
+    kept = by_ray.to_gbuffer(scene).fragments
+    again = dataclasses.replace(by_ray, fans=None).to_gbuffer(scene).fragments
+    np.testing.assert_array_equal(kept.triangle, again.triangle)
+    np.testing.assert_array_equal(kept.barycentric, again.barycentric)
+    for k, actor in enumerate(scene.actors):
+        here = kept.actor == k
+        at = fragment_positions(kept.subset(np.flatnonzero(here)), actor.surface())
+        np.testing.assert_array_equal(at, by_ray.position.reshape(-1, 3)[kept.index[here]])
+
+
 def test_front_facing_in_perspective_and_parallel_projection():
     normals = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]])
     points = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 6.0]])  # the second lies behind the eye's plane
