@@ -97,11 +97,12 @@ def filled(shape: tuple[int, ...], row: Any, dtype: Any) -> np.ndarray:
     return out
 
 
-def private_mapping(nbytes: int, small_pages: bool = False) -> mmap.mmap:
+def private_mapping(nbytes: int) -> mmap.mmap:
     """Zeroed anonymous memory of this process alone (``MAP_PRIVATE``: a forked child gets its own copy on write).
 
-    The system gives its pages as they are first written. With ``small_pages`` it is
-    asked not to use huge pages for it, where it takes the advice.
+    For memory written only in part: the system gives its pages as they are first written,
+    and is asked for small ones (no transparent huge pages, where it takes the advice; a
+    system that makes huge pages of every mapping would zero 2 MiB at each first write).
 
     >>> len(private_mapping(10))
     10
@@ -110,7 +111,7 @@ def private_mapping(nbytes: int, small_pages: bool = False) -> mmap.mmap:
         memory = mmap.mmap(-1, nbytes, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
     else:  # pragma: no cover - Windows: an anonymous mapping is the process's own (there is no fork)
         memory = mmap.mmap(-1, nbytes)
-    if small_pages and hasattr(mmap, "MADV_NOHUGEPAGE"):
+    if hasattr(mmap, "MADV_NOHUGEPAGE"):
         try:
             memory.madvise(mmap.MADV_NOHUGEPAGE)
         except OSError:  # a system without transparent huge pages: small pages already
@@ -134,7 +135,7 @@ def zeros_on_demand(shape: tuple[int, ...], dtype: Any = np.float64) -> np.ndarr
     nbytes = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
     if nbytes == 0:
         return np.zeros(shape, dtype)
-    return np.frombuffer(private_mapping(nbytes, small_pages=True), dtype).reshape(shape)
+    return np.frombuffer(private_mapping(nbytes), dtype).reshape(shape)
 
 
 def frozen(arr: Any) -> np.ndarray:

@@ -11,7 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from shadekit._arrays import power_of_two_scale, row_dot, row_norm, unit_rows, zeros_on_demand
+from shadekit._arrays import power_of_two_scale, private_mapping, row_dot, row_norm, unit_rows, zeros_on_demand
 
 FLOATS = st.floats(-1e300, 1e300, allow_nan=False, allow_infinity=False)
 
@@ -57,3 +57,26 @@ def test_zeros_on_demand_is_this_process_own():
         os._exit(0)
     os.waitpid(pid, 0)
     assert not image.any()
+
+
+@pytest.mark.skipif(
+    not (os.path.exists("/proc/self/smaps") and os.path.exists("/sys/kernel/mm/transparent_hugepage")),
+    reason="no transparent huge pages, or no /proc/self/smaps, on this system",
+)
+def test_private_mappings_ask_for_small_pages():
+    """Memory written in part (the on-demand image, setup's sparse bin entries) is marked no-huge-pages
+    (``nh`` in the kernel's flags of the mapping): a system that makes huge pages of every mapping zeroes 2 MiB
+    at each first write."""
+    memory = private_mapping(8 * 2**20)
+    start = np.frombuffer(memory, np.uint8).ctypes.data
+    flags = None
+    with open("/proc/self/smaps") as smaps:
+        for line in smaps:
+            first = line.split()[0]
+            if "-" in first and ":" not in first:
+                low, high = (int(x, 16) for x in first.split("-"))
+                inside = low <= start < high
+            elif inside and first == "VmFlags:":
+                flags = line.split()[1:]
+                break
+    assert flags is not None and "nh" in flags
