@@ -34,6 +34,21 @@ def row_norm(vectors: np.ndarray) -> np.ndarray:
     return np.sqrt(row_dot(vectors, vectors))
 
 
+def row_max(values: np.ndarray) -> np.ndarray:
+    """``values.max(axis=1)`` of an ``(N, k)`` array (``k >= 1``), the same values, column by column.
+
+    numpy's reduce over rows of a few values is several times slower than ``np.maximum``
+    of whole columns; NaN propagates as in both.
+
+    >>> row_max(np.array([[1.0, 5.0, 2.0], [-1.0, -3.0, -2.0]])).tolist()
+    [5.0, -1.0]
+    """
+    largest = values[:, 0].copy()
+    for c in range(1, values.shape[1]):
+        np.maximum(largest, values[:, c], out=largest)
+    return largest
+
+
 def unit_rows(vectors: np.ndarray, lengths: np.ndarray | None = None) -> np.ndarray:
     """Each row divided by its length; a zero row stays zero (no NaN).
 
@@ -60,11 +75,8 @@ def power_of_two_scale(values: np.ndarray, axis: int | None = None) -> np.ndarra
     [[4.0], [1.0]]
     """
     magnitude = np.abs(values)
-    if axis == 1 and magnitude.ndim == 2 and magnitude.shape[1] > 0:  # column by column: numpy's reduce is slow
-        largest = magnitude[:, 0].copy()
-        for c in range(1, magnitude.shape[1]):
-            np.maximum(largest, magnitude[:, c], out=largest)
-        largest = largest[:, None]
+    if axis == 1 and magnitude.ndim == 2 and magnitude.shape[1] > 0:
+        largest = row_max(magnitude)[:, None]
     else:
         largest = np.max(magnitude, axis=axis, keepdims=axis is not None)
     _, exponent = np.frexp(largest)

@@ -36,6 +36,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ._arrays import row_max
 from ._typing import ArrayLike
 from .errors import ValidationError
 
@@ -233,7 +234,7 @@ def row_metrics(diff: np.ndarray) -> DifferenceMetrics:
     n = int(diff.shape[0])
     if n == 0:
         return DifferenceMetrics(0.0, 0.0, 1.0, 0)
-    largest = np.maximum(np.maximum(diff[:, 0], diff[:, 1]), diff[:, 2])  # per pixel, without numpy's slow reduce
+    largest = row_max(diff)  # per pixel
     within = int(np.count_nonzero(largest <= 1.0 + _WITHIN_TOL))
     return DifferenceMetrics(float(largest.max()), float(diff.mean()), within / n, n)
 

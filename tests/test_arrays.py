@@ -11,7 +11,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from shadekit._arrays import power_of_two_scale, private_mapping, row_dot, row_norm, unit_rows, zeros_on_demand
+from shadekit._arrays import (
+    power_of_two_scale,
+    private_mapping,
+    row_dot,
+    row_max,
+    row_norm,
+    unit_rows,
+    zeros_on_demand,
+)
 
 FLOATS = st.floats(-1e300, 1e300, allow_nan=False, allow_infinity=False)
 
@@ -25,6 +33,8 @@ def test_row_helpers_give_numpys_bits(a, seed):
     with np.errstate(over="ignore", invalid="ignore"):
         assert np.array_equal(row_dot(a, b), np.sum(a * b, axis=1), equal_nan=True)
         assert np.array_equal(row_norm(b), np.linalg.norm(b, axis=1))
+    if a.shape[0]:
+        assert np.array_equal(row_max(a), a.max(axis=1))
     largest = np.max(np.abs(a), axis=1, keepdims=True) if a.size else np.zeros((a.shape[0], 1))
     _, exponent = np.frexp(largest)
     assert np.array_equal(power_of_two_scale(a, axis=1), np.where(largest > 0, np.ldexp(1.0, exponent - 1), 1.0))
