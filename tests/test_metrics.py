@@ -135,4 +135,5 @@ def test_the_metrics_module_loads_no_vtk_of_its_own():
         "print(sorted(set(names)))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "['__future__', '_arrays', '_typing', 'dataclasses', 'errors', 'numpy']"  # _arrays: numpy, mmap
+    # _arrays: shadekit's array helpers, which import numpy and mmap only
+    assert out.strip() == "['__future__', '_arrays', '_typing', 'dataclasses', 'errors', 'numpy']"
