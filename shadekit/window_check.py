@@ -40,6 +40,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from . import _validate as v
+from ._arrays import row_max
 from .attribution import explain_difference, worst_pixels
 from .discontinuity import fragment_discontinuity
 from .errors import ValidationError
@@ -187,9 +188,7 @@ def _predict(scene: Scene, shadings: tuple[str, ...], samples: int) -> _Predicti
     """
     ms = render_multisampled(scene, shadings, "vtk", samples)  # 0 or 1 sample: the pixel centres, as without
     first = ms.gbuffers[0]
-    edge = ms.edge | silhouette_mask(ms.edge) | silhouette_mask(np.where(first.mask, first.actor, -1))
-    for gb in ms.gbuffers[1:]:
-        edge |= (gb.actor != first.actor) | (gb.triangle != first.triangle)
+    edge = ms.edge | silhouette_mask(ms.edge) | silhouette_mask(first.actor) | ms.triangle_edge
     return _Prediction(ms.image, ms.covered > 0, edge, fragment_discontinuity(first, scene, shadings))
 
 
@@ -248,7 +247,7 @@ def _measure(
     compared = ~left_mask & ~disc
     edge = predicted.edge | silhouette_mask(left_mask)  # next to what is left out, samples mix with it
     interior = compared & ~edge
-    diff = np.abs(crop.astype(np.int16) - predicted.image.astype(np.int16)).max(axis=-1)
+    diff = row_max(np.abs(crop.astype(np.int16) - predicted.image).reshape(-1, 3)).reshape(h, w)
     drawn = predicted.covered | left_mask
     extra = [
         ("interior_max_abs", float(diff[interior].max()) if interior.any() else 0.0, int(interior.sum())),

@@ -71,10 +71,10 @@ SAMPLE_POSITIONS: dict[int, tuple[tuple[float, float], ...]] = {
 RESOLVE_GAMMA = 2.2
 # each 8-bit level in the resolve's linear space
 _GAMMA_TABLE = (np.arange(256) / 255.0) ** RESOLVE_GAMMA
-# Bytes per pixel and per sample of the per-sample images (actor twice, triangle, facing, a comparison,
-# 8-bit colour), and per pixel of the results (resolved image, covered count, edge mask).
-_SAMPLE_PIXEL_BYTES = 17
-_PIXEL_BYTES = 5
+# Bytes per pixel and per sample of the per-sample images (the primitive's key, 8-bit colour), and per pixel
+# of the results (resolved image, covered count, the two edge masks).
+_SAMPLE_PIXEL_BYTES = 11
+_PIXEL_BYTES = 6
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,6 +94,9 @@ class MultisampledImage:
         where the resolve mixes surfaces. Pixels off it show one actor in every sample (the
         triangles of one mesh can still meet there). Not dilated: on every plotter measured
         (``benchmarks/multisample.py``) each pixel off it agreed within 1 level.
+    triangle_edge : (H, W) bool
+        Pixels whose samples do not all show the same triangle of the same actor (the
+        background counting as one): ``edge``, and where triangles of one mesh meet in a pixel.
     samples : int
         The sample count.
     sample_colors : (samples, H, W, 3) uint8
@@ -116,6 +119,7 @@ class MultisampledImage:
     image: np.ndarray
     covered: np.ndarray
     edge: np.ndarray
+    triangle_edge: np.ndarray
     samples: int
     sample_colors: np.ndarray
     gbuffers: tuple[GBuffer, ...]
@@ -191,15 +195,69 @@ def resolve(sample_colors: np.ndarray) -> np.ndarray:
     return out.reshape(samples.shape[1:])
 
 
-def _earlier_same(gbuffers: Sequence[GBuffer], s: int, images: Sequence[tuple[np.ndarray, ...]]) -> np.ndarray:
-    """For each fragment of sample ``s``: the first earlier sample of its pixel with the same primitive, else -1."""
-    frag = gbuffers[s].fragments
-    earlier = np.full(frag.index.shape[0], -1, np.int64)
-    for j in range(s):
-        actor, triangle, front = (image[frag.index] for image in images[j])
-        same = (earlier < 0) & (actor == frag.actor) & (triangle == frag.triangle) & (front == frag.front_facing)
-        earlier[same] = j
-    return earlier
+def _primitive_keys(gbuffers: Sequence[GBuffer], pixels: int) -> np.ndarray:
+    """``(samples, pixels)`` int64: the primitive each sample shows, ``actor << 32 | 2 * triangle + back``, -1 on the background.
+
+    Two samples of a pixel show the same primitive (the same face of one triangle of one
+    mesh) when their keys are equal; ``key >> 32`` is the mesh (-1 on the background) and
+    ``key >> 1`` the mesh and triangle together.
+    """
+    keys = np.full((len(gbuffers), pixels), -1, np.int64)
+    for s, gb in enumerate(gbuffers):
+        frag = gb.fragments
+        parallel_for(_key_part, frag.index.shape[0], frag.index, frag.actor, frag.triangle, frag.front_facing, keys[s])
+    return keys
+
+
+@jit(nogil=True)
+def _key_part(lo, hi, index, actor, triangle, front, keys):  # pragma: no cover - compiled
+    """The keys of the fragments ``lo .. hi - 1`` of one sample (:func:`_primitive_keys`)."""
+    for f in range(lo, hi):
+        f = nonnegative(f)
+        keys[index[f]] = (np.int64(actor[f]) << 32) | (2 * triangle[f] + (0 if front[f] else 1))
+
+
+@jit(nogil=True)
+def _earlier_part(lo, hi, s, index, keys, earlier):  # pragma: no cover - compiled
+    """For the fragments ``lo .. hi - 1`` of sample ``s``: the first earlier sample of their pixel with the same
+    primitive (:func:`_primitive_keys`), else -1."""
+    for f in range(lo, hi):
+        f = nonnegative(f)
+        p = index[f]
+        key = keys[s, p]
+        first = -1
+        for j in range(s):
+            if keys[j, p] == key:
+                first = j
+                break
+        earlier[f] = first
+
+
+@jit(nogil=True)
+def _store_part(lo, hi, s, index, earlier, slot, levels, colors):  # pragma: no cover - compiled
+    """Store the 8-bit colour of the fragments ``lo .. hi - 1`` of sample ``s``: its own shaded level
+    (``levels[slot[f]]``) where it is the first of its pixel's primitive, else the earlier sample's."""
+    for f in range(lo, hi):
+        f = nonnegative(f)
+        p, j = index[f], earlier[f]
+        for c in range(3):
+            colors[s, p, c] = levels[slot[f], c] if j < 0 else colors[j, p, c]
+
+
+@jit(nogil=True)
+def _coverage_part(lo, hi, keys, covered, edge, triangle_edge):  # pragma: no cover - compiled
+    """For the pixels ``lo .. hi - 1``: how many samples a triangle covers, and whether the samples' meshes (and
+    their triangles) differ, the background counting as one."""
+    for p in range(lo, hi):
+        p = nonnegative(p)
+        first = keys[0, p]
+        count, mesh, triangle = 0, False, False
+        for s in range(keys.shape[0]):
+            key = keys[s, p]
+            count += 1 if key >= 0 else 0
+            mesh = mesh or (key >> 32) != (first >> 32)
+            triangle = triangle or (key >> 1) != (first >> 1)
+        covered[p], edge[p], triangle_edge[p] = count, mesh, triangle
 
 
 def _join(parts: list[Fragments]) -> Fragments:
@@ -257,44 +315,31 @@ def render_multisampled(
         n * (FRAGMENT_BYTES + SHADING_BYTES),
     )
     gbuffers = tuple(rasterize(scene, sample=position) for position in SAMPLE_POSITIONS[n])
-    # each sample's primitive per pixel (made here rather than as the G-buffers' cached images, which they would keep)
-    images = [
-        tuple(
-            gb._image(values, fill, values.dtype).ravel()
-            for values, fill in (
-                (gb.fragments.actor, -1),
-                (gb.fragments.triangle, -1),
-                (gb.fragments.front_facing, False),
-            )
-        )
-        for gb in gbuffers
-    ]
-    earlier = [_earlier_same(gbuffers, s, images) for s in range(n)]
+    keys = _primitive_keys(gbuffers, pixels)
+    earlier = []
+    for s, gb in enumerate(gbuffers):
+        index = gb.fragments.index
+        earlier.append(np.empty(index.shape[0], np.int64))
+        parallel_for(_earlier_part, index.shape[0], s, index, keys, earlier[s])
     # shade each (pixel, primitive) once: the fragments no earlier sample of their pixel has
-    new = [gb.fragments.subset(np.flatnonzero(e < 0)) for gb, e in zip(gbuffers, earlier)]
-    shaded = _join(new)
+    fresh = [e < 0 for e in earlier]
+    shaded = _join([gb.fragments.subset(None if f.all() else np.flatnonzero(f)) for gb, f in zip(gbuffers, fresh)])
     ensure_memory(f"shading {shaded.index.size} fragments", shaded.index.size * SHADING_BYTES)
     rgb, overflow = shade(GBuffer((width, height), shaded, gbuffers[0].surfaces), scene, shadings, model)
     levels = _stored(rgb)
     colors = filled((n, pixels, 3), _stored(np.asarray(scene.background, dtype=np.float64)), np.uint8)
     start = 0
-    for s, (gb, e) in enumerate(zip(gbuffers, earlier)):
-        index = gb.fragments.index
-        fresh = e < 0
-        colors[s, index[fresh]] = levels[start : start + int(np.count_nonzero(fresh))]
-        start += int(np.count_nonzero(fresh))
-        for j in range(s):
-            at = index[e == j]
-            colors[s, at] = colors[j, at]
-    # sample by sample: numpy's reduce over a short first axis is slow
-    covered, edge = np.zeros(pixels, np.uint8), np.zeros(pixels, bool)
-    for image in images:
-        covered += image[0] >= 0
-        edge |= image[0] != images[0][0]
+    for s, (gb, e, f) in enumerate(zip(gbuffers, earlier, fresh)):
+        slot = start + np.cumsum(f) - 1  # each fresh fragment's row of the shaded levels
+        parallel_for(_store_part, e.shape[0], s, gb.fragments.index, e, slot, levels, colors)
+        start += int(np.count_nonzero(f))
+    covered, edge, triangle_edge = np.empty(pixels, np.uint8), np.empty(pixels, bool), np.empty(pixels, bool)
+    parallel_for(_coverage_part, pixels, keys, covered, edge, triangle_edge)
     return MultisampledImage(
         image=resolve(colors).reshape(height, width, 3),
         covered=covered.reshape(height, width),
         edge=edge.reshape(height, width),
+        triangle_edge=triangle_edge.reshape(height, width),
         samples=n,
         sample_colors=colors.reshape(n, height, width, 3),
         gbuffers=gbuffers,

@@ -187,6 +187,24 @@ def test_a_sample_sees_its_own_position():
     assert np.allclose(position[:2], (10.5 - 10, (height - 1 - 5 + 0.5) - 5))
 
 
+def test_triangle_edge_marks_pixels_whose_samples_see_different_triangles_of_one_mesh():
+    """Two squares of one mesh meet at window x = 10.3: pixel 10's first sample on the left, the others right."""
+    width, height = 20, 10
+    corners = [(0, 0), (10.3, 0), (10.3, 10), (0, 10), (20, 0), (20, 10)]
+    mesh = polygon_mesh([(x - 10, y - 5) for x, y in corners], [[0, 1, 2, 3], [1, 4, 5, 2]])
+    scene = sk.Scene(mesh, camera=pixel_camera(width, height), window_size=(width, height))
+    multi = render_multisampled(scene, "flat", "vtk", 4)
+    assert (multi.covered == 4).all() and not multi.edge.any()  # one mesh covers every sample
+    assert multi.triangle_edge[:, 10].all()  # every row's pixel 10 straddles the squares' shared edge
+    # the same pixels as the per-sample images' triangles give (each square's diagonal too)
+    first = multi.gbuffers[0]
+    expected = np.zeros((height, width), bool)
+    for gb in multi.gbuffers[1:]:
+        expected |= (gb.actor != first.actor) | (gb.triangle != first.triangle)
+    assert np.array_equal(multi.triangle_edge, expected)
+    assert np.count_nonzero(multi.triangle_edge) < width * height // 2  # most pixels' samples see one triangle
+
+
 def test_deterministic_on_any_thread_count():
     scene = sk.Scene(pv.Sphere(theta_resolution=80, phi_resolution=80), window_size=(160, 120))
     before = sk.threads()
