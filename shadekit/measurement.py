@@ -25,7 +25,7 @@ import numpy as np
 from ._arrays import frozen
 from ._typing import ArrayLike
 from .errors import ValidationError
-from .metrics import DifferenceMetrics, checked_rgb, coverage_agreement, row_metrics, rows_in_levels, silhouette_mask
+from .metrics import DifferenceMetrics, checked_rgb, coverage_agreement, row_differences, row_metrics, silhouette_mask
 
 _OPS = {"<=": lambda value, limit: value <= limit, ">=": lambda value, limit: value >= limit}
 
@@ -355,10 +355,11 @@ def measure_masked(
     disc = masks.discontinuity if masks.discontinuity is not None else frozen(np.zeros_like(masks.compared))
     # the differences of the pixels any of the three masks holds, taken once, in the images' order
     rows = np.flatnonzero(masks.compared | disc)
-    diff = np.abs(rows_in_levels(ref, rows) - rows_in_levels(cand, rows))
+    diff = row_differences(ref, cand, rows)
 
     def metrics_of(mask: np.ndarray) -> DifferenceMetrics:
-        return row_metrics(np.compress(np.take(mask.ravel(), rows), diff, axis=0))
+        picked = mask.ravel() if rows.shape[0] == mask.size else np.take(mask.ravel(), rows)
+        return row_metrics(np.compress(picked, diff, axis=0))
 
     metrics = metrics_of(masks.compared)
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)

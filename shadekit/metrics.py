@@ -128,19 +128,30 @@ def checked_rgb(image: ArrayLike, name: str = "image") -> np.ndarray:
     return arr
 
 
-def rows_in_levels(rgb: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """The pixels ``rows`` (flat indices) of :func:`checked_rgb` colours in levels, as :func:`to_levels` has them.
+def row_differences(rgb_true: np.ndarray, rgb_test: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """The absolute channel differences in levels of the pixels ``rows`` (flat indices) of two :func:`checked_rgb` images.
 
-    Only the rows are converted (a fraction of the image where few pixels are compared).
+    Only the rows are converted (a fraction of the image where few pixels are compared);
+    ``rows`` holds each index once, in increasing order, as :func:`numpy.flatnonzero` gives
+    them. Two 8-bit images differ by whole levels, which are given exactly as ``int16``, a
+    quarter of the memory of float64 and the same numbers; otherwise the differences of
+    :func:`to_levels` (float64).
 
     Examples
     --------
     >>> import numpy as np
-    >>> rows_in_levels(np.full((1, 2, 3), 0.5), np.array([1])).tolist()
+    >>> row_differences(np.full((1, 2, 3), 0.5), np.zeros((1, 2, 3), np.uint8), np.array([1])).tolist()
     [[127.5, 127.5, 127.5]]
+    >>> row_differences(np.full((1, 2, 3), 7, np.uint8), np.full((1, 2, 3), 9, np.uint8), np.array([0])).tolist()
+    [[2, 2, 2]]
     """
-    picked = np.take(rgb.reshape(-1, 3), rows, axis=0)  # np.take: a third of the time of fancy indexing
-    return picked.astype(np.float64) if picked.dtype == np.uint8 else picked.astype(np.float64) * LEVELS
+    every = rows.shape[0] == rgb_true.shape[0] * rgb_true.shape[1]  # rows from np.flatnonzero: all of them, in order
+    # np.take: a third of the time of fancy indexing
+    a, b = (rgb.reshape(-1, 3) if every else np.take(rgb.reshape(-1, 3), rows, axis=0) for rgb in (rgb_true, rgb_test))
+    if a.dtype == b.dtype == np.uint8:
+        return np.abs(a.astype(np.int16) - b)
+    a, b = (x.astype(np.float64) if x.dtype == np.uint8 else x.astype(np.float64) * LEVELS for x in (a, b))
+    return np.abs(a - b)
 
 
 def pixel_mask(mask: ArrayLike | None, shape: tuple[int, int], name: str = "mask") -> np.ndarray:

@@ -25,7 +25,7 @@ import numpy as np
 from ._arrays import filled, frozen, row_max
 from .colors import image_to_uint8, rgb_to_uint8
 from .measurement import Measurement
-from .metrics import rows_in_levels
+from .metrics import row_differences
 
 #: Colours of the pixel categories in the mask image.
 MASK_COLORS = {
@@ -126,8 +126,7 @@ _uint8 = _per_image(image_to_uint8)
 def _heat_rgb(m: Measurement) -> np.ndarray:
     """The heat map as a uint8 RGB image (compared pixels coloured, the others slate grey)."""
     rows = np.flatnonzero(m.compared)
-    d = np.abs(rows_in_levels(m.vtk_image[:, :, :3], rows) - rows_in_levels(m.shadekit_image[:, :, :3], rows))
-    diff = row_max(d)  # shadekit.difference_map
+    diff = row_max(row_differences(m.vtk_image[:, :, :3], m.shadekit_image[:, :, :3], rows))  # shadekit.difference_map
     out = filled((m.compared.size, 3), _NOT_COMPARED, np.uint8)
     out[rows] = _heat_lut()[np.minimum((diff * (256 / _vmax(m))).astype(np.intp), 255)]  # _heat_index
     return out.reshape(*m.compared.shape, 3)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import shadekit as sk
-from shadekit.metrics import level_metrics, to_levels
+from shadekit.metrics import level_metrics, row_differences, row_metrics, to_levels
 
 
 def gray(value, shape=(4, 5)):
@@ -123,6 +123,19 @@ def test_level_metrics_is_difference_metrics_on_images_in_levels():
     a, b = gray(10, (2, 3)), np.full((2, 3, 3), 0.05)
     mask = np.array([[True, False, True], [True, True, False]])
     assert level_metrics(to_levels(a), to_levels(b), mask) == sk.difference_metrics(a, b, mask)
+
+
+def test_row_differences_of_8_bit_images_are_whole_levels_with_the_metrics_of_floats():
+    rng = np.random.default_rng(7)
+    a = rng.integers(0, 256, (37, 53, 3)).astype(np.uint8)
+    b = np.clip(a.astype(int) + rng.integers(-2, 3, a.shape), 0, 255).astype(np.uint8)
+    for rows in (np.flatnonzero(rng.random(37 * 53) < 0.4), np.arange(37 * 53)):  # some pixels, every pixel
+        whole = row_differences(a, b, rows)
+        levels = np.abs(to_levels(a).reshape(-1, 3)[rows] - to_levels(b).reshape(-1, 3)[rows])
+        assert whole.dtype == np.int16 and np.array_equal(whole, levels)
+        assert row_metrics(whole) == row_metrics(levels)
+    floats = row_differences(a, b / 255.0, rows)  # a float image: its levels unrounded
+    assert floats.dtype == np.float64 and np.allclose(floats, np.abs(a.astype(float) - b).reshape(-1, 3))
 
 
 def test_the_metrics_module_loads_no_vtk_of_its_own():
