@@ -1,7 +1,7 @@
 """Issue 11's figures for two checkouts side by side: each benchmark run on the one, then the other, in turn.
 
 Each benchmark script of this folder (``cold_start.py``, ``xdist_scaling.py``,
-``crosscheck_cost.py``, ``report_cost.py``; the scripts of this checkout, with their
+``crosscheck_cost.py``, ``report_cost.py``, ``window_check.py``; the scripts of this checkout, with their
 ``--json`` output) runs once with ``PYTHONPATH`` set to the ``--before`` checkout and once
 with the ``--after`` one, interleaved benchmark by benchmark, so that both figures of a
 row were measured minutes apart under the same load. Prints one table (and the load
@@ -27,6 +27,7 @@ BENCHMARKS = {
     "xdist_scaling": ("xdist_scaling.py", ["--repeats", "3"], ["--repeats", "1"]),
     "crosscheck_cost": ("crosscheck_cost.py", ["--repeats", "9"], ["--repeats", "5"]),
     "report_cost": ("report_cost.py", ["--repeats", "9"], ["--repeats", "5"]),
+    "window_check": ("window_check.py", ["--repeats", "5"], ["--repeats", "3"]),
 }
 
 #: The rows of the table: (benchmark, label, how to read the figure from its JSON, unit).
@@ -52,6 +53,10 @@ ROWS = [
     ("report_cost", "report.save", lambda r: r["save_s"] * 1000, "ms"),
     ("report_cost", "  crosscheck (same run)", lambda r: r["crosscheck_s"] * 1000, "ms"),
     ("report_cost", "  ratio (goal <= 0.5)", lambda r: r["ratio"], "x"),
+    ("window_check", "window check, default plotter (the ant)", lambda r: r["rows"][0]["check_s"] * 1000, "ms"),
+    ("window_check", "  its warm render and screenshot", lambda r: r["rows"][0]["render_warm_s"] * 1000, "ms"),
+    ("window_check", "window check, median of 12 plotters", lambda r: r["median_check_s"] * 1000, "ms"),
+    ("window_check", "  median ratio to the warm render", lambda r: r["median_ratio"], "x"),
 ]
 
 

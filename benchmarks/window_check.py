@@ -169,8 +169,15 @@ def main() -> None:
     size = tuple(int(x) for x in args.size.split("x"))
     load = os.getloadavg()
     rows = [_measure(name, size, args.repeats) for name in PLOTTERS]
+    checks = [r["check_s"] for r in rows]
+    warm = [r["render_warm_s"] for r in rows]
+    medians = {
+        "median_check_s": statistics.median(checks),
+        "median_warm_render_s": statistics.median(warm),
+        "median_ratio": statistics.median(c / w for c, w in zip(checks, warm)),
+    }
     if args.json:
-        print(json.dumps({"size": size, "load": load, "rows": rows}, indent=2))
+        print(json.dumps({"size": size, "load": load, "rows": rows, **medians}, indent=2))
         return
     print(f"window checks at {size[0]}x{size[1]}, {args.repeats} repeats, load average {load[0]:.2f} {load[1]:.2f}")
     head = f"{'plotter':34} {'within 1':>9} {'int.max':>7} {'compared':>9} {'pass':>5} {'check s':>8} {'render 1st/warm s':>18}"
@@ -184,11 +191,9 @@ def main() -> None:
         )
         if r["left_out"]:
             print(f"{'':36}left out: {'; '.join(r['left_out'])}")
-    checks = [r["check_s"] for r in rows]
-    warm = [r["render_warm_s"] for r in rows]
     print(
-        f"median check {statistics.median(checks):.2f} s; median warm render {statistics.median(warm):.3f} s; "
-        f"ratio {statistics.median(c / w for c, w in zip(checks, warm)):.1f}x"
+        f"median check {medians['median_check_s']:.2f} s; median warm render {medians['median_warm_render_s']:.3f} s; "
+        f"ratio {medians['median_ratio']:.1f}x"
     )
 
 
