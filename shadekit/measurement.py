@@ -359,7 +359,7 @@ def measure_masked(
 
     def metrics_of(mask: np.ndarray) -> DifferenceMetrics:
         picked = mask.ravel() if rows.shape[0] == mask.size else np.take(mask.ravel(), rows)
-        return row_metrics(np.compress(picked, diff, axis=0))
+        return row_metrics(diff if np.count_nonzero(picked) == picked.size else np.compress(picked, diff, axis=0))
 
     metrics = metrics_of(masks.compared)
     values = dict(metrics.to_dict(), coverage_agreement=masks.coverage_agreement, id_agreement=masks.id_agreement)
