@@ -195,36 +195,43 @@ def resolve(sample_colors: np.ndarray) -> np.ndarray:
     return out.reshape(samples.shape[1:])
 
 
-def _primitive_keys(gbuffers: Sequence[GBuffer], pixels: int) -> np.ndarray:
-    """``(samples, pixels)`` int64: the primitive each sample shows, ``actor << 32 | 2 * triangle + back``, -1 on the background.
+def _primitive_samples(gbuffers: Sequence[GBuffer], pixels: int) -> tuple[np.ndarray, list[np.ndarray]]:
+    """The primitive each sample of each pixel shows, and each fragment's first earlier sample showing its primitive.
 
-    Two samples of a pixel show the same primitive (the same face of one triangle of one
-    mesh) when their keys are equal; ``key >> 32`` is the mesh (-1 on the background) and
-    ``key >> 1`` the mesh and triangle together.
+    Returns ``keys``, ``(samples, pixels)`` int64: ``actor << 32 | 2 * triangle + back``
+    (-1 on the background), so that two samples show the same primitive (the same face of
+    one triangle of one mesh) when their keys are equal, ``key >> 32`` is the mesh and
+    ``key >> 1`` the mesh and triangle together; and per sample, for each of its fragments,
+    the first earlier sample of its pixel with the same key, else -1.
     """
     keys = np.full((len(gbuffers), pixels), -1, np.int64)
+    earlier = []
     for s, gb in enumerate(gbuffers):
         frag = gb.fragments
-        parallel_for(_key_part, frag.index.shape[0], frag.index, frag.actor, frag.triangle, frag.front_facing, keys[s])
-    return keys
+        earlier.append(np.empty(frag.index.shape[0], np.int64))
+        parallel_for(
+            _key_part,
+            frag.index.shape[0],
+            s,
+            frag.index,
+            frag.actor,
+            frag.triangle,
+            frag.front_facing,
+            keys,
+            earlier[s],
+        )
+    return keys, earlier
 
 
 @jit(nogil=True)
-def _key_part(lo, hi, index, actor, triangle, front, keys):  # pragma: no cover - compiled
-    """The keys of the fragments ``lo .. hi - 1`` of one sample (:func:`_primitive_keys`)."""
-    for f in range(lo, hi):
-        f = nonnegative(f)
-        keys[index[f]] = (np.int64(actor[f]) << 32) | (2 * triangle[f] + (0 if front[f] else 1))
-
-
-@jit(nogil=True)
-def _earlier_part(lo, hi, s, index, keys, earlier):  # pragma: no cover - compiled
-    """For the fragments ``lo .. hi - 1`` of sample ``s``: the first earlier sample of their pixel with the same
-    primitive (:func:`_primitive_keys`), else -1."""
+def _key_part(lo, hi, s, index, actor, triangle, front, keys, earlier):  # pragma: no cover - compiled
+    """The keys of the fragments ``lo .. hi - 1`` of sample ``s``, and their first earlier samples
+    (:func:`_primitive_samples`): a fragment writes its own pixel of its own sample, and reads the earlier ones."""
     for f in range(lo, hi):
         f = nonnegative(f)
         p = index[f]
-        key = keys[s, p]
+        key = (np.int64(actor[f]) << 32) | (2 * triangle[f] + (0 if front[f] else 1))
+        keys[s, p] = key
         first = -1
         for j in range(s):
             if keys[j, p] == key:
@@ -315,12 +322,7 @@ def render_multisampled(
         n * (FRAGMENT_BYTES + SHADING_BYTES),
     )
     gbuffers = tuple(rasterize(scene, sample=position) for position in SAMPLE_POSITIONS[n])
-    keys = _primitive_keys(gbuffers, pixels)
-    earlier = []
-    for s, gb in enumerate(gbuffers):
-        index = gb.fragments.index
-        earlier.append(np.empty(index.shape[0], np.int64))
-        parallel_for(_earlier_part, index.shape[0], s, index, keys, earlier[s])
+    keys, earlier = _primitive_samples(gbuffers, pixels)
     # shade each (pixel, primitive) once: the fragments no earlier sample of their pixel has
     fresh = [e < 0 for e in earlier]
     shaded = _join([gb.fragments.subset(None if f.all() else np.flatnonzero(f)) for gb, f in zip(gbuffers, fresh)])
