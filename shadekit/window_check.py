@@ -9,9 +9,9 @@ predicts from the plotter's own meshes, materials, lights and camera:
 2. **What shadekit does not model**, measured from VTK itself: the props a Scene cannot
    hold (:data:`~shadekit.plotter_import.LEFT_OUT_REASONS`: 2D actors, overlay renderers
    such as orientation widgets, edges, unlit, translucent, textured or PBR actors, points
-   and lines) are switched off one group at a time and the window rendered again; the
-   pixels that change are theirs. Every setting is put back and the window rendered once
-   more before the check returns. Those pixels are counted by reason, shown in the mask
+   and lines) are switched off, and back on one group at a time, the window rendered in
+   each state; the pixels that change are theirs. The last render, with every setting put
+   back, gives the screenshot. Those pixels are counted by reason, shown in the mask
    image and left out of the comparison; a renderer with a render pass (SSAA, shadows,
    eye-dome lighting, SSAO), FXAA or a gradient or textured background is not modelled
    and its viewport is left out, with the reason.
@@ -144,27 +144,56 @@ def _screenshot(plotter: Any) -> np.ndarray:
     return np.ascontiguousarray(image[..., :3], dtype=np.uint8)
 
 
-def _left_out_pixels(plotter: Any, switches: list[_Switch], first: np.ndarray) -> list[tuple[str, np.ndarray]]:
-    """Switch each group off in turn, render, and keep the pixels that changed; then put everything back."""
-    masks = []
-    done: list[_Switch] = []
-    seen = np.zeros(first.shape[:2], dtype=bool)
-    previous = first
+def _switched_screenshots(plotter: Any, switches: list[_Switch]) -> list[np.ndarray]:
+    """Screenshots of the window with its first ``k`` groups switched off, for ``k = 0 .. len(switches)``.
+
+    Every group is switched off, and switched back on one at a time in reverse order, the
+    window rendered in each state: the last render, with everything on, gives the
+    screenshot of ``k = 0`` and leaves the window as it was (one render fewer than
+    switching them off from there and rendering it again). On an error part of the way
+    every group is switched back on and the window rendered again.
+    """
+    off: list[_Switch] = []
+    shots = []
     try:
         for switch in switches:
             switch.set(False)
-            done.append(switch)
-            now = _screenshot(plotter)
-            changed = (now != previous).any(axis=-1) & ~seen
-            masks.append((switch.reason, changed))
-            seen |= changed
-            previous = now
+            off.append(switch)
+        while True:
+            shots.append(_screenshot(plotter))
+            if not off:
+                break
+            off.pop().set(True)
     finally:
-        for switch in reversed(done):
+        for switch in reversed(off):
             switch.set(True)
-        if done:
+        if off:
             plotter.render()
+    return shots[::-1]
+
+
+def _left_out_pixels(switches: list[_Switch], shots: list[np.ndarray]) -> list[tuple[str, np.ndarray]]:
+    """Each group's pixels: those that change when it is switched off after the ones before it (and not before)."""
+    masks = []
+    seen = np.zeros(shots[0].shape[:2], dtype=bool)
+    for switch, previous, now in zip(switches, shots, shots[1:]):
+        changed = (now != previous).any(axis=-1) & ~seen
+        masks.append((switch.reason, changed))
+        seen |= changed
     return masks
+
+
+def _read_renderers(plotter: Any) -> list[_Renderer]:
+    """Each renderer of the window as shadekit reads it, or the reason it cannot be checked."""
+    renderers = []
+    for k, ren in enumerate(plotter.renderers):
+        why = _whole_viewport_reason(ren)
+        try:
+            read = read_renderer(plotter, k, color_texture=True, edges=True)
+        except ValidationError as error:
+            read, why = None, why or str(error)
+        renderers.append(_Renderer(read, why))
+    return renderers
 
 
 class _Prediction(NamedTuple):
@@ -342,22 +371,22 @@ def window_crosscheck(
             "pv.Plotter(off_screen=True), call plotter.show(auto_close=False) first, or check the scene it holds "
             "with source='scene'"
         )
-    shot = _screenshot(plotter)
-    samples = int(plotter.ren_win.GetMultiSamples())
-    renderers = []
-    not_checked: list[tuple[str, str]] = []
-    for k, ren in enumerate(plotter.renderers):
-        why = _whole_viewport_reason(ren)
-        try:
-            read = read_renderer(plotter, k, color_texture=True, edges=True)
-        except ValidationError as error:
-            read, why = None, why or str(error)
-        renderers.append(_Renderer(read, why))
-    several = len(renderers) > 1
     t0 = time.perf_counter()
+    # a plotter never rendered: PyVista's first screenshot sets its camera up, before it is read
+    first = _screenshot(plotter) if getattr(plotter, "_first_time", False) else None
+    renderers = _read_renderers(plotter)
     switches = _switches(plotter, renderers)
-    left = _left_out_pixels(plotter, switches, shot)
+    if first is not None and not switches:
+        shots = [first]
+    else:
+        shots = _switched_screenshots(plotter, switches)
+        if first is None:  # read again as the last render left the window (camera lights follow the camera then)
+            renderers = _read_renderers(plotter)
+    shot, left = shots[0], _left_out_pixels(switches, shots)
     seconds = {"vtk": time.perf_counter() - t0}
+    samples = int(plotter.ren_win.GetMultiSamples())
+    not_checked: list[tuple[str, str]] = []
+    several = len(renderers) > 1
     for switch, (_, mask) in zip(switches, left):
         count = int(mask.sum())
         hint = "" if count else " (switching it off changes no pixel: it is hidden, or not drawn at all)"

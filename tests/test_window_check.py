@@ -67,12 +67,30 @@ def test_the_plotter_is_left_as_it_was() -> None:
     before = pl.screenshot(return_img=True).copy()
     props = [(a.GetVisibility(), getattr(a, "GetProperty", lambda: None)()) for a in pl.renderer.actors.values()]
     window_crosscheck(pl)
+    assert np.array_equal(pl.screenshot(return_img=True), before)  # as the check's last render left the window
     pl.render()
     assert np.array_equal(pl.screenshot(return_img=True), before)
     assert [
         (a.GetVisibility(), getattr(a, "GetProperty", lambda: None)()) for a in pl.renderer.actors.values()
     ] == props
     assert next(iter(pl.renderer.actors.values())).GetProperty().GetEdgeVisibility()
+    pl.close()
+
+
+@pytest.mark.parametrize("rendered", [False, True])
+def test_the_window_is_rendered_once_per_group_switched_off_and_once_with_everything_on(rendered) -> None:
+    pl = _plotter()
+    pl.add_mesh(pv.Sphere(), color="tan")
+    pl.add_text("title")  # one group: 2D actors
+    pl.add_axes()  # another: overlay renderers
+    if rendered:
+        pl.screenshot()
+    renders = []
+    pl.ren_win.AddObserver("StartEvent", lambda *_: renders.append(1))
+    report = window_crosscheck(pl)
+    assert len(_left_out(report)) == 2 and all(_left_out(report).values())
+    # a plotter never rendered first takes PyVista's first screenshot (it sets the camera up)
+    assert len(renders) == 2 + 1 + (0 if rendered else 1)
     pl.close()
 
 
