@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._arrays import row_dot, unit_rows
+from ._arrays import row_dot, row_max, unit_rows
 from ._typing import ArrayLike, VectorLike
 from .camera import Camera
 from .errors import ValidationError
@@ -92,7 +92,7 @@ def near_discontinuity(
         raise ValidationError(f"material must be a shadekit Material or PointMaterial, got {type(material).__name__}")
     packed = lights if isinstance(lights, PackedLights) else pack_lights(lights, camera)
     mat = material.per_point() if isinstance(material, Material) else material
-    diffuse, specular = mat.diffuse.max(axis=1), mat.specular.max(axis=1)
+    diffuse, specular = row_max(mat.diffuse), row_max(mat.specular)
     near = np.zeros(points.shape[0], dtype=bool)
     # the steps are weighed only at the few points near a discontinuity (the same values, element by element)
     for k in range(packed.positional.shape[0]):

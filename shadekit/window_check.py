@@ -177,7 +177,7 @@ def _left_out_pixels(switches: list[_Switch], shots: list[np.ndarray]) -> list[t
     masks = []
     seen = np.zeros(shots[0].shape[:2], dtype=bool)
     for switch, previous, now in zip(switches, shots, shots[1:]):
-        changed = (now != previous).any(axis=-1) & ~seen
+        changed = row_max((now != previous).reshape(-1, 3)).reshape(seen.shape) & ~seen  # max of bools: any
         masks.append((switch.reason, changed))
         seen |= changed
     return masks
