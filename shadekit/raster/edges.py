@@ -144,8 +144,9 @@ def edge_mix(
     row, col = np.divmod(frag.index, width)
     x, y = col + 0.5, (height - 1 - row) + 0.5  # gl_FragCoord, y up
     nearest = np.full(frag.index.shape[0], np.inf)
+    per_fragment = np.take(equations, frag.triangle, axis=0)  # one gather of the three edges (np.take: faster)
     for i in range(3):
-        eq = equations[frag.triangle, i]
+        eq = per_fragment[:, i]
         np.minimum(nearest, eq[:, 0] * x + eq[:, 1] * y + eq[:, 2], out=nearest)
     return np.clip(0.5 + 0.5 * line_width - nearest, 0.0, 1.0) * style.opacity
 
