@@ -1,7 +1,7 @@
 """Render tests at scale: a user's suite of 20 plotter checks under ``pytest -p no:xdist`` and ``pytest -n 2``.
 
 The script writes a small suite into a temporary folder: 20 tests, each an offscreen
-``pyvista.Plotter(window_size=(300, 225))`` with one mesh (spheres, cubes, cylinders,
+``pyvista.Plotter(window_size=(300, 225))`` (``--size``: another window) with one mesh (spheres, cubes, cylinders,
 cones... of several resolutions and materials) cross-checked with the plugin's
 ``shadekit_crosscheck`` fixture, as a user's render tests are written. It runs the suite
 without xdist, with one xdist worker (``-n 1``, the issue's baseline) and with two, in
@@ -19,7 +19,8 @@ where a worker's time goes before its first check. The kernel cache is warmed fi
 Goal (issue 11): ``-n 2`` at least 1.6x faster than serial on a quiet 2-core machine, and at
 most 1 s from a worker's start to its first check with a warm cache.
 
-Run: ``python benchmarks/xdist_scaling.py [--repeats R] [--tests N] [--workers W] [--no-hypothesis] [--json]``
+Run: ``python benchmarks/xdist_scaling.py [--repeats R] [--tests N] [--workers W] [--size WxH] [--no-hypothesis]
+[--json]``
 """
 
 from __future__ import annotations
@@ -87,7 +88,7 @@ MESHES = [
 ]
 
 
-def _suite(folder: Path, n_tests: int) -> None:
+def _suite(folder: Path, n_tests: int, size: tuple[int, int] = (300, 225)) -> None:
     (folder / "conftest.py").write_text(CONFTEST)
     tests = ["import pyvista as pv", ""]
     for k in range(n_tests):
@@ -97,7 +98,7 @@ def _suite(folder: Path, n_tests: int) -> None:
             textwrap.dedent(
                 f"""
                 def test_plotter_{k:02d}(timed_check):
-                    plotter = pv.Plotter(off_screen=True, window_size=(300, 225))
+                    plotter = pv.Plotter(off_screen=True, window_size={size})
                     plotter.add_mesh({mesh}, color="tan", specular={0.1 * (k % 5):.1f}, smooth_shading={smooth})
                     timed_check(plotter)
                     plotter.close()
@@ -139,9 +140,11 @@ def main() -> None:
         help="also time -n W with NUMBA_NUM_THREADS=1 and with NUMBA_NUM_THREADS=2 in the workers, interleaved",
     )
     parser.add_argument("--no-hypothesis", action="store_true", help="run pytest with -p no:hypothesispytest")
+    parser.add_argument("--size", default="300x225", help="the plotters' window, WIDTHxHEIGHT (PyVista's: 1024x768)")
     parser.add_argument("--json", action="store_true", help="print a JSON object instead of text")
     args = parser.parse_args()
     plugins = ["-p", "no:hypothesispytest"] if args.no_hypothesis else []
+    size = tuple(int(x) for x in args.size.split("x"))
 
     subprocess.run([sys.executable, "-m", "shadekit.cli", "warmup"], check=True, capture_output=True, timeout=900)
     load_before = os.getloadavg()
@@ -150,7 +153,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp, "suite")
         folder.mkdir()
-        _suite(folder, args.tests)
+        _suite(folder, args.tests, size)
         for r in range(args.repeats):
             serial.append(_pytest(folder, [*plugins, "-p", "no:xdist"], Path(tmp)))
             one_worker.append(_pytest(folder, [*plugins, "-n", "1"], Path(tmp)))
@@ -169,6 +172,7 @@ def main() -> None:
 
     result = {
         "tests": args.tests,
+        "window_size": list(size),
         "workers": args.workers,
         "serial_s": statistics.median(serial),
         "serial_best_s": min(serial),
@@ -197,7 +201,7 @@ def main() -> None:
         print(json.dumps(result, indent=2))
         return
     print(
-        f"{args.tests} plotter checks (300x225), median of {args.repeats} (best), load average "
+        f"{args.tests} plotter checks ({size[0]}x{size[1]}), median of {args.repeats} (best), load average "
         f"{load_before[0]:.2f} -> {load_after[0]:.2f} (1 min), {os.cpu_count()} cores, hypothesis's plugin "
         f"{'off' if args.no_hypothesis else 'on'}"
     )
