@@ -144,6 +144,22 @@ def _screenshot(plotter: Any) -> np.ndarray:
     return np.ascontiguousarray(image[..., :3], dtype=np.uint8)
 
 
+def _first_picture_set_up(plotter: Any) -> None:
+    """For a plotter never rendered, what PyVista does before its first picture, without rendering it.
+
+    PyVista frames the camera of each renderer the user left unset on its first
+    screenshot or render (``_on_first_render_request``): the window is read after that.
+    Where PyVista has no such step, its first screenshot is taken (one render more).
+    """
+    if not getattr(plotter, "_first_time", False):
+        return
+    set_up = getattr(plotter, "_on_first_render_request", None)
+    if callable(set_up):
+        set_up()
+    else:  # pragma: no cover - PyVista releases without the step
+        _screenshot(plotter)
+
+
 def _switched_screenshots(plotter: Any, switches: list[_Switch]) -> list[np.ndarray]:
     """Screenshots of the window with its first ``k`` groups switched off, for ``k = 0 .. len(switches)``.
 
@@ -372,16 +388,10 @@ def window_crosscheck(
             "with source='scene'"
         )
     t0 = time.perf_counter()
-    # a plotter never rendered: PyVista's first screenshot sets its camera up, before it is read
-    first = _screenshot(plotter) if getattr(plotter, "_first_time", False) else None
-    renderers = _read_renderers(plotter)
-    switches = _switches(plotter, renderers)
-    if first is not None and not switches:
-        shots = [first]
-    else:
-        shots = _switched_screenshots(plotter, switches)
-        if first is None:  # read again as the last render left the window (camera lights follow the camera then)
-            renderers = _read_renderers(plotter)
+    _first_picture_set_up(plotter)
+    switches = _switches(plotter, _read_renderers(plotter))
+    shots = _switched_screenshots(plotter, switches)
+    renderers = _read_renderers(plotter)  # as the last render left the window (camera lights follow the camera then)
     shot, left = shots[0], _left_out_pixels(switches, shots)
     seconds = {"vtk": time.perf_counter() - t0}
     samples = int(plotter.ren_win.GetMultiSamples())

@@ -89,8 +89,7 @@ def test_the_window_is_rendered_once_per_group_switched_off_and_once_with_everyt
     pl.ren_win.AddObserver("StartEvent", lambda *_: renders.append(1))
     report = window_crosscheck(pl)
     assert len(_left_out(report)) == 2 and all(_left_out(report).values())
-    # a plotter never rendered first takes PyVista's first screenshot (it sets the camera up)
-    assert len(renders) == 2 + 1 + (0 if rendered else 1)
+    assert len(renders) == 2 + 1  # a plotter never rendered too: PyVista's camera set-up renders nothing
     pl.close()
 
 
