@@ -158,14 +158,15 @@ def _resolve_part(lo, hi, samples, table, inv_gamma, out):  # pragma: no cover -
         for c in range(3):
             first = samples[0, p, c]
             same = True
-            acc = 0.0
-            for s in range(n):
-                acc += table[samples[s, p, c]]
+            for s in range(1, n):
                 same = same and samples[s, p, c] == first
             if same:  # every level comes back through the gamma round trip: equal samples stay
                 out[p, c] = first
-            else:  # to 8 bits as rgb_to_uint8 rounds
-                out[p, c] = np.uint8(np.floor(min((acc / n) ** inv_gamma, 1.0) * 255.0 + 0.5))
+                continue
+            acc = 0.0
+            for s in range(n):
+                acc += table[samples[s, p, c]]
+            out[p, c] = np.uint8(np.floor(min((acc / n) ** inv_gamma, 1.0) * 255.0 + 0.5))  # as rgb_to_uint8 rounds
 
 
 def resolve(sample_colors: np.ndarray) -> np.ndarray:
