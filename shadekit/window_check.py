@@ -389,9 +389,11 @@ def window_crosscheck(
         )
     t0 = time.perf_counter()
     _first_picture_set_up(plotter)
-    switches = _switches(plotter, _read_renderers(plotter))
+    # read before the renders: a render changes nothing shadekit reads (camera lights are read in the camera's
+    # frame, a headlight as one, and the light VTK creates at a first render is modelled where it is missing)
+    renderers = _read_renderers(plotter)
+    switches = _switches(plotter, renderers)
     shots = _switched_screenshots(plotter, switches)
-    renderers = _read_renderers(plotter)  # as the last render left the window (camera lights follow the camera then)
     shot, left = shots[0], _left_out_pixels(switches, shots)
     seconds = {"vtk": time.perf_counter() - t0}
     samples = int(plotter.ren_win.GetMultiSamples())

@@ -93,6 +93,29 @@ def test_the_window_is_rendered_once_per_group_switched_off_and_once_with_everyt
     pl.close()
 
 
+@pytest.mark.parametrize("lighting", ["light kit", "three lights", None])
+def test_the_window_is_read_before_its_renders_as_after_them(lighting) -> None:
+    """The check reads the plotter before it renders it: a render must change nothing shadekit reads."""
+    from shadekit.scene_summary import scene_summary
+    from shadekit.window_check import _first_picture_set_up, _read_renderers
+
+    def read(pl):
+        parts = [r.read.parts for r in _read_renderers(pl)]
+        return [scene_summary(sk.Scene(p.mesh, **{k: x for k, x in p._asdict().items() if k != "mesh"})) for p in parts]
+
+    pl = _plotter(lighting=lighting)
+    pl.add_mesh(pv.Sphere(), color="tan", specular=0.5, smooth_shading=True)
+    for step in ("fresh", "camera moved after a render"):
+        if step != "fresh":
+            pl.camera.azimuth = 25
+            pl.camera.elevation = 10
+        _first_picture_set_up(pl)
+        before = read(pl)
+        pl.render()  # as the check renders: after the first-picture step, PyVista's screenshot no longer does
+        assert read(pl) == before, step
+    pl.close()
+
+
 def test_scalar_bar_text_and_axes_are_left_out_by_reason_and_the_rest_matches() -> None:
     pl = _plotter()
     hills = examples.load_random_hills()
