@@ -28,6 +28,9 @@ Small triangles
     with the depth that scanning the triangle would give it, and a band only tests them
     against its depth buffer. Larger triangles are binned whole and scanned per band.
     Nothing but the order of the work changes: the frame is the same bit for bit.
+    Setup classifies a chunk's triangles without a branch, from a table of their corners
+    (one row per coordinate), so that the compiler runs that loop on several triangles at
+    once (SIMD); only the triangles that make entries are read again.
 
 The kernels, in the order a frame calls them
     :func:`setup_triangles` classifies the triangles of a :class:`DrawCall` (drawn,
@@ -89,7 +92,8 @@ class Setup(NamedTuple):
         centre), 1 drawn, 2 to be clipped.
     entries : (C * 4 * SETUP_CHUNK, 4) int32
         Chunk ``c`` (:data:`SETUP_CHUNK` triangles) writes its entries, in submission
-        order, from row ``c * 4 * SETUP_CHUNK`` on (the rest is never written): a
+        order, from row ``c * 4 * SETUP_CHUNK`` on (the rows after its ``filled`` are not
+        entries): a
         covered pixel of a small triangle as ``(pixel, depth, code, band)``, a larger
         triangle as ``(-1 - last band, 0, t, first band)``. ``entries_f`` is the same
         memory as float32 (the depth). Scratch memory (:mod:`shadekit.raster.scratch`):
@@ -225,23 +229,6 @@ def _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1):  # pragma: no cover -
 
 
 @jit(inline="always")
-def _classify(triangles, screen, t, width, height):  # pragma: no cover - compiled
-    """The state of triangle ``t`` (culled, drawn, to be clipped), its vertices and its pixel box on the screen."""
-    i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
-    px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
-    state = _CULLED
-    o0, o1, o2 = screen[i0, CODE], screen[i1, CODE], screen[i2, CODE]
-    if (o0 | o1 | o2) != 0:
-        if (o0 & o1 & o2) == 0:
-            state = _CLIP
-    elif (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1) == 0:
-        pass  # llvmpipe draws neither orientation of a zero-area triangle
-    elif px0 <= px1 and py0 <= py1:
-        state = _DRAW
-    return state, i0, i1, i2, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1
-
-
-@jit(inline="always")
 def _edges(x0, y0, x1, y1, x2, y2):  # pragma: no cover - compiled
     """Facing and edge functions ``E_i(X, Y) = c_i + dcdy_i * Y - dcdx_i * X`` (inside when > 0), with the fill rule."""
     area = (x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1)
@@ -308,10 +295,59 @@ def _depth_plane(screen_f, i0, i1, i2):  # pragma: no cover - compiled
     return bx, by, z0, dzdx, dzdy
 
 
-@jit(inline="always")
-def _small(px0, px1, py0, py1):  # pragma: no cover - compiled
-    """Whether a pixel box is small enough (2 x 2 pixels at most) for its triangle to be binned as fragments."""
-    return px1 - px0 <= 1 and py1 - py0 <= 1
+@jit(nogil=True)
+def _gather_corners(triangles, screen, t0, t1, corners):  # pragma: no cover - compiled
+    """The snapped corners and outcodes of the triangles ``t0 .. t1 - 1``, one row per quantity, for :func:`_classify`.
+
+    Rows 0-5 are ``x0, y0, x1, y1, x2, y2``, row 6 the outcodes' OR, row 7 their AND;
+    column ``k`` is triangle ``t0 + k``. Contiguous rows let the compiler classify the
+    triangles several at a time (SIMD), which the point indices' gather would prevent.
+    """
+    for t in range(t0, t1):
+        t = nonnegative(t)
+        k = t - t0
+        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        corners[0, k], corners[1, k] = screen[i0, SX], screen[i0, SY]
+        corners[2, k], corners[3, k] = screen[i1, SX], screen[i1, SY]
+        corners[4, k], corners[5, k] = screen[i2, SX], screen[i2, SY]
+        o0, o1, o2 = screen[i0, CODE], screen[i1, CODE], screen[i2, CODE]
+        corners[6, k], corners[7, k] = o0 | o1 | o2, o0 & o1 & o2
+
+
+@jit(nogil=True)
+def _classify(corners, m, width, height, state, kind, box_x, box_y):  # pragma: no cover - compiled
+    """The state of the first ``m`` triangles of :func:`_gather_corners`'s table, and what setup does with each.
+
+    Without a branch, so that the loop runs several triangles at a time. ``state[k]`` is
+    culled, drawn or to be clipped; ``kind[k]`` holds the covered pixel centres of a small
+    drawn triangle (:func:`_small_coverage`'s bits 0-3), bit 4 for a larger drawn one, bit
+    5 for a back face (0 in bits 0-4: the triangle makes no entry); ``box_x[k], box_y[k]``
+    is the first pixel centre of its pixel box.
+    """
+    x0s, y0s, x1s, y1s, x2s, y2s, any_out, all_out = (
+        corners[0],
+        corners[1],
+        corners[2],
+        corners[3],
+        corners[4],
+        corners[5],
+        corners[6],
+        corners[7],
+    )
+    for k in range(m):
+        x0, y0, x1, y1 = np.int64(x0s[k]), np.int64(y0s[k]), np.int64(x1s[k]), np.int64(y1s[k])
+        x2, y2 = np.int64(x2s[k]), np.int64(y2s[k])
+        px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
+        back, c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2 = _edges(x0, y0, x1, y1, x2, y2)
+        bits = _small_coverage(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, px0, px1, py0, py1)
+        # llvmpipe draws neither orientation of a zero-area triangle
+        drawn = (any_out[k] == 0) & ((x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1) != 0)
+        bits *= np.int64(drawn & (px1 - px0 <= 1) & (py1 - py0 <= 1))
+        larger = drawn & ((px1 - px0 > 1) | (py1 - py0 > 1)) & (px0 <= px1) & (py0 <= py1)
+        clipped = (any_out[k] != 0) & (all_out[k] == 0)
+        kind[k] = np.uint8(bits | (np.int64(larger) << 4) | (back << 5))
+        state[k] = _CLIP if clipped else (_DRAW if (bits != 0) | larger else _CULLED)
+        box_x[k], box_y[k] = px0, py0
 
 
 def setup_triangles(call: DrawCall, width: int, height: int, band_rows: int) -> Setup:
@@ -338,52 +374,70 @@ def setup_triangles(call: DrawCall, width: int, height: int, band_rows: int) -> 
     return Setup(state, entries, entries.view(np.float32), filled, counts)
 
 
+@jit(inline="always")
+def _small_entry(entries, entries_f, e, pixel, z, value, band, covered):  # pragma: no cover - compiled
+    """Write a small triangle's entry for one pixel centre at row ``e``; the next row to write: ``e + covered``.
+
+    Written whether covered or not (the next entry overwrites an uncovered one), so
+    that a triangle's entries take no branch.
+    """
+    entries[e, 0], entries[e, 2], entries[e, 3] = pixel, value, band
+    entries_f[e, 1] = np.float32(min(max(z, 0.0), 1.0))
+    return e + covered
+
+
 @jit(nogil=True)
 def _setup_part(lo, hi, call, width, height, band_rows, state, entries, filled, counts):  # pragma: no cover - compiled
-    """The chunks ``lo .. hi - 1`` of :func:`setup_triangles`."""
+    """The chunks ``lo .. hi - 1`` of :func:`setup_triangles`.
+
+    A chunk's triangles are classified several at a time (:func:`_classify`), listed
+    when they make entries, and only those are read again to make them.
+    """
     triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
     use_source = source.shape[0] > 0
     n = triangles.shape[0]
     capacity = 4 * SETUP_CHUNK  # entries a chunk may make: 4 per small triangle, 1 per larger one
     entries_f = entries.view(np.float32)
+    corners = np.empty((8, SETUP_CHUNK), np.int32)
+    kind, listed = np.empty(SETUP_CHUNK, np.uint8), np.empty(SETUP_CHUNK, np.int32)
+    box_x, box_y = np.empty(SETUP_CHUNK, np.int32), np.empty(SETUP_CHUNK, np.int32)
     for c in range(lo, hi):
         c = nonnegative(c)
         e = c * capacity
-        for t in range(c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)):
-            t = nonnegative(t)
-            st, i0, i1, i2, x0, y0, x1, y1, x2, y2, px0, px1, py0, py1 = _classify(triangles, screen, t, width, height)
-            state[t] = st
-            if st != _DRAW:
-                continue
+        t0, t1 = c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)
+        _gather_corners(triangles, screen, t0, t1, corners)
+        _classify(corners, t1 - t0, width, height, state[t0:t1], kind, box_x, box_y)
+        m = 0
+        for k in range(t1 - t0):  # the triangles that make entries, without a branch
+            listed[nonnegative(m)] = k
+            m += np.int64(kind[k] & 31 != 0)
+        for j in range(m):
+            k = nonnegative(listed[j])
+            t, how = t0 + k, np.int64(kind[k])
+            px0, py0 = np.int64(box_x[k]), np.int64(box_y[k])
             b0 = py0 // band_rows
-            if not _small(px0, px1, py0, py1):
-                b1 = py1 // band_rows
+            if how & 16:  # a larger triangle: one entry, scanned in each band it touches
+                i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
+                b1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)[3] // band_rows
                 entries[e, 0], entries[e, 1], entries[e, 2], entries[e, 3] = -1 - b1, 0, t, b0
                 e += 1
                 for b in range(b0, b1 + 1):
                     counts[c, b] += 1
                 continue
-            back, c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2 = _edges(x0, y0, x1, y1, x2, y2)
-            bits = _small_coverage(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, px0, px1, py0, py1)
-            if bits == 0:
-                state[t] = _CULLED
-                continue
+            # a small one: an entry per covered pixel centre
+            i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
             bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
-            value = 2 * (source[t] if use_source else t) + back
-            while bits != 0:
-                k = bits & -bits  # the lowest covered pixel: 1, 2 (px + 1), 4 (py + 1), 8 (both)
-                bits ^= k
-                dx, dy = np.int64(k == 2 or k == 8), np.int64(k >= 4)
-                py = py0 + dy
-                b = b0 + np.int64(dy == 1 and py == (b0 + 1) * band_rows)
-                z = z0 + dzdx * (px0 - bx) + dzdy * (py - by)  # stepped along the row from px0, as raster_bands
-                if dx == 1:
-                    z += dzdx
-                entries[e, 0] = (height - 1 - py) * width + px0 + dx
-                entries_f[e, 1] = np.float32(min(max(z, 0.0), 1.0))
-                entries[e, 2], entries[e, 3] = value, b
-                e += 1
-                counts[c, b] += 1
+            value = 2 * (source[t] if use_source else t) + (how >> 5)
+            b1 = b0 + np.int64(how & 12 != 0 and py0 + 1 == (b0 + 1) * band_rows)  # the upper row's band
+            pixel = (height - 1 - py0) * width + px0
+            z = z0 + dzdx * (px0 - bx) + dzdy * (py0 - by)  # stepped along the row from px0, as raster_bands
+            z_up = z0 + dzdx * (px0 - bx) + dzdy * (py0 + 1 - by)
+            e = _small_entry(entries, entries_f, e, pixel, z, value, b0, how & 1)
+            e = _small_entry(entries, entries_f, e, pixel + 1, z + dzdx, value, b0, (how >> 1) & 1)
+            e = _small_entry(entries, entries_f, e, pixel - width, z_up, value, b1, (how >> 2) & 1)
+            e = _small_entry(entries, entries_f, e, pixel - width + 1, z_up + dzdx, value, b1, (how >> 3) & 1)
+            counts[c, b0] += (how & 1) + ((how >> 1) & 1)
+            counts[c, b1] += ((how >> 2) & 1) + ((how >> 3) & 1)
         filled[c] = e - c * capacity
 
 
