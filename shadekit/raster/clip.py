@@ -41,9 +41,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from llvmlite import ir
-from numba.core import types
-from numba.extending import intrinsic
 
 from .._jit import jit, nonnegative, parallel_for
 from .scratch import scratch
@@ -181,7 +178,7 @@ def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int, reu
 
     With ``reuse`` (a name), the record is the thread's scratch memory under that name
     (:mod:`shadekit.raster.scratch`): for a frame that drops it before it projects under
-    that name again.
+    that name again. The screen record's two padding columns are then left as they were.
 
     Examples
     --------
@@ -194,7 +191,7 @@ def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int, reu
     """
     n = points.shape[0]
     if reuse is None:
-        clip, screen = np.empty((n, 4)), np.empty((n, SCREEN_COLUMNS), np.int32)
+        clip, screen = np.empty((n, 4)), np.zeros((n, SCREEN_COLUMNS), np.int32)
     else:
         clip = scratch(f"{reuse} clip", (n, 4), np.float64)
         screen = scratch(f"{reuse} screen", (n, SCREEN_COLUMNS), np.int32)
@@ -252,57 +249,20 @@ def _snap(window_coordinate):  # pragma: no cover - compiled
     return np.int32(np.rint(min(max(fixed, -_FIXED_LIMIT), _FIXED_LIMIT)))
 
 
-@intrinsic
-def _float_bits(typingctx, value):  # pragma: no cover - compiled
-    """The bits of a float32 as an int32: what storing it through the float32 view of an int32 record stores."""
-    if value != types.float32:
-        return None
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(32))
-
-    return types.int32(types.float32), codegen
-
-
 @jit(inline="always")
-def _viewport(cx, cy, cz, cw, width, height, record, keep):  # pragma: no cover - compiled
-    """Window coordinates in float32 arithmetic, as llvmpipe's draw module computes them, and snapped.
-
-    Written into the screen ``record`` of a point (a row of :attr:`Projected.screen`)
-    through its int32 view alone, zeros where ``keep`` is false: a loop of these takes no
-    branch and writes through one array, so that the compiler runs it on several points
-    at once (SIMD).
-    """
+def _viewport(cx, cy, cz, cw, width, height, screen, screen_f, i):  # pragma: no cover - compiled
+    """Window coordinates in float32 arithmetic, as llvmpipe's draw module computes them, and snapped."""
     f32 = np.float32
     inv_w = f32(1.0) / cw
     # llvmpipe's viewport is a multiply-add (fused when the CPU has FMA): the float32 product
     # is exact in float64, so one float64 add and a float32 rounding reproduce it.
     xw = f32(np.float64(cx * inv_w) * (0.5 * width) + 0.5 * width)
     yw = f32(np.float64(cy * inv_w) * (0.5 * height) + 0.5 * height)
-    zw = f32(np.float64(cz * inv_w) * 0.5 + 0.5)
-    sx, sy, bx, by, bz = _snap(xw), _snap(yw), _float_bits(xw), _float_bits(yw), _float_bits(zw)
-    record[SX] = sx if keep else 0
-    record[SY] = sy if keep else 0
-    record[XW] = bx if keep else 0
-    record[YW] = by if keep else 0
-    record[ZW] = bz if keep else 0
-
-
-@jit(inline="always")
-def _matrix_rows(m):  # pragma: no cover - compiled
-    """A 4 x 4 matrix as a tuple of rows (values a loop keeps in registers)."""
-    return (
-        (m[0, 0], m[0, 1], m[0, 2], m[0, 3]),
-        (m[1, 0], m[1, 1], m[1, 2], m[1, 3]),
-        (m[2, 0], m[2, 1], m[2, 2], m[2, 3]),
-        (m[3, 0], m[3, 1], m[3, 2], m[3, 3]),
-    )
-
-
-@jit(inline="always")
-def _row_times_point(row, x, y, z):  # pragma: no cover - compiled
-    """One coordinate of ``matrix @ (x, y, z, 1)``, summed left to right."""
-    return row[0] * x + row[1] * y + row[2] * z + row[3]
+    screen[i, SX] = _snap(xw)
+    screen[i, SY] = _snap(yw)
+    screen_f[i, XW] = xw
+    screen_f[i, YW] = yw
+    screen_f[i, ZW] = f32(np.float64(cz * inv_w) * 0.5 + 0.5)
 
 
 @jit(inline="always")
@@ -343,41 +303,32 @@ def project_points(
     position that OpenGL rasterizes: the outcode, window coordinates and snapped position
     of ``out.screen`` come from those.
     """
-    points, vbo_points = np.ascontiguousarray(points), np.ascontiguousarray(vbo_points)  # read flat
     parallel_for(_project_part, points.shape[0], points, matrix, vbo_points, vbo_matrix, width, height, out)
 
 
-@jit(nogil=True, error_model="numpy")
+@jit(nogil=True)
 def _project_part(lo, hi, points, matrix, vbo_points, vbo_matrix, width, height, out):  # pragma: no cover - compiled
-    """The points ``lo .. hi - 1`` of :func:`project_points`.
-
-    Two loops without a branch, which the compiler runs on several points at once (SIMD):
-    the float64 clip coordinates, then the screen records. A point outside a clip plane is
-    projected too, and zeros are written instead (numpy's error model: ``1 / w`` of
-    ``w = 0`` is an infinity, not an exception). The arrays are read flat (``3 * i + k``):
-    a row's stride known to the compiler lets it prove the loops' arrays apart.
-    """
+    """The points ``lo .. hi - 1`` of :func:`project_points`."""
     f32 = np.float32
-    m64, m32 = _matrix_rows(matrix), _matrix_rows(vbo_matrix.astype(np.float32))
-    p, q = points.reshape(-1), vbo_points.reshape(-1)
-    clip, screen = out.clip.reshape(-1), out.screen.reshape(-1)
+    m64, m32 = matrix, vbo_matrix.astype(np.float32)
+    out_clip, screen, screen_f = out.clip, out.screen, out.screen_f
     for i in range(lo, hi):
         i = nonnegative(i)
-        x, y, z = p[3 * i], p[3 * i + 1], p[3 * i + 2]
+        x, y, z = points[i, 0], points[i, 1], points[i, 2]
         for r in range(4):
-            clip[4 * i + r] = _row_times_point(m64[r], x, y, z)
-    for i in range(lo, hi):
-        i = nonnegative(i)
-        xs, ys, zs = f32(q[3 * i]), f32(q[3 * i + 1]), f32(q[3 * i + 2])
-        c0 = _row_times_point(m32[0], xs, ys, zs)
-        c1 = _row_times_point(m32[1], xs, ys, zs)
-        c2 = _row_times_point(m32[2], xs, ys, zs)
-        c3 = _row_times_point(m32[3], xs, ys, zs)
+            out_clip[i, r] = m64[r, 0] * x + m64[r, 1] * y + m64[r, 2] * z + m64[r, 3]
+        xs, ys, zs = f32(vbo_points[i, 0]), f32(vbo_points[i, 1]), f32(vbo_points[i, 2])
+        c0 = m32[0, 0] * xs + m32[0, 1] * ys + m32[0, 2] * zs + m32[0, 3]
+        c1 = m32[1, 0] * xs + m32[1, 1] * ys + m32[1, 2] * zs + m32[1, 3]
+        c2 = m32[2, 0] * xs + m32[2, 1] * ys + m32[2, 2] * zs + m32[2, 3]
+        c3 = m32[3, 0] * xs + m32[3, 1] * ys + m32[3, 2] * zs + m32[3, 3]
         code = _outcode(c0, c1, c2, c3)
-        record = screen[SCREEN_COLUMNS * i : SCREEN_COLUMNS * (i + 1)]
-        record[CODE] = code
-        record[CODE + 1] = record[CODE + 2] = 0  # the padding too: a record written whole vectorizes
-        _viewport(c0, c1, c2, c3, width, height, record, code == 0)
+        screen[i, CODE] = code
+        if code == 0:
+            _viewport(c0, c1, c2, c3, width, height, screen, screen_f, i)
+        else:
+            screen[i, SX] = screen[i, SY] = 0
+            screen_f[i, XW] = screen_f[i, YW] = screen_f[i, ZW] = 0.0
 
 
 @jit(nogil=True)
@@ -472,7 +423,17 @@ def clip_triangles(candidates, triangles, clip, width, height):  # pragma: no co
         n_vert += n
     sub_clip = verts[:n_vert].copy()
     sub_screen = np.zeros((n_vert, SCREEN_COLUMNS), np.int32)
+    sub_screen_f = sub_screen.view(np.float32)
     for i in range(n_vert):
-        c = sub_clip[i]
-        _viewport(f32(c[0]), f32(c[1]), f32(c[2]), f32(c[3]), width, height, sub_screen[i], True)
-    return src[:n_sub].copy(), sub[:n_sub].copy(), Projected(sub_clip, sub_screen, sub_screen.view(np.float32))
+        _viewport(
+            f32(sub_clip[i, 0]),
+            f32(sub_clip[i, 1]),
+            f32(sub_clip[i, 2]),
+            f32(sub_clip[i, 3]),
+            width,
+            height,
+            sub_screen,
+            sub_screen_f,
+            i,
+        )
+    return src[:n_sub].copy(), sub[:n_sub].copy(), Projected(sub_clip, sub_screen, sub_screen_f)
