@@ -61,6 +61,9 @@ _CULLED, _DRAW, _CLIP = 0, 1, 2
 BIN_ENTRY_BYTES = 12
 #: Triangles per chunk of setup and binning (a fixed size: the result is independent of the thread count).
 SETUP_CHUNK = 4096
+#: Triangles setup classifies at a time: its tables (49 KiB a thread) stay in the cache, and under the size
+#: (128 KiB) past which malloc maps fresh pages for every call.
+CLASSIFY_BLOCK = 1024
 
 
 class DrawCall(NamedTuple):
@@ -315,14 +318,14 @@ def _gather_corners(triangles, screen, t0, t1, corners):  # pragma: no cover - c
 
 
 @jit(nogil=True)
-def _classify(corners, m, width, height, state, kind, box_x, box_y):  # pragma: no cover - compiled
+def _classify(corners, m, width, height, state, kind, box):  # pragma: no cover - compiled
     """The state of the first ``m`` triangles of :func:`_gather_corners`'s table, and what setup does with each.
 
     Without a branch, so that the loop runs several triangles at a time. ``state[k]`` is
     culled, drawn or to be clipped; ``kind[k]`` holds the covered pixel centres of a small
     drawn triangle (:func:`_small_coverage`'s bits 0-3), bit 4 for a larger drawn one, bit
-    5 for a back face (0 in bits 0-4: the triangle makes no entry); ``box_x[k], box_y[k]``
-    is the first pixel centre of its pixel box.
+    5 for a back face (0 in bits 0-4: the triangle makes no entry); ``box[:, k]`` holds the
+    first column, first row and last row of its pixel box.
     """
     x0s, y0s, x1s, y1s, x2s, y2s, any_out, all_out = (
         corners[0],
@@ -334,6 +337,7 @@ def _classify(corners, m, width, height, state, kind, box_x, box_y):  # pragma: 
         corners[6],
         corners[7],
     )
+    first_column, first_row, last_row = box[0], box[1], box[2]
     for k in range(m):
         x0, y0, x1, y1 = np.int64(x0s[k]), np.int64(y0s[k]), np.int64(x1s[k]), np.int64(y1s[k])
         x2, y2 = np.int64(x2s[k]), np.int64(y2s[k])
@@ -347,7 +351,7 @@ def _classify(corners, m, width, height, state, kind, box_x, box_y):  # pragma: 
         clipped = (any_out[k] != 0) & (all_out[k] == 0)
         kind[k] = np.uint8(bits | (np.int64(larger) << 4) | (back << 5))
         state[k] = _CLIP if clipped else (_DRAW if (bits != 0) | larger else _CULLED)
-        box_x[k], box_y[k] = px0, py0
+        first_column[k], first_row[k], last_row[k] = px0, py0, py1
 
 
 def setup_triangles(call: DrawCall, width: int, height: int, band_rows: int) -> Setup:
@@ -390,55 +394,62 @@ def _small_entry(entries, entries_f, e, pixel, z, value, band, covered):  # prag
 def _setup_part(lo, hi, call, width, height, band_rows, state, entries, filled, counts):  # pragma: no cover - compiled
     """The chunks ``lo .. hi - 1`` of :func:`setup_triangles`.
 
-    A chunk's triangles are classified several at a time (:func:`_classify`), listed
-    when they make entries, and only those are read again to make them.
+    A chunk's triangles are classified :data:`CLASSIFY_BLOCK` at a time (:func:`_classify`),
+    listed when they make entries, and only those are read again to make them.
     """
-    triangles, screen, screen_f, source = call.triangles, call.points.screen, call.points.screen_f, call.source
-    use_source = source.shape[0] > 0
-    n = triangles.shape[0]
+    n = call.triangles.shape[0]
     capacity = 4 * SETUP_CHUNK  # entries a chunk may make: 4 per small triangle, 1 per larger one
-    entries_f = entries.view(np.float32)
-    corners = np.empty((8, SETUP_CHUNK), np.int32)
-    kind, listed = np.empty(SETUP_CHUNK, np.uint8), np.empty(SETUP_CHUNK, np.int32)
-    box_x, box_y = np.empty(SETUP_CHUNK, np.int32), np.empty(SETUP_CHUNK, np.int32)
+    corners = np.empty((8, CLASSIFY_BLOCK), np.int32)
+    kind, listed = np.empty(CLASSIFY_BLOCK, np.uint8), np.empty(CLASSIFY_BLOCK, np.int32)
+    box = np.empty((3, CLASSIFY_BLOCK), np.int32)
     for c in range(lo, hi):
         c = nonnegative(c)
         e = c * capacity
-        t0, t1 = c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK)
-        _gather_corners(triangles, screen, t0, t1, corners)
-        _classify(corners, t1 - t0, width, height, state[t0:t1], kind, box_x, box_y)
-        m = 0
-        for k in range(t1 - t0):  # the triangles that make entries, without a branch
-            listed[nonnegative(m)] = k
-            m += np.int64(kind[k] & 31 != 0)
-        for j in range(m):
-            k = nonnegative(listed[j])
-            t, how = t0 + k, np.int64(kind[k])
-            px0, py0 = np.int64(box_x[k]), np.int64(box_y[k])
-            b0 = py0 // band_rows
-            if how & 16:  # a larger triangle: one entry, scanned in each band it touches
-                i0, i1, i2, x0, y0, x1, y1, x2, y2 = _vertices(triangles, screen, t)
-                b1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)[3] // band_rows
-                entries[e, 0], entries[e, 1], entries[e, 2], entries[e, 3] = -1 - b1, 0, t, b0
-                e += 1
-                for b in range(b0, b1 + 1):
-                    counts[c, b] += 1
-                continue
-            # a small one: an entry per covered pixel centre
-            i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
-            bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
-            value = 2 * (source[t] if use_source else t) + (how >> 5)
-            b1 = b0 + np.int64(how & 12 != 0 and py0 + 1 == (b0 + 1) * band_rows)  # the upper row's band
-            pixel = (height - 1 - py0) * width + px0
-            z = z0 + dzdx * (px0 - bx) + dzdy * (py0 - by)  # stepped along the row from px0, as raster_bands
-            z_up = z0 + dzdx * (px0 - bx) + dzdy * (py0 + 1 - by)
-            e = _small_entry(entries, entries_f, e, pixel, z, value, b0, how & 1)
-            e = _small_entry(entries, entries_f, e, pixel + 1, z + dzdx, value, b0, (how >> 1) & 1)
-            e = _small_entry(entries, entries_f, e, pixel - width, z_up, value, b1, (how >> 2) & 1)
-            e = _small_entry(entries, entries_f, e, pixel - width + 1, z_up + dzdx, value, b1, (how >> 3) & 1)
-            counts[c, b0] += (how & 1) + ((how >> 1) & 1)
-            counts[c, b1] += ((how >> 2) & 1) + ((how >> 3) & 1)
+        for t0 in range(c * SETUP_CHUNK, min(n, (c + 1) * SETUP_CHUNK), CLASSIFY_BLOCK):
+            t1 = min(n, t0 + CLASSIFY_BLOCK)
+            _gather_corners(call.triangles, call.points.screen, t0, t1, corners)
+            _classify(corners, t1 - t0, width, height, state[t0:t1], kind, box)
+            m = 0
+            for k in range(t1 - t0):  # the triangles that make entries, without a branch
+                listed[nonnegative(m)] = k
+                m += np.int64(kind[k] & 31 != 0)
+            e = _make_entries(call, t0, listed[:m], kind, box, width, height, band_rows, entries, counts[c], e)
         filled[c] = e - c * capacity
+
+
+@jit(inline="always")
+def _make_entries(call, t0, listed, kind, box, width, height, band_rows, entries, counts, e):  # pragma: no cover
+    """The entries of the listed triangles ``t0 + listed`` (classified by :func:`_classify`), from row ``e``; the next row."""
+    triangles, screen_f, source = call.triangles, call.points.screen_f, call.source
+    use_source = source.shape[0] > 0
+    entries_f = entries.view(np.float32)
+    for k in listed:
+        k = nonnegative(k)
+        t, how = t0 + k, np.int64(kind[k])
+        px0, py0 = np.int64(box[0, k]), np.int64(box[1, k])
+        b0 = py0 // band_rows
+        if how & 16:  # a larger triangle: one entry, scanned in each band it touches
+            b1 = np.int64(box[2, k]) // band_rows
+            entries[e, 0], entries[e, 1], entries[e, 2], entries[e, 3] = -1 - b1, 0, t, b0
+            e += 1
+            for b in range(b0, b1 + 1):
+                counts[b] += 1
+            continue
+        # a small one: an entry per covered pixel centre
+        i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
+        value = 2 * (source[t] if use_source else t) + (how >> 5)
+        b1 = b0 + np.int64(how & 12 != 0 and py0 + 1 == (b0 + 1) * band_rows)  # the upper row's band
+        pixel = (height - 1 - py0) * width + px0
+        z = z0 + dzdx * (px0 - bx) + dzdy * (py0 - by)  # stepped along the row from px0, as raster_bands
+        z_up = z0 + dzdx * (px0 - bx) + dzdy * (py0 + 1 - by)
+        e = _small_entry(entries, entries_f, e, pixel, z, value, b0, how & 1)
+        e = _small_entry(entries, entries_f, e, pixel + 1, z + dzdx, value, b0, (how >> 1) & 1)
+        e = _small_entry(entries, entries_f, e, pixel - width, z_up, value, b1, (how >> 2) & 1)
+        e = _small_entry(entries, entries_f, e, pixel - width + 1, z_up + dzdx, value, b1, (how >> 3) & 1)
+        counts[b0] += (how & 1) + ((how >> 1) & 1)
+        counts[b1] += ((how >> 2) & 1) + ((how >> 3) & 1)
+    return e
 
 
 def bin_triangles(setup: Setup, band_rows: int) -> Bins:
