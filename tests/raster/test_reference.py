@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from shared import pixel_camera
 
 import shadekit as sk
-from shadekit.raster import rasterize_reference
+from shadekit.raster import rasterize_reference, scan
 
 
 def window_mesh(width: int, height: int, window_xy, faces, z=0.0) -> pv.PolyData:
@@ -170,6 +170,23 @@ def assert_bit_identical(scene: sk.Scene, window_size: tuple[int, int]) -> None:
 def test_fast_rasterizer_equals_reference_on_a_sphere_inside_a_cube(camera):
     meshes = [pv.Sphere(theta_resolution=12, phi_resolution=10), pv.Cube(center=(0.1, 0.0, -0.1), x_length=1.4)]
     assert_bit_identical(sk.Scene(meshes, camera=camera, window_size=(40, 30)), (40, 30))
+
+
+@pytest.mark.parametrize(
+    "camera",
+    [
+        None,  # PyVista's default view: triangles of a pixel or less, set up as fragments
+        sk.Camera(position=(0.3, 0.2, 0.45), focal_point=(0.0, 0.0, 0.0)),  # close: larger ones, and clipped ones
+    ],
+)
+def test_fast_rasterizer_equals_reference_on_10000_triangles_across_setup_chunks(camera):
+    """Setup works on chunks of triangles and classifies them in blocks (``scan.SETUP_CHUNK``,
+    ``scan.CLASSIFY_BLOCK``); 10,000 triangles span three chunks and ten blocks, on a window
+    whose height is a whole number of bands (the top row ends the last band)."""
+    mesh = pv.Sphere(theta_resolution=100, phi_resolution=52)
+    assert mesh.n_cells > 2 * scan.SETUP_CHUNK and scan.SETUP_CHUNK > scan.CLASSIFY_BLOCK
+    window_size = (64, 3 * scan.BAND_ROWS)
+    assert_bit_identical(sk.Scene(mesh, camera=camera, window_size=window_size), window_size)
 
 
 # Coordinates: arbitrary floats, and multiples of 1/8 (edges through pixel centres, shared and equal depths).
