@@ -28,9 +28,10 @@ Small triangles
     with the depth that scanning the triangle would give it, and a band only tests them
     against its depth buffer. Larger triangles are binned whole and scanned per band.
     Nothing but the order of the work changes: the frame is the same bit for bit.
-    Setup classifies a chunk's triangles without a branch, from a table of their corners
-    (one row per coordinate), so that the compiler runs that loop on several triangles at
-    once (SIMD); only the triangles that make entries are read again.
+    Setup classifies the triangles without a branch, :data:`CLASSIFY_BLOCK` at a time,
+    from a table of their corners (one row per coordinate), so that the compiler runs that
+    loop on several triangles at once (SIMD); only the triangles that make entries are
+    read again.
 
 The kernels, in the order a frame calls them
     :func:`setup_triangles` classifies the triangles of a :class:`DrawCall` (drawn,
