@@ -171,7 +171,8 @@ def pixel_mask(mask: ArrayLike | None, shape: tuple[int, int], name: str = "mask
 
 
 def _two_images(image_true: ArrayLike, image_test: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    a, b = to_levels(image_true, "image_true"), to_levels(image_test, "image_test")
+    """The two images' colours as :func:`checked_rgb` gives them, of one shape."""
+    a, b = checked_rgb(image_true, "image_true"), checked_rgb(image_test, "image_test")
     if a.shape != b.shape:
         raise ValidationError(f"the images must have the same shape, got {a.shape} and {b.shape}")
     return a, b
@@ -188,7 +189,8 @@ def difference_map(image_true: ArrayLike, image_test: ArrayLike) -> np.ndarray:
     [[2.55, 2.55]]
     """
     a, b = _two_images(image_true, image_test)
-    return np.abs(a - b).max(axis=2)
+    h, w = a.shape[:2]
+    return row_max(row_differences(a, b, np.arange(h * w))).reshape(h, w).astype(np.float64)
 
 
 def difference_metrics(
@@ -218,19 +220,7 @@ def difference_metrics(
     (2.0, 0.6666666666666666, 3)
     """
     a, b = _two_images(image_true, image_test)
-    return level_metrics(a, b, pixel_mask(mask, a.shape[:2]))
-
-
-def level_metrics(levels_true: np.ndarray, levels_test: np.ndarray, mask: np.ndarray) -> DifferenceMetrics:
-    """Compute :class:`DifferenceMetrics` of two images already in levels (:func:`to_levels`), over a boolean mask.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> level_metrics(np.zeros((1, 2, 3)), np.full((1, 2, 3), 2.0), np.array([[True, False]])).max_abs
-    2.0
-    """
-    return row_metrics(np.abs(levels_true[mask] - levels_test[mask]))
+    return row_metrics(row_differences(a, b, np.flatnonzero(pixel_mask(mask, a.shape[:2]))))
 
 
 def row_metrics(diff: np.ndarray) -> DifferenceMetrics:

@@ -46,7 +46,7 @@ from .discontinuity import fragment_discontinuity
 from .errors import ValidationError
 from .expectation import expectation, expected_scene, settings_differences
 from .measurement import Measurement, PixelMasks, measure_masked
-from .metrics import row_differences, silhouette_mask
+from .metrics import difference_map, silhouette_mask
 from .plotter_import import LEFT_OUT_REASONS, LeftOut, RendererParts, read_renderer
 from .raster.multisample import render_multisampled
 from .scene import Scene
@@ -292,7 +292,7 @@ def _measure(
     compared = ~left_mask & ~disc
     edge = predicted.edge | silhouette_mask(left_mask)  # next to what is left out, samples mix with it
     interior = compared & ~edge
-    diff = row_max(row_differences(crop, predicted.image, np.arange(h * w))).reshape(h, w)  # whole levels, int16
+    diff = difference_map(crop, predicted.image)
     drawn = predicted.covered | left_mask
     extra = [
         ("interior_max_abs", float(diff[interior].max()) if interior.any() else 0.0, int(interior.sum())),

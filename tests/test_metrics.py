@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import shadekit as sk
-from shadekit.metrics import level_metrics, row_differences, row_metrics, to_levels
+from shadekit.metrics import row_differences, row_metrics, to_levels
 
 
 def gray(value, shape=(4, 5)):
@@ -119,10 +119,21 @@ def test_keyword_names_follow_skimage_and_positional_use_is_unchanged():
     assert sk.difference_map(image_true=a, image_test=b).tolist() == [[2.0, 2.0]]
 
 
-def test_level_metrics_is_difference_metrics_on_images_in_levels():
-    a, b = gray(10, (2, 3)), np.full((2, 3, 3), 0.05)
+def test_difference_metrics_and_map_are_those_of_the_masked_pixels_in_levels():
+    a, b = gray(10, (2, 3)), np.full((2, 3, 3), 0.05)  # 8-bit against float: levels 10 and 12.75
     mask = np.array([[True, False, True], [True, True, False]])
-    assert level_metrics(to_levels(a), to_levels(b), mask) == sk.difference_metrics(a, b, mask)
+    levels = np.abs(to_levels(a) - to_levels(b))
+    assert sk.difference_metrics(a, b, mask) == row_metrics(levels[mask])
+    m = sk.difference_metrics(a, b, mask)
+    assert (m.max_abs, m.mean_abs, m.within_1, m.pixels) == (pytest.approx(2.75), pytest.approx(2.75), 0.0, 4)
+    c = gray(10, (2, 3))
+    c[0, 1] = (13, 10, 9)
+    assert sk.difference_metrics(a, c) == row_metrics(np.abs(to_levels(a) - to_levels(c)).reshape(-1, 3))
+    for image in (b, c):
+        result = sk.difference_map(a, image)
+        assert result.dtype == np.float64 and np.array_equal(
+            result, np.abs(to_levels(a) - to_levels(image)).max(axis=2)
+        )
 
 
 def test_row_differences_of_8_bit_images_are_whole_levels_with_the_metrics_of_floats():
