@@ -389,13 +389,15 @@ def window_crosscheck(
         )
     t0 = time.perf_counter()
     _first_picture_set_up(plotter)
+    vtk_seconds = time.perf_counter() - t0
     # read before the renders: a render changes nothing shadekit reads (camera lights are read in the camera's
     # frame, a headlight as one, and the light VTK creates at a first render is modelled where it is missing)
     renderers = _read_renderers(plotter)
     switches = _switches(plotter, renderers)
+    t0 = time.perf_counter()
     shots = _switched_screenshots(plotter, switches)
+    seconds = {"vtk": vtk_seconds + time.perf_counter() - t0}  # VTK's part: its renders and screenshots
     shot, left = shots[0], _left_out_pixels(switches, shots)
-    seconds = {"vtk": time.perf_counter() - t0}
     samples = int(plotter.ren_win.GetMultiSamples())
     not_checked: list[tuple[str, str]] = []
     several = len(renderers) > 1
