@@ -76,6 +76,44 @@ def _alive(pid: int) -> bool:
     return True
 
 
+def _present_folder(target: Path, shown: str, owned: Callable[[str], bool]) -> os.stat_result | None:
+    """The status of ``target`` once checked that it is a folder that may be replaced; None where it is absent.
+
+    Another save may replace the folder while it is checked (:func:`replace_folder` moves
+    the earlier folder away and the new one in): the checks are made again until the folder
+    stays the same one through them, so that a folder gone for an instant is not
+    reported read-only. A folder replaced through 100 checks in a row counts as absent
+    (:func:`replace_folder` checks its files again before it replaces it).
+    """
+    for _ in range(100):
+        try:
+            before = target.stat()
+        except (FileNotFoundError, NotADirectoryError):  # absent, or a parent is a file (refused below)
+            return None
+        if not stat.S_ISDIR(before.st_mode):
+            raise ValidationError(f"{shown} is not a folder")
+        try:
+            writable = os.access(target, os.W_OK | os.X_OK) and before.st_mode & 0o222
+            foreign = sorted(p.name + ("/" if p.is_dir() else "") for p in target.iterdir() if not owned(p.name))
+            after = target.stat()
+        except FileNotFoundError:
+            continue
+        if (after.st_dev, after.st_ino) != (before.st_dev, before.st_ino):
+            continue
+        if not writable:
+            raise ValidationError(
+                f"{shown} is read-only (mode {stat.filemode(before.st_mode)}): give a writable folder"
+            )
+        if foreign:
+            listed = ", ".join(foreign[:5]) + (f" and {len(foreign) - 5} more" if len(foreign) > 5 else "")
+            raise ValidationError(
+                f"{shown} holds files shadekit did not write ({listed}); shadekit replaces its output folder "
+                f"as a whole, so give an empty or new folder"
+            )
+        return before
+    return None  # pragma: no cover - replaced by other saves through 100 checks in a row
+
+
 def output_folder(path: Any, what: str, owned: Callable[[str], bool]) -> Path:
     """Check, before any work, that ``path`` can become an output folder that :func:`replace_folder` writes.
 
@@ -92,19 +130,7 @@ def output_folder(path: Any, what: str, owned: Callable[[str], bool]) -> Path:
     """
     target = Path(path).expanduser().resolve()
     shown = f"{what} {str(path)!r}"
-    if target.exists() and not target.is_dir():
-        raise ValidationError(f"{shown} is not a folder")
-    if target.is_dir():
-        mode = target.stat().st_mode
-        if not os.access(target, os.W_OK | os.X_OK) or not mode & 0o222:
-            raise ValidationError(f"{shown} is read-only (mode {stat.filemode(mode)}): give a writable folder")
-        foreign = sorted(p.name + ("/" if p.is_dir() else "") for p in target.iterdir() if not owned(p.name))
-        if foreign:
-            listed = ", ".join(foreign[:5]) + (f" and {len(foreign) - 5} more" if len(foreign) > 5 else "")
-            raise ValidationError(
-                f"{shown} holds files shadekit did not write ({listed}); shadekit replaces its output folder "
-                f"as a whole, so give an empty or new folder"
-            )
+    present = _present_folder(target, shown, owned)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
     except OSError as err:
@@ -115,7 +141,7 @@ def output_folder(path: Any, what: str, owned: Callable[[str], bool]) -> Path:
             f"{shown}: its parent folder {str(parent)!r} is read-only, and shadekit writes the "
             f"new folder beside it before moving it into place"
         )
-    if target.is_dir() and target.stat().st_dev != parent.stat().st_dev:
+    if present is not None and present.st_dev != parent.stat().st_dev:
         raise ValidationError(
             f"{shown} is a mount point: shadekit writes a new folder beside it and moves it "
             f"into place; give a folder inside it, such as {str(target / 'shadekit-out')!r}"
@@ -152,8 +178,10 @@ def replace_folder(target: Path, write: Callable[[Path], T], owned: Callable[[st
     try:
         try:
             result = write(tmp)
-            if target.is_dir():  # the new folder keeps the earlier one's permissions
+            try:  # the new folder keeps the earlier one's permissions
                 os.chmod(tmp, stat.S_IMODE(target.stat().st_mode))
+            except FileNotFoundError:  # no earlier folder, or another save is replacing it
+                pass
         except OSError as err:  # name the folder, not the hidden one being written
             raise OSError(f"cannot write {str(target)!r}: {err.strerror or err}") from err
         for _ in range(100):  # another process may put its folder in place between our two renames

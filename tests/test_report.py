@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from shadekit._files import write_atomic
+from shadekit._files import output_folder, replace_folder, write_atomic
 from shadekit.errors import ValidationError
 from shadekit.measurement import measure
 from shadekit.report import CrossCheckReport
@@ -156,6 +156,33 @@ def test_saves_at_once_into_one_folder_leave_one_complete_report(tmp_path):
         t.join()
     assert not errors
     assert len(assert_consistent(out)["shadings"]) == 1
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+
+
+def test_a_folder_being_replaced_passes_the_checks_of_another_save(tmp_path):
+    """A check that meets the instant between replace_folder's two renames must not call the folder read-only or gone."""
+    out = tmp_path / "out"
+    replace_folder(out, lambda tmp: (tmp / "a.txt").write_bytes(b"0"), lambda name: True)
+    done = threading.Event()
+
+    def replace_again():
+        for i in range(300):
+            replace_folder(out, lambda tmp, i=i: (tmp / "a.txt").write_bytes(b"%d" % i), lambda name: True)
+        done.set()
+
+    replacer = threading.Thread(target=replace_again)
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-5)  # switch threads often, so that checks meet the renames
+    replacer.start()
+    checks = 0
+    try:
+        while not done.is_set():
+            assert output_folder(out, "the report folder", lambda name: name == "a.txt") == out.resolve()
+            checks += 1
+    finally:
+        replacer.join()
+        sys.setswitchinterval(interval)
+    assert checks > 50
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 
