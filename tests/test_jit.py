@@ -189,6 +189,45 @@ def test_a_partly_warm_cache_loads_some_kernels_compiles_the_rest_and_draws_the_
     assert both["sums"]["phong"] == again["sums"]["phong"] == here["phong"]
 
 
+# A child that removes the cache index of each kernel of raster.scan named in argv[1], reports that module's
+# kernel cache, then renders as _RENDERS does.
+_WITHOUT_INDEX = _COUNT_COMPILES + textwrap.dedent(
+    """
+    import os
+    from shadekit.kernel_cache import kernel_cache
+    from shadekit.raster import scan
+    for name in filter(None, sys.argv[1].split(",")):
+        os.remove(getattr(scan, name)._cache._cache_file._index_path)
+    cache = kernel_cache(("shadekit.raster.scan",))
+    import numpy as np
+    import shadekit as sk
+    sk.render(sk.Scene(sk.bunny(), window_size=(64, 48)), shading="flat")
+    print(json.dumps({"cold": cache["cold"], "compiled": compiled}))
+    """
+)
+
+
+@pytest.mark.slow
+def test_the_kernel_cache_counts_the_kernels_python_calls_not_those_compiled_into_them(tmp_path):
+    """A kernel that only another kernel calls is compiled into its caller's entry: without an entry of its own it is not cold."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT))
+
+    def without_index(names: str) -> dict:
+        run = subprocess.run(
+            [sys.executable, "-c", _WITHOUT_INDEX, names], env=env, capture_output=True, text=True, timeout=900
+        )
+        assert run.returncode == 0, run.stderr
+        return json.loads(run.stdout.strip().splitlines()[-1])
+
+    subprocess.run([sys.executable, "-c", _RENDERS, "flat"], env=env, check=True, capture_output=True, timeout=900)
+    assert without_index("") == {"cold": [], "compiled": []}
+    # _setup_part calls _classify and _gather_corners: loaded from the cache, it needs neither entry
+    assert without_index("_classify,_gather_corners") == {"cold": [], "compiled": []}
+    after = without_index("_setup_part")
+    assert after["cold"] == ["shadekit.raster.scan._setup_part"]
+    assert {"_setup_part", "_classify", "_gather_corners"} <= set(after["compiled"])
+
+
 def test_parallel_for_covers_every_item_once_in_order_on_any_thread_count():
     before = sk.set_threads(3)
     try:
