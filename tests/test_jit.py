@@ -126,6 +126,13 @@ _COUNT_COMPILES = textwrap.dedent(
 )
 
 
+def _child_json(code: str, arg: str, env: dict) -> dict:
+    """Run ``code`` in a child process with the argument ``arg``; the JSON of the last line it prints."""
+    run = subprocess.run([sys.executable, "-c", code, arg], env=env, capture_output=True, text=True, timeout=900)
+    assert run.returncode == 0, run.stderr
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
 @pytest.mark.slow
 def test_warmup_fills_what_compare_and_a_plotter_check_use(tmp_path):
     """After ``shadekit warmup`` on an empty cache, ``compare`` and a plotter's cross-check compile nothing."""
@@ -147,11 +154,7 @@ def test_warmup_fills_what_compare_and_a_plotter_check_use(tmp_path):
         print(json.dumps({"status": status, "compiled": compiled}))
         """
     )
-    run = subprocess.run(
-        [sys.executable, "-c", code, str(tmp_path / "out")], env=env, capture_output=True, text=True, timeout=900
-    )
-    assert run.returncode == 0, run.stderr
-    assert json.loads(run.stdout.strip().splitlines()[-1]) == {"status": 0, "compiled": []}
+    assert _child_json(code, str(tmp_path / "out"), env) == {"status": 0, "compiled": []}
 
 
 # A child that renders the shadings named in argv[1] and prints which kernels it compiled and the images' sums.
@@ -170,17 +173,9 @@ _RENDERS = _COUNT_COMPILES + textwrap.dedent(
 def test_a_partly_warm_cache_loads_some_kernels_compiles_the_rest_and_draws_the_same(tmp_path):
     """Loading skips numba's registry refresh: a process that loads kernels and then compiles others still works."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT))
-
-    def renders(shadings: str) -> dict:
-        run = subprocess.run(
-            [sys.executable, "-c", _RENDERS, shadings], env=env, capture_output=True, text=True, timeout=900
-        )
-        assert run.returncode == 0, run.stderr
-        return json.loads(run.stdout.strip().splitlines()[-1])
-
-    flat = renders("flat")  # an empty cache: the rasterizer's kernels and flat shading's
-    both = renders("flat,phong")  # loads those, then compiles Phong shading's
-    again = renders("flat,phong")  # loads everything
+    flat = _child_json(_RENDERS, "flat", env)  # an empty cache: the rasterizer's kernels and flat shading's
+    both = _child_json(_RENDERS, "flat,phong", env)  # loads those, then compiles Phong shading's
+    again = _child_json(_RENDERS, "flat,phong", env)  # loads everything
     assert "_raster_part" in flat["compiled"] and "_raster_part" not in both["compiled"]
     assert "_interpolate_surface_part" in both["compiled"] and again["compiled"] == []
     scene = sk.Scene(sk.bunny(), window_size=(64, 48))
@@ -211,19 +206,11 @@ _WITHOUT_INDEX = _COUNT_COMPILES + textwrap.dedent(
 def test_the_kernel_cache_counts_the_kernels_python_calls_not_those_compiled_into_them(tmp_path):
     """A kernel that only another kernel calls is compiled into its caller's entry: without an entry of its own it is not cold."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT))
-
-    def without_index(names: str) -> dict:
-        run = subprocess.run(
-            [sys.executable, "-c", _WITHOUT_INDEX, names], env=env, capture_output=True, text=True, timeout=900
-        )
-        assert run.returncode == 0, run.stderr
-        return json.loads(run.stdout.strip().splitlines()[-1])
-
-    subprocess.run([sys.executable, "-c", _RENDERS, "flat"], env=env, check=True, capture_output=True, timeout=900)
-    assert without_index("") == {"cold": [], "compiled": []}
+    _child_json(_RENDERS, "flat", env)  # an empty cache: the rasterizer's kernels and flat shading's
+    assert _child_json(_WITHOUT_INDEX, "", env) == {"cold": [], "compiled": []}
     # _setup_part calls _classify and _gather_corners: loaded from the cache, it needs neither entry
-    assert without_index("_classify,_gather_corners") == {"cold": [], "compiled": []}
-    after = without_index("_setup_part")
+    assert _child_json(_WITHOUT_INDEX, "_classify,_gather_corners", env) == {"cold": [], "compiled": []}
+    after = _child_json(_WITHOUT_INDEX, "_setup_part", env)
     assert after["cold"] == ["shadekit.raster.scan._setup_part"]
     assert {"_setup_part", "_classify", "_gather_corners"} <= set(after["compiled"])
 
