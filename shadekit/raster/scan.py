@@ -299,6 +299,18 @@ def _depth_plane(screen_f, i0, i1, i2):  # pragma: no cover - compiled
     return bx, by, z0, dzdx, dzdy
 
 
+@jit(inline="always")
+def _window_depth(z):  # pragma: no cover - compiled
+    """The depth buffer's value of a fragment at plane depth ``z``: clamped to [0, 1], as float32."""
+    return np.float32(min(max(z, 0.0), 1.0))
+
+
+@jit(inline="always")
+def _fragment_code(source, t, back):  # pragma: no cover - compiled
+    """The code buffer's value of triangle ``t``'s fragment: ``2 * id + back``, ``id`` from ``source`` unless empty."""
+    return 2 * (source[t] if source.shape[0] > 0 else t) + back
+
+
 @jit(nogil=True)
 def _gather_corners(triangles, screen, t0, t1, corners):  # pragma: no cover - compiled
     """The snapped corners and outcodes of the triangles ``t0 .. t1 - 1``, one row per quantity, for :func:`_classify`.
@@ -387,7 +399,7 @@ def _small_entry(entries, entries_f, e, pixel, z, value, band, covered):  # prag
     that a triangle's entries take no branch.
     """
     entries[e, 0], entries[e, 2], entries[e, 3] = pixel, value, band
-    entries_f[e, 1] = np.float32(min(max(z, 0.0), 1.0))
+    entries_f[e, 1] = _window_depth(z)
     return e + covered
 
 
@@ -422,7 +434,6 @@ def _setup_part(lo, hi, call, width, height, band_rows, state, entries, filled, 
 def _make_entries(call, t0, listed, kind, box, width, height, band_rows, entries, counts, e):  # pragma: no cover
     """The entries of the listed triangles ``t0 + listed`` (classified by :func:`_classify`), from row ``e``; the next row."""
     triangles, screen_f, source = call.triangles, call.points.screen_f, call.source
-    use_source = source.shape[0] > 0
     entries_f = entries.view(np.float32)
     for k in listed:
         k = nonnegative(k)
@@ -439,7 +450,7 @@ def _make_entries(call, t0, listed, kind, box, width, height, band_rows, entries
         # a small one: an entry per covered pixel centre
         i0, i1, i2 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
         bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
-        value = 2 * (source[t] if use_source else t) + (how >> 5)
+        value = _fragment_code(source, t, how >> 5)
         b1 = b0 + np.int64(how & 12 != 0 and py0 + 1 == (b0 + 1) * band_rows)  # the upper row's band
         pixel = (height - 1 - py0) * width + px0
         z = z0 + dzdx * (px0 - bx) + dzdy * (py0 - by)  # stepped along the row from px0, as raster_bands
@@ -506,7 +517,7 @@ def _raster_triangle(
     bx, by, z0, dzdx, dzdy = _depth_plane(screen_f, i0, i1, i2)
     back, c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2 = _edges(x0, y0, x1, y1, x2, y2)
     px0, px1, py0, py1 = _pixel_box(x0, y0, x1, y1, x2, y2, width, row0, row1)
-    value = 2 * (source[t] if source.shape[0] > 0 else t) + back
+    value = _fragment_code(source, t, back)
     step0, step1, step2 = dcdx0 << FIXED_ORDER, dcdx1 << FIXED_ORDER, dcdx2 << FIXED_ORDER
     for py in range(py0, py1 + 1):
         ys, xs = py << FIXED_ORDER, px0 << FIXED_ORDER
@@ -521,7 +532,7 @@ def _raster_triangle(
                 if count_mode:
                     counts[back, p] += 1
                 else:
-                    zf = np.float32(min(max(z, 0.0), 1.0))
+                    zf = _window_depth(z)
                     if zf <= depth[p]:  # GL_LEQUAL
                         depth[p] = zf
                         code[p] = value
