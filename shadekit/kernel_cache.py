@@ -46,7 +46,7 @@ def kernel_cache(modules: Sequence[str] | None = None) -> dict[str, Any]:
         for obj in vars(module).values()
         if isinstance(obj, CPUDispatcher) and obj.py_func.__module__ == name
     ]
-    called_by_kernels = {id(callee) for kernel in every for callee in _kernels_called(kernel, CPUDispatcher)}
+    called_by_kernels = {id(callee) for kernel in every for callee in _kernels_called(kernel)}
     kernels: list[tuple[str, Any]] = sorted(
         (
             (f"{obj.py_func.__module__}.{obj.py_func.__qualname__}", obj)
@@ -61,8 +61,10 @@ def kernel_cache(modules: Sequence[str] | None = None) -> dict[str, Any]:
     return {"folder": str(_jit.cache_dir()), "kernels": len(kernels), "cold": cold, "warm": not cold}
 
 
-def _kernels_called(kernel: Any, dispatcher: type) -> list[Any]:
+def _kernels_called(kernel: Any) -> list[Any]:
     """The kernels that ``kernel``'s source names (its globals that are numba dispatchers)."""
+    from numba.core.registry import CPUDispatcher
+
     names: set[str] = set()
     codes = [kernel.py_func.__code__]
     while codes:  # the code of the function and of any function nested in it
@@ -70,7 +72,7 @@ def _kernels_called(kernel: Any, dispatcher: type) -> list[Any]:
         names.update(code.co_names)
         codes.extend(c for c in code.co_consts if hasattr(c, "co_names"))
     found = (kernel.py_func.__globals__.get(name) for name in names)
-    return [obj for obj in found if isinstance(obj, dispatcher) and obj is not kernel]
+    return [obj for obj in found if isinstance(obj, CPUDispatcher) and obj is not kernel]
 
 
 def _scene() -> Any:
