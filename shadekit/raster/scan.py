@@ -97,8 +97,7 @@ class Setup(NamedTuple):
     entries : (C * 4 * SETUP_CHUNK, 4) int32
         Chunk ``c`` (:data:`SETUP_CHUNK` triangles) writes its entries, in submission
         order, from row ``c * 4 * SETUP_CHUNK`` on (the rows after its ``filled`` are not
-        entries): a
-        covered pixel of a small triangle as ``(pixel, depth, code, band)``, a larger
+        entries): a covered pixel of a small triangle as ``(pixel, depth, code, band)``, a larger
         triangle as ``(-1 - last band, 0, t, first band)``. ``entries_f`` is the same
         memory as float32 (the depth). Scratch memory (:mod:`shadekit.raster.scratch`):
         valid until the thread's next :func:`setup_triangles`.
@@ -359,8 +358,9 @@ def _classify(corners, m, width, height, state, kind, box):  # pragma: no cover 
         bits = _small_coverage(c0, dcdx0, dcdy0, c1, dcdx1, dcdy1, c2, dcdx2, dcdy2, px0, px1, py0, py1)
         # llvmpipe draws neither orientation of a zero-area triangle
         drawn = (any_out[k] == 0) & ((x0 - x1) * (y2 - y0) - (x2 - x0) * (y0 - y1) != 0)
-        bits *= np.int64(drawn & (px1 - px0 <= 1) & (py1 - py0 <= 1))
-        larger = drawn & ((px1 - px0 > 1) | (py1 - py0 > 1)) & (px0 <= px1) & (py0 <= py1)
+        small = (px1 - px0 <= 1) & (py1 - py0 <= 1)  # a box of 2 x 2 pixels at most: binned as fragments
+        bits *= np.int64(drawn & small)
+        larger = drawn & ~small & (px0 <= px1) & (py0 <= py1)
         clipped = (any_out[k] != 0) & (all_out[k] == 0)
         kind[k] = np.uint8(bits | (np.int64(larger) << 4) | (back << 5))
         state[k] = _CLIP if clipped else (_DRAW if (bits != 0) | larger else _CULLED)
