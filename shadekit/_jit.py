@@ -266,7 +266,17 @@ def nonnegative(typingctx: Any, index: Any) -> Any:  # pragma: no cover - compil
     return index(index), codegen
 
 
-def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_thread: int = 8) -> None:
+#: The least work, in nanoseconds on one thread, that :func:`parallel_for` shares with other threads, and the least
+#: work of a part. Handing out parts costs 40-130 µs a call here (a helper thread woken, futures waited on) and 5-15
+#: µs a part (the kernel called from Python with its arguments): the interpolation of 20,000 fragments, 0.2-0.3 ms,
+#: took as long on two threads as on one, and a compose of 20,000 fragments, 0.05 ms, twice as long.
+PARALLEL_MIN_NS = 250_000
+PART_MIN_NS = 50_000
+
+
+def parallel_for(
+    kernel: Callable[..., Any], n: int, *args: Any, item_ns: float | None = None, parts_per_thread: int = 8
+) -> None:
     """Run ``kernel(lo, hi, *args)`` over the items ``0 .. n``, in contiguous parts, on :func:`threads` threads at once.
 
     ``kernel`` is a compiled ``nogil`` kernel that works on the items ``lo .. hi - 1``
@@ -277,6 +287,12 @@ def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_threa
     not). A kernel whose parts are independent gives the same bits on any thread count. An
     error in a part stops the handing out of parts, and is raised here once the parts under
     way have ended.
+
+    ``item_ns`` is the caller's estimate of one item's work on one thread, in
+    nanoseconds (measured on the kernel): less than :data:`PARALLEL_MIN_NS` of work in
+    all runs on the calling thread alone, and no part is cut smaller than
+    :data:`PART_MIN_NS`. ``None`` (the default): every item is worth a part of its own
+    (a chunk of triangles, a band of rows).
 
     Examples
     --------
@@ -289,10 +305,16 @@ def parallel_for(kernel: Callable[..., Any], n: int, *args: Any, parts_per_threa
     [0.0, 1.0, 2.0, 3.0, 4.0]
     """
     workers = max(1, min(_threads, n))
+    parts = min(n, workers * parts_per_thread)
+    if item_ns is not None:
+        total_ns = n * item_ns
+        if total_ns < PARALLEL_MIN_NS:
+            workers = 1
+        elif total_ns < parts * PART_MIN_NS:
+            parts = max(workers, int(total_ns // PART_MIN_NS))
     if workers == 1:
         kernel(0, n, *args)
         return
-    parts = min(n, workers * parts_per_thread)
     bounds = [n * k // parts for k in range(parts + 1)]
     taken = itertools.count()  # the next part: next() of a count is atomic under Python's lock
     failed = threading.Event()

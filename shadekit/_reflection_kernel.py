@@ -417,5 +417,6 @@ def reflect(
         spe,
         total,
         counts,
+        item_ns=2400,  # a block of BLOCK points: 2.2-2.5 µs under 1 to 3 lights
     )
     return amb, dif, spe, total, int(counts[:, 0].sum()), bool(counts[:, 1].any())

@@ -29,6 +29,16 @@ def make_plotter():
 
 
 @pytest.fixture
+def split_kernels(monkeypatch):
+    """Every compiled kernel cut into parts for every thread, however little its work (``parallel_for``'s thresholds
+    at 0), so that a test of results on any thread count takes the parts apart on a small scene too."""
+    from shadekit import _jit
+
+    monkeypatch.setattr(_jit, "PARALLEL_MIN_NS", 0)
+    monkeypatch.setattr(_jit, "PART_MIN_NS", 0)
+
+
+@pytest.fixture
 def cube() -> pv.PolyData:
     """The unit cube centred at the origin: 6 quads with outward normals along the axes."""
     return pv.Cube()

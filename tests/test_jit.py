@@ -9,6 +9,7 @@ import os
 import subprocess
 import sys
 import textwrap
+import threading
 import time
 from pathlib import Path
 
@@ -233,6 +234,32 @@ def test_parallel_for_covers_every_item_once_in_order_on_any_thread_count():
                 assert bounds[0][0] == 0 and bounds[-1][1] == n
                 assert all(a[1] == b[0] for a, b in itertools.pairwise(bounds))
                 assert max(hi - lo for lo, hi in bounds) - min(hi - lo for lo, hi in bounds) <= 1
+    finally:
+        sk.set_threads(before)
+
+
+def test_little_work_runs_on_the_calling_thread_and_no_part_is_cut_below_the_least_work():
+    """``item_ns``: under PARALLEL_MIN_NS of work in all, one part on the calling thread; else parts of PART_MIN_NS at least."""
+    before = sk.set_threads(2)
+    try:
+        for item_ns, expected in [
+            (None, 16),  # every item worth a part: 8 parts a thread, as before
+            (_jit.PARALLEL_MIN_NS / 1000 - 1e-6, 1),  # just under the threshold, in all
+            (_jit.PARALLEL_MIN_NS / 1000, _jit.PARALLEL_MIN_NS // _jit.PART_MIN_NS),  # 5 parts of the least work
+            (10 * _jit.PART_MIN_NS / 1000, 10),
+            (1e6, 16),
+        ]:
+            parts, where = [], set()
+
+            def record(lo, hi, parts=parts, where=where):
+                parts.append((lo, hi))
+                where.add(threading.get_ident())
+
+            _jit.parallel_for(record, 1000, item_ns=item_ns)
+            assert len(parts) == expected, item_ns
+            assert sorted(parts)[0][0] == 0 and sorted(parts)[-1][1] == 1000
+            if expected == 1:
+                assert where == {threading.get_ident()}
     finally:
         sk.set_threads(before)
 

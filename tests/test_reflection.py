@@ -478,7 +478,7 @@ def test_kernel_agrees_with_reference_and_never_gives_nan(
         assert kernel.total.min() >= 0.0 and kernel.total.max() <= 1.0
 
 
-def test_kernel_is_bit_identical_across_thread_counts():
+def test_kernel_is_bit_identical_across_thread_counts(split_kernels):
     """Each point is computed on its own in fixed blocks: 1 thread and all threads give the same bits."""
     rng = np.random.default_rng(7)
     points, normals, lights, material = _random_scene(

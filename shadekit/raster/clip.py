@@ -151,7 +151,7 @@ def _bounds(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     step = -(-points.shape[0] // _BOUND_BLOCKS)
     blocks = -(-points.shape[0] // step)  # each holds a point
     out = np.empty((blocks, 6))
-    parallel_for(_bounds_part, blocks, points, step, out)
+    parallel_for(_bounds_part, blocks, points, step, out, item_ns=float(step))  # 1 ns a point
     return out[:, :3].min(axis=0), out[:, 3:].max(axis=0)
 
 
@@ -303,7 +303,8 @@ def project_points(
     position that OpenGL rasterizes: the outcode, window coordinates and snapped position
     of ``out.screen`` come from those.
     """
-    parallel_for(_project_part, points.shape[0], points, matrix, vbo_points, vbo_matrix, width, height, out)
+    args = points, matrix, vbo_points, vbo_matrix, width, height, out
+    parallel_for(_project_part, points.shape[0], *args, item_ns=10)  # 500,000 points in 5 ms
 
 
 @jit(nogil=True)

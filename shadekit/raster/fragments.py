@@ -139,7 +139,8 @@ def interpolate(
     barycentric: np.ndarray, tri_ids: np.ndarray, triangles: np.ndarray, values: np.ndarray, out: np.ndarray
 ) -> None:
     """Interpolate in place: ``out[f] = sum_i barycentric[f, i] * values[triangles[tri_ids[f], i]]`` (compiled)."""
-    parallel_for(_interpolate_part, tri_ids.shape[0], barycentric, tri_ids, triangles, values, out)
+    args = barycentric, tri_ids, triangles, values, out
+    parallel_for(_interpolate_part, tri_ids.shape[0], *args, item_ns=10)  # 20,000 fragments in 0.2 ms
 
 
 @jit(nogil=True)
@@ -174,7 +175,7 @@ def interpolate_surface(
     1e-12), negated where ``front[f]`` is false (``front`` empty: never).
     """
     args = barycentric, tri_ids, cells, triangles, points, normals, cell_normals, front, out_position, out_normal
-    parallel_for(_interpolate_surface_part, tri_ids.shape[0], *args)
+    parallel_for(_interpolate_surface_part, tri_ids.shape[0], *args, item_ns=20)  # 291,404 fragments in 4.3-6 ms
 
 
 @jit(nogil=True)

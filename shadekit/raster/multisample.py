@@ -192,7 +192,7 @@ def resolve(sample_colors: np.ndarray) -> np.ndarray:
     samples = np.asarray(sample_colors, dtype=np.uint8)
     flat = np.ascontiguousarray(samples.reshape(samples.shape[0], -1, 3))
     out = np.empty(flat.shape[1:], np.uint8)
-    parallel_for(_resolve_part, flat.shape[1], flat, _GAMMA_TABLE, 1.0 / RESOLVE_GAMMA, out)
+    parallel_for(_resolve_part, flat.shape[1], flat, _GAMMA_TABLE, 1.0 / RESOLVE_GAMMA, out, item_ns=6)
     return out.reshape(samples.shape[1:])
 
 
@@ -220,6 +220,7 @@ def _primitive_samples(gbuffers: Sequence[GBuffer], pixels: int) -> tuple[np.nda
             frag.front_facing,
             keys,
             earlier[s],
+            item_ns=8,
         )
     return keys, earlier
 
@@ -334,10 +335,10 @@ def render_multisampled(
     start = 0
     for s, (gb, e, f) in enumerate(zip(gbuffers, earlier, fresh)):
         slot = start + np.cumsum(f) - 1  # each fresh fragment's row of the shaded levels
-        parallel_for(_store_part, e.shape[0], s, gb.fragments.index, e, slot, levels, colors)
+        parallel_for(_store_part, e.shape[0], s, gb.fragments.index, e, slot, levels, colors, item_ns=4)
         start += int(np.count_nonzero(f))
     covered, edge, triangle_edge = np.empty(pixels, np.uint8), np.empty(pixels, bool), np.empty(pixels, bool)
-    parallel_for(_coverage_part, pixels, keys, covered, edge, triangle_edge)
+    parallel_for(_coverage_part, pixels, keys, covered, edge, triangle_edge, item_ns=7)
     return MultisampledImage(
         image=resolve(colors).reshape(height, width, 3),
         covered=covered.reshape(height, width),

@@ -201,7 +201,7 @@ def _clear_part(lo, hi, depth, code, actor):  # pragma: no cover - compiled
 
 def _clear(depth: np.ndarray, code: np.ndarray, actor: np.ndarray) -> None:
     """Depth 1, code and actor -1: the cleared buffers (in parallel: they are the largest arrays of a frame)."""
-    parallel_for(_clear_part, depth.shape[0], depth, code, actor)
+    parallel_for(_clear_part, depth.shape[0], depth, code, actor, item_ns=0.3)  # 1920 x 1080 pixels in 0.6 ms
 
 
 @jit(inline="always")
@@ -604,7 +604,7 @@ def count_fragments(frame: Frame, n_blocks: int) -> np.ndarray:
     fragments (``starts[-1]``: how many pixels a fragment covers, what the second pass will gather)."""
     step = (frame.code.shape[0] + n_blocks - 1) // n_blocks
     counts = np.zeros(n_blocks + 1, np.int64)
-    parallel_for(_count_part, n_blocks, frame.code, step, counts)
+    parallel_for(_count_part, n_blocks, frame.code, step, counts, item_ns=0.15 * step)  # 0.15 ns a pixel
     return np.cumsum(counts)
 
 
@@ -618,7 +618,7 @@ def collect_fragments(frame: Frame, starts: np.ndarray) -> tuple[np.ndarray, np.
     step = (frame.code.shape[0] + n_blocks - 1) // n_blocks
     total = int(starts[n_blocks])
     out = np.empty(total, np.int64), np.empty(total, np.int64), np.empty(total, np.bool_), np.empty(total, np.int16)
-    parallel_for(_collect_part, n_blocks, frame, step, starts, *out)
+    parallel_for(_collect_part, n_blocks, frame, step, starts, *out, item_ns=0.5 * step)  # 0.4-0.55 ns a pixel
     return out
 
 
@@ -692,6 +692,7 @@ def resolve_fragments(
         out_cell,
         out_bary,
         out_depth,
+        item_ns=15,  # 291,404 fragments in 4.4-5.5 ms
     )
 
 

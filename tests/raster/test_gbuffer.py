@@ -370,7 +370,7 @@ def test_bad_arguments_are_refused():
 # -- determinism and the camera-independent cache -----------------------------------------------------
 
 
-def test_bit_identical_across_runs_and_thread_counts():
+def test_bit_identical_across_runs_and_thread_counts(split_kernels):
     mesh = pv.Sphere(theta_resolution=200, phi_resolution=200)
     scene = sk.Scene(mesh, sk.Material(specular=0.6, specular_power=40), [sk.Headlight()], window_size=(320, 240))
     before = sk.threads()

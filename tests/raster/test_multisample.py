@@ -205,7 +205,7 @@ def test_triangle_edge_marks_pixels_whose_samples_see_different_triangles_of_one
     assert np.count_nonzero(multi.triangle_edge) < width * height // 2  # most pixels' samples see one triangle
 
 
-def test_deterministic_on_any_thread_count():
+def test_deterministic_on_any_thread_count(split_kernels):
     scene = sk.Scene(pv.Sphere(theta_resolution=80, phi_resolution=80), window_size=(160, 120))
     before = sk.threads()
     images = []

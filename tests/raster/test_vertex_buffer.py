@@ -53,7 +53,7 @@ def test_a_terrain_far_from_the_origin_gets_vtks_pixels() -> None:
 
 @pytest.mark.parametrize("n", [1, 2, 63, 64, 65, 129, 4097])
 @pytest.mark.parametrize("threads", [1, 3])
-def test_the_compiled_bounds_are_numpys_for_any_point_count_and_thread_count(n, threads):
+def test_the_compiled_bounds_are_numpys_for_any_point_count_and_thread_count(n, threads, split_kernels):
     import shadekit as sk
     from shadekit.raster.clip import _bounds
 
