@@ -8,7 +8,8 @@ without xdist, with one xdist worker (``-n 1``, the issue's baseline) and with t
 turn, ``--repeats`` times, and prints the medians, the best times, the speed-ups and the
 load average. ``--no-hypothesis`` runs pytest without hypothesis's plugin (``-p
 no:hypothesispytest``), as in an environment without hypothesis: this project's test extra
-installs it, and its plugin takes about 0.6 s of every process's start.
+installs it (its plugin, 6.177 here, imports hypothesis only for a test that uses it, and turning it off
+changed nothing measurable).
 
 A ``conftest.py`` in the suite records, per process, the time from the process's start
 (``/proc/self/stat``) to its first test and to the end of its first check, and how long
