@@ -269,7 +269,7 @@ def nonnegative(typingctx: Any, index: Any) -> Any:  # pragma: no cover - compil
 #: The least work, in nanoseconds on one thread, that :func:`parallel_for` shares with other threads, and the least
 #: work of a part. Handing out parts costs 40-130 µs a call here (a helper thread woken, futures waited on) and 5-15
 #: µs a part (the kernel called from Python with its arguments): the interpolation of 20,000 fragments, 0.2-0.3 ms,
-#: took as long on two threads as on one, and a compose of 20,000 fragments, 0.05 ms, twice as long.
+#: took as long on two threads as on one, and a compose of 20,000 fragments, 0.05 ms, two to three times as long.
 PARALLEL_MIN_NS = 250_000
 PART_MIN_NS = 50_000
 

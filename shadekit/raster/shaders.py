@@ -98,7 +98,8 @@ class RenderedImage(np.ndarray):
 
 def compose(index: np.ndarray, rgb: np.ndarray, out: np.ndarray) -> None:
     """Write each fragment's colour, clamped to [0, 1], into the framebuffer ``out`` (the background already there; compiled)."""
-    parallel_for(_compose_part, index.shape[0], index, rgb, out, item_ns=3)  # 2 ns a fragment, 14 into new pages
+    # 2 ns a fragment into memory already there, 14 into new pages
+    parallel_for(_compose_part, index.shape[0], index, rgb, out, item_ns=3)
 
 
 @jit(nogil=True)
