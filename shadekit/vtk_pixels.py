@@ -230,7 +230,8 @@ def _weights_on_rays(
     twice), and then the others by their smallest weight (a pixel at a polygon's edge,
     covered on llvmpipe's snapped grid).
     """
-    triangles, clip = packed_surface(surf).triangles, project(surf.points, matrix, width, height).clip
+    packed = packed_surface(surf)
+    triangles, clip = packed.triangles, project(surf.points, matrix, width, height, uploaded=packed.uploaded).clip
     one_mesh = np.zeros(pixels.size, np.int16)
 
     def weights(tri: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -92,18 +92,56 @@ class Projected(NamedTuple):
     screen_f: np.ndarray
 
 
-def vertex_buffer(points: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The points and the world-to-clip matrix as VTK hands them to its vertex shader: shifted and scaled where VTK does.
+def shift_scale(points: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """The points as VTK uploads them to its vertex shader, and the matrix that undoes its shift and scale.
 
     VTK's polydata mapper uploads its points to the GPU as float32, and by default
     (``AUTO_SHIFT_SCALE``, ``vtkOpenGLVertexBufferObject``) first shifts and scales them
     when they lie far from the origin for their size (``|centre|^2 > 1e6 diagonal^2``),
     when their size is far from 1 (``|log10 diagonal^2| > 3``), or when they are one point
     far away: it uploads ``(p - shift) * scale``, ``shift`` the centre of their bounds and
-    ``scale`` one over their extent on each axis (1 where they are flat), and folds the
-    inverse into the matrix (in float64, rounded to float32 in the shader). The float32
-    clip coordinates of :func:`project_points` come from these; the float64 ones (for
-    interpolation) from ``points`` and ``matrix`` as given.
+    ``scale`` one over their extent on each axis (1 where they are flat). The matrix is
+    ``None`` where it uploads them as given. Nothing here depends on the camera: a
+    rasterized mesh keeps it with its surface (:func:`~shadekit.raster.fragments.packed_surface`),
+    as VTK keeps its vertex buffer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> far = np.array([[1e5, 0.0, 0.0], [1e5 + 1.0, 2.0, 0.0]])
+    >>> shifted, inverse = shift_scale(far)
+    >>> shifted.tolist(), (inverse @ [*shifted[1], 1.0])[:3].tolist()
+    ([[-0.5, -0.5, 0.0], [0.5, 0.5, 0.0]], [100001.0, 2.0, 0.0])
+    >>> near = np.eye(3)
+    >>> shift_scale(near)[0] is near, shift_scale(near)[1] is None  # near the origin, of size 1: as given
+    (True, True)
+    """
+    if points.shape[0] == 0:
+        return points, None
+    low, high = _bounds(points)
+    delta = high - low
+    centre = 0.5 * (high + low)
+    diag2, dist2 = float(delta @ delta), float(centre @ centre)
+    far_or_odd = diag2 > 0 and (dist2 / diag2 > 1e6 or abs(np.log10(diag2)) > 3.0)
+    if not (far_or_odd or (diag2 == 0 and dist2 > 1e6)):
+        return points, None
+    scale = np.where(delta > 0, 1.0 / np.where(delta > 0, delta, 1.0), 1.0)
+    inverse = np.eye(4)
+    inverse[:3, :3] = np.diag(1.0 / scale)
+    inverse[:3, 3] = centre
+    return np.ascontiguousarray((points - centre) * scale), inverse
+
+
+def vertex_buffer(
+    points: np.ndarray, matrix: np.ndarray, uploaded: tuple[np.ndarray, np.ndarray | None] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The points and the world-to-clip matrix as VTK hands them to its vertex shader: shifted and scaled where VTK does.
+
+    ``uploaded`` is :func:`shift_scale` of ``points`` where the caller keeps it (else it
+    is computed). The inverse of the shift and scale is folded into the matrix (in
+    float64, rounded to float32 in the shader). The float32 clip coordinates of
+    :func:`project_points` come from these; the float64 ones (for interpolation) from
+    ``points`` and ``matrix`` as given.
 
     Examples
     --------
@@ -116,20 +154,8 @@ def vertex_buffer(points: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, n
     >>> vertex_buffer(near, np.eye(4))[0] is near  # near the origin, of size 1: as given
     True
     """
-    if points.shape[0] == 0:
-        return points, matrix
-    low, high = _bounds(points)
-    delta = high - low
-    centre = 0.5 * (high + low)
-    diag2, dist2 = float(delta @ delta), float(centre @ centre)
-    far_or_odd = diag2 > 0 and (dist2 / diag2 > 1e6 or abs(np.log10(diag2)) > 3.0)
-    if not (far_or_odd or (diag2 == 0 and dist2 > 1e6)):
-        return points, matrix
-    scale = np.where(delta > 0, 1.0 / np.where(delta > 0, delta, 1.0), 1.0)
-    inverse = np.eye(4)
-    inverse[:3, :3] = np.diag(1.0 / scale)
-    inverse[:3, 3] = centre
-    return np.ascontiguousarray((points - centre) * scale), matrix @ inverse
+    shifted, inverse = shift_scale(points) if uploaded is None else uploaded
+    return shifted, matrix if inverse is None else matrix @ inverse
 
 
 #: Blocks of points whose bounds :func:`_bounds` takes apart (a fixed number: the same result on any thread count).
@@ -173,12 +199,20 @@ def _bounds_part(lo, hi, points, step, out):  # pragma: no cover - compiled
         out[blk, 3], out[blk, 4], out[blk, 5] = x1, y1, z1
 
 
-def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int, reuse: str | None = None) -> Projected:
+def project(
+    points: np.ndarray,
+    matrix: np.ndarray,
+    width: int,
+    height: int,
+    reuse: str | None = None,
+    uploaded: tuple[np.ndarray, np.ndarray | None] | None = None,
+) -> Projected:
     """Project points (world coordinates) for a window of ``width`` x ``height`` pixels.
 
     With ``reuse`` (a name), the record is the thread's scratch memory under that name
     (:mod:`shadekit.raster.scratch`): for a frame that drops it before it projects under
     that name again. The screen record's two padding columns are then left as they were.
+    ``uploaded`` is :func:`shift_scale` of ``points``, where the caller keeps it.
 
     Examples
     --------
@@ -196,7 +230,7 @@ def project(points: np.ndarray, matrix: np.ndarray, width: int, height: int, reu
         clip = scratch(f"{reuse} clip", (n, 4), np.float64)
         screen = scratch(f"{reuse} screen", (n, SCREEN_COLUMNS), np.int32)
     projected = Projected(clip, screen, screen.view(np.float32))
-    project_points(points, matrix, *vertex_buffer(points, matrix), width, height, projected)
+    project_points(points, matrix, *vertex_buffer(points, matrix, uploaded), width, height, projected)
     return projected
 
 

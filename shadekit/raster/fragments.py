@@ -20,12 +20,14 @@ from numba.extending import intrinsic
 from .._jit import jit, nonnegative, parallel_for
 from ..errors import MeshError
 from ..surface import Surface
+from .clip import shift_scale
 
 
 class PackedSurface(NamedTuple):
     """Camera-independent buffers of a surface in the layouts the kernels read."""
 
     triangles: np.ndarray  # (T, 3) int32: half the memory traffic of int64
+    uploaded: tuple[np.ndarray, np.ndarray | None]  # the points as VTK uploads them (clip.shift_scale)
 
 
 def packed_surface(surf: Surface) -> PackedSurface:
@@ -45,7 +47,8 @@ def packed_surface(surf: Surface) -> PackedSurface:
                 f"the rasterizer takes meshes of under 2**30 triangles and 2**31 points, this one has "
                 f"{surf.triangles.shape[0]} triangles and {surf.points.shape[0]} points"
             )
-        packed = _PACKED[surf] = PackedSurface(np.ascontiguousarray(surf.triangles, dtype=np.int32))
+        triangles = np.ascontiguousarray(surf.triangles, dtype=np.int32)
+        packed = _PACKED[surf] = PackedSurface(triangles, shift_scale(surf.points))
     return packed
 
 

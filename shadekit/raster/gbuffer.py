@@ -262,7 +262,8 @@ def _draw_scene(
         surf = actor.surface()
         packed = packed_surface(surf)
         # the first mesh's projection is scratch memory, dropped with the frame (one mesh's, however many a scene has)
-        proj = project(surf.points, matrix, width, height, reuse="first mesh" if a == 0 else None)
+        reuse = "first mesh" if a == 0 else None
+        proj = project(surf.points, matrix, width, height, reuse, packed.uploaded)
         if offset is not None:  # the clip coordinates, which the fragments are resolved from, stay
             move_to_sample(proj, offset)
         state = _draw(frame, DrawCall(packed.triangles, proj, _NO_SOURCE), a)
