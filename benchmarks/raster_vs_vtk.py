@@ -159,7 +159,9 @@ def between_pixel_centres(mesh: pv.PolyData, scene: sk.Scene) -> sk.Scene:
 
     The focal point projects to the window's centre, a pixel corner on an even-sized window (moved by half a pixel
     along an odd side), so every triangle's pixel box is empty: the render does all its per-triangle work
-    (projection, setup) and per-frame work, and no per-pixel work.
+    (projection, setup) and per-frame work, and no per-pixel work. So small and far from the origin, its points are
+    shifted and scaled as VTK uploads them (``clip.shift_scale``), which the sphere's are not; the rasterizer keeps
+    that copy with the mesh, so neither frame pays for it (before 442dd97 the floor paid it every frame, 6-8 ms).
     """
     w, h = scene.window_size
     cam = scene.camera
