@@ -291,8 +291,8 @@ def parallel_for(
     ``item_ns`` is the caller's estimate of one item's work on one thread, in
     nanoseconds (measured on the kernel): less than :data:`PARALLEL_MIN_NS` of work in
     all runs on the calling thread alone, and no part is cut smaller than
-    :data:`PART_MIN_NS`. ``None`` (the default): every item is worth a part of its own
-    (a chunk of triangles, a band of rows).
+    :data:`PART_MIN_NS` unless that would leave a thread without one. ``None`` (the
+    default): every item is worth a part of its own (a chunk of triangles, a band of rows).
 
     Examples
     --------
