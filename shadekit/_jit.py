@@ -21,6 +21,11 @@ changes nothing that other code in the process sees:
   *literal* value of a constant argument (``_load_rgb(s, 28, ...)`` and ``_load_rgb(s, 31, ...)``
   would be two compiles); here such calls are typed by the argument's plain type, so each
   kernel is compiled once per combination of array types.
+- **Kernels that only kernels call** (``jit(inner=True)``) are compiled without the wrappers that
+  let Python call them and are not cached on their own: their callers' cache entries hold their
+  code, and a caller loaded from the cache never compiles them. Without the wrappers and the
+  entries, the reflection kernel's first compile (with its 13 callees) takes a sixth to a third
+  less time: 4.1-5.7 s against 5.1-7.4 s, in pairs of processes run side by side.
 - **The threads.** The kernels are compiled serially (numba's ``parallel=True`` kernels of a
   first ``shadekit compare`` took 13 s to compile, these take 5) and run in parallel by
   :func:`parallel_for`: a kernel takes the range of items it works on, cut into contiguous
@@ -400,7 +405,7 @@ class _Dispatcher(CPUDispatcher):
         )
 
 
-def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
+def jit(*, inner: bool = False, **options: Any) -> Callable[[Callable[..., Any]], Any]:
     """``numba.njit`` with shadekit's on-disk cache: the decorator of every shadekit kernel.
 
     Kernels must live in shadekit's own source files (the cache is keyed by them). The cache
@@ -408,18 +413,39 @@ def jit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
     ``Dispatcher.enable_caching`` sets its own, the dispatcher's one cache attribute), and
     compiling through :class:`_Dispatcher`. Nothing is compiled until a kernel's first call.
 
+    ``inner=True`` marks a kernel that only other kernels call (and ``inline="always"`` one
+    that is inlined into them): it has no wrapper for calls from Python and no cache entry of
+    its own (:func:`is_inner`).
+
     Examples
     --------
     >>> decorate = jit(nogil=True)  # then ``@decorate`` on a function of a shadekit module
     >>> callable(decorate)
     True
     """
+    if inner:
+        options = {**options, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
 
     def decorate(func: Callable[..., Any]) -> Any:
         dispatcher = _Dispatcher(
             py_func=func, locals={}, targetoptions={**options, "nopython": True, "boundscheck": None}
         )
-        dispatcher._cache = _TolerantFunctionCache(dispatcher.py_func)
+        if not is_inner(dispatcher):
+            dispatcher._cache = _TolerantFunctionCache(dispatcher.py_func)
         return dispatcher
 
     return decorate
+
+
+def is_inner(kernel: Any) -> bool:
+    """Whether only other kernels call ``kernel``: ``jit(inner=True)`` or ``jit(inline="always")``.
+
+    Such a kernel is compiled into its callers' code and cache entries; Python never calls it.
+
+    Examples
+    --------
+    >>> from shadekit._reflection_kernel import _kernel, _power
+    >>> is_inner(_kernel), is_inner(_power)
+    (False, True)
+    """
+    return bool(kernel.targetoptions.get("no_cpython_wrapper")) or kernel.targetoptions.get("inline") == "always"

@@ -17,6 +17,8 @@ the tests compare this kernel with.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ._jit import jit, nonnegative, parallel_for
@@ -30,7 +32,7 @@ VTK_HEADLIGHT_FLOOR = 1e-6
 FLOAT_MAX = float(np.finfo(np.float64).max)
 
 BLOCK = 128  # 37 rows x 128 points x 8 bytes: the scratch array fits the 48 KiB L1 cache
-_JIT = dict(nogil=True, error_model="numpy", fastmath={"contract"})
+_JIT: dict[str, Any] = dict(nogil=True, error_model="numpy", fastmath={"contract"})
 #: Exponents up to this that are whole numbers go by repeated squaring.
 _MAX_SQUARING_EXPONENT = 2.0**31
 
@@ -48,7 +50,7 @@ _KA, _KD, _KS = 28, 31, 34  # 3 rows each: the material
 _ROWS = 37
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _power(s, src, dst, exponent, m):  # pragma: no cover - compiled
     """``s[dst] = s[src] ** exponent`` over the block (``s[src] >= 0``; it is used up).
 
@@ -72,7 +74,7 @@ def _power(s, src, dst, exponent, m):  # pragma: no cover - compiled
             s[dst, j] = s[src, j] ** exponent
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _load_geometry(s, points, normals, m):  # pragma: no cover - compiled
     """Points and normals into their rows; true if any value is NaN or inf."""
     probe = 0.0
@@ -106,7 +108,7 @@ def _towards(s, j, qx, qy, qz):  # pragma: no cover - compiled
     return x * inv, y * inv, z * inv, dist
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _view_rays(s, m, eye, parallel):  # pragma: no cover - compiled
     """``v``: towards the eye position, or against the view direction ``eye`` in parallel projection."""
     if parallel:
@@ -120,7 +122,7 @@ def _view_rays(s, m, eye, parallel):  # pragma: no cover - compiled
         s[_VX, j], s[_VY, j], s[_VZ, j], _ = _towards(s, j, ex, ey, ez)
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _directional_rays(s, m, dx, dy, dz):  # pragma: no cover - compiled
     """``l = -direction`` everywhere, no attenuation."""
     for j in range(m):
@@ -130,7 +132,7 @@ def _directional_rays(s, m, dx, dy, dz):  # pragma: no cover - compiled
         s[_ATT, j] = 1.0
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _positional_rays(s, m, qx, qy, qz, constant, linear, quadratic):  # pragma: no cover - compiled
     """``l`` towards the light at ``(qx, qy, qz)`` and the attenuation ``1 / (c + l d + q d^2)``, at most FLOAT_MAX.
 
@@ -142,7 +144,7 @@ def _positional_rays(s, m, qx, qy, qz, constant, linear, quadratic):  # pragma: 
         s[_ATT, j] = min(1.0 / (constant + linear * dist + quadratic * dist * dist), FLOAT_MAX)
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _spot_cone(s, m, ax, ay, az, cos_cone, exponent):  # pragma: no cover - compiled
     """Multiply the attenuation by ``(cos)^exponent`` inside the cone around the axis, 0 outside."""
     for j in range(m):
@@ -154,7 +156,7 @@ def _spot_cone(s, m, ax, ay, az, cos_cone, exponent):  # pragma: no cover - comp
         s[_ATT, j] = s[_ATT, j] * s[_SF, j] if s[_DF, j] >= cos_cone else 0.0
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _phong_factors(s, m, floor):  # pragma: no cover - compiled
     """``df = max(0, l.n)`` and the base ``max(floor, r.v)`` with ``r = 2 (l.n) n - l``.
 
@@ -171,7 +173,7 @@ def _phong_factors(s, m, floor):  # pragma: no cover - compiled
         s[_BASE, j] = min(1.0, max(floor, rv))
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _blinn_factors(s, m):  # pragma: no cover - compiled
     """``df = max(0, l.n)`` and the base ``max(0, n.h)`` (capped at 1) with ``h`` the unit half-vector of ``l`` and ``v``."""
     for j in range(m):
@@ -183,7 +185,7 @@ def _blinn_factors(s, m):  # pragma: no cover - compiled
         s[_BASE, j] = min(1.0, max(0.0, (nx * hx + ny * hy + nz * hz) / length))
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _headlight_factors(s, m, dx, dy, dz):  # pragma: no cover - compiled
     """VTK's single-headlight shortcut: ``df = max(1e-6, n_z)`` with ``n_z = -n.direction``, base ``df`` (capped at 1)."""
     for j in range(m):
@@ -192,7 +194,7 @@ def _headlight_factors(s, m, dx, dy, dz):  # pragma: no cover - compiled
         s[_BASE, j] = min(1.0, df)
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _add_light(s, m, r, g, b):  # pragma: no cover - compiled
     """Add this light's ``df * att * L`` and ``sf * att * L`` to the sums; nothing where ``df = 0``."""
     for j in range(m):
@@ -208,7 +210,7 @@ def _add_light(s, m, r, g, b):  # pragma: no cover - compiled
         s[_SPE + 2, j] += ws * b
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _load_rgb(s, row, values, per_point, m):  # pragma: no cover - compiled
     """Three rows from ``values``: its first ``m`` rows, or its one row repeated; true if any is NaN, inf or < 0."""
     probe = 0.0
@@ -229,7 +231,7 @@ def _load_rgb(s, row, values, per_point, m):  # pragma: no cover - compiled
     return probe != 0.0 or negative > 0
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _bad_powers(powers, m):  # pragma: no cover - compiled
     """True if any specular power is NaN, inf or <= 0."""
     probe = 0.0
@@ -240,13 +242,13 @@ def _bad_powers(powers, m):  # pragma: no cover - compiled
     return probe != 0.0 or not_positive > 0
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _term(k, light):  # pragma: no cover - compiled
     """``k * light`` for ``k, light >= 0``: 0 where ``k = 0`` (even for an infinite sum), at most :data:`FLOAT_MAX`."""
     return min(k * light, FLOAT_MAX) if k > 0.0 else 0.0
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _combine(s, m, ambient, clamp):  # pragma: no cover - compiled
     """The terms ``I_a = k_a L_a``, ``I_d = k_d sum``, ``I_s = k_s sum`` and their total; returns the overflow count.
 
@@ -269,7 +271,7 @@ def _combine(s, m, ambient, clamp):  # pragma: no cover - compiled
     return overflow
 
 
-@jit(**_JIT)
+@jit(inner=True, **_JIT)
 def _store_rgb(s, row, out, m):  # pragma: no cover - compiled
     """Three rows into the ``(m, 3)`` output block."""
     for j in range(m):

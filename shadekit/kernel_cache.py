@@ -24,10 +24,9 @@ def kernel_cache(modules: Sequence[str] | None = None) -> dict[str, Any]:
 
     A kernel counts as cached when its index file in the cache holds at least one compiled
     signature for its current source (numba reads an index of an edited source as empty).
-    Only the kernels that Python calls are counted: one that only other kernels call is
-    compiled into their cache entries (a caller loaded from the cache never compiles it,
-    nor needs its own entry), and one inlined into others (``inline="always"``) is never
-    cached on its own. ``modules`` limits the check to the kernels of those modules.
+    Only the kernels that Python calls are counted: one that only other kernels call
+    (:func:`shadekit._jit.is_inner`) is compiled into their cache entries and has none of
+    its own. ``modules`` limits the check to the kernels of those modules.
 
     Examples
     --------
@@ -39,40 +38,21 @@ def kernel_cache(modules: Sequence[str] | None = None) -> dict[str, Any]:
 
     from . import _jit, raster, reflection  # noqa: F401 (every kernel module loaded)
 
-    every = [
-        obj
-        for name, module in list(sys.modules.items())
-        if (name == "shadekit" or name.startswith("shadekit.")) and module is not None
-        for obj in vars(module).values()
-        if isinstance(obj, CPUDispatcher) and obj.py_func.__module__ == name
-    ]
-    called_by_kernels = {id(callee) for kernel in every for callee in _kernels_called(kernel)}
     kernels: list[tuple[str, Any]] = sorted(
         (
             (f"{obj.py_func.__module__}.{obj.py_func.__qualname__}", obj)
-            for obj in every
-            if id(obj) not in called_by_kernels
-            and obj.targetoptions.get("inline") != "always"
-            and (modules is None or obj.py_func.__module__ in modules)
+            for name, module in list(sys.modules.items())
+            if (name == "shadekit" or name.startswith("shadekit.")) and module is not None
+            for obj in vars(module).values()
+            if isinstance(obj, CPUDispatcher)
+            and obj.py_func.__module__ == name
+            and not _jit.is_inner(obj)
+            and (modules is None or name in modules)
         ),
         key=lambda item: item[0],
     )
     cold = [name for name, kernel in kernels if not kernel._cache._cache_file._load_index()]
     return {"folder": str(_jit.cache_dir()), "kernels": len(kernels), "cold": cold, "warm": not cold}
-
-
-def _kernels_called(kernel: Any) -> list[Any]:
-    """The kernels that ``kernel``'s source names (its globals that are numba dispatchers)."""
-    from numba.core.registry import CPUDispatcher
-
-    names: set[str] = set()
-    codes = [kernel.py_func.__code__]
-    while codes:  # the code of the function and of any function nested in it
-        code = codes.pop()
-        names.update(code.co_names)
-        codes.extend(c for c in code.co_consts if hasattr(c, "co_names"))
-    found = (kernel.py_func.__globals__.get(name) for name in names)
-    return [obj for obj in found if isinstance(obj, CPUDispatcher) and obj is not kernel]
 
 
 def _scene() -> Any:

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from numba.core.registry import CPUDispatcher
 
 import shadekit as sk
 from shadekit import _jit
@@ -205,15 +206,48 @@ _WITHOUT_INDEX = _COUNT_COMPILES + textwrap.dedent(
 
 @pytest.mark.slow
 def test_the_kernel_cache_counts_the_kernels_python_calls_not_those_compiled_into_them(tmp_path):
-    """A kernel that only another kernel calls is compiled into its caller's entry: without an entry of its own it is not cold."""
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT))
+    """A kernel that only another kernel calls is compiled into its caller's entry and has none of its own."""
+    cache = tmp_path / "cache"
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache), PYTHONPATH=str(ROOT))
     _child_json(_RENDERS, "flat", env)  # an empty cache: the rasterizer's kernels and flat shading's
+    entries = {p.name.split("-")[0] for p in cache.rglob("*.nbi")}
+    assert "scan._setup_part" in entries and "_reflection_kernel._kernel" in entries
+    assert not entries & {"scan._classify", "scan._gather_corners", "_reflection_kernel._power"}
     assert _child_json(_WITHOUT_INDEX, "", env) == {"cold": [], "compiled": []}
-    # _setup_part calls _classify and _gather_corners: loaded from the cache, it needs neither entry
-    assert _child_json(_WITHOUT_INDEX, "_classify,_gather_corners", env) == {"cold": [], "compiled": []}
+    # _setup_part calls _classify and _gather_corners: compiling it again compiles them with it
     after = _child_json(_WITHOUT_INDEX, "_setup_part", env)
     assert after["cold"] == ["shadekit.raster.scan._setup_part"]
     assert {"_setup_part", "_classify", "_gather_corners"} <= set(after["compiled"])
+
+
+def _kernels_called(kernel):
+    """The kernels that ``kernel``'s source names (its globals that are numba dispatchers)."""
+    names = set()
+    codes = [kernel.py_func.__code__]
+    while codes:  # the code of the function and of any function nested in it
+        code = codes.pop()
+        names.update(code.co_names)
+        codes.extend(c for c in code.co_consts if hasattr(c, "co_names"))
+    found = (kernel.py_func.__globals__.get(name) for name in names)
+    return [obj for obj in found if isinstance(obj, CPUDispatcher) and obj is not kernel]
+
+
+def test_every_kernel_that_a_kernel_calls_is_inner_and_every_other_is_cached():
+    """``jit(inner=True)`` (or ``inline="always"``) exactly on the kernels that other kernels call."""
+    from shadekit import raster, reflection  # noqa: F401 (every kernel module loaded)
+
+    every = [
+        obj
+        for name, module in list(sys.modules.items())
+        if name.startswith("shadekit") and module is not None
+        for obj in vars(module).values()
+        if isinstance(obj, CPUDispatcher) and obj.py_func.__module__ == name
+    ]
+    called = {id(callee) for kernel in every for callee in _kernels_called(kernel)}
+    assert len(every) > 40 and len(called) > 20
+    for kernel in every:
+        assert _jit.is_inner(kernel) == (id(kernel) in called), kernel.py_func.__qualname__
+        assert isinstance(kernel._cache, _jit._TolerantFunctionCache) != _jit.is_inner(kernel)
 
 
 def test_parallel_for_covers_every_item_once_in_order_on_any_thread_count():

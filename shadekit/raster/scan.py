@@ -310,7 +310,7 @@ def _fragment_code(source, t, back):  # pragma: no cover - compiled
     return 2 * (source[t] if source.shape[0] > 0 else t) + back
 
 
-@jit(nogil=True)
+@jit(inner=True, nogil=True)
 def _gather_corners(triangles, screen, t0, t1, corners):  # pragma: no cover - compiled
     """The snapped corners and outcodes of the triangles ``t0 .. t1 - 1``, one row per quantity, for :func:`_classify`.
 
@@ -329,7 +329,7 @@ def _gather_corners(triangles, screen, t0, t1, corners):  # pragma: no cover - c
         corners[6, k], corners[7, k] = o0 | o1 | o2, o0 & o1 & o2
 
 
-@jit(nogil=True)
+@jit(inner=True, nogil=True)
 def _classify(corners, m, width, height, state, kind, box):  # pragma: no cover - compiled
     """The state of the first ``m`` triangles of :func:`_gather_corners`'s table, and what setup does with each.
 
