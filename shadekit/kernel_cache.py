@@ -88,16 +88,39 @@ def _warm_reflection() -> None:
     shade_points(scene)
 
 
-def _warm_beside() -> None:
-    """The child of :func:`compiling_beside`: the reflection model's kernels, then every shading's render.
+def _warm_shaders() -> None:
+    """Compile the reflection model's and the shaders' kernels without the rasterizer's.
 
-    The renders come second: by then the parent has compiled the first kernels of a
-    rasterization (the child reads them from the cache), and the child goes on to the
-    kernels the parent reaches last, those of the shaders.
+    The fragments come from the reference rasterizer (plain Python), and are shaded in
+    every shading and composed into an image, with the kernels and argument types of
+    :func:`~shadekit.render`.
+    """
+    import numpy as np
+
+    from .raster import GBuffer, rasterize_reference, shade
+    from .raster.shaders import compose
+
+    scene = _scene()
+    width, height = scene.window_size
+    gbuffer = GBuffer((width, height), rasterize_reference(scene), tuple(a.surface() for a in scene.actors))
+    for shading in SHADINGS:
+        rgb, _ = shade(gbuffer, scene, shading, "vtk")
+        compose(gbuffer.fragments.index, rgb, np.zeros((width * height, 3)))
+
+
+def _warm_beside() -> None:
+    """The child of :func:`compiling_beside`: the reflection model's and the shaders' kernels, then every shading's render.
+
+    The parent compiles the rasterizer's kernels first and reaches the shaders' last. This
+    process compiles the reflection model's, then the shaders' (:func:`_warm_shaders`),
+    before the parent needs them. The renders come last: the child then reads the kernels
+    the parent has written and compiles those the parent has not reached yet (the
+    per-kernel locks let one process compile each).
     """
     from .raster import render
 
     _warm_reflection()
+    _warm_shaders()
     scene = _scene()
     for shading in SHADINGS:
         render(scene, shading=shading, model="vtk")

@@ -186,6 +186,24 @@ def test_a_partly_warm_cache_loads_some_kernels_compiles_the_rest_and_draws_the_
     assert both["sums"]["phong"] == again["sums"]["phong"] == here["phong"]
 
 
+@pytest.mark.slow
+def test_the_compiling_child_compiles_the_shaders_kernels_without_the_rasterizers(tmp_path):
+    """compare's child shades the reference rasterizer's fragments: after it, a render compiles the rasterizer alone."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT))
+    code = _COUNT_COMPILES + textwrap.dedent(
+        """
+        from shadekit.kernel_cache import _warm_shaders
+        _warm_shaders()
+        print(json.dumps({"compiled": compiled}))
+        """
+    )
+    shaders = {"_kernel", "_interpolate_part", "_interpolate_surface_part", "_compose_part"}
+    compiled = set(_child_json(code, "", env)["compiled"])
+    assert shaders <= compiled and not {"_setup_part", "_raster_part", "_resolve_part"} & compiled
+    rendered = _child_json(_RENDERS, "flat,gouraud,phong", env)  # the same types: read from the cache
+    assert "_raster_part" in rendered["compiled"] and not shaders & set(rendered["compiled"])
+
+
 # A child that removes the cache index of each kernel of raster.scan named in argv[1], reports that module's
 # kernel cache, then renders as _RENDERS does.
 _WITHOUT_INDEX = _COUNT_COMPILES + textwrap.dedent(
