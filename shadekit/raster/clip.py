@@ -119,17 +119,33 @@ def shift_scale(points: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     if points.shape[0] == 0:
         return points, None
     low, high = _bounds(points)
+    if not is_shifted_and_scaled(low, high):
+        return points, None
     delta = high - low
     centre = 0.5 * (high + low)
-    diag2, dist2 = float(delta @ delta), float(centre @ centre)
-    far_or_odd = diag2 > 0 and (dist2 / diag2 > 1e6 or abs(np.log10(diag2)) > 3.0)
-    if not (far_or_odd or (diag2 == 0 and dist2 > 1e6)):
-        return points, None
     scale = np.where(delta > 0, 1.0 / np.where(delta > 0, delta, 1.0), 1.0)
     inverse = np.eye(4)
     inverse[:3, :3] = np.diag(1.0 / scale)
     inverse[:3, 3] = centre
     return np.ascontiguousarray((points - centre) * scale), inverse
+
+
+def is_shifted_and_scaled(low: np.ndarray, high: np.ndarray) -> bool:
+    """Whether VTK shifts and scales points of these bounds before it uploads them (:func:`shift_scale`'s test).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> is_shifted_and_scaled(np.array([1e5, 0, 0]), np.array([1e5 + 1, 1, 1]))  # far from the origin for its size
+    True
+    >>> is_shifted_and_scaled(-np.ones(3), np.ones(3))
+    False
+    """
+    delta = np.asarray(high, np.float64) - low
+    centre = 0.5 * (np.asarray(high, np.float64) + low)
+    diag2, dist2 = float(delta @ delta), float(centre @ centre)
+    far_or_odd = diag2 > 0 and (dist2 / diag2 > 1e6 or abs(np.log10(diag2)) > 3.0)
+    return bool(far_or_odd or (diag2 == 0 and dist2 > 1e6))
 
 
 def vertex_buffer(

@@ -20,7 +20,7 @@ from .._memory import available_memory, ensure_memory
 from ..errors import ValidationError
 from ..scene import Scene, check_scene
 from ..surface import Surface, surface_counts
-from .clip import FIXED_ONE, clip_matrix, clip_triangles, move_to_sample, project
+from .clip import FIXED_ONE, clip_matrix, clip_triangles, is_shifted_and_scaled, move_to_sample, project
 from .fragments import Fragments, fragment_normals, fragment_positions, packed_surface
 from .scan import (
     BAND_ROWS,
@@ -161,6 +161,9 @@ FRAGMENT_BYTES = 64
 #: a small triangle: about one a triangle where triangles are pixel-sized, measured 0.6), and per point its clip
 #: coordinates and screen record (64). Bins beyond the count are checked again when they are made.
 RASTER_MESH_BYTES = (32, 64)
+#: Bytes per point of a mesh whose points VTK shifts and scales: the rasterizer keeps them shifted and scaled too,
+#: in float64 (:func:`~shadekit.raster.clip.shift_scale`).
+SHIFTED_POINT_BYTES = 24
 #: Bytes per triangle that crosses a clip plane: its clipped pieces, their vertices and screen records.
 CLIP_BYTES = 1280
 
@@ -214,6 +217,27 @@ def covered_bound(scene: Scene, width: int, height: int, exact: bool = False) ->
     return min(total, width * height)
 
 
+def raster_bytes(scene: Scene, width: int, height: int, per_pixel: int) -> int:
+    """The bytes a rasterization of the scene takes whatever it covers: the frame buffers and ``per_pixel`` more
+    bytes a pixel, and the meshes' raster records (:data:`RASTER_MESH_BYTES`, :data:`SHIFTED_POINT_BYTES`).
+
+    Examples
+    --------
+    >>> import pyvista as pv, shadekit as sk
+    >>> near = pv.Sphere()
+    >>> far = near.translate((1e5, 0, 0))
+    >>> raster_bytes(sk.Scene(far), 64, 48, 0) - raster_bytes(sk.Scene(near), 64, 48, 0) == 24 * near.n_points
+    True
+    """
+    total = width * height * (FRAME_BYTES + per_pixel)
+    for actor in scene.actors:
+        triangles, points = surface_counts(actor.mesh)
+        x0, x1, y0, y1, z0, z1 = actor.mesh.bounds
+        shifted = is_shifted_and_scaled(np.array([x0, y0, z0]), np.array([x1, y1, z1]))
+        total += RASTER_MESH_BYTES[0] * triangles + (RASTER_MESH_BYTES[1] + shifted * SHIFTED_POINT_BYTES) * points
+    return total
+
+
 def ensure_raster_memory(scene: Scene, width: int, height: int, what: str, per_pixel: int, per_covered: int) -> None:
     """Refuse, before anything is made, a rasterization (and what follows it) the memory cannot hold.
 
@@ -232,10 +256,7 @@ def ensure_raster_memory(scene: Scene, width: int, height: int, what: str, per_p
     >>> import pyvista as pv, shadekit as sk
     >>> ensure_raster_memory(sk.Scene(pv.Sphere()), 64, 48, "rasterizing", 0, FRAGMENT_BYTES)
     """
-    fixed = width * height * (FRAME_BYTES + per_pixel)
-    for actor in scene.actors:
-        triangles, points = surface_counts(actor.mesh)
-        fixed += RASTER_MESH_BYTES[0] * triangles + RASTER_MESH_BYTES[1] * points
+    fixed = raster_bytes(scene, width, height, per_pixel)
     have = available_memory()
     bound = covered_bound(scene, width, height)
     if have is not None and fixed + bound * per_covered > have:
