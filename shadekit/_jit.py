@@ -24,7 +24,7 @@ changes nothing that other code in the process sees:
 - **Kernels that only kernels call** (``jit(inner=True)``) are compiled without the wrappers that
   let Python call them and are not cached on their own: their callers' cache entries hold their
   code, and a caller loaded from the cache never compiles them. Without the wrappers and the
-  entries, the reflection kernel's first compile (with its 13 callees) takes a sixth to a third
+  entries, the reflection kernel's first compile (with its 15 callees) takes a sixth to a third
   less time: 4.1-5.7 s against 5.1-7.4 s, in pairs of processes run side by side.
 - **The threads.** The kernels are compiled serially (numba's ``parallel=True`` kernels of a
   first ``shadekit compare`` took 13 s to compile, these take 5) and run in parallel by
