@@ -13,18 +13,17 @@ Examples
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pyvista as pv
 
 from . import _validate as v
 from ._typing import WindowSize
 from .io import read_mesh, read_scene
+from .mesh_files import SHIPPED_DATA
 from .scene import Scene
 
-#: Folder of the meshes and scenes shipped with shadekit.
-DATA_DIR = Path(__file__).parent / "data"
+#: Folder of the meshes and scenes shipped with shadekit (its meshes are read without a child process).
+DATA_DIR = SHIPPED_DATA
 #: The built-in scene of ``shadekit compare``.
 DEFAULT_SCENE = DATA_DIR / "default_scene.toml"
 

@@ -8,12 +8,14 @@ pymeshlab's and VTK's mesh readers can crash the interpreter on a corrupt file, 
 :func:`read_mesh_file` runs them in a child process (``shadekit/_mesh_reader.py``, about
 half a second per file) that hands the arrays back through a temporary ``.npz`` file; a
 reader that crashes there or refuses the file gives a :class:`~shadekit.MeshError` here.
+The meshes shadekit ships (:data:`SHIPPED_DATA`) come with its code and are read in this
+process, by the same reader (a child took 0.34 s of a first ``compare`` on a fresh machine).
 
 A file read once is remembered: the child's ``.npz`` of a file it read without complaint is
 kept in ``cache_root() / "meshes"`` (:func:`shadekit._jit.cache_root`), keyed by the SHA-256
 of the file's bytes, its suffix and the reader (its source and pymeshlab's and VTK's
-versions), so that reading the same file again (the shipped bunny of every ``compare``, a
-test suite's meshes) starts no child. Only files of at most :data:`MAX_CACHED_MESH_BYTES`
+versions), so that reading the same file again (a test suite's meshes, a gallery's) starts
+no child. Only files of at most :data:`MAX_CACHED_MESH_BYTES`
 are kept, only after a read that succeeded and of bytes that did not change during it (a
 file that the reader refuses or crashes on never enters the cache), at most
 :data:`MAX_CACHED_MESHES` of them; an entry that cannot be read back is a miss.
@@ -35,6 +37,7 @@ from pathlib import Path
 import numpy as np
 import pyvista as pv
 
+from . import _mesh_reader
 from ._files import write_atomic
 from ._jit import cache_root
 from .errors import MeshError
@@ -48,6 +51,9 @@ MAX_MESH_FILE_BYTES = 4 << 30
 MAX_CACHED_MESH_BYTES = 64 << 20
 #: The most meshes remembered; the least recently read go first.
 MAX_CACHED_MESHES = 64
+
+#: The folder of the meshes and scenes shipped with shadekit (``shadekit.DATA_DIR``).
+SHIPPED_DATA = Path(__file__).parent / "data"
 
 _READER = Path(__file__).with_name("_mesh_reader.py")
 _KINDS = {
@@ -103,13 +109,16 @@ def read_mesh_file(path: Path) -> pv.PolyData:
 
     The result has the file's points, its verts, lines, polygons and strips (cell offsets
     and point ids checked) and its numeric point and cell data arrays. A file read before
-    (the same bytes and suffix) comes from the cache of the module's description, without a child.
+    (the same bytes and suffix) comes from the cache of the module's description, and a
+    file of :data:`SHIPPED_DATA` is read in this process: neither starts a child.
 
     Raises
     ------
     MeshError
         ``cannot read mesh file PATH: REASON``: the reader's own message, or that it crashed.
     """
+    if path.resolve().is_relative_to(SHIPPED_DATA.resolve()):
+        return _polydata(_mesh_reader.read(str(path)))
     key = _content_key(path)
     arrays = _cached(key) if key is not None else None
     if arrays is None:
@@ -118,6 +127,11 @@ def read_mesh_file(path: Path) -> pv.PolyData:
             arrays = dict(npz)
         if key is not None and _content_key(path) == key:  # the bytes the child read are those hashed
             _remember(key, data)
+    return _polydata(arrays)
+
+
+def _polydata(arrays: dict[str, np.ndarray]) -> pv.PolyData:
+    """The mesh of the reader's arrays (its ``.npz`` names: ``points``, ``KIND_offsets``, ``point:NAME``...)."""
     mesh = pv.PolyData()
     mesh.points = arrays.pop("points")
     for kind in ("verts", "lines", "polys", "strips"):

@@ -50,6 +50,19 @@ def test_a_file_read_again_starts_no_child_and_gives_the_same_mesh(tmp_path, cac
     assert set(again.point_data) == set(first.point_data)
 
 
+def test_a_shipped_mesh_is_read_in_this_process_as_a_child_reads_a_copy_of_it(tmp_path, cache, children):
+    before = children.started
+    shipped = sk.read_mesh(sk.DATA_DIR / "bunny.ply")
+    assert children.started == before and not list(cache.glob("*.npz"))  # no child, nothing remembered
+    path = tmp_path / "bunny.ply"
+    shutil.copyfile(sk.DATA_DIR / "bunny.ply", path)
+    copy = sk.read_mesh(path)
+    assert children.started == before + 1
+    assert np.array_equal(shipped.points, copy.points) and np.array_equal(shipped.faces, copy.faces)
+    assert shipped.points.dtype == copy.points.dtype and set(shipped.point_data) == set(copy.point_data)
+    assert all(np.array_equal(shipped.point_data[k], copy.point_data[k]) for k in copy.point_data)
+
+
 def test_changed_bytes_or_another_suffix_are_read_again(tmp_path, cache, children):
     path = tmp_path / "bunny.ply"
     shutil.copyfile(sk.DATA_DIR / "bunny.ply", path)
