@@ -64,6 +64,16 @@ class Refused(Exception):
     """The file is not a mesh shadekit can use; the message says why."""
 
 
+#: What :func:`read` raises on a file it refuses: :class:`Refused`, or a reader's own error.
+REFUSALS = (Refused, MemoryError, ValueError, OSError, RuntimeError)
+
+
+def reason(err: BaseException) -> str:
+    """One line that says why a file was refused (one of :data:`REFUSALS`)."""
+    text = " ".join(str(err).split())
+    return text if isinstance(err, Refused) else f"{type(err).__name__}: {text}"[:500]
+
+
 def check_cells(kind: str, offsets: np.ndarray, connectivity: np.ndarray, n_points: int) -> None:
     """Refuse VTK cell arrays whose offsets are not 0, ..., len(connectivity) in order or whose ids are not points.
 
@@ -330,11 +340,8 @@ def main(argv: list[str]) -> int:
     _limit_memory(os.path.getsize(path))
     try:
         arrays = read(path)
-    except Refused as err:
-        print(" ".join(str(err).split()))  # one line
-        return REFUSED
-    except (MemoryError, ValueError, OSError, RuntimeError) as err:
-        print(f"{type(err).__name__}: {' '.join(str(err).split())}"[:500])
+    except REFUSALS as err:
+        print(reason(err))
         return REFUSED
     np.savez(out, **arrays)  # type: ignore[arg-type]  # numpy's stub types **kwds as allow_pickle
     return 0

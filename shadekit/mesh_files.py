@@ -118,7 +118,10 @@ def read_mesh_file(path: Path) -> pv.PolyData:
         ``cannot read mesh file PATH: REASON``: the reader's own message, or that it crashed.
     """
     if path.resolve().is_relative_to(SHIPPED_DATA.resolve()):
-        return _polydata(_mesh_reader.read(str(path)))
+        try:
+            return _polydata(_mesh_reader.read(str(path)))
+        except _mesh_reader.REFUSALS as err:  # the child's refusal, read here
+            raise MeshError(f"cannot read mesh file {str(path)!r}: {_mesh_reader.reason(err)}") from None
     key = _content_key(path)
     arrays = _cached(key) if key is not None else None
     if arrays is None:
