@@ -89,10 +89,11 @@ def _warm_reflection() -> None:
 
 
 def _warm_shaders() -> None:
-    """Compile the reflection model's and the shaders' kernels without the rasterizer's.
+    """Compile the reflection model's and the shaders' kernels without the rasterizer's setup and scan.
 
-    The fragments come from the reference rasterizer (plain Python), and are shaded in
-    every shading and composed into an image, with the kernels and argument types of
+    The fragments come from the reference rasterizer (plain Python; of the fast rasterizer's
+    kernels it runs only the bounds of the points, for their vertex buffer), and are shaded
+    in every shading and composed into an image, with the kernels and argument types of
     :func:`~shadekit.render`.
     """
     import numpy as np

@@ -63,7 +63,7 @@ def test_a_shipped_mesh_is_read_in_this_process_as_a_child_reads_a_copy_of_it(tm
     assert all(np.array_equal(shipped.point_data[k], copy.point_data[k]) for k in copy.point_data)
 
 
-def test_a_file_of_the_data_folder_that_is_no_mesh_is_refused_as_a_child_refuses_it(tmp_path):
+def test_a_file_of_the_data_folder_that_is_no_mesh_is_refused_as_a_child_refuses_it(tmp_path, cache):
     """Read in this process, the shipped scene file gives the MeshError and the reason the child would give."""
     copy = tmp_path / "default_scene.toml"
     shutil.copyfile(sk.DATA_DIR / "default_scene.toml", copy)
@@ -72,7 +72,7 @@ def test_a_file_of_the_data_folder_that_is_no_mesh_is_refused_as_a_child_refuses
         with pytest.raises(sk.MeshError, match="cannot read mesh file .*pymeshlab does not know its format") as err:
             sk.read_mesh(path)
         messages.append(str(err.value).replace(str(path), "PATH"))
-    assert messages[0] == messages[1]
+    assert messages[0] == messages[1] and not list(cache.glob("*.npz"))  # a refused file is never remembered
 
 
 def test_changed_bytes_or_another_suffix_are_read_again(tmp_path, cache, children):

@@ -141,8 +141,8 @@ def is_shifted_and_scaled(low: np.ndarray, high: np.ndarray) -> bool:
     >>> is_shifted_and_scaled(-np.ones(3), np.ones(3))
     False
     """
-    delta = np.asarray(high, np.float64) - low
-    centre = 0.5 * (np.asarray(high, np.float64) + low)
+    low, high = np.asarray(low, np.float64), np.asarray(high, np.float64)
+    delta, centre = high - low, 0.5 * (high + low)
     diag2, dist2 = float(delta @ delta), float(centre @ centre)
     far_or_odd = diag2 > 0 and (dist2 / diag2 > 1e6 or abs(np.log10(diag2)) > 3.0)
     return bool(far_or_odd or (diag2 == 0 and dist2 > 1e6))
